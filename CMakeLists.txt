@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.25)
+project(kenning VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(ENABLE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(KENNING_BUILD_TESTS "Build the GoogleTest binaries" ON)
+option(KENNING_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+set(KENNING_SHARED "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder with the shared data set, model and metadata (read in place, never copied)")
+
+if(ENABLE_SANITIZERS)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(CLI11 QUIET CONFIG)
+find_package(PkgConfig REQUIRED)
+
+# Warnings as errors apply to kenning's own targets only (not to system headers).
+function(kenning_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-missing-field-initializers)
+endfunction()
+
+# One static library per folder. Sources are the folder's *.cc files except *_test.cc.
+function(kenning_library name folder)
+  file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/${folder}/*.cc")
+  list(FILTER srcs EXCLUDE REGEX "_test\\.cc$")
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+    target_include_directories(${name} PUBLIC "${CMAKE_SOURCE_DIR}")
+    kenning_warnings(${name})
+  else()
+    # A layer with no compiled code yet still carries its dependencies.
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE "${CMAKE_SOURCE_DIR}")
+  endif()
+endfunction()
+
+# target_link_libraries that also works while a layer is still header-only
+# (an INTERFACE library): every dependency then becomes an interface one.
+function(kenning_link name)
+  get_target_property(type ${name} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    list(FILTER ARGN EXCLUDE REGEX "^(PUBLIC|PRIVATE)$")
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  else()
+    target_link_libraries(${name} ${ARGN})
+  endif()
+endfunction()
+
+add_subdirectory(base)
+add_subdirectory(embeddings)
+add_subdirectory(ontology)
+add_subdirectory(reasoning)
+add_subdirectory(server)
+add_subdirectory(cli)
+
+if(KENNING_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(KENNING_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

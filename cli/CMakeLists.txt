@@ -1,0 +1,10 @@
+# The kenning executable: every cli/*.cc file; subcommands register themselves
+# through cli/command_registry.h, so adding a subcommand is adding a file.
+file(GLOB cli_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.cc")
+list(FILTER cli_srcs EXCLUDE REGEX "_test\\.cc$")
+add_executable(kenning ${cli_srcs})
+target_include_directories(kenning PRIVATE "${CMAKE_SOURCE_DIR}")
+target_link_libraries(kenning PRIVATE kenning_server nlohmann_json::nlohmann_json)
+kenning_warnings(kenning)
+# build/kenning, so scripts and docs can name one place.
+set_target_properties(kenning PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")

@@ -1,0 +1,50 @@
+#include "cli/command_registry.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <utility>
+
+namespace kenning::cli {
+namespace {
+
+struct Entry {
+  int order;
+  CommandSetup setup;
+};
+
+std::vector<Entry>& Registry() {
+  static std::vector<Entry> entries;
+  return entries;
+}
+
+}  // namespace
+
+CommandRegistration::CommandRegistration(int order, CommandSetup setup) {
+  Registry().push_back({order, std::move(setup)});
+}
+
+std::vector<CommandSetup> RegisteredCommands() {
+  std::vector<Entry> sorted = Registry();
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const Entry& a, const Entry& b) { return a.order < b.order; });
+  std::vector<CommandSetup> out;
+  for (auto& e : sorted) out.push_back(std::move(e.setup));
+  return out;
+}
+
+int ExitCode(StatusCode code) {
+  switch (code) {
+    case StatusCode::kOk: return 0;
+    case StatusCode::kInvalidArgument: return 2;
+    case StatusCode::kNotFound: return 3;
+    case StatusCode::kDataLoss: return 4;
+    default: return 1;
+  }
+}
+
+void Fail(const Status& status) {
+  if (!status.ok()) std::fprintf(stderr, "kenning: %s\n", status.message().c_str());
+  throw CLI::RuntimeError(ExitCode(status.code()));
+}
+
+}  // namespace kenning::cli

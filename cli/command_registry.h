@@ -1,0 +1,38 @@
+#ifndef KENNING_CLI_COMMAND_REGISTRY_H_
+#define KENNING_CLI_COMMAND_REGISTRY_H_
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "base/status.h"
+
+namespace kenning::cli {
+
+//! Adds one subcommand (with its options and callback) to the root app.
+using CommandSetup = std::function<void(CLI::App& root)>;
+
+//! Registers a subcommand at static-initialisation time. cli/ files are linked
+//! into the executable directly (not through an archive), so every file's
+//! registration runs. `order` fixes the position in `kenning --help`.
+struct CommandRegistration {
+  CommandRegistration(int order, CommandSetup setup);
+};
+
+//! All registrations, sorted by order.
+std::vector<CommandSetup> RegisteredCommands();
+
+//! Ends the running command with `status`: prints "kenning: <message>" on one
+//! line to stderr and exits with the code's exit status (ok → 0). Used by
+//! subcommand callbacks; throws CLI::RuntimeError to unwind cleanly.
+[[noreturn]] void Fail(const Status& status);
+
+//! Process exit status for a code: 0 ok, 2 invalid argument, 3 not found,
+//! 4 data loss, 1 anything else.
+int ExitCode(StatusCode code);
+
+}  // namespace kenning::cli
+
+#endif  // KENNING_CLI_COMMAND_REGISTRY_H_

@@ -1,0 +1,2 @@
+kenning_library(kenning_reasoning reasoning)
+kenning_link(kenning_reasoning PUBLIC kenning_embeddings kenning_ontology)

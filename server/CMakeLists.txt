@@ -1,0 +1,2 @@
+kenning_library(kenning_server server)
+kenning_link(kenning_server PUBLIC kenning_reasoning PRIVATE nlohmann_json::nlohmann_json)
