@@ -31,7 +31,9 @@ find_package(PkgConfig REQUIRED)
 
 # Warnings as errors apply to kenning's own targets only (not to system headers).
 function(kenning_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-missing-field-initializers)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-missing-field-initializers
+                         # GCC 12 reports false positives inside Eigen expression templates.
+                         -Wno-maybe-uninitialized)
 endfunction()
 
 # One static library per folder. Sources are the folder's *.cc files except *_test.cc.

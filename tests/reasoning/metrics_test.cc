@@ -46,8 +46,7 @@ TEST(MetricsTest, ExpectedCalibrationErrorByHand) {
   // Bin [0.1,0.2): p 0.15, 0.15 with outcomes 0, 0 → |0.15 − 0| = 0.15, weight 2/4.
   double ece = *ExpectedCalibrationError({0.95, 0.95, 0.15, 0.15}, {true, false, false, false});
   EXPECT_NEAR(ece, 0.5 * 0.45 + 0.5 * 0.15, 1e-12);
-  EXPECT_EQ(ExpectedCalibrationError({1.5}, {true}).status().code(),
-            StatusCode::kInvalidArgument);
+  EXPECT_EQ(ExpectedCalibrationError({1.5}, {true}).status().code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace

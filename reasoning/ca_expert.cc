@@ -1,0 +1,150 @@
+#include "reasoning/ca_expert.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace kenning {
+namespace {
+
+double MeanPairwiseDistance(const Matrix& x) {
+  double sum = 0;
+  size_t pairs = 0;
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    for (Eigen::Index j = i + 1; j < x.rows(); ++j) {
+      sum += (x.row(i) - x.row(j)).norm();
+      ++pairs;
+    }
+  }
+  return pairs > 0 && sum > 0 ? sum / static_cast<double>(pairs) : 1.0;
+}
+
+}  // namespace
+
+StatusOr<ExpertModel> ExpertModel::Build(const Matrix& environment_vectors,
+                                         const std::vector<std::string>& environment_names,
+                                         std::vector<ExpertStatement> statements,
+                                         const MethodConfig& method) {
+  if (environment_vectors.rows() != static_cast<Eigen::Index>(environment_names.size())) {
+    return InvalidArgumentError("got " + std::to_string(environment_vectors.rows()) +
+                                " environment vectors for " +
+                                std::to_string(environment_names.size()) + " environments");
+  }
+  ExpertModel m;
+  m.method_ = method;
+  m.env_vectors_ = environment_vectors;
+  m.env_names_ = environment_names;
+  m.scale_ = MeanPairwiseDistance(environment_vectors);
+  for (const auto& s : statements) {
+    if (s.concept_vector.size() != environment_vectors.cols()) {
+      return InvalidArgumentError("statement '" + s.text + "' has a concept vector of dimension " +
+                                  std::to_string(s.concept_vector.size()) + ", expected " +
+                                  std::to_string(environment_vectors.cols()));
+    }
+  }
+  m.statements_ = std::move(statements);
+  for (const auto& s : m.statements_) m.semantic_.push_back(m.RelatednessFor(s));
+  return m;
+}
+
+std::vector<double> ExpertModel::SemanticRelatedness(const Vector& c) const {
+  std::vector<double> s(env_names_.size(), 0.0);
+  for (size_t e = 0; e < env_names_.size(); ++e) {
+    Vector ev = env_vectors_.row(static_cast<Eigen::Index>(e)).transpose();
+    if (method_.semantic == SemanticRelatedness::kEuclideanKernel) {
+      double d = (c - ev).norm() / scale_;
+      s[e] = std::exp(-d * d);
+    } else {
+      double den = static_cast<double>(c.norm()) * ev.norm();
+      s[e] = den > 0 ? std::max(0.0, static_cast<double>(c.dot(ev)) / den) : 0.0;
+    }
+  }
+  return s;
+}
+
+std::vector<double> ExpertModel::RelatednessFor(const ExpertStatement& st) const {
+  std::vector<double> s = SemanticRelatedness(st.concept_vector);
+  for (const auto& [e, rel] : st.graph) {
+    if (e < s.size()) s[e] = std::max(s[e], rel.first);
+  }
+  return s;
+}
+
+namespace {
+
+ExpertEvidence MakeEvidence(const ExpertStatement& st, const std::string& env, double visual,
+                            double semantic) {
+  ExpertEvidence ev;
+  ev.statement_id = st.id;
+  ev.statement = st.text;
+  ev.competent = st.competent;
+  ev.environment = env;
+  ev.visual = visual;
+  ev.semantic = semantic;
+  ev.p = visual * semantic;
+  return ev;
+}
+
+bool Better(const ExpertEvidence& a, const ExpertEvidence& b) { return a.p > b.p; }
+
+}  // namespace
+
+ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternatives) const {
+  ExpertResult r;
+  r.has_statements = !statements_.empty();
+  std::vector<ExpertEvidence> best_per_statement;
+  for (size_t k = 0; k < statements_.size(); ++k) {
+    const ExpertStatement& st = statements_[k];
+    size_t arg = 0;
+    double best = -1;
+    for (size_t e = 0; e < env_names_.size() && e < v.size(); ++e) {
+      double p = v[e] * semantic_[k][e];
+      if (p > best) {
+        best = p;
+        arg = e;
+      }
+    }
+    ExpertEvidence ev = MakeEvidence(st, env_names_[arg], v[arg], semantic_[k][arg]);
+    if (auto it = st.graph.find(arg); it != st.graph.end() && it->second.first >= ev.semantic) {
+      ev.path = it->second.second;
+    }
+    if (st.competent) {
+      r.p_competent = std::max(r.p_competent, ev.p);
+    } else {
+      r.p_incompetent = std::max(r.p_incompetent, ev.p);
+    }
+    best_per_statement.push_back(std::move(ev));
+  }
+  if (best_per_statement.empty()) return r;
+  std::stable_sort(best_per_statement.begin(), best_per_statement.end(), Better);
+  // Winner: the larger probability; a tie between polarities goes to "not competent".
+  r.competent = r.p_competent > r.p_incompetent;
+  auto winner = std::find_if(best_per_statement.begin(), best_per_statement.end(),
+                             [&](const ExpertEvidence& e) { return e.competent == r.competent; });
+  r.explanation = *winner;
+  r.applies = r.explanation.p >= method_.expert_threshold;
+  best_per_statement.erase(winner);
+  // The other polarity's best first, so a conflict is always visible.
+  auto other = std::find_if(best_per_statement.begin(), best_per_statement.end(),
+                            [&](const ExpertEvidence& e) { return e.competent != r.competent; });
+  if (other != best_per_statement.end()) std::rotate(best_per_statement.begin(), other, other + 1);
+  if (best_per_statement.size() > alternatives) best_per_statement.resize(alternatives);
+  r.alternatives = std::move(best_per_statement);
+  return r;
+}
+
+std::vector<ExpertEvidence> ExpertModel::Preview(const ExpertStatement& statement) const {
+  std::vector<double> s = RelatednessFor(statement);
+  std::vector<ExpertEvidence> out;
+  for (size_t e = 0; e < env_names_.size(); ++e) {
+    ExpertEvidence ev = MakeEvidence(statement, env_names_[e], 1.0, s[e]);
+    if (auto it = statement.graph.find(e);
+        it != statement.graph.end() && it->second.first >= s[e]) {
+      ev.path = it->second.second;
+    }
+    out.push_back(std::move(ev));
+  }
+  std::stable_sort(out.begin(), out.end(), Better);
+  return out;
+}
+
+}  // namespace kenning

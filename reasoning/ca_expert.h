@@ -1,0 +1,92 @@
+#ifndef KENNING_REASONING_CA_EXPERT_H_
+#define KENNING_REASONING_CA_EXPERT_H_
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "base/status_or.h"
+#include "embeddings/types.h"
+#include "reasoning/method.h"
+
+namespace kenning {
+
+//! A competence statement as CA-expert uses it.
+struct ExpertStatement {
+  int64_t id = 0;
+  bool competent = false;  //!< polarity: "competent in X" (true) / "not competent in X"
+  std::string text;
+  std::string concept_name;
+  Vector concept_vector;  //!< the concept's phrase in the word space
+  //! Relations the knowledge graph states between an environment (by index)
+  //! and the concept: semantic relatedness 1 (times the edge weight), with the
+  //! path that explains it ("forest is_a nature (alice)").
+  std::map<size_t, std::pair<double, std::string>> graph;
+};
+
+//! One (statement, environment) candidate of an explanation.
+struct ExpertEvidence {
+  int64_t statement_id = 0;
+  std::string statement;
+  bool competent = false;
+  std::string environment;
+  double visual = 0;    //!< v_e(G)
+  double semantic = 0;  //!< s_e(c)
+  double p = 0;         //!< visual × semantic
+  std::string path;     //!< knowledge-graph path when the graph supplied s_e(c)
+};
+
+//! CA-expert's answer for one frame.
+struct ExpertResult {
+  bool has_statements = false;
+  double p_incompetent = 0;    //!< max over "not competent" statements
+  double p_competent = 0;      //!< max over "competent" statements
+  bool applies = false;        //!< the winning probability reaches the method's threshold
+  bool competent = false;      //!< the winning polarity (meaningful when applies)
+  ExpertEvidence explanation;  //!< the argmax of the winning polarity
+  std::vector<ExpertEvidence> alternatives;  //!< next best, the other polarity's best first
+};
+
+//! The reference environments' names in the word space, and the statements
+//! with their semantic relatedness to every environment, computed once when
+//! statements or references change (never per frame). Immutable; thread-safe.
+class ExpertModel {
+ public:
+  ExpertModel() = default;
+  //! `environment_vectors` is E × D (one phrase embedding per reference
+  //! environment, in VisualSpace order). InvalidArgument on dimension mismatch.
+  static StatusOr<ExpertModel> Build(const Matrix& environment_vectors,
+                                     const std::vector<std::string>& environment_names,
+                                     std::vector<ExpertStatement> statements,
+                                     const MethodConfig& method);
+
+  //! s_e(c) of a concept vector for every environment (the method's rule).
+  std::vector<double> SemanticRelatedness(const Vector& concept_vector) const;
+
+  //! Combines the frame's visual relatedness `v` (size E) with every statement.
+  //! Conflicts: the larger probability wins, ties go to "not competent" (the
+  //! safe side); the losing side's best stays in `alternatives`.
+  ExpertResult Assess(const std::vector<double>& v, size_t alternatives = 3) const;
+
+  //! For a statement not saved: every environment's evidence, best first, for
+  //! a frame that looks exactly like the environment (v_e = 1).
+  std::vector<ExpertEvidence> Preview(const ExpertStatement& statement) const;
+
+  size_t statement_count() const { return statements_.size(); }
+  double semantic_scale() const { return scale_; }
+
+ private:
+  std::vector<double> RelatednessFor(const ExpertStatement& s) const;
+
+  MethodConfig method_;
+  Matrix env_vectors_;  // E × D
+  std::vector<std::string> env_names_;
+  double scale_ = 1;  // mean pairwise distance of env_vectors_ rows
+  std::vector<ExpertStatement> statements_;
+  std::vector<std::vector<double>> semantic_;  // statement × E
+};
+
+}  // namespace kenning
+
+#endif  // KENNING_REASONING_CA_EXPERT_H_

@@ -1,0 +1,37 @@
+#ifndef KENNING_REASONING_CA_ZERO_H_
+#define KENNING_REASONING_CA_ZERO_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "reasoning/memory.h"
+#include "reasoning/method.h"
+
+namespace kenning {
+
+enum class Verdict { kCompetent, kIncompetent, kUnknown };
+const char* VerdictName(Verdict v);
+
+//! CA-zero's answer for one frame.
+struct CaZeroResult {
+  double p_known = 0;        //!< in [0, 1]; 0 with an empty memory
+  bool has_nearest = false;  //!< false with an empty memory
+  int64_t nearest_id = 0;    //!< the memory experience that decided
+  double distance = 0;       //!< ‖G − h‖ to it, normalised units
+  bool nearest_competent = false;
+  double competence = 0;  //!< signed, in [−1, 1]: p_known × label (±1)
+  Verdict verdict = Verdict::kUnknown;
+  std::string source;  //!< "memory" (nearest kernel), "environment" (overlap), "none"
+};
+
+//! CA-zero (paper sections 3.3–3.4): P(known) from the memory, signed
+//! competence from the labels. `g` are the frame's features (VisualSpace::
+//! Features) and `v` its environment distribution (VisualSpace::Relatedness),
+//! which only KnownMeasure::kEnvironmentOverlap reads. Thread-safe (pure).
+CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vector<double>& v,
+                          double kernel_width, const MethodConfig& method);
+
+}  // namespace kenning
+
+#endif  // KENNING_REASONING_CA_ZERO_H_

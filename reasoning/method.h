@@ -1,0 +1,70 @@
+#ifndef KENNING_REASONING_METHOD_H_
+#define KENNING_REASONING_METHOD_H_
+
+#include <string>
+#include <vector>
+
+#include "base/status_or.h"
+
+namespace kenning {
+
+//! How a frame's visual embedding is compared with memory and references.
+enum class VisualFeatures {
+  kRaw,           //!< the embedder's vector as it is (the paper)
+  kL2Normalised,  //!< unit length first (deep-kNN out-of-distribution practice)
+};
+
+//! How CA-zero measures that a frame is known.
+enum class KnownMeasure {
+  //! exp(−min ‖G−h‖² / S²) over memory h (the paper, section 3.3).
+  kNearestKernel,
+  //! max of the nearest kernel and the environment overlap: the Bhattacharyya
+  //! coefficient Σ_e sqrt(v_e(G) v_e(h)) of the frame's and the memory's
+  //! visual-relatedness distributions over reference environments, so that an
+  //! answer generalises to the environment it was given in.
+  kEnvironmentOverlap,
+};
+
+//! How CA-expert relates a frame to a reference environment (v_e(G)).
+enum class VisualRelatedness {
+  //! Gaussian kernel exp(−‖G − mean_e‖²) to the class-mean prototype in the
+  //! space normalised to mean pairwise distance 1 (the paper, section 4).
+  kPrototypeKernel,
+  //! The share of kernel mass Σ_{i∈e} k(G, r_i) / Σ_i k(G, r_i), k Gaussian
+  //! with the calibrated S*: a posterior over environments.
+  kKernelMassShare,
+};
+
+//! How CA-expert relates a concept to an environment's name (s_e(c)).
+enum class SemanticRelatedness {
+  //! Gaussian kernel exp(−‖c − e‖²) in the word space normalised to mean
+  //! pairwise distance 1 (the paper).
+  kEuclideanKernel,
+  //! Cosine similarity clipped at 0 (insensitive to word frequency / norm).
+  kCosine,
+};
+
+//! A complete assessment method. Every answer names it.
+struct MethodConfig {
+  std::string name;
+  VisualFeatures features = VisualFeatures::kL2Normalised;
+  KnownMeasure known = KnownMeasure::kNearestKernel;
+  VisualRelatedness visual = VisualRelatedness::kKernelMassShare;
+  SemanticRelatedness semantic = SemanticRelatedness::kCosine;
+  double known_threshold = 0.5;   //!< P(known) at or above: the environment is known
+  int competence_k = 1;           //!< 1: nearest label (paper); >1: kernel-weighted k nearest
+  double expert_threshold = 0.5;  //!< P(statement) at or above: the statement applies
+};
+
+//! The paper's method, taken literally (reproducible baseline).
+MethodConfig PaperMethod();
+//! kenning's default: the improvements `kenning eval` supports.
+MethodConfig DefaultMethod();
+
+//! "paper" or "default"; NotFound names the methods that exist.
+StatusOr<MethodConfig> MethodByName(const std::string& name);
+std::vector<std::string> MethodNames();
+
+}  // namespace kenning
+
+#endif  // KENNING_REASONING_METHOD_H_

@@ -1,0 +1,94 @@
+#include "reasoning/visual_space.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace kenning {
+
+Vector TransformFeatures(const Vector& raw, VisualFeatures features) {
+  if (features == VisualFeatures::kRaw) return raw;
+  float norm = raw.norm();
+  return norm > 0 ? Vector(raw / norm) : raw;
+}
+
+StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& environments,
+                                         const MethodConfig& method, double mean_pairwise_distance,
+                                         double kernel_width) {
+  if (environments.empty()) return InvalidArgumentError("the reference set has no environments");
+  if (!(mean_pairwise_distance > 0) || !(kernel_width > 0)) {
+    return InvalidArgumentError(
+        "the visual scale and kernel width must be positive; calibrate "
+        "the reference set first");
+  }
+  const Eigen::Index dim = environments.front().embeddings.cols();
+  Eigen::Index total = 0;
+  for (const auto& env : environments) {
+    if (env.embeddings.rows() == 0) {
+      return InvalidArgumentError("reference environment '" + env.name + "' has no images");
+    }
+    if (env.embeddings.cols() != dim) {
+      return InvalidArgumentError("reference environment '" + env.name + "' has dimension " +
+                                  std::to_string(env.embeddings.cols()) + ", expected " +
+                                  std::to_string(dim));
+    }
+    total += env.embeddings.rows();
+  }
+  VisualSpace space;
+  space.method_ = method;
+  space.scale_ = mean_pairwise_distance;
+  space.kernel_width_ = kernel_width;
+  space.images_.resize(total, dim);
+  space.prototypes_.resize(static_cast<Eigen::Index>(environments.size()), dim);
+  Eigen::Index row = 0;
+  for (size_t e = 0; e < environments.size(); ++e) {
+    const auto& env = environments[e];
+    space.names_.push_back(env.name);
+    space.images_.middleRows(row, env.embeddings.rows()) = space.Features(env.embeddings);
+    space.prototypes_.row(static_cast<Eigen::Index>(e)) =
+        space.images_.middleRows(row, env.embeddings.rows()).colwise().mean();
+    space.env_of_.insert(space.env_of_.end(), env.embeddings.rows(), static_cast<int>(e));
+    row += env.embeddings.rows();
+  }
+  space.image_norms_ = space.images_.rowwise().squaredNorm();
+  return space;
+}
+
+Vector VisualSpace::Features(const Vector& raw) const {
+  return TransformFeatures(raw, method_.features) / static_cast<float>(scale_);
+}
+
+Matrix VisualSpace::Features(const Matrix& raw) const {
+  Matrix out(raw.rows(), raw.cols());
+  for (Eigen::Index i = 0; i < raw.rows(); ++i) {
+    out.row(i) = Features(Vector(raw.row(i).transpose())).transpose();
+  }
+  return out;
+}
+
+std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
+  std::vector<double> v(names_.size(), 0.0);
+  if (method_.visual == VisualRelatedness::kPrototypeKernel) {
+    for (size_t e = 0; e < names_.size(); ++e) {
+      double d2 = (prototypes_.row(static_cast<Eigen::Index>(e)).transpose() - g).squaredNorm();
+      v[e] = std::exp(-d2);
+    }
+    return v;
+  }
+  // Kernel-mass share: a softmax of −d²/S² over reference images, summed per
+  // environment. Subtracting the smallest d² keeps far frames from underflowing.
+  Eigen::VectorXf d2 =
+      (image_norms_.array() - 2.0f * (images_ * g).array() + g.squaredNorm()).max(0.0f).matrix();
+  const double min_d2 = d2.minCoeff();
+  const double s2 = kernel_width_ * kernel_width_;
+  double total = 0;
+  for (Eigen::Index i = 0; i < d2.size(); ++i) {
+    double w = std::exp(-(d2[i] - min_d2) / s2);
+    v[env_of_[i]] += w;
+    total += w;
+  }
+  for (double& x : v) x /= total;
+  return v;
+}
+
+}  // namespace kenning

@@ -1,0 +1,66 @@
+#ifndef KENNING_REASONING_VISUAL_SPACE_H_
+#define KENNING_REASONING_VISUAL_SPACE_H_
+
+#include <string>
+#include <vector>
+
+#include "base/status_or.h"
+#include "embeddings/types.h"
+#include "reasoning/method.h"
+
+namespace kenning {
+
+//! One reference environment as the reasoning layer sees it.
+struct EnvironmentImages {
+  std::string name;
+  Matrix embeddings;  //!< n_e × d raw embedder output, one image per row
+};
+
+//! The reference environments in a method's visual feature space, scaled so
+//! that the mean pairwise distance between reference images is 1. Immutable
+//! after Build; safe to share between threads.
+class VisualSpace {
+ public:
+  //! `kernel_width` is S* in the normalised space (see Calibrate in
+  //! embeddings/calibration.h); `mean_pairwise_distance` the scale of the
+  //! method's features (both computed by the caller on the same features).
+  //! InvalidArgument for an empty set, an empty environment or mixed dimensions.
+  static StatusOr<VisualSpace> Build(const std::vector<EnvironmentImages>& environments,
+                                     const MethodConfig& method, double mean_pairwise_distance,
+                                     double kernel_width);
+
+  //! The method's features of a raw embedding, in normalised units.
+  Vector Features(const Vector& raw) const;
+  //! The same for every row of `raw` (n × d).
+  Matrix Features(const Matrix& raw) const;
+
+  //! v_e(G) for every environment e (size environment_count()), from features
+  //! `g` (see Features). Kernel-mass shares sum to 1; prototype kernels lie in (0, 1].
+  std::vector<double> Relatedness(const Vector& g) const;
+
+  size_t environment_count() const { return names_.size(); }
+  const std::string& name(size_t e) const { return names_[e]; }
+  const std::vector<std::string>& names() const { return names_; }
+  int dim() const { return static_cast<int>(prototypes_.cols()); }
+  double kernel_width() const { return kernel_width_; }
+  double scale() const { return scale_; }
+  const Matrix& images() const { return images_; }                       //!< N × d normalised
+  const std::vector<int>& image_environment() const { return env_of_; }  //!< N
+
+ private:
+  MethodConfig method_;
+  std::vector<std::string> names_;
+  Matrix images_;       // N × d, features / scale_
+  Vector image_norms_;  // N, squared norms of images_ rows
+  std::vector<int> env_of_;
+  Matrix prototypes_;  // E × d, class means of images_ rows
+  double scale_ = 1;
+  double kernel_width_ = 1;
+};
+
+//! Applies the method's feature transform (L2 normalisation or none) to `raw`.
+Vector TransformFeatures(const Vector& raw, VisualFeatures features);
+
+}  // namespace kenning
+
+#endif  // KENNING_REASONING_VISUAL_SPACE_H_
