@@ -1,0 +1,47 @@
+#include "reasoning/decision.h"
+
+namespace kenning {
+
+const char* ActionName(Action a) {
+  switch (a) {
+    case Action::kContinue: return "continue";
+    case Action::kAskHuman: return "ask_human";
+    case Action::kRequestAssistance: return "request_assistance";
+  }
+  return "ask_human";
+}
+
+namespace {
+
+Decision FromVerdict(bool competent, double p, const char* source) {
+  Decision d;
+  d.verdict = competent ? Verdict::kCompetent : Verdict::kIncompetent;
+  d.action = competent ? Action::kContinue : Action::kRequestAssistance;
+  d.competence = competent ? p : -p;
+  d.source = source;
+  return d;
+}
+
+}  // namespace
+
+Decision Decide(const CaZeroResult& zero, const ExpertResult& expert) {
+  const bool known = zero.verdict != Verdict::kUnknown;
+  const double expert_p = expert.competent ? expert.p_competent : expert.p_incompetent;
+  if (known) {
+    const bool memory_competent = zero.verdict == Verdict::kCompetent;
+    if (expert.applies && expert.competent != memory_competent) {
+      if (expert_p > zero.p_known) return FromVerdict(expert.competent, expert_p, "expert");
+      if (expert_p == zero.p_known) return FromVerdict(false, expert_p, "expert");
+    }
+    Decision d = FromVerdict(memory_competent, zero.p_known, "memory");
+    d.competence = zero.competence;
+    return d;
+  }
+  if (expert.applies) return FromVerdict(expert.competent, expert_p, "expert");
+  Decision d;
+  d.competence = zero.competence;
+  d.source = "none";
+  return d;
+}
+
+}  // namespace kenning

@@ -1,0 +1,34 @@
+#ifndef KENNING_REASONING_DECISION_H_
+#define KENNING_REASONING_DECISION_H_
+
+#include <string>
+
+#include "reasoning/ca_expert.h"
+#include "reasoning/ca_zero.h"
+
+namespace kenning {
+
+enum class Action { kContinue, kAskHuman, kRequestAssistance };
+const char* ActionName(Action a);
+
+//! The combined verdict of CA-zero and CA-expert for one frame.
+struct Decision {
+  Action action = Action::kAskHuman;
+  Verdict verdict = Verdict::kUnknown;
+  double competence = 0;  //!< signed, in [−1, 1]
+  std::string source;     //!< "memory", "expert", or "none" (nobody knows: ask)
+};
+
+//! The decision rule, in order:
+//! 1. Memory knows the place (P(known) ≥ threshold) and an applicable
+//!    statement disagrees: the larger of P(known) and the statement's
+//!    probability decides; a tie goes to incompetent (the safe side).
+//! 2. Memory knows: its verdict (competent → continue, incompetent →
+//!    request_assistance).
+//! 3. A statement applies: its polarity, competence ±P(statement).
+//! 4. Otherwise: unknown, ask_human.
+Decision Decide(const CaZeroResult& zero, const ExpertResult& expert);
+
+}  // namespace kenning
+
+#endif  // KENNING_REASONING_DECISION_H_
