@@ -41,4 +41,25 @@ StatusOr<Memory> Memory::With(const VisualSpace& space, const std::vector<Experi
   return out;
 }
 
+Memory Memory::WithFeatures(const VisualSpace& space, const Experience& e, const Vector& g,
+                            const std::vector<double>& v) const {
+  Memory out;
+  out.entries_ = entries_;
+  out.entries_.push_back(e);
+  const Eigen::Index n = static_cast<Eigen::Index>(out.entries_.size());
+  const Eigen::Index envs = static_cast<Eigen::Index>(space.environment_count());
+  out.features_.resize(n, g.size());
+  out.sqrt_relatedness_.resize(n, envs);
+  if (n > 1) {
+    out.features_.topRows(n - 1) = features_;
+    out.sqrt_relatedness_.topRows(n - 1) = sqrt_relatedness_;
+  }
+  out.features_.row(n - 1) = g.transpose();
+  for (Eigen::Index k = 0; k < envs; ++k) {
+    out.sqrt_relatedness_(n - 1, k) = static_cast<float>(std::sqrt(v[static_cast<size_t>(k)]));
+  }
+  out.norms_ = out.features_.rowwise().squaredNorm();
+  return out;
+}
+
 }  // namespace kenning

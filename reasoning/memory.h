@@ -34,6 +34,12 @@ class Memory {
   //! A copy with `more` appended (computed against `space`).
   StatusOr<Memory> With(const VisualSpace& space, const std::vector<Experience>& more) const;
 
+  //! A copy with one experience appended whose features `g` and environment
+  //! distribution `v` the caller computed already (VisualSpace::Features and
+  //! Relatedness); `e.raw` may be empty then.
+  Memory WithFeatures(const VisualSpace& space, const Experience& e, const Vector& g,
+                      const std::vector<double>& v) const;
+
   size_t size() const { return entries_.size(); }
   bool empty() const { return entries_.empty(); }
   const Experience& entry(size_t i) const { return entries_[i]; }
