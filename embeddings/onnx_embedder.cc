@@ -9,6 +9,7 @@
 
 #include "base/sha256.h"
 #include "embeddings/image_decoder.h"
+#include "embeddings/image_resize.h"
 
 namespace kenning {
 
@@ -46,15 +47,7 @@ StatusOr<std::unique_ptr<OnnxEmbedder>> OnnxEmbedder::Create(OnnxEmbedderConfig 
 
 StatusOr<cv::Mat> OnnxEmbedder::Preprocess(const cv::Mat& image) const {
   KENNING_ASSIGN_OR_RETURN(cv::Mat bgr, AsBgr8(image));
-  const int w = config_.input_width, h = config_.input_height;
-  // Shorter side to the input size (in the sense that both sides cover it),
-  // then the centre crop.
-  double factor = std::max(static_cast<double>(w) / bgr.cols, static_cast<double>(h) / bgr.rows);
-  int rw = std::max(w, static_cast<int>(std::lround(bgr.cols * factor)));
-  int rh = std::max(h, static_cast<int>(std::lround(bgr.rows * factor)));
-  cv::Mat resized;
-  cv::resize(bgr, resized, cv::Size(rw, rh), 0, 0, factor < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
-  cv::Mat crop = resized(cv::Rect((rw - w) / 2, (rh - h) / 2, w, h));
+  cv::Mat crop = ResizeAndCenterCrop(bgr, cv::Size(config_.input_width, config_.input_height));
   cv::Mat ordered;
   if (config_.rgb) {
     cv::cvtColor(crop, ordered, cv::COLOR_BGR2RGB);
