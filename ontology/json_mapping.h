@@ -1,0 +1,42 @@
+#ifndef KENNING_ONTOLOGY_JSON_MAPPING_H_
+#define KENNING_ONTOLOGY_JSON_MAPPING_H_
+
+// Internal to ontology/: JSON forms of the domain types, shared by the
+// knowledge file format and the audit details. Public headers never include
+// this file, so nlohmann::json stays a private dependency of the layer.
+
+#include <nlohmann/json.hpp>
+
+#include "base/status_or.h"
+#include "ontology/competence_statement.h"
+#include "ontology/concept.h"
+#include "ontology/skill.h"
+
+namespace kenning::ontology {
+
+nlohmann::json ToJson(const Skill& skill);
+nlohmann::json ToJson(const Concept& concept_value);
+nlohmann::json ToJson(const Relation& relation);
+nlohmann::json ToJson(const CompetenceStatement& statement);
+
+//! Each reads the object written by ToJson; InvalidArgument naming the
+//! missing or mistyped field otherwise.
+Status FromJson(const nlohmann::json& j, Skill* out);
+Status FromJson(const nlohmann::json& j, Concept* out);
+Status FromJson(const nlohmann::json& j, Relation* out);
+Status FromJson(const nlohmann::json& j, CompetenceStatement* out);
+
+//! Compact text; invalid UTF-8 in strings is replaced (U+FFFD), never thrown.
+std::string DumpJson(const nlohmann::json& j, int indent = -1);
+
+//! Parses text, refusing nesting deeper than `max_depth` (nlohmann 3.11
+//! recurses per level) and malformed JSON with InvalidArgument naming `what`.
+StatusOr<nlohmann::json> ParseJson(std::string_view text, std::string_view what,
+                                   int max_depth = 32);
+
+//! {"before": before, "after": after} as compact text (audit details).
+std::string BeforeAfter(const nlohmann::json& before, const nlohmann::json& after);
+
+}  // namespace kenning::ontology
+
+#endif  // KENNING_ONTOLOGY_JSON_MAPPING_H_

@@ -1,0 +1,182 @@
+#include "ontology/sqlite_connection.h"
+
+#include <sqlite3.h>
+
+#include <cstring>
+
+namespace kenning::ontology {
+
+Status SqliteError(sqlite3* db, int rc, std::string_view what) {
+  std::string message =
+      std::string(what) + ": " + (db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
+  switch (rc & 0xff) {
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED: return UnavailableError(message + "; the database is busy, retry");
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+      return DataLossError(message + "; the database file is damaged, restore a backup");
+    case SQLITE_CONSTRAINT: return ConflictError(message);
+    case SQLITE_CANTOPEN:
+    case SQLITE_PERM:
+    case SQLITE_READONLY:
+      return FailedPreconditionError(message + "; check the path and its permissions");
+    case SQLITE_FULL: return ResourceExhaustedError(message + "; the disk is full");
+    default: return InternalError(message);
+  }
+}
+
+SqliteStatement::~SqliteStatement() {
+  if (stmt_ != nullptr) sqlite3_finalize(stmt_);
+}
+
+SqliteStatement::SqliteStatement(SqliteStatement&& other) noexcept
+    : db_(other.db_), stmt_(other.stmt_), bind_error_(std::move(other.bind_error_)) {
+  other.stmt_ = nullptr;
+}
+
+namespace {
+void Check(sqlite3* db, int rc, Status* error) {
+  if (rc != SQLITE_OK && error->ok()) *error = SqliteError(db, rc, "binding a parameter");
+}
+}  // namespace
+
+SqliteStatement& SqliteStatement::Bind(int index, int64_t value) {
+  Check(db_, sqlite3_bind_int64(stmt_, index, value), &bind_error_);
+  return *this;
+}
+
+SqliteStatement& SqliteStatement::Bind(int index, double value) {
+  Check(db_, sqlite3_bind_double(stmt_, index, value), &bind_error_);
+  return *this;
+}
+
+SqliteStatement& SqliteStatement::Bind(int index, std::string_view value) {
+  Check(
+      db_,
+      sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT, SQLITE_UTF8),
+      &bind_error_);
+  return *this;
+}
+
+SqliteStatement& SqliteStatement::Bind(int index, BlobRef blob) {
+  static const char kEmpty = 0;
+  Check(db_,
+        sqlite3_bind_blob64(stmt_, index, blob.size == 0 ? &kEmpty : blob.data, blob.size,
+                            SQLITE_TRANSIENT),
+        &bind_error_);
+  return *this;
+}
+
+SqliteStatement& SqliteStatement::Bind(int index, std::nullopt_t) {
+  Check(db_, sqlite3_bind_null(stmt_, index), &bind_error_);
+  return *this;
+}
+
+StatusOr<bool> SqliteStatement::Step() {
+  if (!bind_error_.ok()) return bind_error_;
+  int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  return SqliteError(db_, rc, "running '" + std::string(sqlite3_sql(stmt_)).substr(0, 60) + "'");
+}
+
+Status SqliteStatement::Run() {
+  while (true) {
+    KENNING_ASSIGN_OR_RETURN(bool row, Step());
+    if (!row) return Status::Ok();
+  }
+}
+
+bool SqliteStatement::IsNull(int column) const {
+  return sqlite3_column_type(stmt_, column) == SQLITE_NULL;
+}
+
+int64_t SqliteStatement::Int(int column) const { return sqlite3_column_int64(stmt_, column); }
+
+double SqliteStatement::Double(int column) const { return sqlite3_column_double(stmt_, column); }
+
+std::string SqliteStatement::Text(int column) const {
+  const unsigned char* text = sqlite3_column_text(stmt_, column);
+  if (text == nullptr) return "";
+  return std::string(reinterpret_cast<const char*>(text),
+                     static_cast<size_t>(sqlite3_column_bytes(stmt_, column)));
+}
+
+std::optional<int64_t> SqliteStatement::OptionalInt(int column) const {
+  if (IsNull(column)) return std::nullopt;
+  return Int(column);
+}
+
+std::optional<double> SqliteStatement::OptionalDouble(int column) const {
+  if (IsNull(column)) return std::nullopt;
+  return Double(column);
+}
+
+std::string SqliteStatement::Blob(int column) const {
+  const void* data = sqlite3_column_blob(stmt_, column);
+  int size = sqlite3_column_bytes(stmt_, column);
+  if (data == nullptr || size <= 0) return "";
+  return std::string(static_cast<const char*>(data), static_cast<size_t>(size));
+}
+
+StatusOr<std::vector<float>> SqliteStatement::Floats(int column, int64_t dim) const {
+  const void* data = sqlite3_column_blob(stmt_, column);
+  size_t size = static_cast<size_t>(sqlite3_column_bytes(stmt_, column));
+  if (size % sizeof(float) != 0 || (dim >= 0 && size != static_cast<size_t>(dim) * sizeof(float))) {
+    return DataLossError("a stored embedding has " + std::to_string(size) +
+                         " bytes, which does not match its recorded dimension " +
+                         std::to_string(dim));
+  }
+  std::vector<float> out(size / sizeof(float));
+  if (size > 0) std::memcpy(out.data(), data, size);
+  return out;
+}
+
+StatusOr<std::unique_ptr<SqliteConnection>> SqliteConnection::Open(
+    const std::filesystem::path& path, bool read_only, int busy_timeout_ms) {
+  sqlite3* db = nullptr;
+  int flags = SQLITE_OPEN_NOMUTEX |
+              (read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
+  if (rc != SQLITE_OK) {
+    Status status = SqliteError(db, rc, "opening database '" + path.string() + "'");
+    sqlite3_close(db);
+    return status;
+  }
+  sqlite3_extended_result_codes(db, 1);
+  sqlite3_busy_timeout(db, busy_timeout_ms);
+  return std::unique_ptr<SqliteConnection>(new SqliteConnection(db));
+}
+
+SqliteConnection::~SqliteConnection() { sqlite3_close(db_); }
+
+Status SqliteConnection::Exec(std::string_view sql) {
+  std::string text(sql);
+  char* error = nullptr;
+  int rc = sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &error);
+  if (error != nullptr) sqlite3_free(error);
+  if (rc != SQLITE_OK) return SqliteError(db_, rc, "running '" + text.substr(0, 60) + "'");
+  return Status::Ok();
+}
+
+StatusOr<SqliteStatement> SqliteConnection::Prepare(std::string_view sql) {
+  sqlite3_stmt* stmt = nullptr;
+  int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
+  if (rc != SQLITE_OK) {
+    return SqliteError(db_, rc, "preparing '" + std::string(sql.substr(0, 60)) + "'");
+  }
+  return SqliteStatement(db_, stmt);
+}
+
+StatusOr<int64_t> SqliteConnection::QueryInt(std::string_view sql) {
+  KENNING_ASSIGN_OR_RETURN(SqliteStatement stmt, Prepare(sql));
+  KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
+  if (!row) return NotFoundError("no row for '" + std::string(sql) + "'");
+  return stmt.Int(0);
+}
+
+int64_t SqliteConnection::LastInsertRowId() const { return sqlite3_last_insert_rowid(db_); }
+
+int SqliteConnection::Changes() const { return sqlite3_changes(db_); }
+
+}  // namespace kenning::ontology

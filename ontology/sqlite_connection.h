@@ -1,0 +1,119 @@
+#ifndef KENNING_ONTOLOGY_SQLITE_CONNECTION_H_
+#define KENNING_ONTOLOGY_SQLITE_CONNECTION_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "base/status_or.h"
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace kenning::ontology {
+
+//! A byte BLOB parameter (not owned).
+struct BlobRef {
+  const void* data = nullptr;
+  size_t size = 0;
+};
+
+inline BlobRef FloatBlob(std::span<const float> values) {
+  return {values.data(), values.size() * sizeof(float)};
+}
+
+//! One prepared statement. Parameters are 1-based, columns 0-based.
+//! Not thread-safe (belongs to its connection).
+class SqliteStatement {
+ public:
+  SqliteStatement(sqlite3* db, sqlite3_stmt* stmt) : db_(db), stmt_(stmt) {}
+  ~SqliteStatement();
+  SqliteStatement(SqliteStatement&& other) noexcept;
+  SqliteStatement& operator=(SqliteStatement&&) = delete;
+  SqliteStatement(const SqliteStatement&) = delete;
+
+  SqliteStatement& Bind(int index, int64_t value);
+  SqliteStatement& Bind(int index, int value) { return Bind(index, int64_t{value}); }
+  SqliteStatement& Bind(int index, bool value) { return Bind(index, int64_t{value ? 1 : 0}); }
+  SqliteStatement& Bind(int index, double value);
+  SqliteStatement& Bind(int index, std::string_view value);
+  SqliteStatement& Bind(int index, const std::string& value) {
+    return Bind(index, std::string_view(value));
+  }
+  SqliteStatement& Bind(int index, const char* value) {
+    return Bind(index, std::string_view(value));
+  }
+  SqliteStatement& Bind(int index, BlobRef blob);
+  SqliteStatement& Bind(int index, std::nullopt_t);
+  template <typename T>
+  SqliteStatement& Bind(int index, const std::optional<T>& value) {
+    return value ? Bind(index, *value) : Bind(index, std::nullopt);
+  }
+  //! Binds the arguments to parameters 1, 2, 3, ...
+  template <typename... Args>
+  SqliteStatement& BindAll(const Args&... args) {
+    int index = 0;
+    (Bind(++index, args), ...);
+    return *this;
+  }
+
+  //! True when a row is available, false when done.
+  StatusOr<bool> Step();
+  //! Steps to completion, expecting no rows.
+  Status Run();
+
+  bool IsNull(int column) const;
+  int64_t Int(int column) const;
+  double Double(int column) const;
+  std::string Text(int column) const;
+  std::optional<int64_t> OptionalInt(int column) const;
+  std::optional<double> OptionalDouble(int column) const;
+  std::string Blob(int column) const;
+  //! The column as float32 values; DataLoss when its size is not `dim` floats
+  //! (dim < 0: any multiple of 4 bytes).
+  StatusOr<std::vector<float>> Floats(int column, int64_t dim = -1) const;
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_;
+  Status bind_error_;
+};
+
+//! One SQLite connection. Not thread-safe: use from one thread at a time.
+class SqliteConnection {
+ public:
+  //! `read_only` opens without write access; `busy_timeout_ms` is how long a
+  //! statement waits for another process's lock before Unavailable.
+  static StatusOr<std::unique_ptr<SqliteConnection>> Open(const std::filesystem::path& path,
+                                                          bool read_only, int busy_timeout_ms);
+  ~SqliteConnection();
+  SqliteConnection(const SqliteConnection&) = delete;
+  SqliteConnection& operator=(const SqliteConnection&) = delete;
+
+  //! Runs one or more statements without parameters.
+  Status Exec(std::string_view sql);
+  StatusOr<SqliteStatement> Prepare(std::string_view sql);
+  //! The first column of the first row as an integer (NotFound when no row).
+  StatusOr<int64_t> QueryInt(std::string_view sql);
+
+  int64_t LastInsertRowId() const;
+  int Changes() const;
+  sqlite3* raw() { return db_; }
+
+ private:
+  explicit SqliteConnection(sqlite3* db) : db_(db) {}
+  sqlite3* db_;
+};
+
+//! Maps an SQLite result code to a Status: BUSY/LOCKED -> Unavailable,
+//! CORRUPT/NOTADB -> DataLoss, CONSTRAINT -> Conflict, else Internal.
+Status SqliteError(sqlite3* db, int rc, std::string_view what);
+
+}  // namespace kenning::ontology
+
+#endif  // KENNING_ONTOLOGY_SQLITE_CONNECTION_H_

@@ -1,0 +1,296 @@
+// SqliteStore: skills, concepts, relations, and knowledge import/export.
+
+#include "ontology/json_mapping.h"
+#include "ontology/sqlite_rows.h"
+#include "ontology/sqlite_store.h"
+
+namespace kenning::ontology {
+namespace {
+
+std::string Trimmed(std::string_view text) {
+  size_t begin = text.find_first_not_of(" \t\r\n");
+  if (begin == std::string_view::npos) return "";
+  size_t end = text.find_last_not_of(" \t\r\n");
+  return std::string(text.substr(begin, end - begin + 1));
+}
+
+ConceptDraft CleanDraft(const ConceptDraft& draft) {
+  ConceptDraft out;
+  out.name = Trimmed(draft.name);
+  out.phrase = Trimmed(draft.phrase).empty() ? out.name : Trimmed(draft.phrase);
+  for (const std::string& alias : draft.aliases) out.aliases.push_back(Trimmed(alias));
+  out.kind = draft.kind;
+  return out;
+}
+
+Status WriteAliases(SqliteConnection& db, int64_t id, const std::vector<std::string>& aliases) {
+  KENNING_ASSIGN_OR_RETURN(auto clear,
+                           db.Prepare("DELETE FROM concept_aliases WHERE concept_id = ?"));
+  clear.BindAll(id);
+  KENNING_RETURN_IF_ERROR(clear.Run());
+  for (size_t i = 0; i < aliases.size(); ++i) {
+    KENNING_ASSIGN_OR_RETURN(
+        auto insert,
+        db.Prepare("INSERT INTO concept_aliases (concept_id, position, alias) VALUES (?, ?, ?)"));
+    insert.BindAll(id, static_cast<int64_t>(i), aliases[i]);
+    KENNING_RETURN_IF_ERROR(insert.Run());
+  }
+  return Status::Ok();
+}
+
+StatusOr<int64_t> CountRows(SqliteConnection& db, std::string_view table) {
+  return db.QueryInt("SELECT count(*) FROM " + std::string(table));
+}
+
+}  // namespace
+
+StatusOr<Skill> SqliteStore::CreateSkill(const std::string& name, const std::string& description,
+                                         const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  Skill skill{0, Trimmed(name), description, actor.name, Now()};
+  if (skill.name.empty())
+    return InvalidArgumentError("a skill needs a name, e.g. 'person detection'");
+  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+    if (LoadSkill(db, skill.name).ok()) {
+      return ConflictError("a skill named '" + skill.name + "' already exists");
+    }
+    KENNING_RETURN_IF_ERROR(InsertSkill(db, skill));
+    skill.id = db.LastInsertRowId();
+    return AppendAuditIn(db, ChangeEntry(actor, "skill.create", "skill", std::to_string(skill.id),
+                                         BeforeAfter(nullptr, ToJson(skill))))
+        .status();
+  }));
+  return skill;
+}
+
+StatusOr<std::vector<Skill>> SqliteStore::ListSkills() {
+  std::vector<Skill> out;
+  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(out, LoadSkills(db));
+    return Status::Ok();
+  }));
+  return out;
+}
+
+StatusOr<Concept> SqliteStore::CreateConcept(const ConceptDraft& raw, const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  ConceptDraft draft = CleanDraft(raw);
+  Concept created{0, draft.name, draft.phrase, draft.aliases, draft.kind, actor.name, Now()};
+  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
+    KENNING_RETURN_IF_ERROR(graph.CheckConcept(draft));
+    KENNING_ASSIGN_OR_RETURN(created.id, InsertConcept(db, created));
+    return AppendAuditIn(db,
+                         ChangeEntry(actor, "concept.create", "concept", std::to_string(created.id),
+                                     BeforeAfter(nullptr, ToJson(created))))
+        .status();
+  }));
+  return created;
+}
+
+StatusOr<Concept> SqliteStore::UpdateConcept(int64_t id, const ConceptDraft& raw,
+                                             const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  ConceptDraft draft = CleanDraft(raw);
+  Concept updated;
+  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
+    const Concept* before = graph.Get(id);
+    if (before == nullptr) return NotFoundError("no concept with id " + std::to_string(id));
+    KENNING_RETURN_IF_ERROR(graph.CheckConcept(draft, id));
+    updated = *before;
+    updated.name = draft.name;
+    updated.phrase = draft.phrase;
+    updated.aliases = draft.aliases;
+    updated.kind = draft.kind;
+    KENNING_ASSIGN_OR_RETURN(
+        auto stmt, db.Prepare("UPDATE concepts SET name = ?, phrase = ?, kind = ? WHERE id = ?"));
+    stmt.BindAll(updated.name, updated.phrase, ConceptKindName(updated.kind), id);
+    KENNING_RETURN_IF_ERROR(stmt.Run());
+    KENNING_RETURN_IF_ERROR(WriteAliases(db, id, updated.aliases));
+    return AppendAuditIn(db, ChangeEntry(actor, "concept.update", "concept", std::to_string(id),
+                                         BeforeAfter(ToJson(*before), ToJson(updated))))
+        .status();
+  }));
+  return updated;
+}
+
+Status SqliteStore::DeleteConcept(int64_t id, const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  return Write([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(Concept before, LoadConcept(db, id));
+    KENNING_ASSIGN_OR_RETURN(auto uses,
+                             db.Prepare("SELECT count(*) FROM relations WHERE from_id = ?1 OR "
+                                        "to_id = ?1"));
+    uses.BindAll(id);
+    KENNING_ASSIGN_OR_RETURN(bool row, uses.Step());
+    if (row && uses.Int(0) > 0) {
+      return FailedPreconditionError("concept '" + before.name + "' is used by " +
+                                     std::to_string(uses.Int(0)) +
+                                     " relation(s); delete those first");
+    }
+    KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare("DELETE FROM concepts WHERE id = ?"));
+    stmt.BindAll(id);
+    KENNING_RETURN_IF_ERROR(stmt.Run());
+    return AppendAuditIn(db, ChangeEntry(actor, "concept.delete", "concept", std::to_string(id),
+                                         BeforeAfter(ToJson(before), nullptr)))
+        .status();
+  });
+}
+
+StatusOr<Relation> SqliteStore::AddRelation(const RelationDraft& draft, const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  Relation created{0, draft.from, draft.to, draft.type, draft.weight, actor.name, Now()};
+  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
+    KENNING_RETURN_IF_ERROR(graph.CheckRelation(draft));
+    KENNING_ASSIGN_OR_RETURN(created.id, InsertRelation(db, created));
+    nlohmann::json after = ToJson(created);
+    after["from_name"] = graph.Get(draft.from)->name;
+    after["to_name"] = graph.Get(draft.to)->name;
+    return AppendAuditIn(db, ChangeEntry(actor, "relation.create", "relation",
+                                         std::to_string(created.id), BeforeAfter(nullptr, after)))
+        .status();
+  }));
+  return created;
+}
+
+Status SqliteStore::DeleteRelation(int64_t id, const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  return Write([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(auto relations, LoadRelations(db));
+    const Relation* before = nullptr;
+    for (const Relation& r : relations) {
+      if (r.id == id) before = &r;
+    }
+    if (before == nullptr) return NotFoundError("no relation with id " + std::to_string(id));
+    KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare("DELETE FROM relations WHERE id = ?"));
+    stmt.BindAll(id);
+    KENNING_RETURN_IF_ERROR(stmt.Run());
+    return AppendAuditIn(db, ChangeEntry(actor, "relation.delete", "relation", std::to_string(id),
+                                         BeforeAfter(ToJson(*before), nullptr)))
+        .status();
+  });
+}
+
+StatusOr<MergeResult> SqliteStore::MergeGraph(const std::vector<ConceptDraft>& concepts,
+                                              const std::vector<NamedRelation>& relations,
+                                              const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  MergeResult result;
+  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
+    std::string now = Now();
+    nlohmann::json added_concepts = nlohmann::json::array();
+    nlohmann::json added_relations = nlohmann::json::array();
+    for (const ConceptDraft& raw : concepts) {
+      ConceptDraft draft = CleanDraft(raw);
+      if (graph.Find(draft.name) != nullptr) continue;
+      KENNING_RETURN_IF_ERROR(graph.CheckConcept(draft));
+      Concept c{0, draft.name, draft.phrase, draft.aliases, draft.kind, actor.name, now};
+      KENNING_ASSIGN_OR_RETURN(c.id, InsertConcept(db, c));
+      added_concepts.push_back({{"id", c.id}, {"name", c.name}});
+      KENNING_RETURN_IF_ERROR(graph.AddConcept(std::move(c)));
+    }
+    for (const NamedRelation& named : relations) {
+      const Concept* from = graph.Find(named.from);
+      const Concept* to = graph.Find(named.to);
+      if (from == nullptr || to == nullptr) {
+        return NotFoundError("no concept named '" + (from == nullptr ? named.from : named.to) +
+                             "'; add it before relating it");
+      }
+      RelationDraft draft{from->id, to->id, named.type, named.weight};
+      Status check = graph.CheckRelation(draft);
+      if (check.code() == StatusCode::kConflict) continue;  // already present
+      KENNING_RETURN_IF_ERROR(check);
+      Relation r{0, draft.from, draft.to, draft.type, draft.weight, actor.name, now};
+      KENNING_ASSIGN_OR_RETURN(r.id, InsertRelation(db, r));
+      added_relations.push_back({{"id", r.id},
+                                 {"from", from->name},
+                                 {"type", RelationTypeName(r.type)},
+                                 {"to", to->name}});
+      KENNING_RETURN_IF_ERROR(graph.AddRelation(std::move(r)));
+    }
+    result = {static_cast<int64_t>(added_concepts.size()),
+              static_cast<int64_t>(added_relations.size())};
+    if (result.concepts_added == 0 && result.relations_added == 0) return Status::Ok();
+    nlohmann::json details = {{"concepts", added_concepts}, {"relations", added_relations}};
+    return AppendAuditIn(db, ChangeEntry(actor, "graph.merge", "knowledge", "", DumpJson(details)))
+        .status();
+  }));
+  return result;
+}
+
+StatusOr<KnowledgeGraph> SqliteStore::LoadGraph() {
+  KnowledgeGraph graph;
+  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(graph, LoadGraphFrom(db));
+    return Status::Ok();
+  }));
+  return graph;
+}
+
+StatusOr<Knowledge> SqliteStore::ExportKnowledge() {
+  Knowledge k;
+  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(k.skills, LoadSkills(db));
+    KENNING_ASSIGN_OR_RETURN(k.concepts, LoadConcepts(db));
+    KENNING_ASSIGN_OR_RETURN(k.relations, LoadRelations(db));
+    KENNING_ASSIGN_OR_RETURN(k.statements, LoadStatements(db, {"", true}));
+    return Status::Ok();
+  }));
+  return k;
+}
+
+Status SqliteStore::ImportKnowledge(const Knowledge& k, ImportMode mode, const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  auto graph = KnowledgeGraph::Build(k.concepts, k.relations);
+  if (!graph.ok())
+    return InvalidArgumentError("the knowledge to import " + graph.status().message());
+  for (const CompetenceStatement& s : k.statements) {
+    if (s.version < 1 || NormalizeName(s.concept_text).empty() || s.skill.empty()) {
+      return InvalidArgumentError("statement " + std::to_string(s.id) +
+                                  " needs a concept, a skill and a version >= 1");
+    }
+  }
+  return Write([&](SqliteConnection& db) -> Status {
+    nlohmann::json before;
+    for (const char* table : {"skills", "concepts", "relations", "statements"}) {
+      KENNING_ASSIGN_OR_RETURN(before[table], CountRows(db, table));
+    }
+    if (mode == ImportMode::kIntoEmpty &&
+        (before["concepts"] != 0 || before["relations"] != 0 || before["statements"] != 0)) {
+      return FailedPreconditionError(
+          "the store already holds knowledge; import with replace (--replace) to overwrite it");
+    }
+    KENNING_RETURN_IF_ERROR(
+        db.Exec("DELETE FROM relations; DELETE FROM concept_aliases; DELETE FROM concepts; "
+                "DELETE FROM statement_history; DELETE FROM statements; DELETE FROM skills"));
+    bool has_default = false;
+    for (const Skill& s : k.skills) {
+      KENNING_RETURN_IF_ERROR(InsertSkill(db, s));
+      has_default = has_default || NormalizeName(s.name) == kDefaultSkill;
+    }
+    if (!has_default) {
+      KENNING_RETURN_IF_ERROR(InsertSkill(db, {0, kDefaultSkill, "", actor.name, Now()}));
+    }
+    for (const Concept& c : k.concepts) KENNING_RETURN_IF_ERROR(InsertConcept(db, c).status());
+    for (const Relation& r : k.relations) KENNING_RETURN_IF_ERROR(InsertRelation(db, r).status());
+    for (const CompetenceStatement& s : k.statements) {
+      KENNING_RETURN_IF_ERROR(InsertStatement(db, s).status());
+      KENNING_RETURN_IF_ERROR(InsertStatementHistory(db, s, "import"));
+    }
+    nlohmann::json after = {{"skills", k.skills.size()},
+                            {"concepts", k.concepts.size()},
+                            {"relations", k.relations.size()},
+                            {"statements", k.statements.size()}};
+    nlohmann::json details = {{"mode", mode == ImportMode::kReplace ? "replace" : "into_empty"},
+                              {"before", before},
+                              {"after", after}};
+    return AppendAuditIn(db,
+                         ChangeEntry(actor, "knowledge.import", "knowledge", "", DumpJson(details)))
+        .status();
+  });
+}
+
+}  // namespace kenning::ontology

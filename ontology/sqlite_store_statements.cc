@@ -1,0 +1,198 @@
+// SqliteStore: competence statements with optimistic concurrency and history.
+
+#include "ontology/json_mapping.h"
+#include "ontology/sqlite_rows.h"
+#include "ontology/sqlite_store.h"
+
+namespace kenning::ontology {
+namespace {
+
+Status CheckDraft(const StatementDraft& draft) {
+  if (NormalizeName(draft.concept_text).empty()) {
+    return InvalidArgumentError("a statement needs a concept, e.g. 'nature'");
+  }
+  if (draft.weight && !(*draft.weight >= 0.0 && *draft.weight <= 1.0)) {
+    return InvalidArgumentError("statement weight must be in [0, 1]");
+  }
+  return Status::Ok();
+}
+
+std::string SkillOf(const StatementDraft& draft) {
+  std::string skill = NormalizeName(draft.skill);
+  return skill.empty() ? std::string(kDefaultSkill) : skill;
+}
+
+void ApplyDraft(const StatementDraft& draft, CompetenceStatement* s) {
+  s->polarity = draft.polarity;
+  s->concept_text = NormalizeName(draft.concept_text);
+  s->skill = SkillOf(draft);
+  s->weight = draft.weight;
+  s->note = draft.note;
+  s->source_text = draft.source_text;
+}
+
+// Creates the skill when it does not exist yet (audited in the same transaction).
+Status EnsureSkill(SqliteConnection& db, const std::string& name, const Actor& actor,
+                   const std::string& now,
+                   const std::function<StatusOr<int64_t>(const AuditEntry&)>& audit) {
+  if (LoadSkill(db, name).ok()) return Status::Ok();
+  Skill skill{0, name, "", actor.name, now};
+  KENNING_RETURN_IF_ERROR(InsertSkill(db, skill));
+  skill.id = db.LastInsertRowId();
+  return audit(ChangeEntry(actor, "skill.create", "skill", std::to_string(skill.id),
+                           BeforeAfter(nullptr, ToJson(skill))))
+      .status();
+}
+
+// The current row of an edit target, checked against the version the editor saw.
+StatusOr<CompetenceStatement> LoadForEdit(SqliteConnection& db, int64_t id,
+                                          int64_t expected_version) {
+  KENNING_ASSIGN_OR_RETURN(CompetenceStatement current, LoadStatement(db, id));
+  if (current.version != expected_version) {
+    return ConflictError("statement " + std::to_string(id) + " is at version " +
+                         std::to_string(current.version) + ", not " +
+                         std::to_string(expected_version) +
+                         " (someone changed it meanwhile); re-read it and retry");
+  }
+  if (current.deleted) {
+    return FailedPreconditionError("statement " + std::to_string(id) +
+                                   " was deleted; create a new statement instead");
+  }
+  return current;
+}
+
+Status WriteVersion(SqliteConnection& db, const CompetenceStatement& s, int64_t previous_version) {
+  KENNING_ASSIGN_OR_RETURN(
+      auto stmt,
+      db.Prepare("UPDATE statements SET polarity = ?, concept_text = ?, skill = ?, weight = ?, "
+                 "note = ?, source_text = ?, updated_by = ?, updated_at = ?, version = ?, "
+                 "deleted = ? WHERE id = ? AND version = ?"));
+  stmt.BindAll(PolarityName(s.polarity), s.concept_text, s.skill, s.weight, s.note, s.source_text,
+               s.updated_by, s.updated_at, s.version, s.deleted, s.id, previous_version);
+  KENNING_RETURN_IF_ERROR(stmt.Run());
+  if (db.Changes() != 1) return ConflictError("statement " + std::to_string(s.id) + " changed");
+  return InsertStatementHistory(db, s, s.deleted ? "delete" : "update");
+}
+
+}  // namespace
+
+StatusOr<CompetenceStatement> SqliteStore::CreateStatement(const StatementDraft& draft,
+                                                           const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  KENNING_RETURN_IF_ERROR(CheckDraft(draft));
+  CompetenceStatement s;
+  ApplyDraft(draft, &s);
+  s.author = s.updated_by = actor.name;
+  s.created_at = s.updated_at = Now();
+  s.version = 1;
+  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+    auto audit = [&](const AuditEntry& e) { return AppendAuditIn(db, e); };
+    KENNING_RETURN_IF_ERROR(EnsureSkill(db, s.skill, actor, s.created_at, audit));
+    KENNING_ASSIGN_OR_RETURN(s.id, InsertStatement(db, s));
+    KENNING_RETURN_IF_ERROR(InsertStatementHistory(db, s, "create"));
+    return audit(ChangeEntry(actor, "statement.create", "statement", std::to_string(s.id),
+                             BeforeAfter(nullptr, ToJson(s))))
+        .status();
+  }));
+  return s;
+}
+
+StatusOr<CompetenceStatement> SqliteStore::GetStatement(int64_t id) {
+  CompetenceStatement s;
+  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(s, LoadStatement(db, id));
+    return Status::Ok();
+  }));
+  return s;
+}
+
+StatusOr<std::vector<CompetenceStatement>> SqliteStore::ListStatements(
+    const StatementFilter& filter) {
+  std::vector<CompetenceStatement> out;
+  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(out, LoadStatements(db, filter));
+    return Status::Ok();
+  }));
+  return out;
+}
+
+StatusOr<CompetenceStatement> SqliteStore::UpdateStatement(int64_t id, int64_t expected_version,
+                                                           const StatementDraft& draft,
+                                                           const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  KENNING_RETURN_IF_ERROR(CheckDraft(draft));
+  CompetenceStatement after;
+  AuditEntry failure = ChangeEntry(actor, "statement.update", "statement", std::to_string(id), "");
+  KENNING_RETURN_IF_ERROR(Write(
+      [&](SqliteConnection& db) -> Status {
+        KENNING_ASSIGN_OR_RETURN(CompetenceStatement before, LoadForEdit(db, id, expected_version));
+        after = before;
+        ApplyDraft(draft, &after);
+        after.updated_by = actor.name;
+        after.updated_at = Now();
+        after.version = before.version + 1;
+        auto audit = [&](const AuditEntry& e) { return AppendAuditIn(db, e); };
+        KENNING_RETURN_IF_ERROR(EnsureSkill(db, after.skill, actor, after.updated_at, audit));
+        KENNING_RETURN_IF_ERROR(WriteVersion(db, after, before.version));
+        return audit(ChangeEntry(actor, "statement.update", "statement", std::to_string(id),
+                                 BeforeAfter(ToJson(before), ToJson(after))))
+            .status();
+      },
+      &failure));
+  return after;
+}
+
+StatusOr<CompetenceStatement> SqliteStore::DeleteStatement(int64_t id, int64_t expected_version,
+                                                           const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  CompetenceStatement after;
+  AuditEntry failure = ChangeEntry(actor, "statement.delete", "statement", std::to_string(id), "");
+  KENNING_RETURN_IF_ERROR(Write(
+      [&](SqliteConnection& db) -> Status {
+        KENNING_ASSIGN_OR_RETURN(CompetenceStatement before, LoadForEdit(db, id, expected_version));
+        after = before;
+        after.deleted = true;
+        after.updated_by = actor.name;
+        after.updated_at = Now();
+        after.version = before.version + 1;
+        KENNING_RETURN_IF_ERROR(WriteVersion(db, after, before.version));
+        return AppendAuditIn(db,
+                             ChangeEntry(actor, "statement.delete", "statement", std::to_string(id),
+                                         BeforeAfter(ToJson(before), ToJson(after))))
+            .status();
+      },
+      &failure));
+  return after;
+}
+
+StatusOr<std::vector<CompetenceStatement>> SqliteStore::StatementHistory(int64_t id) {
+  std::vector<CompetenceStatement> out;
+  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(CompetenceStatement current, LoadStatement(db, id));
+    KENNING_ASSIGN_OR_RETURN(
+        auto stmt, db.Prepare("SELECT version, polarity, concept_text, skill, weight, note, "
+                              "source_text, deleted, changed_by, changed_at FROM "
+                              "statement_history WHERE statement_id = ? ORDER BY version"));
+    stmt.BindAll(id);
+    while (true) {
+      KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
+      if (!row) break;
+      CompetenceStatement v = current;
+      v.version = stmt.Int(0);
+      KENNING_ASSIGN_OR_RETURN(v.polarity, ParsePolarity(stmt.Text(1)));
+      v.concept_text = stmt.Text(2);
+      v.skill = stmt.Text(3);
+      v.weight = stmt.OptionalDouble(4);
+      v.note = stmt.Text(5);
+      v.source_text = stmt.Text(6);
+      v.deleted = stmt.Int(7) != 0;
+      v.updated_by = stmt.Text(8);
+      v.updated_at = stmt.Text(9);
+      out.push_back(std::move(v));
+    }
+    return Status::Ok();
+  }));
+  return out;
+}
+
+}  // namespace kenning::ontology

@@ -1,0 +1,172 @@
+#ifndef KENNING_ONTOLOGY_STORE_H_
+#define KENNING_ONTOLOGY_STORE_H_
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/status_or.h"
+#include "ontology/api_token.h"
+#include "ontology/audit_record.h"
+#include "ontology/competence_statement.h"
+#include "ontology/concept.h"
+#include "ontology/knowledge.h"
+#include "ontology/knowledge_graph.h"
+#include "ontology/memory_records.h"
+#include "ontology/reference_records.h"
+#include "ontology/skill.h"
+
+namespace kenning::ontology {
+
+struct StatementFilter {
+  std::string skill;  //!< empty: every skill
+  bool include_deleted = false;
+};
+
+//! A human's answer to a feedback prompt.
+struct PromptAnswer {
+  bool competent = false;
+  std::string comment;
+};
+
+//! A relation between concepts given by name or alias rather than by id.
+struct NamedRelation {
+  std::string from;
+  std::string to;
+  RelationType type = RelationType::kIsA;
+  std::optional<double> weight;
+};
+
+struct MergeResult {
+  int64_t concepts_added = 0;
+  int64_t relations_added = 0;
+};
+
+enum class ImportMode {
+  kIntoEmpty,  //!< FailedPrecondition unless no concept, relation or statement exists
+  kReplace,    //!< removes the current knowledge (history included) first
+};
+
+//! Durable state of kenning: the knowledge experts maintain, CA-zero's memory,
+//! prompts, tokens, reference sets, calibration reports and the audit trail.
+//!
+//! Contract for every implementation (SQLite now, PostgreSQL later):
+//! - Every mutating call is one atomic transaction that also appends its audit
+//!   row (actor, action, entity, before/after); when it returns ok the change
+//!   is durable (survives kill -9 and power loss as far as fsync allows).
+//! - Statement edits are optimistic: a stale `expected_version` is Conflict
+//!   and changes nothing. Deletion is soft and keeps history.
+//! - Errors: NotFound for unknown ids, Conflict for duplicates/stale versions,
+//!   InvalidArgument for bad input, DataLoss for corrupt stored data,
+//!   Unavailable when the database is busy past the timeout.
+//! - Thread-safe: calls may come from any thread; readers never wait for the
+//!   writer.
+class Store {
+ public:
+  virtual ~Store() = default;
+
+  // Skills. Names are unique (case-insensitive); kDefaultSkill always exists.
+  virtual StatusOr<Skill> CreateSkill(const std::string& name, const std::string& description,
+                                      const Actor& actor) = 0;
+  virtual StatusOr<std::vector<Skill>> ListSkills() = 0;
+
+  // Concepts and relations (rules: ontology/knowledge_graph.h).
+  virtual StatusOr<Concept> CreateConcept(const ConceptDraft& draft, const Actor& actor) = 0;
+  virtual StatusOr<Concept> UpdateConcept(int64_t id, const ConceptDraft& draft,
+                                          const Actor& actor) = 0;
+  //! FailedPrecondition while relations use the concept.
+  virtual Status DeleteConcept(int64_t id, const Actor& actor) = 0;
+  virtual StatusOr<Relation> AddRelation(const RelationDraft& draft, const Actor& actor) = 0;
+  virtual Status DeleteRelation(int64_t id, const Actor& actor) = 0;
+  //! Adds, in one transaction with one audit row, the concepts whose name is
+  //! not taken yet and the relations not present yet (for seeding and bulk
+  //! edits). A relation naming an unknown concept is NotFound, an alias taken
+  //! by another concept Conflict, a cycle InvalidArgument; nothing is added then.
+  virtual StatusOr<MergeResult> MergeGraph(const std::vector<ConceptDraft>& concepts,
+                                           const std::vector<NamedRelation>& relations,
+                                           const Actor& actor) = 0;
+  //! All concepts and relations as one consistent graph.
+  virtual StatusOr<KnowledgeGraph> LoadGraph() = 0;
+
+  // Competence statements.
+  virtual StatusOr<CompetenceStatement> CreateStatement(const StatementDraft& draft,
+                                                        const Actor& actor) = 0;
+  virtual StatusOr<CompetenceStatement> GetStatement(int64_t id) = 0;
+  virtual StatusOr<std::vector<CompetenceStatement>> ListStatements(
+      const StatementFilter& filter) = 0;
+  //! Conflict (naming the current version) when `expected_version` is stale.
+  virtual StatusOr<CompetenceStatement> UpdateStatement(int64_t id, int64_t expected_version,
+                                                        const StatementDraft& draft,
+                                                        const Actor& actor) = 0;
+  virtual StatusOr<CompetenceStatement> DeleteStatement(int64_t id, int64_t expected_version,
+                                                        const Actor& actor) = 0;
+  //! Every version of a statement, oldest first (deletion included).
+  virtual StatusOr<std::vector<CompetenceStatement>> StatementHistory(int64_t id) = 0;
+
+  // Knowledge as a whole (ids, times and versions are kept exactly).
+  virtual StatusOr<Knowledge> ExportKnowledge() = 0;
+  virtual Status ImportKnowledge(const Knowledge& knowledge, ImportMode mode,
+                                 const Actor& actor) = 0;
+
+  // CA-zero memory.
+  virtual StatusOr<int64_t> AddExperience(const ExperienceDraft& draft, const Actor& actor) = 0;
+  //! All or nothing, one audit row; returns the ids in order.
+  virtual StatusOr<std::vector<int64_t>> AddExperiences(const std::vector<ExperienceDraft>& drafts,
+                                                        const Actor& actor) = 0;
+  //! Active (not retracted) experiences of a skill, by id.
+  virtual StatusOr<std::vector<MemoryExperience>> ListExperiences(const std::string& skill) = 0;
+  //! Retracts the propagated experiences of one batch; returns how many.
+  virtual StatusOr<int64_t> RetractBatch(const std::string& batch, const Actor& actor) = 0;
+
+  // Observations awaiting propagation.
+  virtual StatusOr<int64_t> AddObservation(const ObservationDraft& draft, const Actor& actor) = 0;
+  //! Removes and returns the observations of (robot, session, skill) by id.
+  virtual StatusOr<std::vector<Observation>> TakeObservations(const std::string& robot,
+                                                              const std::string& session,
+                                                              const std::string& skill,
+                                                              const Actor& actor) = 0;
+
+  // Feedback prompts.
+  virtual StatusOr<FeedbackPrompt> CreatePrompt(const PromptDraft& draft, const Actor& actor) = 0;
+  virtual StatusOr<FeedbackPrompt> GetPrompt(int64_t id) = 0;
+  //! Newest first.
+  virtual StatusOr<std::vector<FeedbackPrompt>> ListPrompts(const PromptFilter& filter) = 0;
+  //! Records the answer, adds the human experience and the audit row in one
+  //! transaction; Conflict when the prompt was already answered.
+  virtual StatusOr<FeedbackPrompt> AnswerPrompt(int64_t id, const PromptAnswer& answer,
+                                                const Actor& actor) = 0;
+
+  // API tokens.
+  //! `expires_at` empty: never. The plaintext is returned here only.
+  virtual StatusOr<NewToken> CreateToken(const std::string& name, Role role,
+                                         const std::string& expires_at, const Actor& actor) = 0;
+  //! The token's record, or Unauthenticated for unknown, expired or revoked.
+  virtual StatusOr<ApiToken> VerifyToken(const std::string& plaintext) = 0;
+  virtual Status RevokeToken(int64_t id, const Actor& actor) = 0;
+  virtual StatusOr<std::vector<ApiToken>> ListTokens() = 0;
+
+  // Reference environments and calibration.
+  //! Stores the set (replacing the current one) and returns its id.
+  virtual StatusOr<int64_t> SaveReferenceSet(const ReferenceSet& set, const Actor& actor) = 0;
+  //! The current set; NotFound when none was saved.
+  virtual StatusOr<ReferenceSet> LoadReferenceSet() = 0;
+  virtual StatusOr<int64_t> SaveCalibrationReport(const CalibrationReport& report,
+                                                  const Actor& actor) = 0;
+  //! The newest report for the space ("" = any space); NotFound when none.
+  virtual StatusOr<CalibrationReport> LatestCalibrationReport(const std::string& space) = 0;
+
+  // Audit trail.
+  //! Appends a row (assessments and other events the server records).
+  virtual StatusOr<int64_t> AppendAudit(const AuditEntry& entry) = 0;
+  //! Streams matching rows in seq order; stops early when `sink` returns false.
+  virtual Status QueryAudit(const AuditFilter& filter,
+                            const std::function<bool(const AuditRecord&)>& sink) = 0;
+  //! Walks the whole chain (one consistent snapshot).
+  virtual StatusOr<AuditVerification> VerifyAudit() = 0;
+};
+
+}  // namespace kenning::ontology
+
+#endif  // KENNING_ONTOLOGY_STORE_H_
