@@ -178,6 +178,20 @@ StatusOr<KnnResult> ExactKnnIndex::SearchSelf(int k, int threads) const {
   return Search(base_, options);
 }
 
+Matrix PairwiseSquaredDistances(const Matrix& a, const Matrix& b) {
+  Matrix out(a.rows(), b.rows());
+  if (a.rows() == 0 || b.rows() == 0) return out;
+  ProductWithTranspose(a.data(), static_cast<int>(a.rows()), b.data(), static_cast<int>(b.rows()),
+                       static_cast<int>(a.cols()), out.data());
+  Eigen::VectorXf na = a.rowwise().squaredNorm(), nb = b.rowwise().squaredNorm();
+  for (Eigen::Index i = 0; i < out.rows(); ++i) {
+    for (Eigen::Index j = 0; j < out.cols(); ++j) {
+      out(i, j) = std::max(0.0f, na[i] + nb[j] - 2.0f * out(i, j));
+    }
+  }
+  return out;
+}
+
 StatusOr<Neighbours> ExactKnnIndex::SearchOne(const Vector& query, int k,
                                               std::optional<int> exclude) const {
   if (k < 1) return InvalidArgumentError("k must be at least 1, got " + std::to_string(k));

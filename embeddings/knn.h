@@ -70,6 +70,11 @@ class ExactKnnIndex {
   Eigen::VectorXf norms_;  //!< ||b||² per base row
 };
 
+//! Squared Euclidean distances between every row of `a` (m × d) and of `b`
+//! (n × d): an m × n matrix, from ||a||² + ||b||² − 2ab with one matrix
+//! product (OpenBLAS when linked), clamped at 0. For blocks the caller sizes.
+Matrix PairwiseSquaredDistances(const Matrix& a, const Matrix& b);
+
 }  // namespace kenning
 
 #endif  // KENNING_EMBEDDINGS_KNN_H_
