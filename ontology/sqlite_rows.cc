@@ -202,6 +202,26 @@ StatusOr<CompetenceStatement> LoadStatement(SqliteConnection& db, int64_t id) {
   return StatementFromRow(stmt);
 }
 
+StatusOr<std::vector<CompetenceStatement>> LoadStatementHistory(SqliteConnection& db, int64_t id) {
+  KENNING_RETURN_IF_ERROR(LoadStatement(db, id).status());
+  // The same columns as kStatementColumns; author and created_at come from the statement.
+  KENNING_ASSIGN_OR_RETURN(
+      auto stmt,
+      db.Prepare("SELECT h.statement_id, h.polarity, h.concept_text, h.skill, h.weight, h.note, "
+                 "h.source_text, s.author, h.changed_by, s.created_at, h.changed_at, h.version, "
+                 "h.deleted FROM statement_history h JOIN statements s ON s.id = "
+                 "h.statement_id WHERE h.statement_id = ? ORDER BY h.version"));
+  stmt.BindAll(id);
+  std::vector<CompetenceStatement> out;
+  while (true) {
+    KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
+    if (!row) break;
+    KENNING_ASSIGN_OR_RETURN(auto s, StatementFromRow(stmt));
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 StatusOr<int64_t> InsertStatement(SqliteConnection& db, const CompetenceStatement& s) {
   KENNING_ASSIGN_OR_RETURN(auto stmt,
                            db.Prepare("INSERT INTO statements (" + std::string(kStatementColumns) +

@@ -53,6 +53,8 @@ StatusOr<KnowledgeGraph> LoadGraphFrom(SqliteConnection& db);
 StatusOr<std::vector<CompetenceStatement>> LoadStatements(SqliteConnection& db,
                                                           const StatementFilter& filter);
 StatusOr<CompetenceStatement> LoadStatement(SqliteConnection& db, int64_t id);
+//! Every version of statement `id`, oldest first; NotFound when it does not exist.
+StatusOr<std::vector<CompetenceStatement>> LoadStatementHistory(SqliteConnection& db, int64_t id);
 StatusOr<int64_t> InsertStatement(SqliteConnection& db, const CompetenceStatement& statement);
 //! Writes the row's current fields as version `statement.version` of its history.
 Status InsertStatementHistory(SqliteConnection& db, const CompetenceStatement& statement,

@@ -5,7 +5,9 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ontology/clock.h"
@@ -115,6 +117,22 @@ class SqliteStore final : public Store {
   Status Write(const Body& body, const AuditEntry* failure = nullptr);
   //! Runs `body` in a read transaction (one snapshot) on a pooled reader.
   Status Read(const Body& body);
+  //! Read() returning what `load` (a StatusOr<T>(SqliteConnection&)) returns.
+  template <typename Load>
+  auto ReadValue(Load load) -> decltype(load(std::declval<SqliteConnection&>())) {
+    std::optional<decltype(load(std::declval<SqliteConnection&>()))> out;
+    Status status = Read([&](SqliteConnection& db) {
+      out.emplace(load(db));
+      return out->status();
+    });
+    if (!status.ok()) return status;
+    return std::move(*out);
+  }
+  //! Loads statement `id`, checks `expected_version`, applies `change`, bumps
+  //! the version and writes it with history and audit row `action`.
+  StatusOr<CompetenceStatement> EditStatement(
+      int64_t id, int64_t expected_version, const std::string& action,
+      const std::function<void(CompetenceStatement&)>& change, const Actor& actor);
   //! Appends an audit row on `db`, inside the caller's write transaction.
   StatusOr<int64_t> AppendAuditIn(SqliteConnection& db, const AuditEntry& entry);
 

@@ -64,12 +64,7 @@ StatusOr<Skill> SqliteStore::CreateSkill(const std::string& name, const std::str
 }
 
 StatusOr<std::vector<Skill>> SqliteStore::ListSkills() {
-  std::vector<Skill> out;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(out, LoadSkills(db));
-    return Status::Ok();
-  }));
-  return out;
+  return ReadValue([](SqliteConnection& db) { return LoadSkills(db); });
 }
 
 StatusOr<Concept> SqliteStore::CreateConcept(const ConceptDraft& raw, const Actor& actor) {
@@ -222,12 +217,7 @@ StatusOr<MergeResult> SqliteStore::MergeGraph(const std::vector<ConceptDraft>& c
 }
 
 StatusOr<KnowledgeGraph> SqliteStore::LoadGraph() {
-  KnowledgeGraph graph;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(graph, LoadGraphFrom(db));
-    return Status::Ok();
-  }));
-  return graph;
+  return ReadValue([](SqliteConnection& db) { return LoadGraphFrom(db); });
 }
 
 StatusOr<Knowledge> SqliteStore::ExportKnowledge() {

@@ -276,12 +276,7 @@ StatusOr<FeedbackPrompt> SqliteStore::CreatePrompt(const PromptDraft& d, const A
 }
 
 StatusOr<FeedbackPrompt> SqliteStore::GetPrompt(int64_t id) {
-  FeedbackPrompt p;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(p, LoadPrompt(db, id));
-    return Status::Ok();
-  }));
-  return p;
+  return ReadValue([&](SqliteConnection& db) { return LoadPrompt(db, id); });
 }
 
 StatusOr<std::vector<FeedbackPrompt>> SqliteStore::ListPrompts(const PromptFilter& filter) {

@@ -98,43 +98,32 @@ StatusOr<CompetenceStatement> SqliteStore::CreateStatement(const StatementDraft&
 }
 
 StatusOr<CompetenceStatement> SqliteStore::GetStatement(int64_t id) {
-  CompetenceStatement s;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(s, LoadStatement(db, id));
-    return Status::Ok();
-  }));
-  return s;
+  return ReadValue([&](SqliteConnection& db) { return LoadStatement(db, id); });
 }
 
 StatusOr<std::vector<CompetenceStatement>> SqliteStore::ListStatements(
     const StatementFilter& filter) {
-  std::vector<CompetenceStatement> out;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(out, LoadStatements(db, filter));
-    return Status::Ok();
-  }));
-  return out;
+  return ReadValue([&](SqliteConnection& db) { return LoadStatements(db, filter); });
 }
 
-StatusOr<CompetenceStatement> SqliteStore::UpdateStatement(int64_t id, int64_t expected_version,
-                                                           const StatementDraft& draft,
-                                                           const Actor& actor) {
+StatusOr<CompetenceStatement> SqliteStore::EditStatement(
+    int64_t id, int64_t expected_version, const std::string& action,
+    const std::function<void(CompetenceStatement&)>& change, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
-  KENNING_RETURN_IF_ERROR(CheckDraft(draft));
   CompetenceStatement after;
-  AuditEntry failure = ChangeEntry(actor, "statement.update", "statement", std::to_string(id), "");
+  AuditEntry failure = ChangeEntry(actor, action, "statement", std::to_string(id), "");
   KENNING_RETURN_IF_ERROR(Write(
       [&](SqliteConnection& db) -> Status {
         KENNING_ASSIGN_OR_RETURN(CompetenceStatement before, LoadForEdit(db, id, expected_version));
         after = before;
-        ApplyDraft(draft, &after);
+        change(after);
         after.updated_by = actor.name;
         after.updated_at = Now();
         after.version = before.version + 1;
         auto audit = [&](const AuditEntry& e) { return AppendAuditIn(db, e); };
         KENNING_RETURN_IF_ERROR(EnsureSkill(db, after.skill, actor, after.updated_at, audit));
         KENNING_RETURN_IF_ERROR(WriteVersion(db, after, before.version));
-        return audit(ChangeEntry(actor, "statement.update", "statement", std::to_string(id),
+        return audit(ChangeEntry(actor, action, "statement", std::to_string(id),
                                  BeforeAfter(ToJson(before), ToJson(after))))
             .status();
       },
@@ -142,57 +131,24 @@ StatusOr<CompetenceStatement> SqliteStore::UpdateStatement(int64_t id, int64_t e
   return after;
 }
 
+StatusOr<CompetenceStatement> SqliteStore::UpdateStatement(int64_t id, int64_t expected_version,
+                                                           const StatementDraft& draft,
+                                                           const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckDraft(draft));
+  return EditStatement(
+      id, expected_version, "statement.update",
+      [&](CompetenceStatement& s) { ApplyDraft(draft, &s); }, actor);
+}
+
 StatusOr<CompetenceStatement> SqliteStore::DeleteStatement(int64_t id, int64_t expected_version,
                                                            const Actor& actor) {
-  KENNING_RETURN_IF_ERROR(CheckActor(actor));
-  CompetenceStatement after;
-  AuditEntry failure = ChangeEntry(actor, "statement.delete", "statement", std::to_string(id), "");
-  KENNING_RETURN_IF_ERROR(Write(
-      [&](SqliteConnection& db) -> Status {
-        KENNING_ASSIGN_OR_RETURN(CompetenceStatement before, LoadForEdit(db, id, expected_version));
-        after = before;
-        after.deleted = true;
-        after.updated_by = actor.name;
-        after.updated_at = Now();
-        after.version = before.version + 1;
-        KENNING_RETURN_IF_ERROR(WriteVersion(db, after, before.version));
-        return AppendAuditIn(db,
-                             ChangeEntry(actor, "statement.delete", "statement", std::to_string(id),
-                                         BeforeAfter(ToJson(before), ToJson(after))))
-            .status();
-      },
-      &failure));
-  return after;
+  return EditStatement(
+      id, expected_version, "statement.delete", [](CompetenceStatement& s) { s.deleted = true; },
+      actor);
 }
 
 StatusOr<std::vector<CompetenceStatement>> SqliteStore::StatementHistory(int64_t id) {
-  std::vector<CompetenceStatement> out;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(CompetenceStatement current, LoadStatement(db, id));
-    KENNING_ASSIGN_OR_RETURN(
-        auto stmt, db.Prepare("SELECT version, polarity, concept_text, skill, weight, note, "
-                              "source_text, deleted, changed_by, changed_at FROM "
-                              "statement_history WHERE statement_id = ? ORDER BY version"));
-    stmt.BindAll(id);
-    while (true) {
-      KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
-      if (!row) break;
-      CompetenceStatement v = current;
-      v.version = stmt.Int(0);
-      KENNING_ASSIGN_OR_RETURN(v.polarity, ParsePolarity(stmt.Text(1)));
-      v.concept_text = stmt.Text(2);
-      v.skill = stmt.Text(3);
-      v.weight = stmt.OptionalDouble(4);
-      v.note = stmt.Text(5);
-      v.source_text = stmt.Text(6);
-      v.deleted = stmt.Int(7) != 0;
-      v.updated_by = stmt.Text(8);
-      v.updated_at = stmt.Text(9);
-      out.push_back(std::move(v));
-    }
-    return Status::Ok();
-  }));
-  return out;
+  return ReadValue([&](SqliteConnection& db) { return LoadStatementHistory(db, id); });
 }
 
 }  // namespace kenning::ontology

@@ -1,0 +1,190 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "base/paths.h"
+#include "ontology/default_graph.h"
+#include "ontology/knowledge_json.h"
+#include "ontology/sqlite_store.h"
+#include "tests/ontology/temp_dir.h"
+
+namespace kenning::ontology {
+namespace {
+
+ConceptDraft Named(std::string name, std::vector<std::string> aliases = {}) {
+  return {std::move(name), "", std::move(aliases), ConceptKind::kEnvironment};
+}
+
+TEST(SqliteStoreKnowledgeTest, EnforcesGraphRules) {
+  TempDir dir;
+  auto store = OpenStore(dir.path());
+  auto nature = store->CreateConcept(Named("nature", {"natural"}), kAlice);
+  auto forest = store->CreateConcept(Named("forest"), kAlice);
+  auto pine = store->CreateConcept(Named("pine forest"), kAlice);
+  ASSERT_TRUE(nature.ok() && forest.ok() && pine.ok());
+  EXPECT_EQ(nature->phrase, "nature");  // an empty phrase is the name
+  ASSERT_TRUE(store->AddRelation({forest->id, nature->id, RelationType::kIsA, 0.9}, kAlice).ok());
+  ASSERT_TRUE(store->AddRelation({pine->id, forest->id, RelationType::kIsA, {}}, kBob).ok());
+
+  auto cycle = store->AddRelation({nature->id, pine->id, RelationType::kIsA, {}}, kBob);
+  EXPECT_EQ(cycle.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(cycle.status().message().find("nature is_a pine forest is_a forest is_a nature"),
+            std::string::npos);
+  EXPECT_EQ(
+      store->AddRelation({forest->id, nature->id, RelationType::kIsA, {}}, kBob).status().code(),
+      StatusCode::kConflict);
+  EXPECT_EQ(store->AddRelation({forest->id, 999, RelationType::kIsA, {}}, kBob).status().code(),
+            StatusCode::kNotFound);
+  EXPECT_EQ(store->CreateConcept(Named("Natural"), kBob).status().code(), StatusCode::kConflict);
+  EXPECT_EQ(store->DeleteConcept(forest->id, kBob).code(), StatusCode::kFailedPrecondition);
+
+  auto graph = store->LoadGraph();
+  ASSERT_TRUE(graph.ok());
+  EXPECT_EQ(graph->relations().size(), 2u);
+  auto path = graph->IsA(pine->id, nature->id);
+  ASSERT_TRUE(path.has_value());
+  EXPECT_EQ(graph->DescribePath(*path), "pine forest is_a forest (bob) is_a nature (alice)");
+
+  auto renamed = store->UpdateConcept(pine->id, Named("pine woods", {"conifers"}), kBob);
+  ASSERT_TRUE(renamed.ok()) << renamed.status().ToString();
+  EXPECT_EQ(renamed->created_by, "alice");
+  EXPECT_EQ(store->LoadGraph()->Find("conifers")->id, pine->id);
+}
+
+// A store holding one of every kind of knowledge, with awkward text.
+void FillKnowledge(Store& store) {
+  auto nature = store.CreateConcept(Named("nature", {"natural", "wild"}), kAlice);
+  auto park = store.CreateConcept({"park", "city park", {}, ConceptKind::kReference}, kBob);
+  ASSERT_TRUE(nature.ok() && park.ok());
+  ASSERT_TRUE(store.AddRelation({park->id, nature->id, RelationType::kIsA, 0.125}, kBob).ok());
+  ASSERT_TRUE(store.AddRelation({nature->id, park->id, RelationType::kRelatedTo, {}}, kBob).ok());
+  ASSERT_TRUE(store.CreateSkill("person detection", "find \"people\"\n", kAlice).ok());
+  StatementDraft d;
+  d.concept_text = "nature environments";
+  d.note = "tab\there, caf\xC3\xA9";
+  d.weight = 0.1;
+  auto s = store.CreateStatement(d, kAlice);
+  ASSERT_TRUE(s.ok());
+  d.polarity = Polarity::kCompetent;
+  d.skill = "person detection";
+  d.weight.reset();
+  ASSERT_TRUE(store.UpdateStatement(s->id, 1, d, kBob).ok());
+  auto second = store.CreateStatement(d, kBob);
+  ASSERT_TRUE(second.ok());
+  ASSERT_TRUE(store.DeleteStatement(second->id, 1, kBob).ok());
+}
+
+TEST(SqliteStoreKnowledgeTest, JsonRoundTripIsExact) {
+  TempDir a_dir, b_dir;
+  auto a = OpenStore(a_dir.path());
+  FillKnowledge(*a);
+  auto exported = a->ExportKnowledge();
+  ASSERT_TRUE(exported.ok());
+  EXPECT_EQ(exported->concepts.size(), 2u);
+  EXPECT_EQ(exported->relations.size(), 2u);
+  EXPECT_EQ(exported->statements.size(), 2u);  // the deleted one is exported too
+  EXPECT_EQ(exported->skills.size(), 2u);
+  std::string text = KnowledgeToJson(*exported);
+
+  auto parsed = KnowledgeFromJson(text);
+  ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+  EXPECT_EQ(*parsed, *exported);
+
+  auto b = OpenStore(b_dir.path());
+  ASSERT_TRUE(b->ImportKnowledge(*parsed, ImportMode::kIntoEmpty, kAlice).ok());
+  auto again = b->ExportKnowledge();
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again, *exported);
+  EXPECT_EQ(KnowledgeToJson(*again), text);
+
+  // Importing over existing knowledge needs replace.
+  EXPECT_EQ(b->ImportKnowledge(*parsed, ImportMode::kIntoEmpty, kAlice).code(),
+            StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(b->ImportKnowledge(*parsed, ImportMode::kReplace, kAlice).ok());
+  EXPECT_EQ(KnowledgeToJson(*b->ExportKnowledge()), text);
+  EXPECT_TRUE(b->VerifyAudit()->ok);
+}
+
+TEST(SqliteStoreKnowledgeTest, RejectsBadKnowledgeFiles) {
+  EXPECT_EQ(KnowledgeFromJson("{").status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(KnowledgeFromJson("[]").status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(KnowledgeFromJson(R"({"format": "kenning-knowledge", "version": 1,
+      "concepts": [{"id": 1, "name": 5}]})")
+                .status()
+                .code(),
+            StatusCode::kInvalidArgument);
+  std::string deep = R"({"format": "kenning-knowledge", "version": 1, "x": )" +
+                     std::string(10000, '[') + std::string(10000, ']') + "}";
+  auto nested = KnowledgeFromJson(deep);
+  EXPECT_EQ(nested.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(nested.status().message().find("deeper"), std::string::npos);
+  // A graph with a cycle is refused on import, naming the cycle.
+  Knowledge cyclic;
+  cyclic.concepts = {{1, "a", "a", {}, ConceptKind::kEnvironment, "x", "t"},
+                     {2, "b", "b", {}, ConceptKind::kEnvironment, "x", "t"}};
+  cyclic.relations = {{1, 1, 2, RelationType::kIsA, {}, "x", "t"},
+                      {2, 2, 1, RelationType::kIsA, {}, "x", "t"}};
+  TempDir dir;
+  auto store = OpenStore(dir.path());
+  Status status = store->ImportKnowledge(cyclic, ImportMode::kIntoEmpty, kAlice);
+  EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(status.message().find("b is_a a is_a b"), std::string::npos) << status.message();
+}
+
+TEST(SqliteStoreKnowledgeTest, SeedsDefaultGraphOnce) {
+  TempDir dir;
+  auto store = OpenStore(dir.path());
+  auto seeded = SeedDefaultGraph(*store, std::nullopt, {"kenning", "admin"});
+  ASSERT_TRUE(seeded.ok()) << seeded.status().ToString();
+  EXPECT_EQ(seeded->concepts_added, 4);
+  EXPECT_EQ(seeded->relations_added, 2);
+  auto graph = store->LoadGraph();
+  ASSERT_TRUE(graph.ok());
+  const Concept* nature = graph->Find("nature");
+  ASSERT_NE(nature, nullptr);
+  EXPECT_EQ(nature->name, "outdoor natural");
+  EXPECT_TRUE(graph->IsA(nature->id, graph->Find("outdoor")->id).has_value());
+  auto again = SeedDefaultGraph(*store, std::nullopt, {"kenning", "admin"});
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->concepts_added, 0);
+  EXPECT_EQ(again->relations_added, 0);
+}
+
+TEST(SqliteStoreKnowledgeTest, SeedsPlaces365Labels) {
+  auto places = FindSharedData("places365");
+  if (!places) GTEST_SKIP() << "../shared/places365 not found (set KENNING_SHARED)";
+  // Count indoor/outdoor labels straight from the file.
+  std::ifstream io(*places / "IO_places365.txt");
+  int indoor = 0, outdoor = 0;
+  for (std::string label; io >> label;) {
+    int value = 0;
+    io >> value;
+    (value == 1 ? indoor : outdoor) += 1;
+  }
+  ASSERT_EQ(indoor + outdoor, 365);
+
+  TempDir dir;
+  auto store = OpenStore(dir.path());
+  auto seeded = SeedDefaultGraph(*store, places, {"kenning", "admin"});
+  ASSERT_TRUE(seeded.ok()) << seeded.status().ToString();
+  EXPECT_EQ(seeded->concepts_added, 4 + 365);
+  EXPECT_EQ(seeded->relations_added, 2 + 365);
+  auto graph = store->LoadGraph();
+  ASSERT_TRUE(graph.ok());
+  int64_t indoor_id = graph->Find("indoor")->id;
+  int64_t outdoor_id = graph->Find("outdoor")->id;
+  int is_indoor = 0;
+  for (const Concept& c : graph->concepts()) is_indoor += graph->IsA(c.id, indoor_id).has_value();
+  EXPECT_EQ(is_indoor, indoor + 1);  // the categories and "indoor" itself
+  // First lines of the files: /a/airfield 2 (outdoor), /a/airplane_cabin 1 (indoor).
+  ASSERT_NE(graph->Find("airfield"), nullptr);
+  EXPECT_TRUE(graph->IsA(graph->Find("airfield")->id, outdoor_id).has_value());
+  EXPECT_TRUE(graph->IsA(graph->Find("airplane cabin")->id, indoor_id).has_value());
+  EXPECT_NE(graph->Find("basketball court (indoor)"), nullptr);
+  EXPECT_EQ(graph->Find("basketball court (indoor)")->phrase, "basketball court indoor");
+}
+
+}  // namespace
+}  // namespace kenning::ontology
