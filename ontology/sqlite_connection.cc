@@ -51,10 +51,10 @@ SqliteStatement& SqliteStatement::Bind(int index, double value) {
 }
 
 SqliteStatement& SqliteStatement::Bind(int index, std::string_view value) {
-  Check(
-      db_,
-      sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT, SQLITE_UTF8),
-      &bind_error_);
+  // A null data pointer would bind SQL NULL; an empty view is the empty string.
+  const char* data = value.data() == nullptr ? "" : value.data();
+  Check(db_, sqlite3_bind_text64(stmt_, index, data, value.size(), SQLITE_TRANSIENT, SQLITE_UTF8),
+        &bind_error_);
   return *this;
 }
 
