@@ -1,0 +1,100 @@
+#ifndef KENNING_EMBEDDINGS_VECTOR_FILE_WRITER_H_
+#define KENNING_EMBEDDINGS_VECTOR_FILE_WRITER_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "base/status_or.h"
+#include "embeddings/vector_file_format.h"
+
+namespace kenning {
+
+//! Provenance recorded in a .kvec file's metadata section.
+struct VectorFileMetadata {
+  std::string source_file;    //!< file name of the source (no directories)
+  std::string source_format;  //!< VectorFormatName(), e.g. "word2vec-bin"
+  std::string source_sha256;  //!< hex SHA-256 of the source file's bytes
+  uint64_t source_bytes = 0;
+  std::string created;     //!< ISO 8601 UTC; Finish() fills it when empty
+  std::string extra_json;  //!< optional JSON object of format-specific facts
+};
+
+//! Builds a .kvec image (vector_file_format.h) from a stream of words and
+//! rows, without holding the matrix in memory: rows go to the destination as
+//! they arrive (buffered), while the vocabulary, norms and hash table (about
+//! 40 bytes a word) stay in memory until Finish(). Words get indices in the
+//! order they are added; rows may be set in any order. A file destination is
+//! written to a temporary file beside it and renamed into place by Finish(),
+//! so readers never see a partial file. Not thread-safe.
+class VectorFileWriter {
+ public:
+  //! Writes to `path` (atomically, on Finish()).
+  static StatusOr<std::unique_ptr<VectorFileWriter>> CreateFile(const std::filesystem::path& path);
+  //! Builds the image in memory (TakeImage() after Finish()); `name` is used in errors.
+  static std::unique_ptr<VectorFileWriter> CreateInMemory(std::string name);
+
+  ~VectorFileWriter();  //!< removes the temporary file of an unfinished write
+  VectorFileWriter(const VectorFileWriter&) = delete;
+  VectorFileWriter& operator=(const VectorFileWriter&) = delete;
+
+  //! Sets the number of floats per row, once, before the first SetRow().
+  Status SetDimension(uint32_t dim);
+  uint32_t dim() const { return dim_; }
+  //! Capacity hint (a header's word count); not a limit.
+  void Reserve(uint64_t count);
+
+  //! Adds a word and returns its index. InvalidArgument for an empty word, a
+  //! word with a '\0', or a duplicate (the message names the word and the
+  //! index it already has).
+  StatusOr<uint64_t> AddWord(std::string_view word);
+  //! Sets row `index` to dim() floats. InvalidArgument when the word has no
+  //! index yet, already has a row, or a value is NaN or infinite (the message
+  //! names the word and the value's position).
+  Status SetRow(uint64_t index, const float* values);
+  //! AddWord + SetRow.
+  Status Append(std::string_view word, const float* values);
+
+  std::optional<uint64_t> Find(std::string_view word) const;
+  uint64_t size() const { return offsets_.size() - 1; }
+  std::string_view word(uint64_t index) const;
+  //! The lowest index whose row was not set yet, or nullopt when all are.
+  std::optional<uint64_t> FirstWordWithoutRow() const;
+
+  //! Writes the norms, vocabulary, hash table, metadata and header, and (for a
+  //! file) syncs and renames it into place. FailedPrecondition when there are
+  //! no words, no dimension, or a word without a row.
+  Status Finish(VectorFileMetadata metadata);
+  //! The finished image of an in-memory writer.
+  std::vector<uint8_t> TakeImage();
+
+  class Sink;
+
+ private:
+  VectorFileWriter(std::unique_ptr<Sink> sink, std::string name);
+  Status FlushRows();
+  void Rehash(uint64_t slots);
+  Status WriteSections(const VectorFileMetadata& metadata);
+
+  std::unique_ptr<Sink> sink_;
+  std::string name_;
+  uint32_t dim_ = 0;
+  std::string blob_;
+  std::vector<uint64_t> offsets_{0};
+  std::vector<float> norms_;
+  std::vector<bool> has_row_;
+  uint64_t rows_set_ = 0;
+  std::vector<kvec::HashSlot> slots_;
+  // Consecutive rows waiting to be written in one call.
+  std::vector<float> staged_;
+  uint64_t staged_first_ = 0;
+  bool finished_ = false;
+};
+
+}  // namespace kenning
+
+#endif  // KENNING_EMBEDDINGS_VECTOR_FILE_WRITER_H_

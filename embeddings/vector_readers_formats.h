@@ -1,0 +1,31 @@
+#ifndef KENNING_EMBEDDINGS_VECTOR_READERS_FORMATS_H_
+#define KENNING_EMBEDDINGS_VECTOR_READERS_FORMATS_H_
+
+// The per-format readers behind ReadVectorSource (vector_readers.h). Each
+// reads `input` to its end into `writer`; errors name input.name() and the
+// line, byte offset or word.
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include "base/status.h"
+#include "embeddings/vector_file_writer.h"
+#include "embeddings/vector_readers_input.h"
+
+namespace kenning {
+
+//! word2vec binary (GoogleNews-vectors-negative300.bin).
+Status ReadWord2VecBinary(VectorInput& input, VectorFileWriter& writer);
+//! word2vec text / fastText .vec (`has_header`) or GloVe (no header).
+Status ReadTextVectors(VectorInput& input, bool has_header, VectorFileWriter& writer);
+
+//! Parses a whole token as a float (a leading '+' allowed; "nan"/"inf" parse
+//! and are rejected later by the writer). False when it is not a number.
+bool ParseFloatToken(std::string_view token, float* out);
+//! Parses the "count dim" header line of the word2vec layouts.
+std::optional<std::pair<uint64_t, uint32_t>> ParseCountDimHeader(std::string_view line);
+
+}  // namespace kenning
+
+#endif  // KENNING_EMBEDDINGS_VECTOR_READERS_FORMATS_H_
