@@ -27,7 +27,7 @@ struct CaZeroResult {
 
 //! CA-zero (paper sections 3.3–3.4): P(known) from the memory, signed
 //! competence from the labels. `g` are the frame's features (VisualSpace::
-//! Features) and `v` its environment distribution (VisualSpace::Relatedness),
+//! Features) and `v` its environment distribution (VisualSpace::Neighbourhood),
 //! which only KnownMeasure::kEnvironmentOverlap reads. Thread-safe (pure).
 CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vector<double>& v,
                           double kernel_width, const MethodConfig& method);

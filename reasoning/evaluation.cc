@@ -7,26 +7,34 @@
 #include <random>
 #include <set>
 
+#include "embeddings/calibration.h"
+#include "embeddings/normalization.h"
 #include "reasoning/ca_expert.h"
 #include "reasoning/ca_zero.h"
 #include "reasoning/decision.h"
 #include "reasoning/memory.h"
 #include "reasoning/metrics.h"
-#include "reasoning/space_calibration.h"
 
 namespace kenning {
 namespace {
 
-std::vector<EnvironmentImages> ByClass(const LabelledSet& set) {
-  std::vector<EnvironmentImages> envs(set.classes.size());
-  std::vector<std::vector<Eigen::Index>> rows(set.classes.size());
-  for (size_t i = 0; i < set.label.size(); ++i)
-    rows[set.label[i]].push_back(static_cast<Eigen::Index>(i));
+// The set's images grouped by class; only the classes in `only` when given.
+std::vector<EnvironmentImages> ByClass(const LabelledSet& set,
+                                       const std::vector<std::string>& only = {}) {
+  std::vector<EnvironmentImages> envs;
   for (size_t c = 0; c < set.classes.size(); ++c) {
-    envs[c].name = set.classes[c];
-    envs[c].embeddings.resize(static_cast<Eigen::Index>(rows[c].size()), set.x.cols());
-    for (size_t k = 0; k < rows[c].size(); ++k)
-      envs[c].embeddings.row(static_cast<Eigen::Index>(k)) = set.x.row(rows[c][k]);
+    if (!only.empty() && std::find(only.begin(), only.end(), set.classes[c]) == only.end()) {
+      continue;
+    }
+    std::vector<Eigen::Index> rows;
+    for (size_t i = 0; i < set.label.size(); ++i) {
+      if (set.label[i] == static_cast<int>(c)) rows.push_back(static_cast<Eigen::Index>(i));
+    }
+    EnvironmentImages env{set.classes[c],
+                          Matrix(static_cast<Eigen::Index>(rows.size()), set.x.cols())};
+    for (size_t k = 0; k < rows.size(); ++k)
+      env.embeddings.row(static_cast<Eigen::Index>(k)) = set.x.row(rows[k]);
+    envs.push_back(std::move(env));
   }
   return envs;
 }
@@ -42,8 +50,9 @@ Matrix FeaturesOf(const Matrix& raw, VisualFeatures f) {
 // Query features and environment distributions, computed once per method.
 struct PreparedQueries {
   std::vector<Vector> g;
-  std::vector<std::vector<double>> v;
-  std::vector<int> label;  // index into references.classes, -1 when absent
+  std::vector<std::vector<double>> v;  // CA-expert's visual relatedness
+  std::vector<std::vector<double>> n;  // CA-zero's neighbourhood
+  std::vector<int> label;              // index into references.classes, -1 when absent
 };
 
 PreparedQueries Prepare(const VisualSpace& space, const EvalData& data) {
@@ -54,6 +63,7 @@ PreparedQueries Prepare(const VisualSpace& space, const EvalData& data) {
   for (Eigen::Index i = 0; i < data.queries.x.rows(); ++i) {
     Vector g = space.Features(Vector(data.queries.x.row(i).transpose()));
     q.v.push_back(space.Relatedness(g));
+    q.n.push_back(space.Neighbourhood(g));
     q.g.push_back(std::move(g));
     auto it = ref_index.find(data.queries.classes[data.queries.label[i]]);
     q.label.push_back(it == ref_index.end() ? -1 : it->second);
@@ -80,7 +90,7 @@ StatusOr<ZeroScores> KnownVsNovel(const VisualSpace& space, const SpaceCalibrati
   std::vector<double> p;
   std::vector<bool> is_known;
   for (size_t i = 0; i < q.g.size(); ++i) {
-    p.push_back(AssessCaZero(memory, q.g[i], q.v[i], cal.kernel_width, method).p_known);
+    p.push_back(AssessCaZero(memory, q.g[i], q.n[i], cal.kernel_width, method).p_known);
     is_known.push_back(known_set.count(data.queries.classes[data.queries.label[i]]) > 0);
   }
   ZeroScores s;
@@ -104,12 +114,12 @@ RouteCounts Drive(const VisualSpace& space, const SpaceCalibration& cal, const P
   for (size_t leg = 0; leg < legs.size(); ++leg) {
     const bool competent = leg % 2 == 0;
     for (size_t idx : legs[leg]) {
-      CaZeroResult zero = AssessCaZero(memory, q.g[idx], q.v[idx], cal.kernel_width, method);
+      CaZeroResult zero = AssessCaZero(memory, q.g[idx], q.n[idx], cal.kernel_width, method);
       Decision d = Decide(zero, ExpertResult{});
       if (d.action == Action::kAskHuman) {
         (leg < 2 ? c.asks_pass1 : c.asks_pass2) += 1;
         Experience e{next_id++, competent, ExperienceSource::kHuman, Vector()};
-        auto with = memory.WithFeatures(space, e, q.g[idx], q.v[idx]);
+        auto with = memory.WithFeatures(space, e, q.g[idx], q.n[idx]);
         memory = std::move(with);
         continue;
       }
@@ -125,10 +135,10 @@ RouteCounts Drive(const VisualSpace& space, const SpaceCalibration& cal, const P
 StatusOr<SpaceCalibration> CalibrateSpace(const LabelledSet& references,
                                           const MethodConfig& method) {
   Matrix f = FeaturesOf(references.x, method.features);
-  KENNING_ASSIGN_OR_RETURN(double scale, MeanPairwiseDistance(f));
-  f /= static_cast<float>(scale);
-  KENNING_ASSIGN_OR_RETURN(double width, CalibratedKernelWidth(f));
-  return SpaceCalibration{scale, width};
+  KENNING_ASSIGN_OR_RETURN(MeanDistanceEstimate scale, NormalizeToUnitMeanDistance(f));
+  KENNING_ASSIGN_OR_RETURN(std::vector<double> d, NearestOtherDistances(f));
+  KENNING_ASSIGN_OR_RETURN(KernelWidthSolution s, SolveKernelWidth(d));
+  return SpaceCalibration{scale.mean, s.s};
 }
 
 StatusOr<MethodEvaluation> Evaluate(const EvalData& data, const MethodConfig& method,
@@ -149,6 +159,13 @@ StatusOr<MethodEvaluation> Evaluate(const EvalData& data, const MethodConfig& me
     std::shuffle(classes.begin(), classes.end(), rng);
     classes.resize(std::min<size_t>(classes.size(), static_cast<size_t>(options.known_classes)));
     KENNING_ASSIGN_OR_RETURN(ZeroScores z, KnownVsNovel(space, cal, data, q, method, classes));
+    KENNING_ASSIGN_OR_RETURN(
+        VisualSpace known_space,
+        VisualSpace::Build(ByClass(data.references, classes), method, cal.scale, cal.kernel_width));
+    KENNING_ASSIGN_OR_RETURN(
+        ZeroScores zk,
+        KnownVsNovel(known_space, cal, data, Prepare(known_space, data), method, classes));
+    out.zero_auroc_known_refs += zk.auroc / options.splits;
     aurocs.push_back(z.auroc);
     out.zero_fpr95 += z.fpr95 / options.splits;
     out.zero_ece += z.ece / options.splits;

@@ -46,7 +46,7 @@ struct EvalOptions {
 };
 
 //! Scale (mean pairwise distance) and S* of the method's features of the
-//! references. Exact pairwise mean (n ≤ 4,000) or sampled above.
+//! references (embeddings/normalization.h, embeddings/calibration.h).
 struct SpaceCalibration {
   double scale = 1;
   double kernel_width = 1;  //!< S* in normalised units
@@ -65,6 +65,9 @@ struct MethodEvaluation {
   SpaceCalibration calibration;
   // 1. CA-zero known vs novel (means over splits).
   double zero_auroc = 0, zero_auroc_sd = 0, zero_fpr95 = 0, zero_ece = 0;
+  //! The same AUROC when the references hold the known classes only, so the
+  //! novel classes are unseen by every part of the method.
+  double zero_auroc_known_refs = 0;
   // 2. CA-expert.
   double expert_auroc = 0;
   double expert_explained_in_class =

@@ -32,7 +32,7 @@ StatusOr<Memory> Memory::With(const VisualSpace& space, const std::vector<Experi
   for (Eigen::Index i = n_old; i < n; ++i) {
     Vector g = space.Features(out.entries_[i].raw);
     out.features_.row(i) = g.transpose();
-    std::vector<double> v = space.Relatedness(g);
+    std::vector<double> v = space.Neighbourhood(g);
     for (Eigen::Index e = 0; e < envs; ++e) {
       out.sqrt_relatedness_(i, e) = static_cast<float>(std::sqrt(v[e]));
     }

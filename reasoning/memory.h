@@ -36,7 +36,7 @@ class Memory {
 
   //! A copy with one experience appended whose features `g` and environment
   //! distribution `v` the caller computed already (VisualSpace::Features and
-  //! Relatedness); `e.raw` may be empty then.
+  //! Neighbourhood); `e.raw` may be empty then.
   Memory WithFeatures(const VisualSpace& space, const Experience& e, const Vector& g,
                       const std::vector<double>& v) const;
 

@@ -20,6 +20,7 @@ MethodConfig DefaultMethod() {
   m.name = "default";
   m.features = VisualFeatures::kL2Normalised;
   m.known = KnownMeasure::kEnvironmentOverlap;
+  m.overlap_k = 20;
   m.visual = VisualRelatedness::kKernelMassShare;
   m.semantic = SemanticRelatedness::kCosine;
   m.known_threshold = 0.5;

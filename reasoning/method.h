@@ -51,6 +51,11 @@ struct MethodConfig {
   KnownMeasure known = KnownMeasure::kNearestKernel;
   VisualRelatedness visual = VisualRelatedness::kKernelMassShare;
   SemanticRelatedness semantic = SemanticRelatedness::kCosine;
+  //! CA-zero's environment overlap compares kernel-mass shares over the k
+  //! nearest reference images only (0: all). Over all references the share
+  //! is close to the class prior (the far images' mass dominates) and every
+  //! frame would overlap every memory; the nearest ones give a sharp one.
+  int overlap_k = 0;
   double known_threshold = 0.5;   //!< P(known) at or above: the environment is known
   int competence_k = 1;           //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;  //!< P(statement) at or above: the statement applies

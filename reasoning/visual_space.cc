@@ -75,17 +75,35 @@ std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
     }
     return v;
   }
-  // Kernel-mass share: a softmax of −d²/S² over reference images, summed per
+  return KernelShare(g, 0);
+}
+
+std::vector<double> VisualSpace::Neighbourhood(const Vector& g) const {
+  return KernelShare(g, method_.overlap_k);
+}
+
+std::vector<double> VisualSpace::KernelShare(const Vector& g, Eigen::Index k) const {
+  // A softmax of −d²/S² over the (k nearest) reference images, summed per
   // environment. Subtracting the smallest d² keeps far frames from underflowing.
+  std::vector<double> v(names_.size(), 0.0);
   Eigen::VectorXf d2 =
       (image_norms_.array() - 2.0f * (images_ * g).array() + g.squaredNorm()).max(0.0f).matrix();
   const double min_d2 = d2.minCoeff();
   const double s2 = kernel_width_ * kernel_width_;
   double total = 0;
-  for (Eigen::Index i = 0; i < d2.size(); ++i) {
+  auto add = [&](Eigen::Index i) {
     double w = std::exp(-(d2[i] - min_d2) / s2);
     v[env_of_[i]] += w;
     total += w;
+  };
+  if (k > 0 && k < d2.size()) {
+    std::vector<Eigen::Index> order(static_cast<size_t>(d2.size()));
+    for (Eigen::Index i = 0; i < d2.size(); ++i) order[static_cast<size_t>(i)] = i;
+    std::nth_element(order.begin(), order.begin() + k - 1, order.end(),
+                     [&](Eigen::Index a, Eigen::Index b) { return d2[a] < d2[b]; });
+    for (Eigen::Index j = 0; j < k; ++j) add(order[static_cast<size_t>(j)]);
+  } else {
+    for (Eigen::Index i = 0; i < d2.size(); ++i) add(i);
   }
   for (double& x : v) x /= total;
   return v;

@@ -38,6 +38,11 @@ class VisualSpace {
   //! `g` (see Features). Kernel-mass shares sum to 1; prototype kernels lie in (0, 1].
   std::vector<double> Relatedness(const Vector& g) const;
 
+  //! The kernel-mass share of each environment among the method's overlap_k
+  //! nearest reference images (all when 0): the distribution CA-zero's
+  //! environment overlap compares. Sums to 1.
+  std::vector<double> Neighbourhood(const Vector& g) const;
+
   size_t environment_count() const { return names_.size(); }
   const std::string& name(size_t e) const { return names_[e]; }
   const std::vector<std::string>& names() const { return names_; }
@@ -48,6 +53,8 @@ class VisualSpace {
   const std::vector<int>& image_environment() const { return env_of_; }  //!< N
 
  private:
+  std::vector<double> KernelShare(const Vector& g, Eigen::Index k) const;
+
   MethodConfig method_;
   std::vector<std::string> names_;
   Matrix images_;       // N × d, features / scale_

@@ -42,7 +42,7 @@ class CaZeroTest : public ::testing::Test {
   }
   CaZeroResult At(float x, float y, const MethodConfig& m) {
     Vector g = space_.Features(V2(x, y));
-    return AssessCaZero(memory_, g, space_.Relatedness(g), 1.0, m);
+    return AssessCaZero(memory_, g, space_.Neighbourhood(g), 1.0, m);
   }
   VisualSpace space_;
   Memory memory_;
@@ -101,14 +101,14 @@ TEST_F(CaZeroTest, EnvironmentOverlapGeneralisesAnAnswerToItsEnvironment) {
   // {a, b}: memory weights 1+e⁻¹ vs e⁻³⁶+e⁻³⁷ (≈ 1, 0); the frame weights
   // e⁻⁶·²⁵+e⁻²·²⁵ vs ≈ e⁻⁴² (≈ 1, 0), so the overlap is ≈ 1.
   Vector g = space->Features(V2(0, 2.5));
-  CaZeroResult r = AssessCaZero(*memory, g, space->Relatedness(g), 1.0, m);
+  CaZeroResult r = AssessCaZero(*memory, g, space->Neighbourhood(g), 1.0, m);
   EXPECT_GT(r.p_known, 0.999);
   EXPECT_EQ(r.source, "environment");
   EXPECT_EQ(r.verdict, Verdict::kCompetent);
   // Halfway between a and b the distributions are (0.5, 0.5) and (1, 0):
   // overlap sqrt(0.5) ≈ 0.707, still above the 0.5 threshold.
   Vector mid = space->Features(V2(3, 0.5));
-  CaZeroResult half = AssessCaZero(*memory, mid, space->Relatedness(mid), 1.0, m);
+  CaZeroResult half = AssessCaZero(*memory, mid, space->Neighbourhood(mid), 1.0, m);
   EXPECT_NEAR(half.p_known, std::sqrt(0.5), 1e-4);
 }
 
