@@ -14,6 +14,10 @@ struct Actor {
   std::string role;
 };
 
+//! The actor for changes made on this machine's command line:
+//! {"operator:<login name>", "admin"} ($USER, else "operator").
+Actor LocalOperator();
+
 //! What a caller appends (assessments) or the store writes for a change.
 struct AuditEntry {
   std::string actor;

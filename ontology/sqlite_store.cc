@@ -40,6 +40,16 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::OpenDataDir(const std::files
   return Open(dir / "kenning.db", std::move(options));
 }
 
+StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::OpenExistingDataDir(
+    const std::filesystem::path& dir, SqliteStoreOptions options) {
+  std::filesystem::path file = dir / "kenning.db";
+  if (!std::filesystem::exists(file)) {
+    return NotFoundError("no kenning database at '" + file.string() +
+                         "'; check --data or create one (e.g. 'kenning token create')");
+  }
+  return Open(file, std::move(options));
+}
+
 SqliteStore::SqliteStore(std::filesystem::path path, SqliteStoreOptions options,
                          std::unique_ptr<SqliteConnection> writer)
     : path_(std::move(path)), options_(std::move(options)), writer_(std::move(writer)) {}

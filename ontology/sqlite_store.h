@@ -36,6 +36,10 @@ class SqliteStore final : public Store {
   //! Opens DIR/kenning.db, creating DIR when missing.
   static StatusOr<std::unique_ptr<SqliteStore>> OpenDataDir(const std::filesystem::path& dir,
                                                             SqliteStoreOptions options = {});
+  //! Like OpenDataDir, but NotFound when DIR/kenning.db does not exist yet
+  //! (for commands that only read or change an existing store).
+  static StatusOr<std::unique_ptr<SqliteStore>> OpenExistingDataDir(
+      const std::filesystem::path& dir, SqliteStoreOptions options = {});
   ~SqliteStore() override;
 
   const std::filesystem::path& path() const { return path_; }
