@@ -1,0 +1,108 @@
+#include "embeddings/hnsw_index.h"
+
+#include <algorithm>
+#include <atomic>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+// hnswlib defines non-inline functions in its headers: include it in this one
+// file only.
+#include <hnswlib/hnswlib.h>
+
+namespace kenning {
+namespace {
+
+int Threads(int requested) {
+  return requested > 0 ? requested
+                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// Runs fn(i) for i in [begin, n) on `threads` threads taking indices in turn.
+template <typename Fn>
+void ParallelEach(int begin, int n, int threads, Fn fn) {
+  std::atomic<int> next{begin};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (int i = next++; i < n; i = next++) fn(i);
+    });
+  }
+  for (auto& th : pool) th.join();
+}
+
+}  // namespace
+
+struct HnswIndex::Impl {
+  explicit Impl(int dim) : space(dim) {}
+  hnswlib::L2Space space;
+  std::unique_ptr<hnswlib::HierarchicalNSW<float>> graph;
+};
+
+HnswIndex::HnswIndex(std::unique_ptr<Impl> impl, int size, int dim, HnswOptions options)
+    : impl_(std::move(impl)), size_(size), dim_(dim), options_(options) {}
+
+HnswIndex::~HnswIndex() = default;
+
+StatusOr<std::unique_ptr<HnswIndex>> HnswIndex::Build(const Matrix& base,
+                                                      const HnswOptions& options) {
+  if (base.rows() == 0 || base.cols() == 0) return InvalidArgumentError("HNSW base is empty");
+  if (!base.allFinite()) return InvalidArgumentError("HNSW base holds NaN or infinite values");
+  if (options.m < 2 || options.ef_construction < 1 || options.ef_search < 1) {
+    return InvalidArgumentError("HNSW needs m >= 2, ef_construction >= 1 and ef_search >= 1");
+  }
+  const int n = static_cast<int>(base.rows()), dim = static_cast<int>(base.cols());
+  auto impl = std::make_unique<Impl>(dim);
+  try {
+    impl->graph = std::make_unique<hnswlib::HierarchicalNSW<float>>(
+        &impl->space, n, options.m, options.ef_construction, options.seed);
+    impl->graph->addPoint(base.row(0).data(), 0);
+    // hnswlib's addPoint is safe to call concurrently for distinct labels.
+    ParallelEach(1, n, Threads(options.threads),
+                 [&](int i) { impl->graph->addPoint(base.row(i).data(), static_cast<size_t>(i)); });
+    impl->graph->setEf(options.ef_search);
+  } catch (const std::exception& e) {
+    return ResourceExhaustedError(std::string("building the HNSW graph failed: ") + e.what());
+  }
+  return std::unique_ptr<HnswIndex>(new HnswIndex(std::move(impl), n, dim, options));
+}
+
+StatusOr<KnnResult> HnswIndex::Search(const Matrix& queries, int k, bool exclude_self) const {
+  if (k < 1) return InvalidArgumentError("k must be at least 1, got " + std::to_string(k));
+  if (queries.cols() != dim_) {
+    return InvalidArgumentError("query dimension " + std::to_string(queries.cols()) +
+                                " does not match the index dimension " + std::to_string(dim_));
+  }
+  if (!queries.allFinite()) return InvalidArgumentError("queries hold NaN or infinite values");
+  if (exclude_self && queries.rows() != size_) {
+    return InvalidArgumentError("exclude_self needs the queries to be the base itself");
+  }
+  const int m = static_cast<int>(queries.rows());
+  const int fetch = std::min(size_, k + (exclude_self ? 1 : 0));
+  KnnResult r;
+  r.indices.setConstant(m, k, -1);
+  r.squared_distances.setConstant(m, k, std::numeric_limits<float>::infinity());
+  // searchKnn is const and thread-safe; ef is max(ef_search, fetch) via the
+  // graph's own rule (it searches with max(ef_, k)).
+  ParallelEach(0, m, Threads(options_.threads), [&](int q) {
+    auto heap = impl_->graph->searchKnn(queries.row(q).data(), fetch);
+    std::vector<std::pair<float, int>> found;
+    while (!heap.empty()) {
+      found.emplace_back(heap.top().first, static_cast<int>(heap.top().second));
+      heap.pop();
+    }
+    std::sort(found.begin(), found.end());
+    int out = 0;
+    for (const auto& [d, i] : found) {
+      if (exclude_self && i == q) continue;
+      if (out == k) break;
+      r.indices(q, out) = i;
+      r.squared_distances(q, out) = d;
+      ++out;
+    }
+  });
+  return r;
+}
+
+}  // namespace kenning
