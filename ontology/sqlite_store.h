@@ -104,6 +104,7 @@ class SqliteStore final : public Store {
   StatusOr<CalibrationReport> LatestCalibrationReport(const std::string& space) override;
 
   StatusOr<int64_t> AppendAudit(const AuditEntry& entry) override;
+  StatusOr<std::vector<int64_t>> AppendAudits(const std::vector<AuditEntry>& entries) override;
   Status QueryAudit(const AuditFilter& filter,
                     const std::function<bool(const AuditRecord&)>& sink) override;
   StatusOr<AuditVerification> VerifyAudit() override;

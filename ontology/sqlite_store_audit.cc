@@ -31,19 +31,30 @@ AuditRecord AuditFromRow(const SqliteStatement& row) {
 }  // namespace
 
 StatusOr<int64_t> SqliteStore::AppendAudit(const AuditEntry& entry) {
-  if (entry.action.empty() || entry.actor.empty()) {
-    return InvalidArgumentError("an audit entry needs an actor and an action");
+  KENNING_ASSIGN_OR_RETURN(auto seqs, AppendAudits({entry}));
+  return seqs.front();
+}
+
+StatusOr<std::vector<int64_t>> SqliteStore::AppendAudits(const std::vector<AuditEntry>& entries) {
+  for (const AuditEntry& entry : entries) {
+    if (entry.action.empty() || entry.actor.empty()) {
+      return InvalidArgumentError("an audit entry needs an actor and an action");
+    }
+    auto details = ParseJson(entry.details_json, "the audit details");
+    if (!details.ok() || !details->is_object()) {
+      return InvalidArgumentError("audit details must be a JSON object");
+    }
   }
-  auto details = ParseJson(entry.details_json, "the audit details");
-  if (!details.ok() || !details->is_object()) {
-    return InvalidArgumentError("audit details must be a JSON object");
-  }
-  int64_t seq = 0;
+  std::vector<int64_t> seqs;
   KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(seq, AppendAuditIn(db, entry));
+    seqs.clear();
+    for (const AuditEntry& entry : entries) {
+      KENNING_ASSIGN_OR_RETURN(int64_t seq, AppendAuditIn(db, entry));
+      seqs.push_back(seq);
+    }
     return Status::Ok();
   }));
-  return seq;
+  return seqs;
 }
 
 Status SqliteStore::QueryAudit(const AuditFilter& filter,

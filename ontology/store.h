@@ -158,8 +158,15 @@ class Store {
   virtual StatusOr<CalibrationReport> LatestCalibrationReport(const std::string& space) = 0;
 
   // Audit trail.
-  //! Appends a row (assessments and other events the server records).
+  //! Appends a row for an event the store does not record by itself, such as
+  //! an assessment: action "assess", entity "robot", details {"inputs": a
+  //! summary (no raw embeddings), "outputs", "method", "versions"}. Returns
+  //! its seq. InvalidArgument when actor or action is empty or details is not
+  //! a JSON object.
   virtual StatusOr<int64_t> AppendAudit(const AuditEntry& entry) = 0;
+  //! Appends several rows in one transaction (one fsync): for callers that
+  //! queue assessments and commit them in groups. All or nothing.
+  virtual StatusOr<std::vector<int64_t>> AppendAudits(const std::vector<AuditEntry>& entries) = 0;
   //! Streams matching rows in seq order; stops early when `sink` returns false.
   virtual Status QueryAudit(const AuditFilter& filter,
                             const std::function<bool(const AuditRecord&)>& sink) = 0;

@@ -120,6 +120,20 @@ TEST(AuditTrailTest, DetectsTruncatedTail) {
   EXPECT_NE(v.message.find("missing from the end"), std::string::npos) << v.message;
 }
 
+TEST(AuditTrailTest, AppendsGroupsInOneTransaction) {
+  TempDir dir;
+  auto store = OpenStore(dir.path());
+  std::vector<AuditEntry> group(3, AuditEntry{"robot-1", "robot", "assess", "robot", "robot-1"});
+  auto seqs = store->AppendAudits(group);
+  ASSERT_TRUE(seqs.ok());
+  EXPECT_EQ(*seqs, (std::vector<int64_t>{1, 2, 3}));
+  // One bad entry refuses the whole group.
+  group[1].details_json = "not json";
+  EXPECT_EQ(store->AppendAudits(group).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(store->VerifyAudit()->rows, 3);
+  EXPECT_TRUE(store->VerifyAudit()->ok);
+}
+
 TEST(AuditTrailTest, RecordsEditsWithBeforeAndAfter) {
   TempDir dir;
   auto store = OpenStore(dir.path());
