@@ -107,6 +107,36 @@ TEST(SqliteStoreKnowledgeTest, JsonRoundTripIsExact) {
   EXPECT_TRUE(b->VerifyAudit()->ok);
 }
 
+TEST(SqliteStoreKnowledgeTest, ReadsAHandWrittenVersionOneFile) {
+  auto k = ReadKnowledgeFile(std::filesystem::path(KENNING_TEST_DATA) / "ontology" /
+                             "knowledge_v1.json");
+  ASSERT_TRUE(k.ok()) << k.status().ToString();
+  ASSERT_EQ(k->concepts.size(), 3u);
+  EXPECT_EQ(k->concepts[0].aliases, (std::vector<std::string>{"natural", "wild"}));
+  EXPECT_EQ(k->concepts[1].kind, ConceptKind::kReference);
+  ASSERT_EQ(k->relations.size(), 2u);
+  EXPECT_FALSE(k->relations[0].weight.has_value());
+  EXPECT_EQ(k->relations[1].weight, 0.8);
+  ASSERT_EQ(k->statements.size(), 1u);
+  EXPECT_EQ(k->statements[0].polarity, Polarity::kNotCompetent);
+  EXPECT_EQ(k->statements[0].version, 2);
+
+  TempDir dir;
+  auto store = OpenStore(dir.path());
+  ASSERT_TRUE(store->ImportKnowledge(*k, ImportMode::kIntoEmpty, kAlice).ok());
+  auto graph = store->LoadGraph();
+  auto path = graph->IsA(5, 1);
+  ASSERT_TRUE(path.has_value());
+  EXPECT_EQ(graph->DescribePath(*path), "park is_a nature (bob)");
+  // Edits continue from the imported version.
+  StatementDraft d;
+  d.concept_text = "forests";
+  EXPECT_EQ(store->UpdateStatement(4, 1, d, kAlice).status().code(), StatusCode::kConflict);
+  EXPECT_EQ(store->UpdateStatement(4, 2, d, kAlice)->version, 3);
+  // New rows get ids after the imported ones.
+  EXPECT_EQ(store->CreateConcept(Named("desert"), kAlice)->id, 6);
+}
+
 TEST(SqliteStoreKnowledgeTest, RejectsBadKnowledgeFiles) {
   EXPECT_EQ(KnowledgeFromJson("{").status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(KnowledgeFromJson("[]").status().code(), StatusCode::kInvalidArgument);
