@@ -12,6 +12,7 @@
 #include "base/paths.h"
 #include "cli/command_registry.h"
 #include "embeddings/embedder_factory.h"
+#include "embeddings/reference_accuracy.h"
 #include "embeddings/reference_builder.h"
 #include "embeddings/reference_import.h"
 #include "embeddings/reference_places365.h"
@@ -22,7 +23,7 @@ namespace {
 
 struct ReferencesOptions {
   std::string dir, output, embedder = "mobilenetv2", model, dataset, places365, file;
-  std::string embeddings, labels, embedder_name, embedder_version;
+  std::string embeddings, labels, embedder_name, embedder_version, heldout;
   int threads = 0, limit = 0;
   bool no_places365 = false, no_progress = false, json = false;
 };
@@ -118,6 +119,28 @@ void RunInfo(const ReferencesOptions& o) {
   }
 }
 
+void RunAccuracy(const ReferencesOptions& o) {
+  StatusOr<ReferenceSet> refs = LoadReferenceSet(o.file);
+  if (!refs.ok()) Fail(refs.status());
+  StatusOr<ReferenceSet> heldout = LoadReferenceSet(o.heldout);
+  if (!heldout.ok()) Fail(heldout.status());
+  std::printf("1-NN accuracy of %s (%lld images) against %s (%lld references), %s\n",
+              heldout->dataset.c_str(), static_cast<long long>(heldout->image_count()),
+              refs->dataset.c_str(), static_cast<long long>(refs->image_count()),
+              refs->embedder_version.c_str());
+  std::printf("  %-16s %10s %10s\n", "environment", "raw", "L2-normed");
+  StatusOr<NearestNeighbourAccuracy> raw = EvaluateNearestNeighbour(*refs, *heldout, false);
+  if (!raw.ok()) Fail(raw.status());
+  NearestNeighbourAccuracy l2 = *EvaluateNearestNeighbour(*refs, *heldout, true);
+  for (size_t i = 0; i < raw->environments.size(); ++i) {
+    const auto& a = raw->environments[i];
+    const auto& b = l2.environments[i];
+    std::printf("  %-16s %9.1f%% %9.1f%%\n", a.name.c_str(), 100.0 * a.correct / a.images,
+                100.0 * b.correct / b.images);
+  }
+  std::printf("  %-16s %9.1f%% %9.1f%%\n", "all", 100 * raw->accuracy(), 100 * l2.accuracy());
+}
+
 void AddPlacesOptions(CLI::App* sub, ReferencesOptions& o) {
   sub->add_option("--places365", o.places365,
                   "Places365 folder with categories_places365.txt and IO_places365.txt "
@@ -143,20 +166,29 @@ static CommandRegistration reg(30, [](CLI::App& root) {
   AddPlacesOptions(build, *o);
   build->callback([o] { RunBuild(*o); });
 
-  auto* import = refs->add_subcommand("import", "Make a reference file from .npy/.csv embeddings");
-  import->add_option("embeddings", o->embeddings, ".npy (float32, 2-D) or .csv matrix")->required();
-  import->add_option("--labels", o->labels, "One environment name per row")->required();
-  import->add_option("-o,--output", o->output, "Reference file to write")->required();
-  import->add_option("--embedder-name", o->embedder_name, "What produced the vectors")->required();
-  import->add_option("--embedder-version", o->embedder_version, "Its exact version")->required();
-  AddPlacesOptions(import, *o);
-  import->callback([o] { RunImport(*o);
-});
+  auto* import_cmd =
+      refs->add_subcommand("import", "Make a reference file from .npy/.csv embeddings");
+  import_cmd->add_option("embeddings", o->embeddings, ".npy (float32, 2-D) or .csv matrix")
+      ->required();
+  import_cmd->add_option("--labels", o->labels, "One environment name per row")->required();
+  import_cmd->add_option("-o,--output", o->output, "Reference file to write")->required();
+  import_cmd->add_option("--embedder-name", o->embedder_name, "What produced the vectors")
+      ->required();
+  import_cmd->add_option("--embedder-version", o->embedder_version, "Its exact version")
+      ->required();
+  AddPlacesOptions(import_cmd, *o);
+  import_cmd->callback([o] { RunImport(*o); });
 
-auto* info = refs->add_subcommand("info", "Describe a reference file");
-info->add_option("file", o->file, "Reference file")->required();
-info->add_flag("--json", o->json, "Print JSON");
-info->callback([o] { RunInfo(*o); });
+  auto* info = refs->add_subcommand("info", "Describe a reference file");
+  info->add_option("file", o->file, "Reference file")->required();
+  info->add_flag("--json", o->json, "Print JSON");
+  info->callback([o] { RunInfo(*o); });
+
+  auto* accuracy = refs->add_subcommand(
+      "accuracy", "1-NN environment accuracy of a held-out reference file against references");
+  accuracy->add_option("references", o->file, "Reference file")->required();
+  accuracy->add_option("heldout", o->heldout, "Held-out file, same embedder")->required();
+  accuracy->callback([o] { RunAccuracy(*o); });
 });
 
 }  // namespace
