@@ -48,6 +48,7 @@ StatusOr<ExpertModel> ExpertModel::Build(const Matrix& environment_vectors,
 
 std::vector<double> ExpertModel::SemanticRelatedness(const Vector& c) const {
   std::vector<double> s(env_names_.size(), 0.0);
+  if (c.squaredNorm() == 0) return s;  // a concept known only through the graph
   for (size_t e = 0; e < env_names_.size(); ++e) {
     Vector ev = env_vectors_.row(static_cast<Eigen::Index>(e)).transpose();
     if (method_.semantic == SemanticRelatedness::kEuclideanKernel) {

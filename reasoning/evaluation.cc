@@ -7,8 +7,6 @@
 #include <random>
 #include <set>
 
-#include "embeddings/calibration.h"
-#include "embeddings/normalization.h"
 #include "reasoning/ca_expert.h"
 #include "reasoning/ca_zero.h"
 #include "reasoning/decision.h"
@@ -37,14 +35,6 @@ std::vector<EnvironmentImages> ByClass(const LabelledSet& set,
     envs.push_back(std::move(env));
   }
   return envs;
-}
-
-Matrix FeaturesOf(const Matrix& raw, VisualFeatures f) {
-  Matrix out(raw.rows(), raw.cols());
-  for (Eigen::Index i = 0; i < raw.rows(); ++i) {
-    out.row(i) = TransformFeatures(Vector(raw.row(i).transpose()), f).transpose();
-  }
-  return out;
 }
 
 // Query features and environment distributions, computed once per method.
@@ -132,20 +122,11 @@ RouteCounts Drive(const VisualSpace& space, const SpaceCalibration& cal, const P
 
 }  // namespace
 
-StatusOr<SpaceCalibration> CalibrateSpace(const LabelledSet& references,
-                                          const MethodConfig& method) {
-  Matrix f = FeaturesOf(references.x, method.features);
-  KENNING_ASSIGN_OR_RETURN(MeanDistanceEstimate scale, NormalizeToUnitMeanDistance(f));
-  KENNING_ASSIGN_OR_RETURN(std::vector<double> d, NearestOtherDistances(f));
-  KENNING_ASSIGN_OR_RETURN(KernelWidthSolution s, SolveKernelWidth(d));
-  return SpaceCalibration{scale.mean, s.s};
-}
-
 StatusOr<MethodEvaluation> Evaluate(const EvalData& data, const MethodConfig& method,
                                     const EvalOptions& options) {
   MethodEvaluation out;
   out.method = method.name;
-  KENNING_ASSIGN_OR_RETURN(out.calibration, CalibrateSpace(data.references, method));
+  KENNING_ASSIGN_OR_RETURN(out.calibration, CalibrateSpace(ByClass(data.references), method));
   const SpaceCalibration& cal = out.calibration;
   KENNING_ASSIGN_OR_RETURN(VisualSpace space, VisualSpace::Build(ByClass(data.references), method,
                                                                  cal.scale, cal.kernel_width));

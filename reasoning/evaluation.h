@@ -45,15 +45,6 @@ struct EvalOptions {
   std::vector<double> thresholds = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
 };
 
-//! Scale (mean pairwise distance) and S* of the method's features of the
-//! references (embeddings/normalization.h, embeddings/calibration.h).
-struct SpaceCalibration {
-  double scale = 1;
-  double kernel_width = 1;  //!< S* in normalised units
-};
-StatusOr<SpaceCalibration> CalibrateSpace(const LabelledSet& references,
-                                          const MethodConfig& method);
-
 struct ThresholdPoint {
   double threshold = 0;
   double ask_rate = 0;    //!< asks / all frames

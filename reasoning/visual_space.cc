@@ -4,12 +4,44 @@
 #include <cmath>
 #include <limits>
 
+#include "embeddings/calibration.h"
+#include "embeddings/normalization.h"
+
 namespace kenning {
 
 Vector TransformFeatures(const Vector& raw, VisualFeatures features) {
   if (features == VisualFeatures::kRaw) return raw;
   float norm = raw.norm();
   return norm > 0 ? Vector(raw / norm) : raw;
+}
+
+StatusOr<SpaceCalibration> CalibrateSpace(const std::vector<EnvironmentImages>& environments,
+                                          const MethodConfig& method) {
+  Eigen::Index total = 0;
+  for (const auto& env : environments) total += env.embeddings.rows();
+  if (environments.empty() || total == 0) {
+    return InvalidArgumentError(
+        "the reference set has no images; build one with "
+        "'kenning references build'");
+  }
+  const Eigen::Index dim = environments.front().embeddings.cols();
+  Matrix f(total, dim);
+  Eigen::Index row = 0;
+  for (const auto& env : environments) {
+    if (env.embeddings.cols() != dim) {
+      return InvalidArgumentError("reference environment '" + env.name + "' has dimension " +
+                                  std::to_string(env.embeddings.cols()) + ", expected " +
+                                  std::to_string(dim));
+    }
+    for (Eigen::Index i = 0; i < env.embeddings.rows(); ++i) {
+      f.row(row++) =
+          TransformFeatures(Vector(env.embeddings.row(i).transpose()), method.features).transpose();
+    }
+  }
+  KENNING_ASSIGN_OR_RETURN(MeanDistanceEstimate scale, NormalizeToUnitMeanDistance(f));
+  KENNING_ASSIGN_OR_RETURN(std::vector<double> d, NearestOtherDistances(f));
+  KENNING_ASSIGN_OR_RETURN(KernelWidthSolution s, SolveKernelWidth(d));
+  return SpaceCalibration{scale.mean, s.s, total};
 }
 
 StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& environments,

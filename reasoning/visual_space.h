@@ -65,6 +65,16 @@ class VisualSpace {
   double kernel_width_ = 1;
 };
 
+//! Scale (mean pairwise distance of the method's features of every reference
+//! image) and S* (paper 3.2) of those features divided by the scale.
+struct SpaceCalibration {
+  double scale = 1;
+  double kernel_width = 1;  //!< S* in normalised units
+  int64_t images = 0;
+};
+StatusOr<SpaceCalibration> CalibrateSpace(const std::vector<EnvironmentImages>& environments,
+                                          const MethodConfig& method);
+
 //! Applies the method's feature transform (L2 normalisation or none) to `raw`.
 Vector TransformFeatures(const Vector& raw, VisualFeatures features);
 

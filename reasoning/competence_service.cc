@@ -1,0 +1,406 @@
+#include "reasoning/competence_service.h"
+
+#include <chrono>
+#include <cmath>
+#include <span>
+#include <utility>
+
+#include "base/sha256.h"
+#include "embeddings/embedder_validation.h"
+#include "ontology/skill.h"
+#include "reasoning/propagation.h"
+
+namespace kenning {
+namespace {
+
+std::string Key(const std::string& a, const std::string& b) { return a + '\x1f' + b; }
+
+Vector ToVector(const std::vector<float>& v) {
+  return Eigen::Map<const Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+std::vector<float> ToFloats(const Vector& v) { return {v.data(), v.data() + v.size()}; }
+
+std::string StatementText(const ontology::CompetenceStatement& s) {
+  if (!s.source_text.empty()) return s.source_text;
+  return std::string(s.polarity == ontology::Polarity::kCompetent ? "competent in "
+                                                                  : "not competent in ") +
+         s.concept_text;
+}
+
+ExperienceSource FromStore(ontology::ExperienceSource s) {
+  switch (s) {
+    case ontology::ExperienceSource::kHuman: return ExperienceSource::kHuman;
+    case ontology::ExperienceSource::kPropagated: return ExperienceSource::kPropagated;
+    case ontology::ExperienceSource::kImported: return ExperienceSource::kImported;
+  }
+  return ExperienceSource::kImported;
+}
+
+}  // namespace
+
+CompetenceService::CompetenceService(ontology::Store& store, ServiceOptions options)
+    : store_(store),
+      options_(std::move(options)),
+      id_prefix_(std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                    std::chrono::system_clock::now().time_since_epoch())
+                                    .count())) {}
+
+StatusOr<std::unique_ptr<CompetenceService>> CompetenceService::Create(ontology::Store& store,
+                                                                       ServiceOptions options) {
+  if (options.semantic == nullptr) {
+    return InvalidArgumentError("the competence service needs word vectors (--vectors)");
+  }
+  std::unique_ptr<CompetenceService> service(new CompetenceService(store, std::move(options)));
+  KENNING_RETURN_IF_ERROR(service->Load());
+  return service;
+}
+
+Status CompetenceService::Load() {
+  const MethodConfig& method = options_.method;
+  KENNING_ASSIGN_OR_RETURN(SpaceCalibration cal, CalibrateSpace(options_.references, method));
+  KENNING_ASSIGN_OR_RETURN(VisualSpace visual, VisualSpace::Build(options_.references, method,
+                                                                  cal.scale, cal.kernel_width));
+  const Eigen::Index envs = static_cast<Eigen::Index>(visual.environment_count());
+  const Eigen::Index dim = static_cast<Eigen::Index>(options_.semantic->dim());
+  env_words_raw_.resize(envs, dim);
+  env_words_unit_.resize(envs, dim);
+  for (Eigen::Index e = 0; e < envs; ++e) {
+    auto p = options_.semantic->Embed(visual.name(static_cast<size_t>(e)));
+    if (!p.ok()) {
+      return p.status().WithContext("reference environment '" +
+                                    visual.name(static_cast<size_t>(e)) +
+                                    "' has no word vector; rename it or add an alias");
+    }
+    env_words_raw_.row(e) = p->raw.transpose();
+    env_words_unit_.row(e) = p->unit.transpose();
+  }
+
+  auto snap = std::make_shared<ModelSnapshot>();
+  snap->method = method;
+  snap->calibration = cal;
+  snap->visual = std::make_shared<const VisualSpace>(std::move(visual));
+  snap->versions.method = method.name;
+  snap->versions.vectors = options_.semantic->version();
+  snap->versions.embedder = options_.embedder;
+  snap->versions.references = options_.references_name + " (" + std::to_string(envs) +
+                              " environments, " + std::to_string(cal.images) + " images)";
+  char buf[128];
+  std::snprintf(buf, sizeof(buf), "S*=%.6g scale=%.6g n=%lld", cal.kernel_width, cal.scale,
+                static_cast<long long>(cal.images));
+  snap->versions.calibration = buf;
+
+  KENNING_ASSIGN_OR_RETURN(std::vector<ontology::Skill> skills, store_.ListSkills());
+  for (const auto& skill : skills) {
+    KENNING_ASSIGN_OR_RETURN(auto stored, store_.ListExperiences(skill.name));
+    std::vector<Experience> items;
+    for (const auto& h : stored) {
+      // Vectors of another embedder are not comparable with this space.
+      if (h.embedder != options_.embedder ||
+          static_cast<int>(h.embedding.size()) != snap->visual->dim()) {
+        continue;
+      }
+      items.push_back({h.id, h.competent, FromStore(h.source), ToVector(h.embedding)});
+    }
+    KENNING_ASSIGN_OR_RETURN(Memory memory, Memory::Build(*snap->visual, items));
+    snap->skills[skill.name].memory = std::make_shared<const Memory>(std::move(memory));
+  }
+
+  KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
+  KENNING_ASSIGN_OR_RETURN(auto statements, store_.ListStatements({}));
+  KENNING_ASSIGN_OR_RETURN(snap->skills,
+                           BuildExperts(graph, statements, *snap->visual, std::move(snap->skills),
+                                        &snap->versions.knowledge, &snap->skipped_statements));
+
+  ontology::PromptFilter pending;
+  pending.status = ontology::PromptStatus::kPending;
+  pending.with_blobs = true;
+  pending.limit = 100000;
+  KENNING_ASSIGN_OR_RETURN(auto prompts, store_.ListPrompts(pending));
+  for (const auto& p : prompts) {
+    if (static_cast<int>(p.embedding.size()) != snap->visual->dim()) continue;
+    Vector g = snap->visual->Features(ToVector(p.embedding));
+    std::vector<double> n = snap->visual->Neighbourhood(g);
+    open_[Key(p.skill, p.robot)].push_back({p.id, p.session, std::move(g), std::move(n)});
+  }
+  Publish(std::move(snap));
+  return Status::Ok();
+}
+
+StatusOr<ExpertStatement> CompetenceService::Compile(const ontology::KnowledgeGraph& graph,
+                                                     const ontology::CompetenceStatement& s,
+                                                     const VisualSpace& visual) const {
+  const MethodConfig& method = options_.method;
+  const ontology::Concept* concept_node = graph.Resolve(s.concept_text);
+  std::string phrase = s.concept_text;
+  if (concept_node != nullptr) {
+    phrase = concept_node->phrase.empty() ? concept_node->name : concept_node->phrase;
+  }
+  ExpertStatement out;
+  out.id = s.id;
+  out.competent = s.polarity == ontology::Polarity::kCompetent;
+  out.text = StatementText(s);
+  out.concept_name = s.concept_text;
+  auto p = options_.semantic->Embed(phrase);
+  if (p.ok()) {
+    out.concept_vector = SemanticSpace::For(*p, method);
+  } else if (concept_node == nullptr) {
+    return p.status().WithContext("statement " + std::to_string(s.id) + " '" + out.text + "'");
+  } else {
+    out.concept_vector = Vector::Zero(static_cast<Eigen::Index>(options_.semantic->dim()));
+  }
+  if (concept_node == nullptr) return out;
+  for (size_t e = 0; e < visual.environment_count(); ++e) {
+    const ontology::Concept* env = graph.Resolve(visual.name(e));
+    if (env == nullptr) continue;
+    auto path = graph.IsA(env->id, concept_node->id);
+    if (!path.has_value()) continue;
+    double weight = 1;
+    for (const auto& edge : *path) weight *= edge.weight.value_or(1.0);
+    std::string described =
+        path->empty() ? env->name + " is " + concept_node->name : graph.DescribePath(*path);
+    out.graph[e] = {weight, described};
+  }
+  return out;
+}
+
+StatusOr<std::map<std::string, SkillModel>> CompetenceService::BuildExperts(
+    const ontology::KnowledgeGraph& graph,
+    const std::vector<ontology::CompetenceStatement>& statements, const VisualSpace& visual,
+    std::map<std::string, SkillModel> skills, std::string* digest,
+    std::vector<std::string>* skipped) const {
+  std::map<std::string, std::vector<ExpertStatement>> by_skill;
+  std::string fingerprint;
+  skipped->clear();
+  for (const auto& s : statements) {
+    if (s.deleted) continue;
+    fingerprint += std::to_string(s.id) + ":" + std::to_string(s.version) + ";";
+    auto compiled = Compile(graph, s, visual);
+    if (!compiled.ok()) {
+      skipped->push_back(compiled.status().message());
+      continue;
+    }
+    by_skill[s.skill.empty() ? ontology::kDefaultSkill : s.skill].push_back(*std::move(compiled));
+  }
+  for (const auto& r : graph.relations()) fingerprint += "r" + std::to_string(r.id) + ";";
+  for (auto& [name, model] : skills) model.expert = std::make_shared<const ExpertModel>();
+  const bool cosine = options_.method.semantic == SemanticRelatedness::kCosine;
+  for (auto& [name, list] : by_skill) {
+    KENNING_ASSIGN_OR_RETURN(
+        ExpertModel m, ExpertModel::Build(cosine ? env_words_unit_ : env_words_raw_, visual.names(),
+                                          std::move(list), options_.method));
+    skills[name].expert = std::make_shared<const ExpertModel>(std::move(m));
+  }
+  *digest = std::to_string(statements.size()) + " statements, " +
+            std::to_string(graph.relations().size()) + " relations @" +
+            Sha256Hex(fingerprint).substr(0, 12);
+  return skills;
+}
+
+bool CompetenceService::Near(const ModelSnapshot& snap, const Vector& g,
+                             const std::vector<double>& n, const OpenPrompt& p) const {
+  const double s = snap.calibration.kernel_width;
+  const double threshold = snap.method.known_threshold;
+  if (std::exp(-(g - p.g).squaredNorm() / (s * s)) >= threshold) return true;
+  if (snap.method.known != KnownMeasure::kEnvironmentOverlap) return false;
+  double bc = 0;
+  for (size_t e = 0; e < n.size() && e < p.n.size(); ++e) bc += std::sqrt(n[e] * p.n[e]);
+  return bc >= threshold;
+}
+
+std::optional<PromptRef> CompetenceService::AttachOrRaise(
+    const Frame& frame, const std::string& skill, const Vector& g, const std::vector<double>& n,
+    double p_known, const ontology::Actor& actor, Status* status) {
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  std::lock_guard<std::mutex> lock(session_mu_);
+  std::vector<OpenPrompt>& open = open_[Key(skill, frame.robot)];
+  for (const OpenPrompt& p : open) {
+    if (!Near(*snap, g, n, p)) continue;
+    ontology::ObservationDraft obs{
+        frame.robot, frame.session, skill, ToFloats(frame.embedding), options_.embedder, ""};
+    auto added = store_.AddObservation(obs, actor);
+    if (!added.ok()) *status = added.status();
+    return PromptRef{p.id, false};
+  }
+  ontology::PromptDraft draft;
+  draft.robot = frame.robot;
+  draft.skill = skill;
+  draft.session = frame.session;
+  draft.thumbnail_jpeg = frame.thumbnail_jpeg;
+  draft.embedding = ToFloats(frame.embedding);
+  draft.embedder = options_.embedder;
+  draft.p_known = p_known;
+  draft.context_json = frame.context_json.empty() ? "{}" : frame.context_json;
+  auto prompt = store_.CreatePrompt(draft, actor);
+  if (!prompt.ok()) {
+    *status = prompt.status();
+    return std::nullopt;
+  }
+  open.push_back({prompt->id, frame.session, g, n});
+  return PromptRef{prompt->id, true};
+}
+
+StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontology::Actor& actor) {
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  const VisualSpace& visual = *snap->visual;
+  KENNING_RETURN_IF_ERROR(ValidateEmbedding(
+      std::span<const float>(frame.embedding.data(), static_cast<size_t>(frame.embedding.size())),
+      visual.dim()));
+  if (frame.robot.empty()) return InvalidArgumentError("'robot' is required: name the robot");
+  Assessment a;
+  a.robot = frame.robot;
+  a.skill = frame.skill.empty() ? ontology::kDefaultSkill : frame.skill;
+  a.session = frame.session;
+  a.versions = snap->versions;
+  a.known_threshold = snap->method.known_threshold;
+  a.id = "a" + id_prefix_ + "-" + std::to_string(++assessments_);
+
+  Vector g = visual.Features(frame.embedding);
+  std::vector<double> n;
+  if (snap->method.known == KnownMeasure::kEnvironmentOverlap) n = visual.Neighbourhood(g);
+  const SkillModel& model = snap->Skill(a.skill);
+  a.known = AssessCaZero(*model.memory, g, n, snap->calibration.kernel_width, snap->method);
+  if (model.expert->statement_count() > 0) a.expert = model.expert->Assess(visual.Relatedness(g));
+  a.decision = Decide(a.known, a.expert);
+
+  if (a.known.verdict != Verdict::kUnknown) {
+    std::lock_guard<std::mutex> lock(session_mu_);
+    sessions_[Key(a.skill, Key(a.robot, a.session))].last =
+        Endpoint{g, a.known.verdict == Verdict::kCompetent};
+  }
+  Status write_status;
+  if (a.decision.action == Action::kAskHuman) {
+    a.prompt = AttachOrRaise(frame, a.skill, g, n, a.known.p_known, actor, &write_status);
+  }
+  if (!write_status.ok()) return write_status.WithContext("recording the prompt failed");
+  if (options_.audit_assessments) {
+    ontology::AuditEntry entry;
+    entry.actor = actor.name;
+    entry.role = actor.role;
+    entry.action = "assess";
+    entry.entity = "robot";
+    entry.entity_id = a.robot;
+    char details[512];
+    std::snprintf(details, sizeof(details),
+                  "{\"assessment\":\"%s\",\"p_known\":%.6g,\"competence\":%.6g,"
+                  "\"action\":\"%s\",\"source\":\"%s\",\"prompt\":%lld,\"method\":\"%s\"}",
+                  a.id.c_str(), a.known.p_known, a.decision.competence,
+                  ActionName(a.decision.action), a.decision.source.c_str(),
+                  a.prompt ? static_cast<long long>(a.prompt->id) : -1LL,
+                  snap->method.name.c_str());
+    entry.details_json = details;
+    auto appended = store_.AppendAudit(entry);
+    if (!appended.ok()) return appended.status().WithContext("recording the assessment failed");
+  }
+  return a;
+}
+
+StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool competent,
+                                                  const std::string& comment,
+                                                  const ontology::Actor& actor) {
+  std::lock_guard<std::mutex> write_lock(write_mu_);
+  AnswerOutcome out;
+  KENNING_ASSIGN_OR_RETURN(out.prompt, store_.AnswerPrompt(prompt_id, {competent, comment}, actor));
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  const VisualSpace& visual = *snap->visual;
+  const ontology::FeedbackPrompt& p = out.prompt;
+  const std::string skill = p.skill.empty() ? ontology::kDefaultSkill : p.skill;
+  std::vector<Experience> learned;
+  Vector g;
+  const bool usable = static_cast<int>(p.embedding.size()) == visual.dim() && p.experience_id;
+  if (usable) {
+    learned.push_back(
+        {*p.experience_id, competent, ExperienceSource::kHuman, ToVector(p.embedding)});
+    g = visual.Features(learned.back().raw);
+  }
+
+  // Propagation along the session: observations since the previous endpoint.
+  const std::string session_key = Key(skill, Key(p.robot, p.session));
+  std::optional<Endpoint> previous;
+  {
+    std::lock_guard<std::mutex> lock(session_mu_);
+    previous = sessions_[session_key].last;
+    auto& open = open_[Key(skill, p.robot)];
+    std::erase_if(open, [&](const OpenPrompt& o) { return o.id == prompt_id; });
+  }
+  KENNING_ASSIGN_OR_RETURN(auto observations,
+                           store_.TakeObservations(p.robot, p.session, skill, actor));
+  if (usable && !observations.empty()) {
+    std::vector<Vector> features;
+    std::vector<const ontology::Observation*> kept;
+    for (const auto& o : observations) {
+      if (static_cast<int>(o.embedding.size()) != visual.dim()) continue;
+      features.push_back(visual.Features(ToVector(o.embedding)));
+      kept.push_back(&o);
+    }
+    auto labels = Propagate(features, previous, Endpoint{g, competent},
+                            snap->calibration.kernel_width, snap->method.known_threshold);
+    std::vector<ontology::ExperienceDraft> drafts;
+    for (size_t i = 0; i < kept.size(); ++i) {
+      if (!labels[i].has_value()) continue;
+      ontology::ExperienceDraft d;
+      d.skill = skill;
+      d.embedding = kept[i]->embedding;
+      d.embedder = options_.embedder;
+      d.competent = *labels[i];
+      d.source = ontology::ExperienceSource::kPropagated;
+      d.prompt_id = prompt_id;
+      d.batch = "prompt-" + std::to_string(prompt_id);
+      d.robot = p.robot;
+      d.session = p.session;
+      drafts.push_back(std::move(d));
+    }
+    if (!drafts.empty()) {
+      KENNING_ASSIGN_OR_RETURN(std::vector<int64_t> ids, store_.AddExperiences(drafts, actor));
+      for (size_t i = 0; i < ids.size(); ++i) {
+        learned.push_back({ids[i], drafts[i].competent, ExperienceSource::kPropagated,
+                           ToVector(drafts[i].embedding)});
+      }
+      out.propagated = static_cast<int64_t>(ids.size());
+    }
+  }
+  if (!learned.empty()) {
+    KENNING_ASSIGN_OR_RETURN(Memory memory, snap->Skill(skill).memory->With(visual, learned));
+    auto next = std::make_shared<ModelSnapshot>(*snap);
+    next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
+    if (!next->skills[skill].expert) next->skills[skill].expert = snap->Skill(skill).expert;
+    Publish(std::move(next));
+    std::lock_guard<std::mutex> lock(session_mu_);
+    sessions_[session_key].last = Endpoint{g, competent};
+  }
+  return out;
+}
+
+Status CompetenceService::ReloadKnowledge() {
+  std::lock_guard<std::mutex> write_lock(write_mu_);
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
+  KENNING_ASSIGN_OR_RETURN(auto statements, store_.ListStatements({}));
+  auto next = std::make_shared<ModelSnapshot>(*snap);
+  KENNING_ASSIGN_OR_RETURN(next->skills,
+                           BuildExperts(graph, statements, *snap->visual, next->skills,
+                                        &next->versions.knowledge, &next->skipped_statements));
+  Publish(std::move(next));
+  return Status::Ok();
+}
+
+StatusOr<std::vector<ExpertEvidence>> CompetenceService::Preview(const std::string& concept_text,
+                                                                 bool competent,
+                                                                 const std::string& text,
+                                                                 const std::string& skill) const {
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
+  ontology::CompetenceStatement draft;
+  draft.polarity = competent ? ontology::Polarity::kCompetent : ontology::Polarity::kNotCompetent;
+  draft.concept_text = concept_text;
+  draft.source_text = text;
+  draft.skill = skill;
+  KENNING_ASSIGN_OR_RETURN(ExpertStatement st, Compile(graph, draft, *snap->visual));
+  const bool cosine = options_.method.semantic == SemanticRelatedness::kCosine;
+  KENNING_ASSIGN_OR_RETURN(ExpertModel base,
+                           ExpertModel::Build(cosine ? env_words_unit_ : env_words_raw_,
+                                              snap->visual->names(), {}, options_.method));
+  return base.Preview(st);
+}
+
+}  // namespace kenning

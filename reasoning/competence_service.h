@@ -1,0 +1,145 @@
+#ifndef KENNING_REASONING_COMPETENCE_SERVICE_H_
+#define KENNING_REASONING_COMPETENCE_SERVICE_H_
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/status_or.h"
+#include "ontology/store.h"
+#include "reasoning/decision.h"
+#include "reasoning/model_snapshot.h"
+#include "reasoning/propagation.h"
+#include "reasoning/semantic_space.h"
+
+namespace kenning {
+
+struct ServiceOptions {
+  MethodConfig method = DefaultMethod();
+  std::vector<EnvironmentImages> references;  //!< raw embeddings per environment
+  std::string references_name;                //!< e.g. "scene15/train"
+  std::string embedder;                       //!< embedder name and version
+  const SemanticSpace* semantic = nullptr;    //!< required; must outlive the service
+  bool audit_assessments = true;              //!< append an audit row for every assessment
+};
+
+//! One camera frame as a robot reports it.
+struct Frame {
+  std::string robot;
+  std::string skill;                //!< empty: the default skill
+  std::string session;              //!< one drive; empty: the robot's default session
+  Vector embedding;                 //!< the embedder's raw vector
+  std::string thumbnail_jpeg;       //!< kept with a prompt, for the human
+  std::string context_json = "{}";  //!< what the robot adds, a JSON object
+};
+
+//! The human prompt a frame raised or joined.
+struct PromptRef {
+  int64_t id = 0;
+  bool created = false;  //!< false: the frame joined an open prompt nearby
+};
+
+struct Assessment {
+  std::string id;
+  std::string robot, skill, session;
+  CaZeroResult known;
+  double known_threshold = 0;
+  ExpertResult expert;
+  Decision decision;
+  std::optional<PromptRef> prompt;
+  Versions versions;
+};
+
+struct AnswerOutcome {
+  ontology::FeedbackPrompt prompt;
+  int64_t propagated = 0;  //!< observations labelled from this answer
+};
+
+//! kenning's assessment engine: CA-zero and CA-expert over an immutable
+//! snapshot, feedback prompts, learning from answers, and propagation along a
+//! robot's session. Durable state lives in the Store; the snapshot is derived
+//! from it at Create and after each change.
+//!
+//! Thread-safety: Assess may run on any number of threads at once and never
+//! waits for writers (it reads the snapshot published last). Answer and
+//! ReloadKnowledge serialise among themselves and publish a new snapshot.
+class CompetenceService {
+ public:
+  //! Calibrates the reference space, embeds the environment names, loads the
+  //! memory, statements and open prompts from `store` (which must outlive the
+  //! service). InvalidArgument / NotFound name what to fix.
+  static StatusOr<std::unique_ptr<CompetenceService>> Create(ontology::Store& store,
+                                                             ServiceOptions options);
+
+  //! Assesses one frame. Raises a prompt when nobody knows the place, unless
+  //! an open prompt of the same robot and skill is near (then the frame joins
+  //! it as an observation). InvalidArgument for a wrong dimension or NaN/Inf.
+  StatusOr<Assessment> Assess(const Frame& frame, const ontology::Actor& actor);
+
+  //! Records a human's answer: the prompt's frame joins the memory with the
+  //! label, and the session's observations since the previous endpoint are
+  //! labelled by the nearer endpoint. NotFound / Conflict (already answered).
+  StatusOr<AnswerOutcome> Answer(int64_t prompt_id, bool competent, const std::string& comment,
+                                 const ontology::Actor& actor);
+
+  //! Rebuilds every skill's statements from the store (after an edit).
+  Status ReloadKnowledge();
+
+  //! What a statement not yet saved would do: every reference environment
+  //! ranked by visual (= 1) × semantic relatedness, with graph paths.
+  StatusOr<std::vector<ExpertEvidence>> Preview(const std::string& concept_text, bool competent,
+                                                const std::string& text,
+                                                const std::string& skill) const;
+
+  //! The snapshot assessments read now.
+  std::shared_ptr<const ModelSnapshot> snapshot() const { return snapshot_.load(); }
+
+ private:
+  struct OpenPrompt {
+    int64_t id;
+    std::string session;
+    Vector g;
+    std::vector<double> n;
+  };
+  struct SessionState {
+    std::optional<Endpoint> last;  //!< the previous answer or confidently known frame
+  };
+
+  CompetenceService(ontology::Store& store, ServiceOptions options);
+  Status Load();
+  StatusOr<std::map<std::string, SkillModel>> BuildExperts(
+      const ontology::KnowledgeGraph& graph,
+      const std::vector<ontology::CompetenceStatement>& statements, const VisualSpace& visual,
+      std::map<std::string, SkillModel> skills, std::string* digest,
+      std::vector<std::string>* skipped) const;
+  StatusOr<ExpertStatement> Compile(const ontology::KnowledgeGraph& graph,
+                                    const ontology::CompetenceStatement& s,
+                                    const VisualSpace& visual) const;
+  std::optional<PromptRef> AttachOrRaise(const Frame& frame, const std::string& skill,
+                                         const Vector& g, const std::vector<double>& n,
+                                         double p_known, const ontology::Actor& actor,
+                                         Status* status);
+  bool Near(const ModelSnapshot& snap, const Vector& g, const std::vector<double>& n,
+            const OpenPrompt& p) const;
+  void Publish(std::shared_ptr<const ModelSnapshot> next) { snapshot_.store(std::move(next)); }
+
+  ontology::Store& store_;
+  ServiceOptions options_;
+  Matrix env_words_raw_, env_words_unit_;
+  std::atomic<std::shared_ptr<const ModelSnapshot>> snapshot_;
+  std::mutex write_mu_;                                  // Answer, ReloadKnowledge
+  std::mutex session_mu_;                                // sessions_, open_
+  std::map<std::string, SessionState> sessions_;         // skill \x1f robot \x1f session
+  std::map<std::string, std::vector<OpenPrompt>> open_;  // skill \x1f robot
+  std::atomic<uint64_t> assessments_{0};
+  std::string id_prefix_;  // distinguishes assessment ids across restarts
+};
+
+}  // namespace kenning
+
+#endif  // KENNING_REASONING_COMPETENCE_SERVICE_H_

@@ -1,0 +1,46 @@
+#ifndef KENNING_REASONING_SEMANTIC_SPACE_H_
+#define KENNING_REASONING_SEMANTIC_SPACE_H_
+
+#include <string>
+#include <string_view>
+
+#include "base/status_or.h"
+#include "embeddings/phrase_embedder.h"
+#include "embeddings/types.h"
+#include "embeddings/word_vectors.h"
+#include "reasoning/method.h"
+
+namespace kenning {
+
+//! A phrase in the word space, in both forms the methods use.
+struct PhraseVectors {
+  Vector raw;         //!< mean of the words' raw vectors (the paper's Euclidean space)
+  Vector unit;        //!< unit mean of unit word vectors (cosine)
+  std::string words;  //!< how the phrase was formed, for explanations
+};
+
+//! Embeds concept and environment names with a PhraseEmbedder. Holds
+//! references: the WordVectors must outlive it. Thread-safe (const).
+class SemanticSpace {
+ public:
+  SemanticSpace(const WordVectors& vectors, PhraseOptions options = {});
+
+  //! NotFound / InvalidArgument from PhraseEmbedder (no known word, only fillers).
+  StatusOr<PhraseVectors> Embed(std::string_view phrase) const;
+
+  //! The form `method` compares (raw for the Euclidean kernel, unit for cosine).
+  static const Vector& For(const PhraseVectors& p, const MethodConfig& method) {
+    return method.semantic == SemanticRelatedness::kCosine ? p.unit : p.raw;
+  }
+
+  std::string version() const;  //!< the vector file's source and checksum
+  size_t dim() const { return vectors_.dim(); }
+
+ private:
+  const WordVectors& vectors_;
+  PhraseEmbedder phrases_;
+};
+
+}  // namespace kenning
+
+#endif  // KENNING_REASONING_SEMANTIC_SPACE_H_

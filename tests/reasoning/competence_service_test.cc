@@ -1,0 +1,172 @@
+#include "reasoning/competence_service.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "ontology/sqlite_store.h"
+
+namespace kenning {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A visual space of three environments on a plane (office near the origin,
+// kitchen at (0, 6), forest at (6, 0)) and a word space where forest lies on
+// "nature"'s axis. The frames below are read off that picture.
+class CompetenceServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("kenning-service-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream words(dir_ / "words.txt");
+    words << "office 0 1 0\nkitchen 0 0.8 0.6\nforest 1 0 0\nnature 0.9 0 0.1\n"
+             "woods 0.95 0.05 0\n";
+    words.close();
+    auto vectors = WordVectors::Load(dir_ / "words.txt", VectorFormat::kGlove);
+    ASSERT_TRUE(vectors.ok()) << vectors.status().ToString();
+    vectors_ = std::make_unique<WordVectors>(*std::move(vectors));
+    semantic_ = std::make_unique<SemanticSpace>(*vectors_);
+    OpenService();
+  }
+  void TearDown() override {
+    service_.reset();
+    store_.reset();
+    fs::remove_all(dir_);
+  }
+  void OpenService() {
+    service_.reset();
+    store_.reset();
+    auto store = ontology::SqliteStore::OpenDataDir(dir_ / "data");
+    ASSERT_TRUE(store.ok()) << store.status().ToString();
+    store_ = *std::move(store);
+    ServiceOptions options;
+    options.method = DefaultMethod();
+    options.method.features = VisualFeatures::kRaw;  // points on a plane, not directions
+    options.references = {
+        {"office", Cluster(0, 0)}, {"kitchen", Cluster(0, 6)}, {"forest", Cluster(6, 0)}};
+    options.references_name = "toy";
+    options.embedder = "toy-2d";
+    options.semantic = semantic_.get();
+    auto service = CompetenceService::Create(*store_, std::move(options));
+    ASSERT_TRUE(service.ok()) << service.status().ToString();
+    service_ = *std::move(service);
+  }
+  static Matrix Cluster(float x, float y) {
+    return (Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
+  }
+  Assessment At(float x, float y, const std::string& session = "drive-1",
+                const std::string& skill = "") {
+    Frame f;
+    f.robot = "r1";
+    f.session = session;
+    f.skill = skill;
+    f.embedding = (Vector(2) << x, y).finished();
+    auto a = service_->Assess(f, actor_);
+    EXPECT_TRUE(a.ok()) << a.status().ToString();
+    return a.ok() ? *a : Assessment{};
+  }
+
+  fs::path dir_;
+  std::unique_ptr<WordVectors> vectors_;
+  std::unique_ptr<SemanticSpace> semantic_;
+  std::unique_ptr<ontology::SqliteStore> store_;
+  std::unique_ptr<CompetenceService> service_;
+  ontology::Actor actor_{"r1", "robot"};
+  ontology::Actor expert_{"alice", "expert"};
+};
+
+TEST_F(CompetenceServiceTest, UnknownPlaceAsksOnceAndLearnsFromTheAnswer) {
+  Assessment first = At(0.2, 0.2);
+  EXPECT_EQ(first.decision.action, Action::kAskHuman);
+  EXPECT_DOUBLE_EQ(first.known.p_known, 0.0);  // empty memory
+  ASSERT_TRUE(first.prompt.has_value());
+  EXPECT_TRUE(first.prompt->created);
+  EXPECT_EQ(first.versions.method, "default");
+
+  // A second frame of the same office joins the open prompt instead of a new one.
+  Assessment second = At(0.3, 0.25);
+  ASSERT_TRUE(second.prompt.has_value());
+  EXPECT_EQ(second.prompt->id, first.prompt->id);
+  EXPECT_FALSE(second.prompt->created);
+
+  auto answered = service_->Answer(first.prompt->id, true, "fine here", expert_);
+  ASSERT_TRUE(answered.ok()) << answered.status().ToString();
+  EXPECT_EQ(answered->propagated, 1);  // the joined frame, labelled by the answer
+
+  Assessment after = At(0.25, 0.3);
+  EXPECT_EQ(after.decision.action, Action::kContinue);
+  EXPECT_EQ(after.known.verdict, Verdict::kCompetent);
+  EXPECT_FALSE(after.prompt.has_value());
+
+  // Answering again is a conflict.
+  EXPECT_EQ(service_->Answer(first.prompt->id, false, "", expert_).status().code(),
+            StatusCode::kConflict);
+}
+
+TEST_F(CompetenceServiceTest, IncompetentAnswerLeadsToRequestAssistanceAndSurvivesRestart) {
+  Assessment forest = At(6.2, 0.2);
+  ASSERT_TRUE(forest.prompt.has_value());
+  ASSERT_TRUE(service_->Answer(forest.prompt->id, false, "", expert_).ok());
+  EXPECT_EQ(At(6.3, 0.1).decision.action, Action::kRequestAssistance);
+
+  OpenService();  // a restart rebuilds the memory from the store
+  Assessment again = At(6.1, 0.3);
+  EXPECT_EQ(again.decision.action, Action::kRequestAssistance);
+  EXPECT_EQ(again.known.verdict, Verdict::kIncompetent);
+  // The office is still unknown.
+  EXPECT_EQ(At(0.2, 0.2).decision.action, Action::kAskHuman);
+}
+
+TEST_F(CompetenceServiceTest, ExpertStatementExplainsWithForestAndNature) {
+  ontology::StatementDraft draft;
+  draft.polarity = ontology::Polarity::kNotCompetent;
+  draft.concept_text = "nature";
+  draft.source_text = "not competent in nature";
+  ASSERT_TRUE(store_->CreateStatement(draft, expert_).ok());
+  ASSERT_TRUE(service_->ReloadKnowledge().ok());
+
+  Assessment forest = At(6.2, 0.3);
+  EXPECT_EQ(forest.decision.action, Action::kRequestAssistance);
+  EXPECT_EQ(forest.decision.source, "expert");
+  EXPECT_EQ(forest.expert.explanation.environment, "forest");
+  EXPECT_EQ(forest.expert.explanation.statement, "not competent in nature");
+  // cos(nature, forest) = 0.9 / sqrt(0.82).
+  EXPECT_NEAR(forest.expert.explanation.semantic, 0.9 / std::sqrt(0.82), 1e-5);
+  EXPECT_GT(forest.expert.explanation.visual, 0.99);
+
+  // The office has nothing to do with nature: nobody knows, ask.
+  EXPECT_EQ(At(0.2, 0.2).decision.action, Action::kAskHuman);
+
+  auto preview = service_->Preview("woods", false, "not competent in woods", "");
+  ASSERT_TRUE(preview.ok()) << preview.status().ToString();
+  EXPECT_EQ(preview->front().environment, "forest");
+}
+
+TEST_F(CompetenceServiceTest, RejectsBadFrames) {
+  Frame f;
+  f.robot = "r1";
+  f.embedding = Vector::Zero(3);
+  EXPECT_EQ(service_->Assess(f, actor_).status().code(), StatusCode::kInvalidArgument);
+  f.embedding = (Vector(2) << std::nanf(""), 0).finished();
+  EXPECT_EQ(service_->Assess(f, actor_).status().code(), StatusCode::kInvalidArgument);
+  f.embedding = Vector::Zero(2);
+  f.robot = "";
+  EXPECT_EQ(service_->Assess(f, actor_).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(service_->Answer(12345, true, "", expert_).status().code(), StatusCode::kNotFound);
+}
+
+TEST_F(CompetenceServiceTest, SkillsKeepSeparateMemories) {
+  Assessment a = At(0.2, 0.2, "d", "person detection");
+  ASSERT_TRUE(a.prompt.has_value());
+  ASSERT_TRUE(service_->Answer(a.prompt->id, true, "", expert_).ok());
+  EXPECT_EQ(At(0.2, 0.25, "d", "person detection").decision.action, Action::kContinue);
+  EXPECT_EQ(At(0.2, 0.25, "d", "").decision.action, Action::kAskHuman);
+}
+
+}  // namespace
+}  // namespace kenning
