@@ -13,7 +13,7 @@
 namespace kenning {
 namespace {
 
-constexpr int kQueryBlock = 256;  // query rows per matrix product
+constexpr int kQueryBlock = 1024;  // query rows per matrix product
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // C (m × n) = A (m × d) · B (n × d)ᵀ, all row-major and contiguous.
@@ -74,30 +74,28 @@ class TopM {
   std::vector<int> index_;
 };
 
-// Re-scores candidates exactly and writes the k best into the output row.
+// Re-scores candidates as sum((q − b)²), computed from the differences (no
+// cancellation), and writes the k best into the output row.
 void Refine(const Matrix& base, const float* query, const std::vector<int>& candidates, int k,
             int* out_index, float* out_distance) {
-  std::vector<std::pair<double, int>> exact;
-  const int d = static_cast<int>(base.cols());
+  std::vector<std::pair<float, int>> exact;
+  const Eigen::Index d = base.cols();
+  Eigen::Map<const Eigen::RowVectorXf> q(query, d);
   for (int c : candidates) {
-    if (c < 0) continue;
-    const float* b = base.row(c).data();
-    double sum = 0;
-    for (int j = 0; j < d; ++j) {
-      double diff = static_cast<double>(query[j]) - b[j];
-      sum += diff * diff;
-    }
-    exact.emplace_back(sum, c);
+    if (c >= 0) exact.emplace_back((q - base.row(c)).squaredNorm(), c);
   }
   std::sort(exact.begin(), exact.end());
   for (int i = 0; i < k; ++i) {
     bool have = i < static_cast<int>(exact.size());
     out_index[i] = have ? exact[i].second : -1;
-    out_distance[i] = have ? static_cast<float>(exact[i].first) : kInf;
+    out_distance[i] = have ? exact[i].first : kInf;
   }
 }
 
-int CandidateCount(int k, int n) { return std::min(n, 2 * k + 8); }
+// Candidates re-scored per query: the GEMM ranking can only swap neighbours
+// whose distances differ by less than its rounding error (~1e-6 relative), so
+// a few spares beyond k suffice.
+int CandidateCount(int k, int n) { return std::min(n, k + 4); }
 
 Status CheckFinite(const Matrix& m, const char* what) {
   if (m.allFinite()) return Status::Ok();

@@ -37,10 +37,11 @@ struct KnnOptions {
 //! Exact k-nearest-neighbour search under squared Euclidean distance.
 //!
 //! Distances come from ||q||² + ||b||² − 2 q·b with blocked matrix products
-//! (OpenBLAS sgemm when linked, else Eigen's GEMM); the 2k + 8 best
-//! candidates per query are then re-scored as sum((q − b)²) in double, so the
-//! returned distances are exact to float rounding and ties cannot reorder
-//! neighbours through cancellation error. Ties keep the lower index.
+//! (OpenBLAS sgemm when linked, else Eigen's GEMM) over blocks of 1024
+//! queries; the k + 4 best candidates per query are then re-scored as
+//! sum((q − b)²) from the differences, so the returned distances carry no
+//! cancellation error and near-ties are ordered by the accurate value. Equal
+//! distances keep the lower index.
 //! Immutable after Create; all methods are const and thread-safe.
 class ExactKnnIndex {
  public:

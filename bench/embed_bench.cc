@@ -1,0 +1,111 @@
+// Embedding throughput per visual embedder on scene15 images (images/s with
+// 1 and 2 threads sharing one embedder), plus JPEG decoding. Images are read
+// from <shared>/datasets/scene15/train and decoded once before timing the
+// embedders. Skips (prints a note) without the shared data.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "base/paths.h"
+#include "embeddings/embedder_factory.h"
+#include "embeddings/image_decoder.h"
+
+namespace kenning {
+namespace {
+
+constexpr int kImages = 60;  // 4 per class
+
+struct Corpus {
+  std::vector<std::vector<uint8_t>> bytes;
+  std::vector<cv::Mat> images;
+};
+
+const Corpus& Images() {
+  static const Corpus corpus = [] {
+    Corpus c;
+    auto train = FindSharedData("datasets/scene15/train");
+    if (!train) return c;
+    std::vector<std::filesystem::path> dirs;
+    for (const auto& d : std::filesystem::directory_iterator(*train)) dirs.push_back(d.path());
+    std::sort(dirs.begin(), dirs.end());
+    for (const auto& d : dirs) {
+      std::vector<std::filesystem::path> files;
+      for (const auto& f : std::filesystem::directory_iterator(d)) files.push_back(f.path());
+      std::sort(files.begin(), files.end());
+      for (size_t i = 0; i < files.size() && i < kImages / 15; ++i) {
+        std::ifstream in(files[i], std::ios::binary);
+        c.bytes.emplace_back((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+        c.images.push_back(*DecodeImage(c.bytes.back()));
+      }
+    }
+    return c;
+  }();
+  return corpus;
+}
+
+const VisualEmbedder& Embedder(const char* name) {
+  static std::map<std::string, std::unique_ptr<VisualEmbedder>> cache;
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& e = cache[name];
+  if (!e) e = std::move(MakeEmbedder(name)).value();
+  return *e;
+}
+
+// Each benchmark thread embeds images in turn from the shared corpus with the
+// one shared embedder (OnnxEmbedder gives each concurrent caller its own net).
+void Embed(benchmark::State& state, const char* name) {
+  const Corpus& corpus = Images();
+  if (corpus.images.empty() ||
+      (std::string(name) == "mobilenetv2" && !FindSharedData("models/mobilenetv2-12-int8.onnx"))) {
+    state.SkipWithError("needs scene15 and the model under the shared data path");
+    return;
+  }
+  const VisualEmbedder& embedder = Embedder(name);
+  size_t i = static_cast<size_t>(state.thread_index());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(embedder.Embed(corpus.images[i % corpus.images.size()]));
+    i += static_cast<size_t>(state.threads());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(Embed, mobilenetv2, "mobilenetv2")
+    ->Threads(1)
+    ->Threads(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3);
+BENCHMARK_CAPTURE(Embed, gist, "gist")
+    ->Threads(1)
+    ->Threads(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3);
+
+void Decode(benchmark::State& state) {
+  const Corpus& corpus = Images();
+  if (corpus.bytes.empty()) {
+    state.SkipWithError("needs scene15 under the shared data path");
+    return;
+  }
+  size_t i = 0;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(DecodeImage(corpus.bytes[i++ % corpus.bytes.size()]));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(Decode)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace kenning
+
+BENCHMARK_MAIN();
