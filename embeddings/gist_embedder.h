@@ -40,7 +40,9 @@ class GistEmbedder final : public VisualEmbedder {
   static constexpr int kGistDim = kScales * kOrientations * kGrid * kGrid;  // 512
   static constexpr int kColourDim = kGrid * kGrid * 3;                      // 48
   //! Scales the colour block so that it informs without dominating the 512
-  //! texture values (whose typical per-image L2 norm is about 3–6).
+  //! texture values: on scene15 both blocks have per-image L2 norms of about
+  //! 1–1.5. Chosen by leave-one-out 1-NN on scene15 train (weights 0, 0.125,
+  //! 0.25, 0.5, 1: 54.6%, 54.8%, 56.0%, 56.0%, 52.0%), never on test images.
   static constexpr float kColourWeight = 0.5f;
 
   GistEmbedder();
