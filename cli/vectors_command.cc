@@ -20,6 +20,7 @@ struct VectorsOptions {
   std::string output;
   std::string format = "auto";
   bool no_progress = false;
+  bool sync = false;
   std::string file;
   bool verify = false;
   std::string query;
@@ -35,11 +36,12 @@ void RunImport(const VectorsOptions& o) {
   auto start = std::chrono::steady_clock::now();
   Progress progress("importing " + std::filesystem::path(o.source).filename().string(), total);
   if (o.no_progress) progress.set_plain(true);
-  StatusOr<VectorImportResult> result = ImportVectorFile(o.source, o.output, *format, &progress);
+  StatusOr<VectorImportResult> result =
+      ImportVectorFile(o.source, o.output, *format, &progress, o.sync);
   if (!result.ok()) Fail(result.status());
   progress.Finish();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("wrote %s: %llu words x %u dimensions from %s (%s) in %.1f s\n", o.output.c_str(),
+  std::printf("wrote %s: %llu words x %u dimensions from %s (%s) in %.2f s\n", o.output.c_str(),
               static_cast<unsigned long long>(result->count), result->dim, o.source.c_str(),
               std::string(VectorFormatName(result->format)).c_str(), seconds);
 }
@@ -100,6 +102,9 @@ CommandRegistration reg(40, [](CLI::App& root) {
                    "auto|word2vec-bin|word2vec-text|glove|fasttext|wink-json")
       ->capture_default_str();
   import->add_flag("--no-progress", options->no_progress, "plain progress lines, no bar");
+  import->add_flag("--sync", options->sync,
+                   "write the file through to disk before renaming it into place (survives a "
+                   "power loss; runs at the disk's speed)");
   import->callback([options] { RunImport(*options);
 });
 

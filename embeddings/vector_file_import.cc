@@ -21,7 +21,8 @@ StatusOr<VectorSourceInfo> WriteVectorSource(const std::filesystem::path& source
 
 StatusOr<VectorImportResult> ImportVectorFile(const std::filesystem::path& source,
                                               const std::filesystem::path& output,
-                                              VectorFormat format, Progress* progress) {
+                                              VectorFormat format, Progress* progress,
+                                              bool sync_to_disk) {
   if (format == VectorFormat::kAuto) {
     KENNING_ASSIGN_OR_RETURN(format, DetectVectorFormat(source));
   }
@@ -30,7 +31,7 @@ StatusOr<VectorImportResult> ImportVectorFile(const std::filesystem::path& sourc
     return InvalidArgumentError("the output '" + output.string() + "' is the source file");
   }
   KENNING_ASSIGN_OR_RETURN(std::unique_ptr<VectorFileWriter> writer,
-                           VectorFileWriter::CreateFile(output));
+                           VectorFileWriter::CreateFile(output, sync_to_disk));
   KENNING_ASSIGN_OR_RETURN(VectorSourceInfo info,
                            WriteVectorSource(source, format, *writer, progress));
   VectorImportResult result;

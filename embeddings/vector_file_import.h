@@ -31,9 +31,11 @@ StatusOr<VectorSourceInfo> WriteVectorSource(const std::filesystem::path& source
 //! the .kvec file `output` in one streaming pass. `output` appears atomically
 //! (temporary file + rename) and only when the whole source was valid; an
 //! existing `output` is replaced. `progress` (may be null) sees source bytes.
+//! `sync_to_disk`: see VectorFileWriter::CreateFile.
 StatusOr<VectorImportResult> ImportVectorFile(const std::filesystem::path& source,
                                               const std::filesystem::path& output,
-                                              VectorFormat format, Progress* progress);
+                                              VectorFormat format, Progress* progress,
+                                              bool sync_to_disk = false);
 
 }  // namespace kenning
 

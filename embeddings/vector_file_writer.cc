@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
@@ -26,12 +27,15 @@ class VectorFileWriter::Sink {
 namespace {
 
 constexpr size_t kStagingBytes = 4 << 20;
+// The file sink starts write-back every this many bytes, so the final fsync
+// waits only for the tail instead of the whole file.
+constexpr uint64_t kWritebackBytes = 64 << 20;
 
 // Writes to a temporary file beside the target and renames it on Commit.
 class FileSink : public VectorFileWriter::Sink {
  public:
-  FileSink(std::filesystem::path target, std::string temp, int fd)
-      : target_(std::move(target)), temp_(std::move(temp)), fd_(fd) {}
+  FileSink(std::filesystem::path target, std::string temp, int fd, bool sync)
+      : target_(std::move(target)), temp_(std::move(temp)), fd_(fd), sync_(sync) {}
   ~FileSink() override {
     if (fd_ >= 0) ::close(fd_);
     if (!committed_) ::unlink(temp_.c_str());
@@ -39,6 +43,7 @@ class FileSink : public VectorFileWriter::Sink {
 
   Status Write(uint64_t offset, const void* data, size_t size) override {
     const char* p = static_cast<const char*>(data);
+    const uint64_t written = size;
     while (size > 0) {
       ssize_t n = ::pwrite(fd_, p, size, static_cast<off_t>(offset));
       if (n < 0 && errno == EINTR) continue;
@@ -47,11 +52,17 @@ class FileSink : public VectorFileWriter::Sink {
       offset += static_cast<uint64_t>(n);
       size -= static_cast<size_t>(n);
     }
+    unflushed_ += written;
+    if (sync_ && unflushed_ >= kWritebackBytes) {
+      ::sync_file_range(fd_, 0, 0, SYNC_FILE_RANGE_WRITE);  // start, do not wait
+      unflushed_ = 0;
+    }
     return Status::Ok();
   }
 
   Status Commit() override {
-    if (::fchmod(fd_, 0644) != 0 || ::fsync(fd_) != 0) return Error("cannot sync");
+    if (::fchmod(fd_, 0644) != 0) return Error("cannot set the mode of");
+    if (sync_ && ::fsync(fd_) != 0) return Error("cannot sync");
     if (::close(fd_) != 0) {
       fd_ = -1;
       return Error("cannot close");
@@ -59,6 +70,7 @@ class FileSink : public VectorFileWriter::Sink {
     fd_ = -1;
     if (::rename(temp_.c_str(), target_.c_str()) != 0) return Error("cannot rename into place");
     committed_ = true;
+    if (!sync_) return Status::Ok();
     std::filesystem::path dir = target_.parent_path();
     int dir_fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dir_fd >= 0) {
@@ -77,6 +89,8 @@ class FileSink : public VectorFileWriter::Sink {
   std::filesystem::path target_;
   std::string temp_;
   int fd_;
+  bool sync_;
+  uint64_t unflushed_ = 0;
   bool committed_ = false;
 };
 
@@ -106,15 +120,15 @@ std::string NowUtc() {
 }  // namespace
 
 StatusOr<std::unique_ptr<VectorFileWriter>> VectorFileWriter::CreateFile(
-    const std::filesystem::path& path) {
+    const std::filesystem::path& path, bool sync_to_disk) {
   std::string temp = path.string() + ".tmp.XXXXXX";
   int fd = ::mkstemp(temp.data());
   if (fd < 0) {
     return NotFoundError("cannot create a file beside '" + path.string() +
                          "': " + std::strerror(errno) + "; check that the folder exists");
   }
-  return std::unique_ptr<VectorFileWriter>(
-      new VectorFileWriter(std::make_unique<FileSink>(path, temp, fd), path.string()));
+  return std::unique_ptr<VectorFileWriter>(new VectorFileWriter(
+      std::make_unique<FileSink>(path, temp, fd, sync_to_disk), path.string()));
 }
 
 std::unique_ptr<VectorFileWriter> VectorFileWriter::CreateInMemory(std::string name) {
@@ -127,7 +141,7 @@ VectorFileWriter::VectorFileWriter(std::unique_ptr<Sink> sink, std::string name)
   slots_.assign(1024, kvec::HashSlot{kvec::kEmptySlot, 0});
 }
 
-VectorFileWriter::~VectorFileWriter() = default;
+VectorFileWriter::~VectorFileWriter() { (void)WaitForWrite(); }
 
 Status VectorFileWriter::SetDimension(uint32_t dim) {
   if (dim_ != 0 && dim != dim_) {
@@ -213,17 +227,16 @@ Status VectorFileWriter::SetRow(uint64_t index, const float* values) {
   if (has_row_[index]) {
     return InvalidArgumentError("duplicate vector for word '" + std::string(word(index)) + "'");
   }
-  double sum = 0;
-  for (uint32_t j = 0; j < dim_; ++j) {
-    if (!std::isfinite(values[j])) {
-      return InvalidArgumentError("word '" + std::string(word(index)) + "' has " +
-                                  (std::isnan(values[j]) ? "NaN" : "an infinite value") +
-                                  " at position " + std::to_string(j) + " of " +
-                                  std::to_string(dim_));
-    }
-    sum += double{values[j]} * values[j];
+  const Eigen::Map<const Eigen::VectorXf> row(values, dim_);
+  if (!row.allFinite()) {
+    uint32_t j = 0;
+    while (std::isfinite(values[j])) ++j;
+    return InvalidArgumentError("word '" + std::string(word(index)) + "' has " +
+                                (std::isnan(values[j]) ? "NaN" : "an infinite value") +
+                                " at position " + std::to_string(j) + " of " +
+                                std::to_string(dim_));
   }
-  norms_[index] = static_cast<float>(std::sqrt(sum));
+  norms_[index] = static_cast<float>(std::sqrt(row.cast<double>().squaredNorm()));
   has_row_[index] = true;
   ++rows_set_;
 
@@ -249,11 +262,20 @@ Status VectorFileWriter::Append(std::string_view word, const float* values) {
   return SetRow(index, values);
 }
 
+Status VectorFileWriter::WaitForWrite() {
+  if (!pending_write_.valid()) return Status::Ok();
+  return pending_write_.get();
+}
+
 Status VectorFileWriter::FlushRows() {
   if (staged_.empty()) return Status::Ok();
-  uint64_t offset = kvec::kHeaderSize + staged_first_ * dim_ * sizeof(float);
-  KENNING_RETURN_IF_ERROR(sink_->Write(offset, staged_.data(), staged_.size() * sizeof(float)));
+  KENNING_RETURN_IF_ERROR(WaitForWrite());
+  writing_.swap(staged_);
   staged_.clear();
+  uint64_t offset = kvec::kHeaderSize + staged_first_ * dim_ * sizeof(float);
+  pending_write_ = std::async(std::launch::async, [this, offset] {
+    return sink_->Write(offset, writing_.data(), writing_.size() * sizeof(float));
+  });
   return Status::Ok();
 }
 
@@ -267,6 +289,7 @@ Status VectorFileWriter::Finish(VectorFileMetadata metadata) {
                                 std::string(word(*missing)) + "')");
   }
   KENNING_RETURN_IF_ERROR(FlushRows());
+  KENNING_RETURN_IF_ERROR(WaitForWrite());
   if (metadata.created.empty()) metadata.created = NowUtc();
   KENNING_RETURN_IF_ERROR(WriteSections(metadata));
   KENNING_RETURN_IF_ERROR(sink_->Commit());

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,8 +34,13 @@ struct VectorFileMetadata {
 //! so readers never see a partial file. Not thread-safe.
 class VectorFileWriter {
  public:
-  //! Writes to `path` (atomically, on Finish()).
-  static StatusOr<std::unique_ptr<VectorFileWriter>> CreateFile(const std::filesystem::path& path);
+  //! Writes to `path` (atomically, on Finish()). With `sync_to_disk` the data
+  //! is also on disk (write-back started as it goes, fsync before the rename),
+  //! so the file survives a power loss, at the disk's write speed; without it
+  //! the file survives the process being killed at any point, like any
+  //! file written through the page cache.
+  static StatusOr<std::unique_ptr<VectorFileWriter>> CreateFile(const std::filesystem::path& path,
+                                                                bool sync_to_disk = false);
   //! Builds the image in memory (TakeImage() after Finish()); `name` is used in errors.
   static std::unique_ptr<VectorFileWriter> CreateInMemory(std::string name);
 
@@ -77,6 +83,8 @@ class VectorFileWriter {
  private:
   VectorFileWriter(std::unique_ptr<Sink> sink, std::string name);
   Status FlushRows();
+  //! Waits for the batch being written; its status.
+  Status WaitForWrite();
   void Rehash(uint64_t slots);
   Status WriteSections(const VectorFileMetadata& metadata);
 
@@ -89,9 +97,12 @@ class VectorFileWriter {
   std::vector<bool> has_row_;
   uint64_t rows_set_ = 0;
   std::vector<kvec::HashSlot> slots_;
-  // Consecutive rows waiting to be written in one call.
+  // Consecutive rows waiting to be written in one call, and the previous
+  // batch, being written on a second thread while the next one fills.
   std::vector<float> staged_;
   uint64_t staged_first_ = 0;
+  std::vector<float> writing_;
+  std::future<Status> pending_write_;
   bool finished_ = false;
 };
 

@@ -9,7 +9,7 @@
 
 namespace kenning {
 namespace {
-constexpr size_t kWindowBytes = 1 << 20;
+constexpr size_t kWindowBytes = 4 << 20;
 }  // namespace
 
 StatusOr<std::unique_ptr<VectorInput>> VectorInput::Open(const std::filesystem::path& path,
@@ -34,10 +34,18 @@ VectorInput::VectorInput(int fd, std::string name, uint64_t file_size, Progress*
   buffer_.resize(kWindowBytes);
 }
 
-VectorInput::~VectorInput() { ::close(fd_); }
+VectorInput::~VectorInput() {
+  WaitForHash();
+  ::close(fd_);
+}
+
+void VectorInput::WaitForHash() {
+  if (hashing_.valid()) hashing_.get();
+}
 
 bool VectorInput::Fill(size_t want) {
   while (end_ - pos_ < want && !eof_) {
+    WaitForHash();   // the window is about to move
     if (pos_ > 0) {  // slide the unread bytes to the front
       std::memmove(buffer_.data(), buffer_.data() + pos_, end_ - pos_);
       base_ += pos_;
@@ -57,7 +65,9 @@ bool VectorInput::Fill(size_t want) {
       eof_ = true;
       break;
     }
-    sha_.Update(buffer_.data() + end_, static_cast<size_t>(n));
+    const char* chunk = buffer_.data() + end_;
+    hashing_ = std::async(std::launch::async,
+                          [this, chunk, n] { sha_.Update(chunk, static_cast<size_t>(n)); });
     end_ += static_cast<size_t>(n);
     if (progress_ != nullptr) progress_->Update(base_ + end_);
   }
@@ -105,6 +115,7 @@ StatusOr<bool> VectorInput::NextLine(std::string_view* line) {
 StatusOr<std::string> VectorInput::FinishChecksum() {
   pos_ = end_;
   while (Fill(1)) pos_ = end_;
+  WaitForHash();
   if (!status_.ok()) return status_;
   return HexEncode(sha_.Final());
 }

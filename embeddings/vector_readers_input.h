@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -15,9 +16,10 @@
 namespace kenning {
 
 //! Sequential, chunked reading of a vector source file for the format
-//! readers: a 1 MiB window (grown only for longer lines), the byte offset of
+//! readers: a 4 MiB window (grown only for longer lines), the byte offset of
 //! every position for error messages, and the SHA-256 of every byte read, so
-//! one pass both converts and checksums the source. Not thread-safe.
+//! one pass both converts and checksums the source. Each chunk is hashed on a
+//! second thread while the caller parses it. Not thread-safe.
 class VectorInput {
  public:
   //! Opens `path`; `progress` (may be null) is updated with the bytes read.
@@ -64,6 +66,8 @@ class VectorInput {
   VectorInput(int fd, std::string name, uint64_t file_size, Progress* progress);
   //! Makes at least `want` unread bytes available if the file has them.
   bool Fill(size_t want);
+  //! Waits until every byte read so far is hashed.
+  void WaitForHash();
 
   int fd_;
   std::string name_;
@@ -76,6 +80,7 @@ class VectorInput {
   bool eof_ = false;
   Status status_;
   Sha256 sha_;
+  std::future<void> hashing_;  // hashes the newest chunk of buffer_
 };
 
 }  // namespace kenning
