@@ -17,7 +17,7 @@
 namespace kenning::ontology {
 
 struct SqliteStoreOptions {
-  Clock clock = NowUnixMillis;  //!< time source for every stored time
+  Clock clock = NowUnixMillis;  //!< time source for every stored time; must be thread-safe
   int busy_timeout_ms = 5000;   //!< wait for another process's lock this long
   size_t max_idle_readers = 8;  //!< reader connections kept open between calls
 };

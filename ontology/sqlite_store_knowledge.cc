@@ -264,6 +264,11 @@ Status SqliteStore::ImportKnowledge(const Knowledge& k, ImportMode mode, const A
     if (!has_default) {
       KENNING_RETURN_IF_ERROR(InsertSkill(db, {0, kDefaultSkill, "", actor.name, Now()}));
     }
+    for (const CompetenceStatement& s : k.statements) {  // skills the file forgot to list
+      if (!LoadSkill(db, s.skill).ok()) {
+        KENNING_RETURN_IF_ERROR(InsertSkill(db, {0, s.skill, "", actor.name, Now()}));
+      }
+    }
     for (const Concept& c : k.concepts) KENNING_RETURN_IF_ERROR(InsertConcept(db, c).status());
     for (const Relation& r : k.relations) KENNING_RETURN_IF_ERROR(InsertRelation(db, r).status());
     for (const CompetenceStatement& s : k.statements) {
