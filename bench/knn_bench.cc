@@ -24,6 +24,7 @@
 #include "embeddings/hnsw_index.h"
 #include "embeddings/knn.h"
 #include "embeddings/npy_reader.h"
+#include "embeddings/reference_set.h"
 
 namespace kenning {
 namespace {
@@ -87,6 +88,31 @@ void BM_HnswBuild(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(HnswIndex::Build(x));
 }
 BENCHMARK(BM_HnswBuild)->Arg(3000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// Real embeddings, when `kenning references build` has written them to
+// var/references/: HNSW recall@1 of scene15 test queries against the train
+// references (MobileNetV2), against the exact answer.
+void BM_HnswScene15(benchmark::State& state) {
+  const std::string dir = std::string(KENNING_SOURCE_DIR) + "/var/references/";
+  StatusOr<ReferenceSet> train = LoadReferenceSet(dir + "scene15_train_mobilenetv2.knref");
+  StatusOr<ReferenceSet> test = LoadReferenceSet(dir + "scene15_test_mobilenetv2.knref");
+  if (!train.ok() || !test.ok()) {
+    state.SkipWithError("build var/references/scene15_{train,test}_mobilenetv2.knref first");
+    return;
+  }
+  Matrix base = train->Stacked(), queries = test->Stacked();
+  auto hnsw = HnswIndex::Build(base);
+  KnnOptions options;
+  KnnResult exact = *ExactKnnIndex::Create(base)->Search(queries, options);
+  KnnResult approx;
+  for (auto _ : state) approx = *(*hnsw)->Search(queries, 1);
+  int hits = 0;
+  for (Eigen::Index i = 0; i < queries.rows(); ++i)
+    hits += approx.indices(i, 0) == exact.indices(i, 0);
+  state.counters["recall@1"] = static_cast<double>(hits) / static_cast<double>(queries.rows());
+  state.SetItemsProcessed(state.iterations() * queries.rows());
+}
+BENCHMARK(BM_HnswScene15)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // (n, k) int32 .npy.
 void WriteIndices(const IndexMatrix& idx, const std::string& path) {
