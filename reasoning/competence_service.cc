@@ -66,7 +66,8 @@ Status CompetenceService::Load() {
   env_words_raw_.resize(envs, dim);
   env_words_unit_.resize(envs, dim);
   for (Eigen::Index e = 0; e < envs; ++e) {
-    auto p = options_.semantic->Embed(visual.name(static_cast<size_t>(e)));
+    const EnvironmentImages& env = options_.references[static_cast<size_t>(e)];
+    auto p = options_.semantic->Embed(env.phrase.empty() ? env.name : env.phrase);
     if (!p.ok()) {
       return p.status().WithContext("reference environment '" +
                                     visual.name(static_cast<size_t>(e)) +

@@ -28,8 +28,9 @@ std::vector<EnvironmentImages> ByClass(const LabelledSet& set,
     for (size_t i = 0; i < set.label.size(); ++i) {
       if (set.label[i] == static_cast<int>(c)) rows.push_back(static_cast<Eigen::Index>(i));
     }
-    EnvironmentImages env{set.classes[c],
-                          Matrix(static_cast<Eigen::Index>(rows.size()), set.x.cols())};
+    EnvironmentImages env;
+    env.name = set.classes[c];
+    env.embeddings.resize(static_cast<Eigen::Index>(rows.size()), set.x.cols());
     for (size_t k = 0; k < rows.size(); ++k)
       env.embeddings.row(static_cast<Eigen::Index>(k)) = set.x.row(rows[k]);
     envs.push_back(std::move(env));

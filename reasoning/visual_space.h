@@ -13,7 +13,8 @@ namespace kenning {
 //! One reference environment as the reasoning layer sees it.
 struct EnvironmentImages {
   std::string name;
-  Matrix embeddings;  //!< n_e × d raw embedder output, one image per row
+  Matrix embeddings;   //!< n_e × d raw embedder output, one image per row
+  std::string phrase;  //!< words for the semantic space ("living room"); empty: the name
 };
 
 //! The reference environments in a method's visual feature space, scaled so

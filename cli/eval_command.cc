@@ -1,0 +1,275 @@
+// `kenning eval`: the evidence for every default. Runs CA-zero known/novel,
+// CA-expert on one statement, and route replay for each method, side by side,
+// on references, memory and queries given as image folders or reference files.
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "base/paths.h"
+#include "base/sha256.h"
+#include "cli/command_registry.h"
+#include "embeddings/embedder_factory.h"
+#include "embeddings/reference_builder.h"
+#include "embeddings/reference_set.h"
+#include "embeddings/word_vectors.h"
+#include "reasoning/evaluation.h"
+#include "reasoning/reference_adapter.h"
+#include "reasoning/semantic_space.h"
+
+namespace kenning::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvalArgs {
+  std::string dataset, references, memory, queries, vectors = "var/vectors/wink-100d.kvec";
+  std::string embedder = "mobilenetv2", cache = "var/cache", json;
+  std::string statement = "nature";
+  std::vector<std::string> classes = {"coast", "forest", "mountain", "opencountry"};
+  std::vector<std::string> methods = {"paper", "default"};
+  EvalOptions options;
+};
+
+// A reference file as it is, or an image folder embedded once and cached
+// under --cache by folder and embedder version.
+ReferenceSet LoadOrEmbed(const std::string& source, const EvalArgs& args,
+                         const VisualEmbedder* embedder) {
+  if (fs::is_regular_file(source)) {
+    StatusOr<ReferenceSet> set = LoadReferenceSet(source);
+    if (!set.ok()) Fail(set.status());
+    return *std::move(set);
+  }
+  if (!fs::is_directory(source)) {
+    Fail(NotFoundError("'" + source + "' is neither a reference file nor an image folder"));
+  }
+  std::string key =
+      Sha256Hex(fs::absolute(source).lexically_normal().string() + "|" + embedder->version())
+          .substr(0, 16);
+  fs::path cached = fs::path(args.cache) / (key + ".refs");
+  if (fs::exists(cached)) {
+    StatusOr<ReferenceSet> set = LoadReferenceSet(cached);
+    if (set.ok()) return *std::move(set);
+  }
+  ReferenceBuildOptions options;
+  options.dataset = source;
+  StatusOr<ReferenceSet> set = BuildReferenceSet(source, *embedder, options);
+  if (!set.ok()) Fail(set.status());
+  std::error_code ec;
+  fs::create_directories(args.cache, ec);
+  if (!ec) (void)SaveReferenceSet(*set, cached);  // a cache: failing to write only costs time
+  return *std::move(set);
+}
+
+PhraseVectors EmbedOrFail(const SemanticSpace& semantic, const std::string& phrase) {
+  StatusOr<PhraseVectors> p = semantic.Embed(phrase);
+  if (!p.ok()) Fail(p.status().WithContext("phrase '" + phrase + "'"));
+  return *std::move(p);
+}
+
+nlohmann::json ToJson(const MethodEvaluation& r) {
+  nlohmann::json tradeoff = nlohmann::json::array();
+  for (const auto& t : r.tradeoff) {
+    tradeoff.push_back(
+        {{"threshold", t.threshold}, {"ask_rate", t.ask_rate}, {"wrong_rate", t.wrong_rate}});
+  }
+  return {{"method", r.method},
+          {"calibration", {{"scale", r.calibration.scale}, {"s_star", r.calibration.kernel_width}}},
+          {"ca_zero",
+           {{"auroc", r.zero_auroc},
+            {"auroc_sd", r.zero_auroc_sd},
+            {"fpr_at_95_tpr", r.zero_fpr95},
+            {"ece", r.zero_ece},
+            {"auroc_references_known_only", r.zero_auroc_known_refs}}},
+          {"ca_expert",
+           {{"auroc", r.expert_auroc}, {"explained_by_true_class", r.expert_explained_in_class}}},
+          {"route_replay",
+           {{"asks_pass1", r.asks_pass1},
+            {"asks_pass2", r.asks_pass2},
+            {"wrong_unasked", r.wrong_unasked},
+            {"tradeoff", tradeoff}}}};
+}
+
+void PrintTable(const std::vector<MethodEvaluation>& results, const EvalArgs& args) {
+  const int frames = 2 * args.options.frames_per_leg;
+  std::printf("\n%-34s", "measure");
+  for (const auto& r : results) std::printf("%14s", r.method.c_str());
+  std::printf("\n");
+  auto row = [&](const char* name, auto get) {
+    std::printf("%-34s", name);
+    for (const auto& r : results) std::printf("%14s", get(r).c_str());
+    std::printf("\n");
+  };
+  auto f3 = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof(b), "%.3f", v);
+    return std::string(b);
+  };
+  row("CA-zero AUROC known vs novel",
+      [&](const auto& r) { return f3(r.zero_auroc) + "±" + f3(r.zero_auroc_sd).substr(1); });
+  row("  ... references known only", [&](const auto& r) { return f3(r.zero_auroc_known_refs); });
+  row("CA-zero FPR at 95% TPR", [&](const auto& r) { return f3(r.zero_fpr95); });
+  row("CA-zero ECE of P(known)", [&](const auto& r) { return f3(r.zero_ece); });
+  row(("CA-expert AUROC '" + args.statement + "'").c_str(),
+      [&](const auto& r) { return f3(r.expert_auroc); });
+  row("  explained by a true class",
+      [&](const auto& r) { return f3(r.expert_explained_in_class); });
+  row(("route: asks pass 1 (of " + std::to_string(frames) + ")").c_str(),
+      [&](const auto& r) { return f3(r.asks_pass1); });
+  row(("route: asks pass 2 (of " + std::to_string(frames) + ")").c_str(),
+      [&](const auto& r) { return f3(r.asks_pass2); });
+  row("route: wrong / frames not asked", [&](const auto& r) { return f3(r.wrong_unasked); });
+  row("S* (normalised units)", [&](const auto& r) { return f3(r.calibration.kernel_width); });
+  std::printf("\nroute replay trade-off over the P(known) threshold (ask rate / wrong rate):\n");
+  std::printf("%-10s", "threshold");
+  for (const auto& r : results) std::printf("%22s", r.method.c_str());
+  std::printf("\n");
+  for (size_t t = 0; t < args.options.thresholds.size(); ++t) {
+    std::printf("%-10.2f", args.options.thresholds[t]);
+    for (const auto& r : results) {
+      std::printf("%22s",
+                  (f3(r.tradeoff[t].ask_rate) + " / " + f3(r.tradeoff[t].wrong_rate)).c_str());
+    }
+    std::printf("\n");
+  }
+}
+
+void Run(EvalArgs args) {
+  if (!args.dataset.empty()) {
+    if (args.references.empty()) args.references = args.dataset + "/train";
+    if (args.memory.empty()) args.memory = args.references;
+    if (args.queries.empty()) args.queries = args.dataset + "/test";
+  }
+  if (args.references.empty() || args.queries.empty()) {
+    Fail(
+        InvalidArgumentError("give --dataset DIR, or --references and --queries (image folders "
+                             "or reference files)"));
+  }
+  if (args.memory.empty()) args.memory = args.references;
+  std::vector<MethodConfig> methods;
+  for (const auto& name : args.methods) {
+    StatusOr<MethodConfig> m = MethodByName(name);
+    if (!m.ok()) Fail(m.status());
+    methods.push_back(*m);
+  }
+  StatusOr<WordVectors> vectors = WordVectors::Open(args.vectors);
+  if (!vectors.ok()) {
+    Fail(vectors.status().WithContext("--vectors (run scripts/setup to convert the defaults)"));
+  }
+  SemanticSpace semantic(*vectors);
+  std::unique_ptr<VisualEmbedder> embedder;
+  auto embedder_for = [&]() -> const VisualEmbedder* {
+    if (!embedder) {
+      auto made = MakeEmbedder(args.embedder);
+      if (!made.ok()) Fail(made.status());
+      embedder = *std::move(made);
+    }
+    return embedder.get();
+  };
+  auto needs_embedder = [](const std::string& s) { return fs::is_directory(s); };
+  const VisualEmbedder* e = (needs_embedder(args.references) || needs_embedder(args.memory) ||
+                             needs_embedder(args.queries))
+                                ? embedder_for()
+                                : nullptr;
+  ReferenceSet refs = LoadOrEmbed(args.references, args, e);
+  ReferenceSet memory = args.memory == args.references ? refs : LoadOrEmbed(args.memory, args, e);
+  ReferenceSet queries = LoadOrEmbed(args.queries, args, e);
+  if (refs.embedder_version != queries.embedder_version ||
+      refs.embedder_version != memory.embedder_version) {
+    Fail(
+        InvalidArgumentError("references, memory and queries were embedded by different "
+                             "embedders; rebuild them with the same --embedder"));
+  }
+
+  EvalData data;
+  data.references = ToLabelled(refs);
+  data.memory = ToLabelled(memory);
+  data.queries = ToLabelled(queries);
+  const Eigen::Index envs = static_cast<Eigen::Index>(refs.environments.size());
+  data.env_words_raw.resize(envs, static_cast<Eigen::Index>(vectors->dim()));
+  data.env_words_unit.resizeLike(data.env_words_raw);
+  for (Eigen::Index i = 0; i < envs; ++i) {
+    const auto& env = refs.environments[static_cast<size_t>(i)];
+    PhraseVectors p = EmbedOrFail(semantic, env.phrase.empty() ? env.name : env.phrase);
+    data.env_words_raw.row(i) = p.raw.transpose();
+    data.env_words_unit.row(i) = p.unit.transpose();
+  }
+  PhraseVectors concept_vectors = EmbedOrFail(semantic, args.statement);
+  data.concept_raw = concept_vectors.raw;
+  data.concept_unit = concept_vectors.unit;
+  data.statement = "not competent in " + args.statement;
+  data.statement_classes = args.classes;
+
+  std::printf(
+      "kenning eval: %lld references (%zu environments), %lld memory images, %lld "
+      "queries; embedder %s; vectors %s\n",
+      static_cast<long long>(refs.image_count()), refs.environments.size(),
+      static_cast<long long>(memory.image_count()), static_cast<long long>(queries.image_count()),
+      refs.embedder_name.c_str(), semantic.version().c_str());
+  std::vector<MethodEvaluation> results;
+  nlohmann::json out = {{"references", args.references},
+                        {"memory", args.memory},
+                        {"queries", args.queries},
+                        {"embedder", refs.embedder_version},
+                        {"vectors", semantic.version()},
+                        {"statement", data.statement},
+                        {"statement_classes", args.classes},
+                        {"splits", args.options.splits},
+                        {"known_classes", args.options.known_classes},
+                        {"routes", args.options.routes},
+                        {"frames_per_leg", args.options.frames_per_leg},
+                        {"seed", args.options.seed},
+                        {"methods", nlohmann::json::array()}};
+  for (const auto& m : methods) {
+    StatusOr<MethodEvaluation> r = Evaluate(data, m, args.options);
+    if (!r.ok()) Fail(r.status().WithContext("method " + m.name));
+    out["methods"].push_back(ToJson(*r));
+    results.push_back(*std::move(r));
+  }
+  PrintTable(results, args);
+  if (!args.json.empty()) {
+    std::ofstream file(args.json);
+    file << out.dump(2) << "\n";
+    if (!file) Fail(InternalError("cannot write '" + args.json + "'"));
+    std::printf("\nwrote %s\n", args.json.c_str());
+  }
+}
+
+CommandRegistration reg(60, [](CLI::App& root) {
+  auto args = std::make_shared<EvalArgs>();
+  CLI::App* sub = root.add_subcommand(
+      "eval", "Measure CA-zero, CA-expert and route replay for each method, side by side");
+  sub->add_option("--dataset", args->dataset,
+                  "Image folder with train/ (references, memory) and test/ (queries)");
+  sub->add_option("--references", args->references, "Reference image folder or .refs file");
+  sub->add_option("--memory", args->memory, "Memory pool (default: the references)");
+  sub->add_option("--queries", args->queries, "Held-out frames: image folder or .refs file");
+  sub->add_option("--vectors", args->vectors, "Word vectors (.kvec)")->capture_default_str();
+  sub->add_option("--embedder", args->embedder, "mobilenetv2, gist or an ONNX config")
+      ->capture_default_str();
+  sub->add_option("--cache", args->cache, "Where embedded folders are cached")
+      ->capture_default_str();
+  sub->add_option("--statement", args->statement, "Concept of the 'not competent in' statement")
+      ->capture_default_str();
+  sub->add_option("--classes", args->classes, "Query classes that fall under the statement")
+      ->delimiter(',');
+  sub->add_option("--methods", args->methods, "Methods to compare")->delimiter(',');
+  sub->add_option("--splits", args->options.splits, "Known/novel splits")->capture_default_str();
+  sub->add_option("--known-classes", args->options.known_classes, "Known classes per split")
+      ->capture_default_str();
+  sub->add_option("--routes", args->options.routes, "Route replays")->capture_default_str();
+  sub->add_option("--frames", args->options.frames_per_leg, "Frames per environment per pass")
+      ->capture_default_str();
+  sub->add_option("--seed", args->options.seed, "Random seed")->capture_default_str();
+  sub->add_option("--json", args->json, "Write the results as JSON to this file");
+  sub->callback([args] { Run(*args); });
+});
+
+}  // namespace
+}  // namespace kenning::cli

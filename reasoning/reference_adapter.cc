@@ -1,0 +1,20 @@
+#include "reasoning/reference_adapter.h"
+
+namespace kenning {
+
+std::vector<EnvironmentImages> ToEnvironments(const ReferenceSet& set) {
+  std::vector<EnvironmentImages> out;
+  out.reserve(set.environments.size());
+  for (const auto& env : set.environments) out.push_back({env.name, env.embeddings, env.phrase});
+  return out;
+}
+
+LabelledSet ToLabelled(const ReferenceSet& set) {
+  LabelledSet out;
+  out.x = set.Stacked();
+  out.label = set.RowEnvironments();
+  for (const auto& env : set.environments) out.classes.push_back(env.name);
+  return out;
+}
+
+}  // namespace kenning

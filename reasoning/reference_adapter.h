@@ -1,0 +1,20 @@
+#ifndef KENNING_REASONING_REFERENCE_ADAPTER_H_
+#define KENNING_REASONING_REFERENCE_ADAPTER_H_
+
+#include <vector>
+
+#include "embeddings/reference_set.h"
+#include "reasoning/evaluation.h"
+#include "reasoning/visual_space.h"
+
+namespace kenning {
+
+//! The reference environments of a set, for VisualSpace and the service.
+std::vector<EnvironmentImages> ToEnvironments(const ReferenceSet& set);
+
+//! The same images as one labelled matrix (for `kenning eval`).
+LabelledSet ToLabelled(const ReferenceSet& set);
+
+}  // namespace kenning
+
+#endif  // KENNING_REASONING_REFERENCE_ADAPTER_H_
