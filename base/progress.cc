@@ -43,8 +43,7 @@ void Progress::Finish() {
 }
 
 void Progress::Draw(bool final_line) {
-  double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (total_ == 0) {
     std::fprintf(out_, "%s%s: %llu (%.1f s)%s", tty_ ? "\r" : "", label_.c_str(),
                  static_cast<unsigned long long>(done_), seconds,

@@ -68,9 +68,9 @@ Status UnavailableError(std::string message);
 }  // namespace kenning
 
 //! Evaluates `expr` (a Status); returns it from the enclosing function if not ok.
-#define KENNING_RETURN_IF_ERROR(expr)              \
-  do {                                             \
-    ::kenning::Status kenning_status_ = (expr);    \
+#define KENNING_RETURN_IF_ERROR(expr)                  \
+  do {                                                 \
+    ::kenning::Status kenning_status_ = (expr);        \
     if (!kenning_status_.ok()) return kenning_status_; \
   } while (0)
 

@@ -18,7 +18,7 @@ class [[nodiscard]] StatusOr {
   StatusOr(Status status)  // NOLINT(google-explicit-constructor)
       : status_(status.ok() ? InternalError("StatusOr built from an ok Status without a value")
                             : std::move(status)) {}
-  StatusOr(const T& value) : value_(value) {}  // NOLINT(google-explicit-constructor)
+  StatusOr(const T& value) : value_(value) {}        // NOLINT(google-explicit-constructor)
   StatusOr(T&& value) : value_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
 
   bool ok() const { return status_.ok(); }
