@@ -90,7 +90,8 @@ class WordVectors {
   //! The `k` words of highest cosine similarity to `query` (dim() floats),
   //! best first, over the whole vocabulary, skipping `exclude` and zero rows.
   //! InvalidArgument for a wrong dimension or a zero/non-finite query. Scans
-  //! in blocks of rows (one matrix-vector product each) with the stored norms.
+  //! in blocks of rows (one matrix-vector product each) with the stored norms;
+  //! a large vocabulary is split over up to 4 threads (one per core).
   StatusOr<std::vector<Neighbor>> Nearest(const Vector& query, size_t k,
                                           std::span<const size_t> exclude = {}) const;
 
