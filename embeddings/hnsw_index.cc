@@ -9,6 +9,12 @@
 
 // hnswlib defines non-inline functions in its headers: include it in this one
 // file only.
+// hnswlib 0.6.2's SSE prefetches read one link past the end of a list
+// (harmless on hardware, an AddressSanitizer report); the sanitizer build
+// uses its plain loops instead.
+#if defined(__SANITIZE_ADDRESS__) && !defined(NO_MANUAL_VECTORIZATION)
+#define NO_MANUAL_VECTORIZATION
+#endif
 #include <hnswlib/hnswlib.h>
 
 namespace kenning {
