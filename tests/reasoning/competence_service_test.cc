@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <thread>
+#include <vector>
 
 #include "ontology/sqlite_store.h"
 
@@ -166,6 +169,56 @@ TEST_F(CompetenceServiceTest, SkillsKeepSeparateMemories) {
   ASSERT_TRUE(service_->Answer(a.prompt->id, true, "", expert_).ok());
   EXPECT_EQ(At(0.2, 0.25, "d", "person detection").decision.action, Action::kContinue);
   EXPECT_EQ(At(0.2, 0.25, "d", "").decision.action, Action::kAskHuman);
+}
+
+}  // namespace
+}  // namespace kenning
+
+namespace kenning {
+namespace {
+
+// Readers never wait for writers and never see a half-applied update: three
+// threads assess while answers and statement edits arrive on this one.
+TEST_F(CompetenceServiceTest, AssessmentsRunWhileAnswersAndEditsArrive) {
+  std::atomic<bool> stop{false};
+  std::atomic<int> failures{0}, assessed{0};
+  std::vector<std::thread> readers;
+  for (int t = 0; t < 3; ++t) {
+    readers.emplace_back([&, t] {
+      Frame f;
+      f.robot = "reader" + std::to_string(t);
+      f.session = "s";
+      int i = 0;
+      while (!stop.load()) {
+        float x = (i++ % 2 == 0) ? 6.2f : 0.2f;
+        f.embedding = (Vector(2) << x, 0.25f).finished();
+        auto a = service_->Assess(f, actor_);
+        if (!a.ok() || a->known.p_known < 0 || a->known.p_known > 1 ||
+            std::abs(a->decision.competence) > 1) {
+          failures++;
+        }
+        assessed++;
+      }
+    });
+  }
+  // The writer: answer the office competent, the forest not, then a statement.
+  Assessment office = At(0.2, 0.2, "w");
+  Assessment forest = At(6.2, 0.2, "w");
+  ASSERT_TRUE(office.prompt && forest.prompt);
+  ASSERT_TRUE(service_->Answer(office.prompt->id, true, "", expert_).ok());
+  ASSERT_TRUE(service_->Answer(forest.prompt->id, false, "", expert_).ok());
+  ontology::StatementDraft draft;
+  draft.concept_text = "nature";
+  ASSERT_TRUE(store_->CreateStatement(draft, expert_).ok());
+  ASSERT_TRUE(service_->ReloadKnowledge().ok());
+  while (assessed.load() < 60) std::this_thread::yield();
+  stop = true;
+  for (auto& r : readers) r.join();
+  EXPECT_EQ(failures.load(), 0);
+  // Every update is visible to the next reader.
+  EXPECT_EQ(At(0.3, 0.2, "w").decision.action, Action::kContinue);
+  EXPECT_EQ(At(6.3, 0.2, "w").decision.action, Action::kRequestAssistance);
+  EXPECT_EQ(service_->snapshot()->Skill("default").expert->statement_count(), 1u);
 }
 
 }  // namespace
