@@ -94,10 +94,10 @@ void Assess(benchmark::State& state, const MethodConfig& method) {
   size_t i = 0;
   for (auto _ : state) {
     Vector g = f.space.Features(f.frames[i++ % f.frames.size()]);
-    std::vector<double> n;
-    if (method.known == KnownMeasure::kEnvironmentOverlap) n = f.space.Neighbourhood(g);
-    CaZeroResult zero = AssessCaZero(f.memory, g, n, f.calibration.kernel_width, method);
-    ExpertResult expert = f.expert.Assess(f.space.Relatedness(g));
+    VisualSpace::Distributions dist = f.space.Distribute(g, true);
+    CaZeroResult zero =
+        AssessCaZero(f.memory, g, dist.neighbourhood, f.calibration.kernel_width, method);
+    ExpertResult expert = f.expert.Assess(dist.relatedness);
     Decision d = Decide(zero, expert);
     benchmark::DoNotOptimize(d);
   }

@@ -3,19 +3,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "embeddings/normalization.h"
+
 namespace kenning {
 namespace {
 
-double MeanPairwiseDistance(const Matrix& x) {
-  double sum = 0;
-  size_t pairs = 0;
-  for (Eigen::Index i = 0; i < x.rows(); ++i) {
-    for (Eigen::Index j = i + 1; j < x.rows(); ++j) {
-      sum += (x.row(i) - x.row(j)).norm();
-      ++pairs;
-    }
-  }
-  return pairs > 0 && sum > 0 ? sum / static_cast<double>(pairs) : 1.0;
+// The word space's scale (mean pairwise distance of the environment names);
+// 1 when it has none (fewer than two names, or all identical).
+double WordScale(const Matrix& x) {
+  if (x.rows() < 2) return 1.0;
+  StatusOr<MeanDistanceEstimate> m = MeanPairwiseDistance(x);
+  return m.ok() && m->mean > 0 ? m->mean : 1.0;
 }
 
 }  // namespace
@@ -33,7 +31,7 @@ StatusOr<ExpertModel> ExpertModel::Build(const Matrix& environment_vectors,
   m.method_ = method;
   m.env_vectors_ = environment_vectors;
   m.env_names_ = environment_names;
-  m.scale_ = MeanPairwiseDistance(environment_vectors);
+  m.scale_ = WordScale(environment_vectors);
   for (const auto& s : statements) {
     if (s.concept_vector.size() != environment_vectors.cols()) {
       return InvalidArgumentError("statement '" + s.text + "' has a concept vector of dimension " +

@@ -257,11 +257,12 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   a.id = "a" + id_prefix_ + "-" + std::to_string(++assessments_);
 
   Vector g = visual.Features(frame.embedding);
-  std::vector<double> n;
-  if (snap->method.known == KnownMeasure::kEnvironmentOverlap) n = visual.Neighbourhood(g);
   const SkillModel& model = snap->Skill(a.skill);
+  const bool has_statements = model.expert->statement_count() > 0;
+  VisualSpace::Distributions dist = visual.Distribute(g, has_statements);
+  const std::vector<double>& n = dist.neighbourhood;
   a.known = AssessCaZero(*model.memory, g, n, snap->calibration.kernel_width, snap->method);
-  if (model.expert->statement_count() > 0) a.expert = model.expert->Assess(visual.Relatedness(g));
+  if (has_statements) a.expert = model.expert->Assess(dist.relatedness);
   a.decision = Decide(a.known, a.expert);
 
   if (a.known.verdict != Verdict::kUnknown) {
@@ -364,7 +365,6 @@ StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool compet
     KENNING_ASSIGN_OR_RETURN(Memory memory, snap->Skill(skill).memory->With(visual, learned));
     auto next = std::make_shared<ModelSnapshot>(*snap);
     next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
-    if (!next->skills[skill].expert) next->skills[skill].expert = snap->Skill(skill).expert;
     Publish(std::move(next));
     std::lock_guard<std::mutex> lock(session_mu_);
     sessions_[session_key].last = Endpoint{g, competent};

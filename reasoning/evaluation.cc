@@ -53,8 +53,11 @@ PreparedQueries Prepare(const VisualSpace& space, const EvalData& data) {
     ref_index[data.references.classes[c]] = static_cast<int>(c);
   for (Eigen::Index i = 0; i < data.queries.x.rows(); ++i) {
     Vector g = space.Features(Vector(data.queries.x.row(i).transpose()));
-    q.v.push_back(space.Relatedness(g));
-    q.n.push_back(space.Neighbourhood(g));
+    VisualSpace::Distributions d = space.Distribute(g, true);
+    // Memory keeps every experience's neighbourhood, whatever the method.
+    if (d.neighbourhood.empty()) d.neighbourhood = space.Neighbourhood(g);
+    q.v.push_back(std::move(d.relatedness));
+    q.n.push_back(std::move(d.neighbourhood));
     q.g.push_back(std::move(g));
     auto it = ref_index.find(data.queries.classes[data.queries.label[i]]);
     q.label.push_back(it == ref_index.end() ? -1 : it->second);
@@ -110,8 +113,7 @@ RouteCounts Drive(const VisualSpace& space, const SpaceCalibration& cal, const P
       if (d.action == Action::kAskHuman) {
         (leg < 2 ? c.asks_pass1 : c.asks_pass2) += 1;
         Experience e{next_id++, competent, ExperienceSource::kHuman, Vector()};
-        auto with = memory.WithFeatures(space, e, q.g[idx], q.n[idx]);
-        memory = std::move(with);
+        memory = memory.WithFeatures(space, e, q.g[idx], q.n[idx]);
         continue;
       }
       c.unasked += 1;

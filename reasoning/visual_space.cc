@@ -98,28 +98,43 @@ Matrix VisualSpace::Features(const Matrix& raw) const {
   return out;
 }
 
-std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
+std::vector<double> VisualSpace::PrototypeKernels(const Vector& g) const {
   std::vector<double> v(names_.size(), 0.0);
-  if (method_.visual == VisualRelatedness::kPrototypeKernel) {
-    for (size_t e = 0; e < names_.size(); ++e) {
-      double d2 = (prototypes_.row(static_cast<Eigen::Index>(e)).transpose() - g).squaredNorm();
-      v[e] = std::exp(-d2);
-    }
-    return v;
+  for (size_t e = 0; e < names_.size(); ++e) {
+    double d2 = (prototypes_.row(static_cast<Eigen::Index>(e)).transpose() - g).squaredNorm();
+    v[e] = std::exp(-d2);
   }
-  return KernelShare(g, 0);
+  return v;
+}
+
+Eigen::VectorXf VisualSpace::SquaredDistances(const Vector& g) const {
+  return (image_norms_.array() - 2.0f * (images_ * g).array() + g.squaredNorm()).max(0.0f).matrix();
+}
+
+std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
+  return Distribute(g, true).relatedness;
 }
 
 std::vector<double> VisualSpace::Neighbourhood(const Vector& g) const {
-  return KernelShare(g, method_.overlap_k);
+  return KernelShare(SquaredDistances(g), method_.overlap_k);
 }
 
-std::vector<double> VisualSpace::KernelShare(const Vector& g, Eigen::Index k) const {
+VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_relatedness) const {
+  Distributions out;
+  const bool prototypes = method_.visual == VisualRelatedness::kPrototypeKernel;
+  const bool overlap = method_.known == KnownMeasure::kEnvironmentOverlap;
+  if (with_relatedness && prototypes) out.relatedness = PrototypeKernels(g);
+  if (!overlap && (!with_relatedness || prototypes)) return out;
+  Eigen::VectorXf d2 = SquaredDistances(g);
+  if (with_relatedness && !prototypes) out.relatedness = KernelShare(d2, 0);
+  if (overlap) out.neighbourhood = KernelShare(d2, method_.overlap_k);
+  return out;
+}
+
+std::vector<double> VisualSpace::KernelShare(const Eigen::VectorXf& d2, Eigen::Index k) const {
   // A softmax of −d²/S² over the (k nearest) reference images, summed per
   // environment. Subtracting the smallest d² keeps far frames from underflowing.
   std::vector<double> v(names_.size(), 0.0);
-  Eigen::VectorXf d2 =
-      (image_norms_.array() - 2.0f * (images_ * g).array() + g.squaredNorm()).max(0.0f).matrix();
   const double min_d2 = d2.minCoeff();
   const double s2 = kernel_width_ * kernel_width_;
   double total = 0;

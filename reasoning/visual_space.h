@@ -44,6 +44,14 @@ class VisualSpace {
   //! environment overlap compares. Sums to 1.
   std::vector<double> Neighbourhood(const Vector& g) const;
 
+  //! Both distributions from one pass over the reference images (the
+  //! per-frame hot path): `relatedness` only when `with_relatedness`,
+  //! `neighbourhood` only when the method uses the environment overlap.
+  struct Distributions {
+    std::vector<double> relatedness, neighbourhood;
+  };
+  Distributions Distribute(const Vector& g, bool with_relatedness) const;
+
   size_t environment_count() const { return names_.size(); }
   const std::string& name(size_t e) const { return names_[e]; }
   const std::vector<std::string>& names() const { return names_; }
@@ -54,7 +62,9 @@ class VisualSpace {
   const std::vector<int>& image_environment() const { return env_of_; }  //!< N
 
  private:
-  std::vector<double> KernelShare(const Vector& g, Eigen::Index k) const;
+  Eigen::VectorXf SquaredDistances(const Vector& g) const;  // to every reference image
+  std::vector<double> PrototypeKernels(const Vector& g) const;
+  std::vector<double> KernelShare(const Eigen::VectorXf& d2, Eigen::Index k) const;
 
   MethodConfig method_;
   std::vector<std::string> names_;
