@@ -3,13 +3,13 @@
 import * as api from './api.js';
 import {el, replace} from './dom.js';
 import {session, emit, showError} from './ui.js';
-import inbox from './views/inbox.js';
-import statements from './views/statements.js';
-import graph from './views/graph.js';
-import robots from './views/robots.js';
-import map from './views/map.js';
-import audit from './views/audit.js';
-import about from './views/about.js';
+import inbox from './inbox_view.js';
+import statements from './statements_view.js';
+import graph from './graph_view.js';
+import robots from './robots_view.js';
+import map from './map_view.js';
+import audit from './audit_view.js';
+import about from './about_view.js';
 
 // Each view: {id, title, roles, mount(container) -> unmount()}.
 const VIEWS = [inbox, statements, graph, robots, map, audit, about];

@@ -1,10 +1,10 @@
 // Robots: per robot, a live timeline of P(known) and signed P(competent)
 // over its frames with the asks and answers marked (the paper's figures
 // 7–13), and the latest frame with its verdict.
-import uPlot from '../vendor/uPlot.esm.js';
-import * as api from '../api.js';
-import {el, field, fmtP, fmtTime, replace} from '../dom.js';
-import {on, showError, statusBox, verdictClass} from '../ui.js';
+import uPlot from './vendor/uPlot.esm.js';
+import * as api from './api.js';
+import {el, field, fmtP, fmtTime, replace} from './dom.js';
+import {on, showError, statusBox, verdictClass} from './ui.js';
 
 const TABLE_ROWS = 12;
 

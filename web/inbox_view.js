@@ -1,8 +1,8 @@
 // Feedback inbox: pending prompts, live from the event stream, each with
 // the robot's frame, what kenning thought, and the two answers.
-import * as api from '../api.js';
-import {el, field, fmtP, fmtTime, replace} from '../dom.js';
-import {canWrite, on, showError, showOk, statusBox} from '../ui.js';
+import * as api from './api.js';
+import {el, field, fmtP, fmtTime, replace} from './dom.js';
+import {canWrite, on, showError, showOk, statusBox} from './ui.js';
 
 function explanationText(expl) {
   if (!expl) return 'no statement relates to this frame';

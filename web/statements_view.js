@@ -1,9 +1,9 @@
 // Statements editor: the list by skill; a sentence parsed live as it is
 // typed; a preview of the reference environments it would affect; save,
 // edit, delete; a stale edit shows both versions.
-import * as api from '../api.js';
-import {el, field, fmtP, fmtTime, replace} from '../dom.js';
-import {canWrite, on, showError, showOk, statusBox} from '../ui.js';
+import * as api from './api.js';
+import {el, field, fmtP, fmtTime, replace} from './dom.js';
+import {canWrite, on, showError, showOk, statusBox} from './ui.js';
 
 const PARSE_DELAY_MS = 250;
 

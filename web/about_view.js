@@ -1,8 +1,8 @@
 // About: versions, vectors, embedder, reference set and the calibration
 // report, with the histogram of nearest-neighbour distances and S* marked.
-import * as api from '../api.js';
-import {el, fmtTime, replace, svg} from '../dom.js';
-import {showError, statusBox} from '../ui.js';
+import * as api from './api.js';
+import {el, fmtTime, replace, svg} from './dom.js';
+import {showError, statusBox} from './ui.js';
 
 const W = 640;
 const H = 240;

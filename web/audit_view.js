@@ -1,8 +1,8 @@
 // Audit: filter the hash-chained trail, page through it, export it as
 // NDJSON or CSV, and verify the chain.
-import * as api from '../api.js';
-import {el, field, fmtTime, replace} from '../dom.js';
-import {showError, showOk, statusBox} from '../ui.js';
+import * as api from './api.js';
+import {el, field, fmtTime, replace} from './dom.js';
+import {showError, showOk, statusBox} from './ui.js';
 
 const FILTERS = ['actor', 'action', 'entity', 'entity_id'];
 

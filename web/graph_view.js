@@ -1,9 +1,9 @@
 // Knowledge graph: concepts and their is_a / related_to relations, add and
 // remove (a cycle is refused with the server's reason), and an SVG drawing
 // of the graph around one concept.
-import * as api from '../api.js';
-import {el, field, replace, svg} from '../dom.js';
-import {canWrite, on, showError, showOk, statusBox} from '../ui.js';
+import * as api from './api.js';
+import {el, field, replace, svg} from './dom.js';
+import {canWrite, on, showError, showOk, statusBox} from './ui.js';
 
 const W = 720;
 const H = 460;

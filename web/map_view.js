@@ -1,9 +1,9 @@
 // Embedding map: the reference images and recent frames in the plane of
 // the reference set's first two principal components (computed by the
 // server), frames coloured by verdict, like the paper's figure 3.
-import * as api from '../api.js';
-import {el, replace, svg} from '../dom.js';
-import {showError, statusBox} from '../ui.js';
+import * as api from './api.js';
+import {el, replace, svg} from './dom.js';
+import {showError, statusBox} from './ui.js';
 
 const W = 760;
 const H = 520;
