@@ -21,3 +21,12 @@ kenning_test_binary(embeddings kenning_embeddings)
 kenning_test_binary(ontology kenning_ontology)
 kenning_test_binary(reasoning kenning_reasoning)
 kenning_test_binary(server kenning_server)
+
+# The expert page in a real Chromium against a real `kenning serve`
+# (tests/web/web_test.mjs); exits 77 without chromium, npm packages or ../shared.
+find_program(KENNING_NODE node)
+if(KENNING_NODE)
+  add_test(NAME web_browser COMMAND ${KENNING_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/web/web_test.mjs)
+  set_tests_properties(web_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE
+      ENVIRONMENT "KENNING_BINARY_DIR=${CMAKE_BINARY_DIR};KENNING_SOURCE_DIR=${CMAKE_SOURCE_DIR};KENNING_SHARED=${KENNING_SHARED}")
+endif()
