@@ -116,9 +116,6 @@ export default {
       const no = el('button', {type: 'button', class: 'bad', name: 'not-competent'}, 'Not competent');
       yes.addEventListener('click', () => answer(true, yes));
       no.addEventListener('click', () => answer(false, no));
-      make.addEventListener('change', () => {
-        if (make.checked && stmt.value.endsWith('…')) stmt.value = suggestion(prompt, false);
-      });
       const form = el('form', {class: 'answer', onsubmit: (e) => e.preventDefault()},
           field('Comment (optional)', comment),
           el('div', {class: 'check'}, el('label', {}, make, ' Make this a statement')),

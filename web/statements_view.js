@@ -109,7 +109,7 @@ export default {
                     el('td', {class: 'num'}, fmtP(e.semantic)), el('td', {}, '='),
                     el('td', {class: 'num'}, el('meter', {min: 0, max: 1, value: e.p || 0,
                       'aria-label': `p for ${e.environment}`}), ' ', fmtP(e.p)),
-                    el('td', {}, e.path || '')))))));
+                    el('td', {}, e.path || ''))))));
       } catch (err) {
         replace(preview);
         showError(formStatus, err);
