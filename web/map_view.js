@@ -8,7 +8,7 @@ import {showError, statusBox} from './ui.js';
 const W = 760;
 const H = 520;
 const PAD = 30;
-const PALETTE = 12;  // environment colour classes env-0 … env-11 in app.css
+const PALETTE = 16;  // environment colour classes env-0 … env-15 in app.css
 
 export default {
   id: 'map',

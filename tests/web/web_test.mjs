@@ -320,7 +320,7 @@ try {
   await check('knowledge graph: add concepts and a relation, a cycle is refused with the reason',
       async () => {
         await view(page, 'graph');
-        for (const name of ['meadow', 'pasture']) {
+        for (const name of ['hayfield', 'paddock']) {
           await page.fill('#concept-form input[name=name]', name);
           await page.click('#concept-form button[type=submit]');
           await page.waitForSelector(`#concept-list td:text-is("${name}")`, {timeout: 10000});
@@ -333,17 +333,17 @@ try {
           await page.waitForSelector('#relation-form .status:not([hidden])', {timeout: 10000});
           return page.textContent('#relation-form .status');
         };
-        const first = await relate('meadow', 'pasture');
-        assert(/Added/.test(first), `meadow is_a pasture: ${first}`);
-        await page.waitForSelector('#relation-list td:text-is("pasture")', {timeout: 10000});
+        const first = await relate('hayfield', 'paddock');
+        assert(/Added/.test(first), `hayfield is_a paddock: ${first}`);
+        await page.waitForSelector('#relation-list td:text-is("paddock")', {timeout: 10000});
         await page.evaluate(() => document.querySelector('#relation-form .status').hidden = true);
-        const second = await relate('pasture', 'meadow');
+        const second = await relate('paddock', 'hayfield');
         assert(await page.$('#relation-form .status.error'), `no error for the cycle: ${second}`);
         assert(/cycle/i.test(second), `the refusal names no cycle: ${second}`);
-        await page.selectOption('#graph-center', {label: 'meadow'});
+        await page.selectOption('#graph-center', {label: 'hayfield'});
         await page.waitForSelector('#graph-drawing svg g.node.center', {timeout: 10000});
         const labels = await page.$$eval('#graph-drawing .node-label', (t) => t.map((x) => x.textContent));
-        assert(labels.includes('pasture'), `drawing labels: ${labels.join(', ')}`);
+        assert(labels.includes('paddock'), `drawing labels: ${labels.join(', ')}`);
         await shot(page, 'graph');
       });
 
@@ -356,7 +356,7 @@ try {
 
   await check('about shows the calibration histogram with S* marked', async () => {
     await view(page, 'about');
-    await page.waitForSelector('#about-body svg.histogram rect.bar', {timeout: 10000});
+    await page.waitForSelector('#about-body svg.histogram rect.bar', {state: 'attached', timeout: 10000});
     await page.waitForSelector('#s-star-marker', {timeout: 10000});
     await shot(page, 'about');
   });
@@ -384,7 +384,11 @@ try {
     // Through the page: statements typed into the editor, a comment typed
     // into the inbox, a concept name typed into the form.
     await view(page, 'statements');
+    if (await page.isVisible('#statement-form button[name=cancel]')) {
+      await page.click('#statement-form button[name=cancel]');
+    }
     for (const p of PAYLOADS) {
+      await page.evaluate(() => { document.querySelector('#statement-form .status').hidden = true; });
       await page.fill('#statement-text', `not competent in ${p}`);
       await page.click('#statement-form button[name=save]');
       await page.waitForSelector('#statement-form .status:not([hidden])', {timeout: 10000});
