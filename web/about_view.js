@@ -10,6 +10,7 @@ const PAD = {l: 44, r: 12, t: 14, b: 34};
 
 function text(v) {
   if (v === null || v === undefined) return '–';
+  if (Array.isArray(v)) return v.map(text).join(', ');
   if (typeof v === 'object') return JSON.stringify(v);
   return String(v);
 }
@@ -35,7 +36,8 @@ function histogram(h, sStar) {
     class: 'tick'}, x.toFixed(2)));
   const marker = Number.isFinite(sStar) ? svg('g', {class: 's-star', id: 's-star-marker'},
       svg('line', {x1: sx(sStar), x2: sx(sStar), y1: PAD.t, y2: H - PAD.b}),
-      svg('text', {x: sx(sStar) + 4, y: PAD.t + 12}, `S* = ${sStar.toFixed(3)}`)) : null;
+      svg('text', {x: sx(sStar) > W * 0.8 ? sx(sStar) - 4 : sx(sStar) + 4, y: PAD.t + 12,
+        class: sx(sStar) > W * 0.8 ? 'end' : ''}, `S* = ${sStar.toFixed(3)}`)) : null;
   return svg('svg', {viewBox: `0 0 ${W} ${H}`, class: 'histogram', role: 'img',
     'aria-label': `histogram of nearest-neighbour distances, S* ${text(sStar)}`},
   svg('line', {class: 'axis', x1: PAD.l, x2: W - PAD.r, y1: H - PAD.b, y2: H - PAD.b}),
