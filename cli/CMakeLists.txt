@@ -6,5 +6,8 @@ add_executable(kenning ${cli_srcs})
 target_include_directories(kenning PRIVATE "${CMAKE_SOURCE_DIR}")
 target_link_libraries(kenning PRIVATE kenning_server nlohmann_json::nlohmann_json)
 kenning_warnings(kenning)
+# Where `kenning serve` finds the page and the OpenAPI document by default.
+target_compile_definitions(kenning PRIVATE KENNING_WEB_DIR="${CMAKE_SOURCE_DIR}/web"
+                           KENNING_OPENAPI_PATH="${CMAKE_SOURCE_DIR}/docs/openapi.yaml")
 # build/kenning, so scripts and docs can name one place.
 set_target_properties(kenning PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}")

@@ -20,7 +20,8 @@ kenning_test_binary(base kenning_base)
 kenning_test_binary(embeddings kenning_embeddings)
 kenning_test_binary(ontology kenning_ontology)
 kenning_test_binary(reasoning kenning_reasoning)
-kenning_test_binary(server kenning_server)
+find_package(CURL REQUIRED)
+kenning_test_binary(server kenning_server CURL::libcurl)
 
 # The expert page in a real Chromium against a real `kenning serve`
 # (tests/web/web_test.mjs); exits 77 without chromium, npm packages or ../shared.

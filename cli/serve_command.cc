@@ -1,0 +1,145 @@
+// `kenning serve`: the REST API and the expert page.
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "cli/command_registry.h"
+#include "server/host.h"
+
+namespace kenning::cli {
+namespace {
+
+struct ServeArgs {
+  server::HostOptions host;
+  std::string listen = "127.0.0.1:8080";
+};
+
+Status ParseListen(const std::string& text, server::HostOptions* o) {
+  const size_t colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) {
+    return InvalidArgumentError("--listen must be HOST:PORT (e.g. 127.0.0.1:8080), not '" + text +
+                                "'");
+  }
+  const std::string port = text.substr(colon + 1);
+  if (port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5 ||
+      std::stoi(port) > 65535) {
+    return InvalidArgumentError("--listen port must be a number from 0 to 65535, not '" + port +
+                                "'");
+  }
+  o->host = text.substr(0, colon);
+  if (o->host.size() > 2 && o->host.front() == '[' && o->host.back() == ']') {
+    o->host = o->host.substr(1, o->host.size() - 2);
+  }
+  o->port = std::stoi(port);
+  return Status::Ok();
+}
+
+// SIGINT/SIGTERM write their number to a pipe (async-signal-safe, whichever
+// thread the kernel picks); one waiting thread reads it and stops the server
+// gracefully, outside any signal handler.
+int g_signal_pipe[2] = {-1, -1};
+
+void OnSignal(int sig) {
+  const char c = static_cast<char>(sig);
+  [[maybe_unused]] ssize_t n = write(g_signal_pipe[1], &c, 1);
+}
+
+void Run(ServeArgs& args) {
+  Status listen = ParseListen(args.listen, &args.host);
+  if (!listen.ok()) Fail(listen);
+  if (pipe(g_signal_pipe) != 0) Fail(InternalError("cannot create the signal pipe"));
+  struct sigaction action {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  auto host = server::Host::Start(args.host);
+  if (!host.ok()) Fail(host.status());
+  const std::string url = "http://" + args.host.host + ":" + std::to_string((*host)->port()) + "/";
+  if (!(*host)->first_admin_token().empty()) {
+    std::fprintf(stderr,
+                 "kenning: first start: an admin token was created; it is shown only once:\n"
+                 "\n    %s\n\n"
+                 "kenning: paste it on the page to sign in, or send it as "
+                 "'Authorization: Bearer <token>'\n",
+                 (*host)->first_admin_token().c_str());
+  }
+  std::fprintf(stderr, "kenning: listening on %s (the page: %s, the API: %sv1/openapi.yaml)\n",
+               url.c_str(), url.c_str(), url.c_str());
+  std::fflush(stderr);
+  server::Host* h = host->get();
+  std::thread waiter([h] {
+    char sig = 0;
+    if (read(g_signal_pipe[0], &sig, 1) != 1 || sig == 0) return;  // 0: Run ended by itself
+    std::fprintf(stderr, "kenning: %s: finishing requests in flight, then stopping\n",
+                 sig == SIGINT ? "SIGINT" : "SIGTERM");
+    h->Stop();
+  });
+  Status served = h->Run();
+  const char done = 0;
+  [[maybe_unused]] ssize_t n = write(g_signal_pipe[1], &done, 1);
+  waiter.join();
+  host->reset();
+  if (!served.ok()) Fail(served);
+  std::fprintf(stderr, "kenning: stopped\n");
+}
+
+const CommandRegistration kServe(10, [](CLI::App& root) {
+  auto args = std::make_shared<ServeArgs>();
+  server::HostOptions& o = args->host;
+  o.web_dir = KENNING_WEB_DIR;
+  o.openapi_path = KENNING_OPENAPI_PATH;
+  CLI::App* cmd = root.add_subcommand("serve", "Serve the REST API and the expert page");
+  cmd->set_config("--config", "",
+                  "A TOML/INI file with any of these options (e.g. listen = \"...\")");
+  cmd->add_option("--listen", args->listen, "HOST:PORT to listen on")
+      ->envname("KENNING_LISTEN")
+      ->capture_default_str();
+  cmd->add_option("--data", o.data_dir, "Folder of the store and all state")
+      ->envname("KENNING_DATA")
+      ->capture_default_str();
+  cmd->add_option("--vectors", o.vectors, "Word-vector file (.kvec, GloVe, word2vec, wink JSON)")
+      ->envname("KENNING_VECTORS")
+      ->capture_default_str();
+  cmd->add_option("--embedder", o.embedder, "mobilenetv2, gist, or an ONNX configuration file")
+      ->envname("KENNING_EMBEDDER")
+      ->capture_default_str();
+  cmd->add_option("--references", o.references,
+                  "Image folder (a subfolder per environment) or reference file; default: the "
+                  "store's set, else the shared scene15 train split")
+      ->envname("KENNING_REFERENCES");
+  cmd->add_option("--method", o.method, "default or paper")
+      ->envname("KENNING_METHOD")
+      ->capture_default_str();
+  cmd->add_option("--web", o.web_dir, "Folder of the page's static files (empty: no page)")
+      ->envname("KENNING_WEB")
+      ->capture_default_str();
+  cmd->add_option("--threads", o.http.threads, "Connection threads (one per open connection)")
+      ->envname("KENNING_THREADS")
+      ->capture_default_str();
+  cmd->add_option("--max-body", o.http.max_body_bytes, "Largest request body, bytes")
+      ->envname("KENNING_MAX_BODY")
+      ->capture_default_str();
+  cmd->add_option("--max-image", o.api.max_image_bytes, "Largest encoded image, bytes")
+      ->envname("KENNING_MAX_IMAGE")
+      ->capture_default_str();
+  cmd->add_option("--max-pixels", o.api.max_image_pixels, "Largest decoded image, pixels")
+      ->envname("KENNING_MAX_PIXELS")
+      ->capture_default_str();
+  cmd->add_option("--max-dim", o.api.max_embedding_dim, "Longest accepted embedding")
+      ->envname("KENNING_MAX_DIM")
+      ->capture_default_str();
+  cmd->add_option("--read-timeout", o.http.read_timeout_s, "Seconds a client may take per read")
+      ->envname("KENNING_READ_TIMEOUT")
+      ->capture_default_str();
+  cmd->callback([args] { Run(*args); });
+});
+
+}  // namespace
+}  // namespace kenning::cli

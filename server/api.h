@@ -1,0 +1,99 @@
+#ifndef KENNING_SERVER_API_H_
+#define KENNING_SERVER_API_H_
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "embeddings/visual_embedder.h"
+#include "ontology/store.h"
+#include "reasoning/competence_service.h"
+#include "server/audit_batcher.h"
+#include "server/auth.h"
+#include "server/event_bus.h"
+#include "server/http.h"
+#include "server/metrics.h"
+#include "server/robot_log.h"
+#include "server/route.h"
+
+namespace kenning::server {
+
+//! Limits on what a request may carry; each is configuration.
+struct ApiLimits {
+  size_t max_image_bytes = 8u << 20;      //!< encoded image
+  int64_t max_image_pixels = 40'000'000;  //!< decoded width × height
+  size_t max_embedding_dim = 65536;       //!< numbers in an `embedding`
+  size_t max_batch_frames = 256;          //!< frames in one /v1/assess/batch
+  int max_wait_s = 60;                    //!< longest prompt long-poll
+};
+
+//! What the handlers work with. Everything here outlives the Api.
+struct ApiDeps {
+  ontology::Store* store = nullptr;
+  CompetenceService* service = nullptr;
+  VisualEmbedder* embedder = nullptr;  //!< null: image input answers 503
+  std::string embedder_name;
+  std::string vectors_info;  //!< the word-vector file's provenance
+  std::string web_dir;       //!< static files for "/", empty: none
+  std::string openapi_path;  //!< docs/openapi.yaml, served at /v1/openapi.yaml
+  ApiLimits limits;
+};
+
+//! The shared state of one running API: dependencies plus the server-owned
+//! parts (events, metrics, authentication, the audit batcher, robot logs).
+struct ApiState {
+  ApiDeps deps;
+  EventBus events;
+  Metrics metrics;
+  std::unique_ptr<Authenticator> auth;
+  std::unique_ptr<AuditBatcher> audit;
+  RobotLog robots;
+  std::string started_at;
+
+  //! The assessment that raised each open prompt (for the inbox), bounded.
+  void RememberPrompt(int64_t id, nlohmann::json assessment);
+  nlohmann::json PromptAssessment(int64_t id) const;
+  void ForgetPrompt(int64_t id);
+
+ private:
+  mutable std::mutex prompts_mu_;
+  std::map<int64_t, nlohmann::json> prompt_assessments_;
+};
+
+//! Route groups, one per resource family (server/*_routes.cc).
+std::vector<Route> AssessRoutes(ApiState& state);
+std::vector<Route> PromptRoutes(ApiState& state);
+std::vector<Route> KnowledgeRoutes(ApiState& state);
+std::vector<Route> AuditRoutes(ApiState& state);
+std::vector<Route> AdminRoutes(ApiState& state);
+std::vector<Route> RobotRoutes(ApiState& state);
+std::vector<Route> SystemRoutes(ApiState& state);
+
+//! kenning's REST API: the route table, and the one place that
+//! authenticates, checks roles, maps errors to problem+json, adds the
+//! security headers and records metrics. Thread-safe.
+class Api {
+ public:
+  explicit Api(ApiDeps deps);
+  ~Api();
+
+  HttpResponse Handle(const HttpRequest& request);
+  //! The route table (method, pattern, roles), for the OpenAPI contract.
+  const std::vector<Route>& routes() const { return routes_; }
+  ApiState& state() { return *state_; }
+  //! Wakes long-polls and event streams and flushes pending audit rows.
+  void Shutdown();
+
+ private:
+  HttpResponse Dispatch(const HttpRequest& request, std::string* route_name);
+  std::unique_ptr<ApiState> state_;
+  std::vector<Route> routes_;
+};
+
+}  // namespace kenning::server
+
+#endif  // KENNING_SERVER_API_H_

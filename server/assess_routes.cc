@@ -1,0 +1,82 @@
+// POST /v1/assess and /v1/assess/batch: thin handlers over CompetenceService.
+#include "ontology/clock.h"
+#include "ontology/json_mapping.h"
+#include "server/api.h"
+#include "server/assessment_json.h"
+#include "server/frame_decoder.h"
+#include "server/json_body.h"
+#include "server/problem.h"
+
+namespace kenning::server {
+namespace {
+
+using nlohmann::json;
+
+// Assesses one frame and tells everyone who follows: the audit batch, the
+// robot's timeline, the event stream (and the inbox when it asked).
+json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
+  if (ctx.role == kRobot && frame.robot != ctx.actor.name) {
+    throw Problem(403, "forbidden",
+                  "a robot token may assess only as its own robot ('" + ctx.actor.name + "')",
+                  "robot");
+  }
+  auto a = state.deps.service->Assess(frame, ctx.actor);
+  Check(a.status(), "embedding");
+  const std::string time = ontology::FormatUtcMillis(ontology::NowUnixMillis());
+  json j = ToJson(*a, time);
+
+  ontology::AuditEntry entry;
+  entry.actor = ctx.actor.name;
+  entry.role = ctx.actor.role;
+  entry.action = "assess";
+  entry.entity = "robot";
+  entry.entity_id = frame.robot;
+  entry.details_json = ontology::DumpJson({{"id", a->id},
+                                           {"skill", a->skill},
+                                           {"session", a->session},
+                                           {"p_known", a->known.p_known},
+                                           {"verdict", j["competence"]["verdict"]},
+                                           {"action", j["action"]},
+                                           {"prompt", a->prompt ? json(a->prompt->id) : json()}});
+  state.audit->Add(std::move(entry));
+
+  TimelinePoint point = ToPoint(*a, time);
+  json point_json = ToJson(point);
+  state.robots.AddAssessment(frame.robot, point, frame.embedding, frame.thumbnail_jpeg);
+  state.events.Publish("assessment",
+                       ontology::DumpJson({{"robot", frame.robot}, {"point", point_json}}),
+                       frame.robot);
+  if (a->prompt && a->prompt->created) {
+    ontology::FeedbackPrompt p;
+    p.id = a->prompt->id;
+    p.robot = a->robot;
+    p.skill = a->skill;
+    p.session = a->session;
+    p.p_known = a->known.p_known;
+    p.created_at = time;
+    state.RememberPrompt(p.id, j);
+    state.events.Publish("prompt.raised", ontology::DumpJson(PromptJson(p, j)), frame.robot);
+  }
+  return j;
+}
+
+}  // namespace
+
+std::vector<Route> AssessRoutes(ApiState& state) {
+  return {
+      {"POST", "/v1/assess", kRobot,
+       [&state](RequestContext& ctx) {
+         std::vector<Frame> frames = DecodeFrames(ctx.http, ctx, state, false);
+         return JsonResponse(AssessOne(frames.front(), ctx, state));
+       }},
+      {"POST", "/v1/assess/batch", kRobot,
+       [&state](RequestContext& ctx) {
+         std::vector<Frame> frames = DecodeFrames(ctx.http, ctx, state, true);
+         json out = json::array();
+         for (const Frame& f : frames) out.push_back(AssessOne(f, ctx, state));
+         return JsonResponse({{"assessments", out}});
+       }},
+  };
+}
+
+}  // namespace kenning::server

@@ -1,0 +1,115 @@
+#include "server/assessment_json.h"
+
+namespace kenning::server {
+
+using nlohmann::json;
+
+json ToJson(const ExpertEvidence& e) {
+  return {{"statement_id", e.statement_id},
+          {"statement", e.statement},
+          {"competent", e.competent},
+          {"environment", e.environment},
+          {"visual", e.visual},
+          {"semantic", e.semantic},
+          {"p", e.p},
+          {"path", e.path}};
+}
+
+json ToJson(const Assessment& a, const std::string& time) {
+  json nearest = nullptr;
+  if (a.known.has_nearest) {
+    nearest = {{"id", a.known.nearest_id},
+               {"distance", a.known.distance},
+               {"label", a.known.nearest_competent ? "competent" : "incompetent"}};
+  }
+  json alternatives = json::array();
+  for (const ExpertEvidence& e : a.expert.alternatives) alternatives.push_back(ToJson(e));
+  json j = {
+      {"id", a.id},
+      {"robot", a.robot},
+      {"skill", a.skill},
+      {"session", a.session},
+      {"time", time},
+      {"known", {{"p", a.known.p_known}, {"threshold", a.known_threshold}, {"nearest", nearest}}},
+      {"competence",
+       {{"p", a.decision.competence},
+        {"verdict", VerdictName(a.decision.verdict)},
+        {"source", a.decision.source}}},
+      {"expert",
+       {{"p_incompetent", a.expert.p_incompetent},
+        {"p_competent", a.expert.p_competent},
+        {"applies", a.expert.applies},
+        {"explanation", a.expert.has_statements ? ToJson(a.expert.explanation) : json(nullptr)},
+        {"alternatives", alternatives}}},
+      {"action", ActionName(a.decision.action)},
+      {"method", a.versions.method},
+      {"versions",
+       {{"method", a.versions.method},
+        {"vectors", a.versions.vectors},
+        {"embedder", a.versions.embedder},
+        {"references", a.versions.references},
+        {"calibration", a.versions.calibration},
+        {"knowledge", a.versions.knowledge}}}};
+  if (a.prompt) {
+    j["prompt"] = {{"id", a.prompt->id}, {"status", "pending"}, {"created", a.prompt->created}};
+  }
+  return j;
+}
+
+TimelinePoint ToPoint(const Assessment& a, const std::string& time) {
+  TimelinePoint p;
+  p.time = time;
+  p.assessment_id = a.id;
+  p.skill = a.skill;
+  p.session = a.session;
+  p.p_known = a.known.p_known;
+  p.competence = a.decision.competence;
+  p.verdict = VerdictName(a.decision.verdict);
+  p.action = ActionName(a.decision.action);
+  p.source = a.decision.source;
+  if (a.prompt) {
+    p.prompt_id = a.prompt->id;
+    p.prompt_created = a.prompt->created;
+  }
+  return p;
+}
+
+json ToJson(const TimelinePoint& p) {
+  return {{"seq", p.seq},
+          {"time", p.time},
+          {"kind", p.kind},
+          {"assessment_id", p.assessment_id},
+          {"skill", p.skill},
+          {"session", p.session},
+          {"p_known", p.p_known},
+          {"competence", p.competence},
+          {"verdict", p.verdict},
+          {"action", p.action},
+          {"source", p.source},
+          {"prompt_id", p.prompt_id ? json(*p.prompt_id) : json(nullptr)},
+          {"asked", p.prompt_created},
+          {"answer", p.answer ? json(*p.answer) : json(nullptr)}};
+}
+
+json PromptJson(const ontology::FeedbackPrompt& p, const json& assessment) {
+  json answer = nullptr;
+  if (p.answer) {
+    answer = {{"competent", *p.answer},
+              {"comment", p.comment},
+              {"by", p.answered_by},
+              {"at", p.answered_at}};
+  }
+  const std::string id = std::to_string(p.id);
+  return {{"id", p.id},
+          {"status", ontology::PromptStatusName(p.status)},
+          {"robot", p.robot},
+          {"skill", p.skill},
+          {"session", p.session},
+          {"created_at", p.created_at},
+          {"p_known", p.p_known},
+          {"frame_url", "/v1/prompts/" + id + "/frame"},
+          {"assessment", assessment},
+          {"answer", answer}};
+}
+
+}  // namespace kenning::server

@@ -1,0 +1,207 @@
+#include "server/host.h"
+
+#include <filesystem>
+
+#include "base/paths.h"
+#include "embeddings/embedder_factory.h"
+#include "embeddings/reference_builder.h"
+#include "embeddings/reference_set.h"
+#include "embeddings/word_vectors.h"
+#include "ontology/sqlite_store.h"
+#include "reasoning/reference_adapter.h"
+#include "reasoning/semantic_space.h"
+
+namespace kenning::server {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string EmbedderId(const VisualEmbedder& e) { return e.name() + " " + e.version(); }
+
+// The store keeps reference sets in its own record type (and makes every
+// environment a concept); these convert between that and the embeddings'.
+ontology::ReferenceSet ToStored(const ReferenceSet& set, const std::string& embedder,
+                                const std::string& semantic) {
+  ontology::ReferenceSet out;
+  out.dataset = set.dataset;
+  out.visual_embedder = embedder;
+  out.semantic_embedder = semantic;
+  out.visual_dim = set.dim;
+  for (const ReferenceEnvironment& e : set.environments) {
+    ontology::ReferenceEnvironment r;
+    r.name = e.name;
+    r.phrase = e.phrase;
+    r.image_count = e.embeddings.rows();
+    r.visual.assign(e.embeddings.data(), e.embeddings.data() + e.embeddings.size());
+    r.image_ids = e.image_paths;
+    out.environments.push_back(std::move(r));
+  }
+  return out;
+}
+
+ReferenceSet FromStored(const ontology::ReferenceSet& set, const VisualEmbedder& embedder) {
+  ReferenceSet out;
+  out.embedder_name = embedder.name();
+  out.embedder_version = embedder.version();
+  out.dataset = set.dataset;
+  out.dim = static_cast<int>(set.visual_dim);
+  for (const ontology::ReferenceEnvironment& r : set.environments) {
+    ReferenceEnvironment e;
+    e.name = r.name;
+    e.phrase = r.phrase;
+    e.embeddings = MatrixView(r.visual.data(), r.image_count, set.visual_dim);
+    e.image_paths = r.image_ids;
+    out.environments.push_back(std::move(e));
+  }
+  return out;
+}
+
+// The references to serve: the --references folder or file when given (and
+// then saved in the store), else the set the store has, else the shared
+// scene15 train split.
+StatusOr<ReferenceSet> OpenReferences(const HostOptions& o, ontology::Store& store,
+                                      const VisualEmbedder& embedder, bool* save) {
+  *save = false;
+  std::string source = o.references;
+  if (source.empty()) {
+    auto stored = store.LoadReferenceSet();
+    if (stored.ok() && stored->visual_embedder == EmbedderId(embedder)) {
+      return FromStored(*stored, embedder);
+    }
+    auto shared = FindSharedData("datasets/scene15/train");
+    if (!shared) {
+      return NotFoundError(
+          "no reference set: the store has none for embedder '" + embedder.name() +
+          "' and the shared scene15 images are not at " + SharedDataPath().string() +
+          "; pass --references DIR|FILE (an image folder with one subfolder per environment, or "
+          "a .knref file) or set KENNING_SHARED");
+    }
+    source = shared->string();
+  }
+  *save = true;
+  if (fs::is_regular_file(source)) {
+    auto set = LoadReferenceSet(source);
+    if (!set.ok()) return set.status().WithContext("--references " + source);
+    if (set->embedder_version != embedder.version()) {
+      return InvalidArgumentError("--references " + source + " was embedded with '" +
+                                  set->embedder_version + "', not with this --embedder ('" +
+                                  embedder.version() + "'); rebuild it or pick that embedder");
+    }
+    return set;
+  }
+  if (!fs::is_directory(source)) {
+    return NotFoundError("--references '" + source +
+                         "' is neither a reference file nor an image folder");
+  }
+  auto stored = store.LoadReferenceSet();
+  const std::string dataset = fs::path(source).lexically_normal().string();
+  if (stored.ok() && stored->visual_embedder == EmbedderId(embedder) &&
+      stored->dataset == dataset) {
+    *save = false;
+    return FromStored(*stored, embedder);
+  }
+  if (o.log)
+    std::fprintf(o.log, "kenning: embedding the reference images in %s (once)\n", source.c_str());
+  ReferenceBuildOptions build;
+  build.dataset = dataset;
+  build.progress = o.log != nullptr;
+  auto set = BuildReferenceSet(source, embedder, build);
+  if (!set.ok()) return set.status().WithContext("--references " + source);
+  return set;
+}
+
+}  // namespace
+
+struct Host::Parts {
+  std::unique_ptr<ontology::SqliteStore> store;
+  std::unique_ptr<WordVectors> vectors;
+  std::unique_ptr<SemanticSpace> semantic;
+  std::unique_ptr<VisualEmbedder> embedder;
+  std::unique_ptr<CompetenceService> service;
+};
+
+Host::Host() : parts_(std::make_unique<Parts>()) {}
+
+Host::~Host() {
+  Stop();
+  http_.reset();
+  api_.reset();
+}
+
+ontology::Store& Host::store() { return *parts_->store; }
+
+StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
+  std::unique_ptr<Host> host(new Host());
+  Parts& p = *host->parts_;
+  auto method = MethodByName(o.method);
+  if (!method.ok()) return method.status().WithContext("--method");
+  auto vectors = WordVectors::Load(o.vectors);
+  if (!vectors.ok()) {
+    return vectors.status().WithContext("--vectors " + o.vectors +
+                                        " (scripts/setup installs the default vectors)");
+  }
+  p.vectors = std::make_unique<WordVectors>(*std::move(vectors));
+  p.semantic = std::make_unique<SemanticSpace>(*p.vectors);
+  auto embedder = MakeEmbedder(o.embedder);
+  if (!embedder.ok()) return embedder.status().WithContext("--embedder " + o.embedder);
+  p.embedder = *std::move(embedder);
+  auto store = ontology::SqliteStore::OpenDataDir(o.data_dir);
+  if (!store.ok()) return store.status().WithContext("--data " + o.data_dir);
+  p.store = *std::move(store);
+  bool save = false;
+  auto refs = OpenReferences(o, *p.store, *p.embedder, &save);
+  if (!refs.ok()) return refs.status();
+  if (save) {
+    auto saved = p.store->SaveReferenceSet(
+        ToStored(*refs, EmbedderId(*p.embedder), p.semantic->version()), ontology::LocalOperator());
+    if (!saved.ok()) return saved.status().WithContext("saving the reference set");
+  }
+  ServiceOptions so;
+  so.method = *method;
+  so.references = ToEnvironments(*refs);
+  so.references_name = refs->dataset + " (" + std::to_string(refs->image_count()) + " images)";
+  so.embedder = p.embedder->name() + " " + p.embedder->version();
+  so.semantic = p.semantic.get();
+  so.audit_assessments = false;  // the API batches them (server/audit_batcher.h)
+  auto service = CompetenceService::Create(*p.store, std::move(so));
+  if (!service.ok()) return service.status();
+  p.service = *std::move(service);
+
+  if (o.create_admin_token) {
+    auto tokens = p.store->ListTokens();
+    if (!tokens.ok()) return tokens.status();
+    if (tokens->empty()) {
+      auto token =
+          p.store->CreateToken("admin", ontology::Role::kAdmin, "", ontology::LocalOperator());
+      if (!token.ok()) return token.status();
+      host->admin_token_ = token->plaintext;
+    }
+  }
+
+  ApiDeps deps;
+  deps.store = p.store.get();
+  deps.service = p.service.get();
+  deps.embedder = p.embedder.get();
+  deps.embedder_name = p.embedder->name() + " " + p.embedder->version();
+  deps.vectors_info = o.vectors + " (" + p.semantic->version() + ")";
+  deps.web_dir = o.web_dir;
+  deps.openapi_path = o.openapi_path;
+  deps.limits = o.api;
+  host->api_ = std::make_unique<Api>(std::move(deps));
+  Api* api = host->api_.get();
+  host->http_ = std::make_unique<HttpServer>(
+      o.http, [api](const HttpRequest& request) { return api->Handle(request); });
+  auto port = host->http_->Bind(o.host, o.port);
+  if (!port.ok()) return port.status();
+  host->port_ = *port;
+  return host;
+}
+
+Status Host::Run() { return http_->Run(); }
+
+void Host::Stop() {
+  if (api_) api_->Shutdown();
+  if (http_) http_->Stop();
+}
+
+}  // namespace kenning::server

@@ -1,0 +1,153 @@
+#include "server/http_server.h"
+
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
+#include <atomic>
+
+#include "httplib.h"
+
+namespace kenning::server {
+namespace {
+
+// Adapts the library's sink to kenning's StreamSink.
+class SinkAdapter : public StreamSink {
+ public:
+  explicit SinkAdapter(httplib::DataSink& sink) : sink_(sink) {}
+  bool Write(std::string_view data) override {
+    if (!sink_.is_writable()) return false;
+    return sink_.write(data.data(), data.size());
+  }
+
+ private:
+  httplib::DataSink& sink_;
+};
+
+HttpRequest ToRequest(const httplib::Request& in) {
+  HttpRequest r;
+  r.method = in.method;
+  r.path = in.path;
+  for (const auto& [k, v] : in.params) r.query.emplace(k, v);
+  for (const auto& [k, v] : in.headers) r.headers.emplace(k, v);
+  r.body = in.body;
+  for (const auto& [name, part] : in.files) {
+    r.form.push_back({part.name, part.filename, part.content_type, part.content});
+  }
+  r.remote_addr = in.remote_addr;
+  return r;
+}
+
+void FromResponse(HttpResponse out, httplib::Response& res) {
+  res.status = out.status;
+  for (const auto& [k, v] : out.headers) res.set_header(k, v);
+  if (out.stream) {
+    auto producer = std::make_shared<StreamProducer>(std::move(out.stream));
+    res.set_chunked_content_provider(out.content_type, [producer](size_t, httplib::DataSink& sink) {
+      SinkAdapter adapter(sink);
+      (*producer)(adapter);
+      sink.done();
+      return true;
+    });
+  } else {
+    res.set_content(std::move(out.body), out.content_type.c_str());
+  }
+}
+
+// The library answers some requests itself (413 over the payload limit, 400
+// for a malformed request line): give those a problem+json body too.
+std::string LibraryProblem(int status) {
+  std::string title = status == 413   ? "Payload Too Large"
+                      : status == 414 ? "URI Too Long"
+                      : status == 404 ? "Not Found"
+                                      : "Bad Request";
+  std::string type = status == 413 ? "payload-too-large" : "bad-request";
+  return "{\"type\":\"/problems/" + type + "\",\"title\":\"" + title +
+         "\",\"status\":" + std::to_string(status) +
+         ",\"detail\":\"The HTTP layer refused the request (" + title +
+         "); check its size and framing.\"}";
+}
+
+}  // namespace
+
+struct HttpServer::Impl {
+  HttpLimits limits;
+  HttpHandler handler;
+  httplib::Server server;
+  std::atomic<int> listen_fd{-1};
+};
+
+HttpServer::HttpServer(HttpLimits limits, HttpHandler handler) : impl_(std::make_unique<Impl>()) {
+  impl_->limits = limits;
+  impl_->handler = std::move(handler);
+  httplib::Server& s = impl_->server;
+  s.set_payload_max_length(limits.max_body_bytes);
+  s.set_read_timeout(limits.read_timeout_s, 0);
+  s.set_write_timeout(limits.write_timeout_s, 0);
+  s.set_keep_alive_timeout(limits.keep_alive_timeout_s);
+  s.set_keep_alive_max_count(limits.keep_alive_max_requests);
+  s.set_tcp_nodelay(true);
+  const size_t threads = limits.threads;
+  s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  Impl* impl = impl_.get();
+  s.set_socket_options([impl](socket_t fd) {
+    int yes = 1;
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+    setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof(yes));
+    impl->listen_fd = fd;
+  });
+  auto route = [impl](const httplib::Request& req, httplib::Response& res) {
+    FromResponse(impl->handler(ToRequest(req)), res);
+  };
+  for (const char* pattern : {"/.*", "\\*"}) {
+    s.Get(pattern, route);
+    s.Post(pattern, route);
+    s.Put(pattern, route);
+    s.Patch(pattern, route);
+    s.Delete(pattern, route);
+    s.Options(pattern, route);
+  }
+  s.set_error_handler(
+      httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        res.set_content(LibraryProblem(res.status), "application/problem+json");
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+    res.status = 500;
+    res.set_content(
+        "{\"type\":\"/problems/internal\",\"title\":\"Internal Server "
+        "Error\",\"status\":500,\"detail\":\"An unexpected error ended the request; it is "
+        "logged. Retry, and report it if it persists.\"}",
+        "application/problem+json");
+  });
+}
+
+HttpServer::~HttpServer() { Stop(); }
+
+StatusOr<int> HttpServer::Bind(const std::string& host, int port) {
+  int bound = port == 0 ? impl_->server.bind_to_any_port(host)
+                        : (impl_->server.bind_to_port(host, port) ? port : -1);
+  if (bound < 0) {
+    return UnavailableError("cannot listen on " + host + ":" + std::to_string(port) +
+                            " (address in use or not available); choose another --listen");
+  }
+  // The library listens with a small fixed backlog; listen() again raises it.
+  if (impl_->listen_fd >= 0) ::listen(impl_->listen_fd, impl_->limits.listen_backlog);
+  return bound;
+}
+
+Status HttpServer::Run() {
+  if (!impl_->server.listen_after_bind()) {
+    return UnavailableError("the HTTP server stopped unexpectedly");
+  }
+  return Status::Ok();
+}
+
+void HttpServer::Stop() {
+  if (impl_->server.is_running()) impl_->server.stop();
+}
+
+bool HttpServer::running() const { return impl_->server.is_running(); }
+
+}  // namespace kenning::server

@@ -1,0 +1,7 @@
+#include "server/api.h"
+
+namespace kenning::server {
+
+std::vector<Route> KnowledgeRoutes(ApiState&) { return {}; }
+
+}  // namespace kenning::server

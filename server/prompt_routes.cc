@@ -1,0 +1,108 @@
+// Feedback prompts: list, read (and wait for the answer), the frame, answer.
+#include <chrono>
+
+#include "ontology/clock.h"
+#include "ontology/json_mapping.h"
+#include "server/api.h"
+#include "server/assessment_json.h"
+#include "server/json_body.h"
+#include "server/problem.h"
+
+namespace kenning::server {
+namespace {
+
+using nlohmann::json;
+
+// A robot sees only its own prompts; to it, another robot's prompt does not
+// exist (404, so ids do not leak who else is asking).
+ontology::FeedbackPrompt ReadPrompt(const RequestContext& ctx, ApiState& state) {
+  const int64_t id = ctx.Id("id", "prompt");
+  auto p = state.deps.store->GetPrompt(id);
+  Check(p.status());
+  if (ctx.role == kRobot && p->robot != ctx.actor.name) {
+    throw Problem(404, "not-found", "no prompt " + std::to_string(id));
+  }
+  return *std::move(p);
+}
+
+HttpResponse GetPrompt(RequestContext& ctx, ApiState& state) {
+  ontology::FeedbackPrompt p = ReadPrompt(ctx, state);
+  const int64_t wait_s = QueryInt(ctx.http, "wait", 0, 0, state.deps.limits.max_wait_s);
+  if (wait_s > 0 && p.status == ontology::PromptStatus::kPending) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(wait_s);
+    uint64_t seen = state.events.last_seq();
+    while (p.status == ontology::PromptStatus::kPending && !state.events.closed()) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) break;
+      std::vector<Event> events = state.events.WaitAfter(seen, left);
+      bool answered = false;
+      for (const Event& e : events) {
+        seen = e.seq;
+        answered = answered || e.type == "prompt.answered";
+      }
+      if (answered) p = ReadPrompt(ctx, state);
+    }
+  }
+  return JsonResponse(PromptJson(p, state.PromptAssessment(p.id)));
+}
+
+}  // namespace
+
+std::vector<Route> PromptRoutes(ApiState& state) {
+  return {
+      {"GET", "/v1/prompts", kRobot | kExpert | kAuditor,
+       [&state](RequestContext& ctx) {
+         ontology::PromptFilter filter;
+         if (auto s = ctx.http.Query("status")) {
+           auto status = ontology::ParsePromptStatus(*s);
+           Check(status.status(), "status");
+           filter.status = *status;
+         }
+         filter.robot = ctx.http.Query("robot").value_or("");
+         filter.skill = ctx.http.Query("skill").value_or("");
+         if (ctx.role == kRobot) filter.robot = ctx.actor.name;
+         filter.limit = QueryInt(ctx.http, "limit", 100, 1, 1000);
+         auto prompts = state.deps.store->ListPrompts(filter);
+         Check(prompts.status());
+         json out = json::array();
+         for (const auto& p : *prompts) out.push_back(PromptJson(p, state.PromptAssessment(p.id)));
+         return JsonResponse({{"prompts", out}});
+       }},
+      {"GET", "/v1/prompts/{id}", kRobot | kExpert | kAuditor,
+       [&state](RequestContext& ctx) { return GetPrompt(ctx, state); }},
+      {"GET", "/v1/prompts/{id}/frame", kRobot | kExpert | kAuditor,
+       [&state](RequestContext& ctx) {
+         ontology::FeedbackPrompt p = ReadPrompt(ctx, state);
+         if (p.thumbnail_jpeg.empty()) {
+           throw Problem(404, "not-found",
+                         "prompt " + std::to_string(p.id) +
+                             " has no frame image (the robot sent an embedding)");
+         }
+         return HttpResponse::Text(200, "image/jpeg", p.thumbnail_jpeg);
+       }},
+      {"POST", "/v1/prompts/{id}/answer", kExpert,
+       [&state](RequestContext& ctx) {
+         const int64_t id = ctx.Id("id", "prompt");
+         json body = ParseJsonObject(ctx.http);
+         const bool competent = RequiredBool(body, "competent");
+         const std::string comment = OptionalString(body, "comment").value_or("");
+         if (comment.size() > 4000) {
+           throw Problem(400, "invalid-input", "field 'comment' is longer than 4000 bytes",
+                         "comment");
+         }
+         auto outcome = state.deps.service->Answer(id, competent, comment, ctx.actor);
+         Check(outcome.status());
+         const ontology::FeedbackPrompt& p = outcome->prompt;
+         state.robots.AddAnswer(p.robot, p.id, competent,
+                                ontology::FormatUtcMillis(ontology::NowUnixMillis()));
+         json j = {{"prompt", PromptJson(p, state.PromptAssessment(p.id))},
+                   {"propagated", outcome->propagated}};
+         state.ForgetPrompt(p.id);
+         state.events.Publish("prompt.answered", ontology::DumpJson(j), p.robot);
+         return JsonResponse(j);
+       }},
+  };
+}
+
+}  // namespace kenning::server

@@ -1,0 +1,78 @@
+#include "server/robot_log.h"
+
+namespace kenning::server {
+
+void RobotLog::AddAssessment(const std::string& robot, TimelinePoint point, const Vector& embedding,
+                             std::string frame_jpeg) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Robot& r = robots_[robot];
+  point.seq = r.next_seq++;
+  point.kind = "assessment";
+  ++r.assessments;
+  if (!frame_jpeg.empty()) r.frame_jpeg = std::move(frame_jpeg);
+  recent_.push_back({robot, point.verdict, embedding});
+  while (recent_.size() > recent_frames_) recent_.pop_front();
+  r.points.push_back(std::move(point));
+  while (r.points.size() > per_robot_) r.points.pop_front();
+}
+
+void RobotLog::AddAnswer(const std::string& robot, int64_t prompt_id, bool competent,
+                         std::string time) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Robot& r = robots_[robot];
+  TimelinePoint p;
+  p.seq = r.next_seq++;
+  p.kind = "answer";
+  p.time = std::move(time);
+  p.prompt_id = prompt_id;
+  p.answer = competent;
+  r.points.push_back(std::move(p));
+  while (r.points.size() > per_robot_) r.points.pop_front();
+}
+
+std::vector<RobotSummary> RobotLog::Robots() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<RobotSummary> out;
+  for (const auto& [name, r] : robots_) {
+    RobotSummary s;
+    s.robot = name;
+    s.assessments = r.assessments;
+    s.has_frame = !r.frame_jpeg.empty();
+    for (auto it = r.points.rbegin(); it != r.points.rend(); ++it) {
+      if (it->kind == "assessment") {
+        s.last = *it;
+        s.last_seen = it->time;
+        break;
+      }
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::optional<std::vector<TimelinePoint>> RobotLog::Timeline(const std::string& robot,
+                                                             int64_t after, size_t limit) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = robots_.find(robot);
+  if (it == robots_.end()) return std::nullopt;
+  std::vector<TimelinePoint> out;
+  for (const TimelinePoint& p : it->second.points) {
+    if (p.seq <= after) continue;
+    if (out.size() >= limit) break;
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::string RobotLog::LatestFrame(const std::string& robot) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = robots_.find(robot);
+  return it == robots_.end() ? std::string() : it->second.frame_jpeg;
+}
+
+std::vector<RecentFrame> RobotLog::Recent() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return {recent_.begin(), recent_.end()};
+}
+
+}  // namespace kenning::server

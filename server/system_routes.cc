@@ -1,0 +1,164 @@
+// Health, identity, service information, metrics, the OpenAPI document and
+// the page's static files.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "embeddings/calibration.h"
+#include "server/api.h"
+#include "server/json_body.h"
+#include "server/problem.h"
+
+namespace kenning::server {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const char* ContentType(const std::string& ext) {
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".png") return "image/png";
+  if (ext == ".ico") return "image/x-icon";
+  if (ext == ".json") return "application/json";
+  return nullptr;
+}
+
+// Files below web_dir only: one or two plain path segments, known types.
+HttpResponse StaticFile(const ApiState& state, const std::string& relative) {
+  const std::string& root = state.deps.web_dir;
+  if (root.empty()) throw Problem(404, "not-found", "this server has no web page (--web)");
+  if (relative.find("..") != std::string::npos || relative.find('\\') != std::string::npos ||
+      relative.empty() || relative.front() == '.') {
+    throw Problem(404, "not-found", "no file " + relative);
+  }
+  const fs::path path = fs::path(root) / relative;
+  const char* type = ContentType(path.extension().string());
+  std::error_code ec;
+  if (!type || !fs::is_regular_file(path, ec))
+    throw Problem(404, "not-found", "no file " + relative);
+  return HttpResponse::Text(200, type, ReadFile(path));
+}
+
+// The histogram of nearest-other-reference distances, with S* (info's
+// calibration report; the page marks S* on it).
+json CalibrationHistogram(const VisualSpace& visual) {
+  json j = {{"edges", json::array()}, {"counts", json::array()}};
+  auto distances = NearestOtherDistances(visual.images(), 1);
+  if (!distances.ok() || distances->empty()) return j;
+  const std::vector<double>& d = *distances;
+  const double hi = *std::max_element(d.begin(), d.end());
+  const int bins = 30;
+  std::vector<int64_t> counts(bins, 0);
+  for (double x : d) {
+    int b = hi > 0 ? static_cast<int>(x / hi * bins) : 0;
+    counts[std::min(b, bins - 1)]++;
+  }
+  for (int i = 0; i <= bins; ++i) j["edges"].push_back(hi * i / bins);
+  j["counts"] = counts;
+  return j;
+}
+
+json Info(ApiState& state) {
+  auto snap = state.deps.service->snapshot();
+  const VisualSpace& visual = *snap->visual;
+  int64_t memory = 0;
+  for (const auto& [name, skill] : snap->skills)
+    memory += static_cast<int64_t>(skill.memory->size());
+  auto statements = state.deps.store->ListStatements({});
+  ontology::PromptFilter pending;
+  pending.status = ontology::PromptStatus::kPending;
+  pending.limit = 100000;
+  auto prompts = state.deps.store->ListPrompts(pending);
+  static std::mutex mu;
+  static std::map<const VisualSpace*, json> histograms;  // one per calibrated space
+  json histogram;
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    auto it = histograms.find(&visual);
+    if (it == histograms.end())
+      it = histograms.emplace(&visual, CalibrationHistogram(visual)).first;
+    histogram = it->second;
+  }
+  const auto& v = snap->versions;
+  return {{"version", KENNING_VERSION},
+          {"method", snap->method.name},
+          {"versions",
+           {{"method", v.method},
+            {"vectors", v.vectors},
+            {"embedder", v.embedder},
+            {"references", v.references},
+            {"calibration", v.calibration},
+            {"knowledge", v.knowledge}}},
+          {"embedder", state.deps.embedder_name},
+          {"vectors", state.deps.vectors_info},
+          {"references",
+           {{"name", v.references},
+            {"environments", visual.names()},
+            {"images", visual.images().rows()}}},
+          {"calibration",
+           {{"s_star", visual.kernel_width()},
+            {"scale", visual.scale()},
+            {"kernel_width", visual.kernel_width()},
+            {"report", v.calibration},
+            {"histogram", histogram}}},
+          {"counts",
+           {{"memory", memory},
+            {"statements", statements.ok() ? json(statements->size()) : json(nullptr)},
+            {"prompts_open", prompts.ok() ? json(prompts->size()) : json(nullptr)},
+            {"robots", state.robots.Robots().size()}}},
+          {"skipped_statements", snap->skipped_statements},
+          {"started_at", state.started_at}};
+}
+
+}  // namespace
+
+std::vector<Route> SystemRoutes(ApiState& state) {
+  return {
+      {"GET", "/healthz", kPublic,
+       [](RequestContext&) {
+         return JsonResponse({{"status", "ok"}});
+       }},
+      {"GET", "/readyz", kPublic,
+       [&state](RequestContext&) {
+         if (!state.deps.service || !state.deps.service->snapshot() || state.events.closed()) {
+           throw Problem(503, "unavailable", "the model is not loaded or the server is stopping");
+         }
+         return JsonResponse({{"status", "ready"}});
+       }},
+      {"GET", "/metrics", kAuditor,
+       [&state](RequestContext&) {
+         return HttpResponse::Text(200, "text/plain; version=0.0.4", state.metrics.Render());
+       }},
+      {"GET", "/v1/openapi.yaml", kPublic,
+       [&state](RequestContext&) {
+         std::string text = ReadFile(state.deps.openapi_path);
+         if (text.empty()) throw Problem(404, "not-found", "the OpenAPI document is not installed");
+         return HttpResponse::Text(200, "application/yaml", text);
+       }},
+      {"GET", "/v1/whoami", kAnyRole,
+       [](RequestContext& ctx) {
+         return JsonResponse({{"name", ctx.actor.name}, {"role", ctx.actor.role}});
+       }},
+      {"GET", "/v1/info", kAnyRole,
+       [&state](RequestContext&) { return JsonResponse(Info(state)); }},
+      {"GET", "/", kPublic, [&state](RequestContext&) { return StaticFile(state, "index.html"); }},
+      {"GET", "/{file}", kPublic,
+       [&state](RequestContext& ctx) { return StaticFile(state, ctx.params["file"]); }},
+      {"GET", "/vendor/{file}", kPublic,
+       [&state](RequestContext& ctx) { return StaticFile(state, "vendor/" + ctx.params["file"]); }},
+  };
+}
+
+}  // namespace kenning::server

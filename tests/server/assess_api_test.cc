@@ -1,0 +1,130 @@
+// The paper's scenario over HTTP in the toy world (tests/server/server_fixture.h).
+#include <gtest/gtest.h>
+
+#include "tests/server/server_fixture.h"
+
+namespace kenning::testing {
+namespace {
+
+TEST_F(ServerTest, UnknownPlaceAsksThenAnAnswerMakesSimilarFramesKnown) {
+  HttpResult first = AssessAt(0.2f, 0.2f);
+  ASSERT_EQ(first.status, 200) << first.body;
+  nlohmann::json a = first.json();
+  // Empty memory: P(known) = 0 by definition, nobody knows, so it asks.
+  EXPECT_EQ(a["known"]["p"], 0.0);
+  EXPECT_TRUE(a["known"]["nearest"].is_null());
+  EXPECT_EQ(a["action"], "ask_human");
+  EXPECT_EQ(a["competence"]["verdict"], "unknown");
+  ASSERT_TRUE(a.contains("prompt"));
+  const int64_t prompt = a["prompt"]["id"];
+  EXPECT_TRUE(a["prompt"]["created"].get<bool>());
+  EXPECT_EQ(a["method"], "default");
+
+  HttpResult answer = client().Post("/v1/prompts/" + std::to_string(prompt) + "/answer",
+                                    {{"competent", true}}, token("expert"));
+  ASSERT_EQ(answer.status, 200) << answer.body;
+  EXPECT_EQ(answer.json()["prompt"]["status"], "answered");
+  EXPECT_EQ(answer.json()["prompt"]["answer"]["by"], "alice");
+
+  // The same place again: the memory knows it and the robot is competent there.
+  nlohmann::json again = AssessAt(0.25f, 0.2f).json();
+  EXPECT_GT(again["known"]["p"].get<double>(), 0.5);
+  EXPECT_EQ(again["competence"]["verdict"], "competent");
+  EXPECT_EQ(again["action"], "continue");
+  EXPECT_FALSE(again.contains("prompt"));
+
+  // A different environment (the kitchen): unknown again, a new prompt.
+  nlohmann::json kitchen = AssessAt(0.2f, 6.2f).json();
+  EXPECT_EQ(kitchen["action"], "ask_human");
+  const int64_t second = kitchen["prompt"]["id"];
+  EXPECT_NE(second, prompt);
+  ASSERT_EQ(client()
+                .Post("/v1/prompts/" + std::to_string(second) + "/answer",
+                      {{"competent", false}, {"comment", "spills"}}, token("expert"))
+                .status,
+            200);
+  nlohmann::json known_bad = AssessAt(0.25f, 6.2f).json();
+  EXPECT_EQ(known_bad["competence"]["verdict"], "incompetent");
+  EXPECT_EQ(known_bad["action"], "request_assistance");
+  EXPECT_LT(known_bad["competence"]["p"].get<double>(), -0.5);
+}
+
+TEST_F(ServerTest, AnsweringTwiceIsAConflict) {
+  const int64_t prompt = AssessAt(0.2f, 0.2f).json()["prompt"]["id"];
+  const std::string path = "/v1/prompts/" + std::to_string(prompt) + "/answer";
+  ASSERT_EQ(client().Post(path, {{"competent", true}}, token("expert")).status, 200);
+  HttpResult twice = client().Post(path, {{"competent", false}}, token("expert"));
+  EXPECT_EQ(twice.status, 409);
+  EXPECT_EQ(twice.header("content-type"), "application/problem+json");
+  EXPECT_EQ(twice.json()["type"], "/problems/conflict");
+}
+
+TEST_F(ServerTest, ExpertStatementAboutNatureSendsForestFramesToAssistance) {
+  auto s = store_->CreateStatement({ontology::Polarity::kNotCompetent, "nature", "", {}, "", ""},
+                                   {"alice", "expert"});
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  ASSERT_TRUE(service_->ReloadKnowledge().ok());
+  nlohmann::json forest = AssessAt(6.2f, 0.2f).json();
+  EXPECT_EQ(forest["action"], "request_assistance") << forest.dump();
+  EXPECT_EQ(forest["expert"]["explanation"]["environment"], "forest");
+  EXPECT_GT(forest["expert"]["p_incompetent"].get<double>(), 0.5);
+  // An office view is far from the forest: the statement does not apply.
+  nlohmann::json office = AssessAt(0.2f, 0.2f).json();
+  EXPECT_LT(office["expert"]["p_incompetent"].get<double>(), 0.3);
+}
+
+TEST_F(ServerTest, RobotWaitsForTheAnswerWithALongPoll) {
+  const int64_t prompt = AssessAt(0.2f, 0.2f).json()["prompt"]["id"];
+  std::thread expert([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    client().Post("/v1/prompts/" + std::to_string(prompt) + "/answer", {{"competent", true}},
+                  token("expert"));
+  });
+  HttpResult waited =
+      client().Get("/v1/prompts/" + std::to_string(prompt) + "?wait=10", token("robot"));
+  expert.join();
+  ASSERT_EQ(waited.status, 200) << waited.body;
+  EXPECT_EQ(waited.json()["status"], "answered");
+  EXPECT_EQ(waited.json()["answer"]["competent"], true);
+}
+
+TEST_F(ServerTest, BatchAnswersFramesInOrder) {
+  nlohmann::json body = {{"robot", "r1"},
+                         {"session", "s"},
+                         {"frames", {{{"embedding", {0.2, 0.2}}}, {{"embedding", {0.3, 0.2}}}}}};
+  HttpResult r = client().Post("/v1/assess/batch", body, token("robot"));
+  ASSERT_EQ(r.status, 200) << r.body;
+  nlohmann::json list = r.json()["assessments"];
+  ASSERT_EQ(list.size(), 2u);
+  // The first raised a prompt; the second is near it and joins it.
+  EXPECT_TRUE(list[0]["prompt"]["created"].get<bool>());
+  EXPECT_EQ(list[1]["prompt"]["id"], list[0]["prompt"]["id"]);
+  EXPECT_FALSE(list[1]["prompt"]["created"].get<bool>());
+}
+
+TEST_F(ServerTest, RobotTokenAssessesOnlyAsItself) {
+  HttpResult r =
+      client().Post("/v1/assess", {{"robot", "r2"}, {"embedding", {0.2, 0.2}}}, token("robot"));
+  EXPECT_EQ(r.status, 403);
+  EXPECT_EQ(r.json()["field"], "robot");
+}
+
+TEST_F(ServerTest, TimelineRecordsAssessmentsAndAnswers) {
+  const int64_t prompt = AssessAt(0.2f, 0.2f).json()["prompt"]["id"];
+  client().Post("/v1/prompts/" + std::to_string(prompt) + "/answer", {{"competent", true}},
+                token("expert"));
+  AssessAt(0.25f, 0.2f);
+  HttpResult t = client().Get("/v1/robots/r1/timeline", token("auditor"));
+  ASSERT_EQ(t.status, 200) << t.body;
+  nlohmann::json points = t.json()["points"];
+  ASSERT_EQ(points.size(), 3u);
+  EXPECT_EQ(points[0]["kind"], "assessment");
+  EXPECT_TRUE(points[0]["asked"].get<bool>());
+  EXPECT_EQ(points[1]["kind"], "answer");
+  EXPECT_EQ(points[1]["answer"], true);
+  EXPECT_EQ(points[2]["verdict"], "competent");
+  EXPECT_EQ(client().Get("/v1/robots/nobody/timeline", token("auditor")).status, 404);
+}
+
+}  // namespace
+}  // namespace kenning::testing

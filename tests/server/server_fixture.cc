@@ -1,0 +1,100 @@
+#include "tests/server/server_fixture.h"
+
+#include <fstream>
+
+namespace kenning::testing {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+Matrix Cluster(float x, float y) {
+  return (Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
+}
+
+}  // namespace
+
+void ServerTest::SetUp() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  dir_ = fs::temp_directory_path() / ("kenning-server-" + std::string(info->test_suite_name()) +
+                                      "-" + info->name() + "-" + std::to_string(getpid()));
+  fs::remove_all(dir_);
+  fs::create_directories(dir_);
+  std::ofstream words(dir_ / "words.txt");
+  words << "office 0 1 0\nkitchen 0 0.8 0.6\nforest 1 0 0\nnature 0.9 0 0.1\n"
+           "woods 0.95 0.05 0\nlab 0.1 0.9 0.2\n";
+  words.close();
+  auto vectors = WordVectors::Load(dir_ / "words.txt", VectorFormat::kGlove);
+  ASSERT_TRUE(vectors.ok()) << vectors.status().ToString();
+  vectors_ = std::make_unique<WordVectors>(*std::move(vectors));
+  semantic_ = std::make_unique<SemanticSpace>(*vectors_);
+  auto store = ontology::SqliteStore::OpenDataDir(dir_ / "data");
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  store_ = *std::move(store);
+  for (const auto& [role, name] : std::map<std::string, std::string>{
+           {"robot", "r1"}, {"expert", "alice"}, {"auditor", "audrey"}, {"admin", "root"}}) {
+    auto parsed = ontology::ParseRole(role);
+    ASSERT_TRUE(parsed.ok());
+    auto t = store_->CreateToken(name, *parsed, "", ontology::LocalOperator());
+    ASSERT_TRUE(t.ok()) << t.status().ToString();
+    tokens_[role] = t->plaintext;
+  }
+  StartServer();
+}
+
+void ServerTest::StartServer(server::ApiLimits limits, server::HttpLimits http) {
+  StopServer();
+  ServiceOptions options;
+  options.method = DefaultMethod();
+  options.method.features = VisualFeatures::kRaw;  // points on a plane, not directions
+  options.references = {
+      {"office", Cluster(0, 0)}, {"kitchen", Cluster(0, 6)}, {"forest", Cluster(6, 0)}};
+  options.references_name = "toy";
+  options.embedder = "toy-2d";
+  options.semantic = semantic_.get();
+  options.audit_assessments = false;
+  auto service = CompetenceService::Create(*store_, std::move(options));
+  ASSERT_TRUE(service.ok()) << service.status().ToString();
+  service_ = *std::move(service);
+  server::ApiDeps deps;
+  deps.store = store_.get();
+  deps.service = service_.get();
+  deps.embedder_name = "toy-2d";
+  deps.vectors_info = "toy words";
+  deps.web_dir = std::string(KENNING_SOURCE_DIR) + "/web";
+  deps.openapi_path = std::string(KENNING_SOURCE_DIR) + "/docs/openapi.yaml";
+  deps.limits = limits;
+  api_ = std::make_unique<server::Api>(std::move(deps));
+  server::Api* api = api_.get();
+  http.threads = 16;
+  http_ = std::make_unique<server::HttpServer>(
+      http, [api](const server::HttpRequest& r) { return api->Handle(r); });
+  auto port = http_->Bind("127.0.0.1", 0);
+  ASSERT_TRUE(port.ok()) << port.status().ToString();
+  port_ = *port;
+  serving_ = std::thread([this] { (void)http_->Run(); });
+  while (!http_->running()) std::this_thread::yield();
+  client_ = std::make_unique<HttpClient>(port_);
+}
+
+void ServerTest::StopServer() {
+  if (api_) api_->Shutdown();
+  if (http_) http_->Stop();
+  if (serving_.joinable()) serving_.join();
+  http_.reset();
+  api_.reset();
+  service_.reset();
+}
+
+void ServerTest::TearDown() {
+  StopServer();
+  store_.reset();
+  fs::remove_all(dir_);
+}
+
+HttpResult ServerTest::AssessAt(float x, float y, const std::string& session) {
+  return client_->Post("/v1/assess", {{"robot", "r1"}, {"session", session}, {"embedding", {x, y}}},
+                       token("robot"));
+}
+
+}  // namespace kenning::testing

@@ -1,0 +1,56 @@
+#ifndef KENNING_TESTS_SERVER_SERVER_FIXTURE_H_
+#define KENNING_TESTS_SERVER_SERVER_FIXTURE_H_
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "embeddings/word_vectors.h"
+#include "ontology/sqlite_store.h"
+#include "reasoning/competence_service.h"
+#include "reasoning/semantic_space.h"
+#include "server/api.h"
+#include "server/http_server.h"
+#include "tests/server/http_client.h"
+
+namespace kenning::testing {
+
+//! A real kenning API on a free port over a temporary SQLite store, in a toy
+//! world worked out on paper: three reference environments on a plane —
+//! office around (0, 0), kitchen around (0, 6), forest around (6, 0) — and a
+//! word space where forest lies near "nature". Frames are 2-D embeddings.
+//! One token per role: token("robot") is named "r1".
+class ServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+  //! Starts (or restarts, keeping the store) the server.
+  void StartServer(server::ApiLimits limits = {}, server::HttpLimits http = {});
+  void StopServer();
+
+  const std::string& token(const std::string& role) { return tokens_[role]; }
+  HttpClient& client() { return *client_; }
+  //! POST /v1/assess of the point (x, y) for robot r1 with the robot token.
+  HttpResult AssessAt(float x, float y, const std::string& session = "drive-1");
+
+  std::filesystem::path dir_;
+  std::unique_ptr<WordVectors> vectors_;
+  std::unique_ptr<SemanticSpace> semantic_;
+  std::unique_ptr<ontology::SqliteStore> store_;
+  std::unique_ptr<CompetenceService> service_;
+  std::unique_ptr<server::Api> api_;
+  std::unique_ptr<server::HttpServer> http_;
+  std::thread serving_;
+  std::unique_ptr<HttpClient> client_;
+  std::map<std::string, std::string> tokens_;
+  int port_ = 0;
+};
+
+}  // namespace kenning::testing
+
+#endif  // KENNING_TESTS_SERVER_SERVER_FIXTURE_H_
