@@ -55,18 +55,30 @@ StatusOr<std::unique_ptr<HnswIndex>> HnswIndex::Build(const Matrix& base,
                                                       const HnswOptions& options) {
   if (base.rows() == 0 || base.cols() == 0) return InvalidArgumentError("HNSW base is empty");
   if (!base.allFinite()) return InvalidArgumentError("HNSW base holds NaN or infinite values");
+  return Build(
+      base.rows(), static_cast<int>(base.cols()),
+      [&](int64_t i) { return base.row(static_cast<Eigen::Index>(i)).data(); }, options);
+}
+
+StatusOr<std::unique_ptr<HnswIndex>> HnswIndex::Build(
+    int64_t rows, int dim, const std::function<const float*(int64_t)>& row,
+    const HnswOptions& options) {
+  if (rows <= 0 || dim <= 0) return InvalidArgumentError("HNSW base is empty");
+  if (rows > std::numeric_limits<int>::max()) {
+    return InvalidArgumentError("HNSW base has more rows than an int can count");
+  }
   if (options.m < 2 || options.ef_construction < 1 || options.ef_search < 1) {
     return InvalidArgumentError("HNSW needs m >= 2, ef_construction >= 1 and ef_search >= 1");
   }
-  const int n = static_cast<int>(base.rows()), dim = static_cast<int>(base.cols());
+  const int n = static_cast<int>(rows);
   auto impl = std::make_unique<Impl>(dim);
   try {
     impl->graph = std::make_unique<hnswlib::HierarchicalNSW<float>>(
         &impl->space, n, options.m, options.ef_construction, options.seed);
-    impl->graph->addPoint(base.row(0).data(), 0);
+    impl->graph->addPoint(row(0), 0);
     // hnswlib's addPoint is safe to call concurrently for distinct labels.
     ParallelEach(1, n, Threads(options.threads),
-                 [&](int i) { impl->graph->addPoint(base.row(i).data(), static_cast<size_t>(i)); });
+                 [&](int i) { impl->graph->addPoint(row(i), static_cast<size_t>(i)); });
     impl->graph->setEf(options.ef_search);
   } catch (const std::exception& e) {
     return ResourceExhaustedError(std::string("building the HNSW graph failed: ") + e.what());
@@ -109,6 +121,19 @@ StatusOr<KnnResult> HnswIndex::Search(const Matrix& queries, int k, bool exclude
     }
   });
   return r;
+}
+
+Neighbours HnswIndex::SearchOne(const float* query, int k) const {
+  auto heap = impl_->graph->searchKnn(query, static_cast<size_t>(std::min(k, size_)));
+  Neighbours out;
+  out.indices.resize(heap.size());
+  out.squared_distances.resize(heap.size());
+  // The heap pops the farthest first.
+  for (size_t i = heap.size(); i-- > 0; heap.pop()) {
+    out.indices[i] = static_cast<int>(heap.top().second);
+    out.squared_distances[i] = heap.top().first;
+  }
+  return out;
 }
 
 }  // namespace kenning

@@ -2,6 +2,7 @@
 #define KENNING_EMBEDDINGS_HNSW_INDEX_H_
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 #include "base/status_or.h"
@@ -30,6 +31,11 @@ class HnswIndex {
   //! empty base, NaN/Inf, or bad options.
   static StatusOr<std::unique_ptr<HnswIndex>> Build(const Matrix& base,
                                                     const HnswOptions& options = {});
+  //! The same over `n` rows of dimension `dim` that `row(i)` points to (each
+  //! pointer valid during the call), for bases not held in one Matrix.
+  static StatusOr<std::unique_ptr<HnswIndex>> Build(int64_t n, int dim,
+                                                    const std::function<const float*(int64_t)>& row,
+                                                    const HnswOptions& options = {});
   ~HnswIndex();
 
   int size() const { return size_; }
@@ -38,6 +44,10 @@ class HnswIndex {
   //! k approximate neighbours per query; with `exclude_self`, query row i is
   //! base row i and is dropped from its own result.
   StatusOr<KnnResult> Search(const Matrix& queries, int k, bool exclude_self = false) const;
+
+  //! One query (dim() floats) on the calling thread: up to k neighbours,
+  //! nearest first. No validation (the hot path; the caller checks the query).
+  Neighbours SearchOne(const float* query, int k) const;
 
  private:
   struct Impl;

@@ -87,47 +87,62 @@ bool Better(const ExpertEvidence& a, const ExpertEvidence& b) { return a.p > b.p
 
 }  // namespace
 
+ExpertEvidence ExpertModel::Evidence(size_t k, size_t arg, const std::vector<double>& v) const {
+  const ExpertStatement& st = statements_[k];
+  ExpertEvidence ev = MakeEvidence(st, env_names_[arg], v[arg], semantic_[k][arg]);
+  if (auto it = st.graph.find(arg); it != st.graph.end() && it->second.first >= ev.semantic) {
+    ev.path = it->second.second;
+  }
+  return ev;
+}
+
 ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternatives) const {
   ExpertResult r;
   r.has_statements = !statements_.empty();
-  std::vector<ExpertEvidence> best_per_statement;
+  if (statements_.empty()) return r;
+  // Each statement's best environment, as numbers; evidence (strings) is made
+  // only for the explanation and the alternatives.
+  struct Best {
+    double p;
+    size_t statement, environment;
+  };
+  thread_local std::vector<Best> best;
+  best.clear();
   for (size_t k = 0; k < statements_.size(); ++k) {
-    const ExpertStatement& st = statements_[k];
     size_t arg = 0;
-    double best = -1;
+    double top = -1;
     for (size_t e = 0; e < env_names_.size() && e < v.size(); ++e) {
       double p = v[e] * semantic_[k][e];
-      if (p > best) {
-        best = p;
+      if (p > top) {
+        top = p;
         arg = e;
       }
     }
-    ExpertEvidence ev = MakeEvidence(st, env_names_[arg], v[arg], semantic_[k][arg]);
-    if (auto it = st.graph.find(arg); it != st.graph.end() && it->second.first >= ev.semantic) {
-      ev.path = it->second.second;
-    }
-    if (st.competent) {
-      r.p_competent = std::max(r.p_competent, ev.p);
+    const double p = v[arg] * semantic_[k][arg];
+    if (statements_[k].competent) {
+      r.p_competent = std::max(r.p_competent, p);
     } else {
-      r.p_incompetent = std::max(r.p_incompetent, ev.p);
+      r.p_incompetent = std::max(r.p_incompetent, p);
     }
-    best_per_statement.push_back(std::move(ev));
+    best.push_back({p, k, arg});
   }
-  if (best_per_statement.empty()) return r;
-  std::stable_sort(best_per_statement.begin(), best_per_statement.end(), Better);
+  std::stable_sort(best.begin(), best.end(),
+                   [](const Best& a, const Best& b) { return a.p > b.p; });
   // Winner: the larger probability; a tie between polarities goes to "not competent".
   r.competent = r.p_competent > r.p_incompetent;
-  auto winner = std::find_if(best_per_statement.begin(), best_per_statement.end(),
-                             [&](const ExpertEvidence& e) { return e.competent == r.competent; });
-  r.explanation = *winner;
+  auto polarity = [&](const Best& b) { return statements_[b.statement].competent; };
+  auto winner = std::find_if(best.begin(), best.end(),
+                             [&](const Best& b) { return polarity(b) == r.competent; });
+  r.explanation = Evidence(winner->statement, winner->environment, v);
   r.applies = r.explanation.p >= method_.expert_threshold;
-  best_per_statement.erase(winner);
+  best.erase(winner);
   // The other polarity's best first, so a conflict is always visible.
-  auto other = std::find_if(best_per_statement.begin(), best_per_statement.end(),
-                            [&](const ExpertEvidence& e) { return e.competent != r.competent; });
-  if (other != best_per_statement.end()) std::rotate(best_per_statement.begin(), other, other + 1);
-  if (best_per_statement.size() > alternatives) best_per_statement.resize(alternatives);
-  r.alternatives = std::move(best_per_statement);
+  auto other = std::find_if(best.begin(), best.end(),
+                            [&](const Best& b) { return polarity(b) != r.competent; });
+  if (other != best.end()) std::rotate(best.begin(), other, other + 1);
+  for (size_t i = 0; i < best.size() && i < alternatives; ++i) {
+    r.alternatives.push_back(Evidence(best[i].statement, best[i].environment, v));
+  }
   return r;
 }
 

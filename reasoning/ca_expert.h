@@ -78,6 +78,7 @@ class ExpertModel {
 
  private:
   std::vector<double> RelatednessFor(const ExpertStatement& s) const;
+  ExpertEvidence Evidence(size_t statement, size_t environment, const std::vector<double>& v) const;
 
   MethodConfig method_;
   Matrix env_vectors_;  // E × D

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 namespace kenning {
 
@@ -21,30 +20,27 @@ CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vect
   r.source = "none";
   if (memory.empty()) return r;
   const double s2 = kernel_width * kernel_width;
-  Eigen::VectorXf d2 =
-      (memory.norms().array() - 2.0f * (memory.features() * g).array() + g.squaredNorm())
-          .max(0.0f)
-          .matrix();
-  Eigen::Index nearest = 0;
-  d2.minCoeff(&nearest);
+  thread_local std::vector<Memory::Match> nearest;
+  memory.Nearest(g, std::max(1, method.competence_k), &nearest);
+  const Memory::Match& first = nearest.front();
   r.has_nearest = true;
-  r.nearest_id = memory.entry(nearest).id;
-  r.distance = std::sqrt(d2[nearest]);
-  r.p_known = std::exp(-d2[nearest] / s2);
+  r.nearest_id = memory.entry(first.index).id;
+  r.distance = std::sqrt(first.squared_distance);
+  r.p_known = std::exp(-first.squared_distance / s2);
   r.source = "memory";
-  size_t decider = static_cast<size_t>(nearest);
+  size_t decider = first.index;
 
   if (method.known == KnownMeasure::kEnvironmentOverlap && !v.empty()) {
-    Eigen::VectorXf sqrt_v(static_cast<Eigen::Index>(v.size()));
+    thread_local std::vector<float> sqrt_v;
+    sqrt_v.assign(v.size(), 0.0f);
     for (size_t e = 0; e < v.size(); ++e) sqrt_v[e] = static_cast<float>(std::sqrt(v[e]));
-    Eigen::VectorXf overlap = memory.sqrt_relatedness() * sqrt_v;
-    Eigen::Index best = 0;
-    double bc = std::min(1.0f, overlap.maxCoeff(&best));
+    Memory::Overlap best = memory.BestOverlap(sqrt_v.data());
+    double bc = std::min(1.0f, best.coefficient);
     if (bc > r.p_known) {
       r.p_known = bc;
-      decider = static_cast<size_t>(best);
+      decider = best.index;
       r.nearest_id = memory.entry(decider).id;
-      r.distance = std::sqrt(d2[best]);
+      r.distance = std::sqrt(memory.SquaredDistance(g, decider));
       r.source = "environment";
     }
   }
@@ -52,16 +48,11 @@ CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vect
   double label = memory.entry(decider).competent ? 1.0 : -1.0;
   if (method.competence_k > 1 && r.source == "memory") {
     // Kernel-weighted vote of the k nearest experiences.
-    std::vector<Eigen::Index> order(static_cast<size_t>(d2.size()));
-    std::iota(order.begin(), order.end(), 0);
-    size_t k = std::min<size_t>(static_cast<size_t>(method.competence_k), order.size());
-    std::partial_sort(order.begin(), order.begin() + static_cast<long>(k), order.end(),
-                      [&](Eigen::Index a, Eigen::Index b) { return d2[a] < d2[b]; });
     double num = 0, den = 0;
-    for (size_t i = 0; i < k; ++i) {
+    for (const Memory::Match& m : nearest) {
       // Relative weights: subtract the nearest d² so far frames keep a vote.
-      double w = std::exp(-(d2[order[i]] - d2[order[0]]) / s2);
-      num += w * (memory.entry(static_cast<size_t>(order[i])).competent ? 1.0 : -1.0);
+      double w = std::exp(-(m.squared_distance - first.squared_distance) / s2);
+      num += w * (memory.entry(m.index).competent ? 1.0 : -1.0);
       den += w;
     }
     label = num / den;

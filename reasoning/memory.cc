@@ -1,65 +1,403 @@
 #include "reasoning/memory.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
+
+#include "embeddings/dot_product.h"
+#include "embeddings/hnsw_index.h"
 
 namespace kenning {
+namespace {
+
+constexpr size_t kMinChunkRows = 16, kMaxChunkRows = 8192;
+// Below this many rows a full scan is as fast as the bounded one.
+constexpr size_t kFilterFrom = 512;
+// Bulk appends compute features and neighbourhoods this many rows at a time.
+constexpr size_t kBatchRows = 4096;
+// Rows whose distance lower bound exceeds the k-th best distance by more than
+// this share of ‖g‖² + ‖h‖² are skipped. Float rounding of a 1280-term dot
+// product is below 1e-4 of that even in the worst case.
+constexpr float kBoundSlack = 1e-3f;
+
+using Match = Memory::Match;
+
+bool Before(const Match& a, const Match& b) {
+  return a.squared_distance < b.squared_distance ||
+         (a.squared_distance == b.squared_distance && a.index < b.index);
+}
+
+// Keeps `top` the k best matches, ascending.
+void Offer(std::vector<Match>& top, size_t k, Match m) {
+  if (top.size() == k) {
+    if (!Before(m, top.back())) return;
+    top.pop_back();
+  }
+  top.insert(std::upper_bound(top.begin(), top.end(), m, Before), m);
+}
+
+float Worst(const std::vector<Match>& top, size_t k) {
+  return top.size() < k ? std::numeric_limits<float>::infinity() : top.back().squared_distance;
+}
+
+}  // namespace
+
+//! Append-only rows. A Memory reads rows [0, its own count) only; `used` is
+//! the count of the newest Memory that appended here, so a writer can tell
+//! whether it holds the tip (append in place) or a branch (copy first).
+struct Memory::Chunk {
+  Chunk(size_t rows, int dim, int environments, int bound_width)
+      : capacity(rows),
+        features(rows * static_cast<size_t>(dim)),
+        norms(rows),
+        projected(rows * static_cast<size_t>(bound_width)),
+        sqrt_relatedness(rows * static_cast<size_t>(environments)),
+        entries(rows) {}
+
+  size_t capacity;
+  std::vector<float> features;          // capacity × dim
+  std::vector<float> norms;             // squared
+  std::vector<float> projected;         // capacity × bound width: P(h − μ), the rest, zeros
+  std::vector<float> sqrt_relatedness;  // capacity × environments
+  std::vector<Experience> entries;      // raw vectors dropped
+  std::atomic<size_t> used{0};
+};
+
+struct Memory::Graphs {
+  size_t rows = 0;
+  std::unique_ptr<HnswIndex> features;  // over the feature rows
+  std::unique_ptr<HnswIndex> overlap;   // over sqrt_relatedness rows (unit vectors), or null
+};
+
+//! A frame prepared for the scans.
+struct Memory::Query {
+  const float* g = nullptr;
+  float gg = 0;
+  const float* projected = nullptr;  // bound width: P(g − μ), the rest, zeros
+};
+
+Memory::Memory() = default;
+Memory::~Memory() = default;
+Memory::Memory(const Memory&) = default;
+Memory& Memory::operator=(const Memory&) = default;
+Memory::Memory(Memory&&) noexcept = default;
+Memory& Memory::operator=(Memory&&) noexcept = default;
 
 StatusOr<Memory> Memory::Build(const VisualSpace& space, const std::vector<Experience>& items) {
   return Memory().With(space, items);
 }
 
-StatusOr<Memory> Memory::With(const VisualSpace& space, const std::vector<Experience>& more) const {
-  const Eigen::Index d = space.dim();
-  const Eigen::Index envs = static_cast<Eigen::Index>(space.environment_count());
-  for (const auto& e : more) {
-    if (e.raw.size() != d) {
-      return InvalidArgumentError("memory experience " + std::to_string(e.id) + " has dimension " +
-                                  std::to_string(e.raw.size()) + ", the visual space has " +
-                                  std::to_string(d));
-    }
-  }
+StatusOr<Memory> Memory::Build(const VisualSpace& space, size_t n,
+                               const std::function<Experience(size_t)>& item) {
   Memory out;
-  out.entries_ = entries_;
-  out.entries_.insert(out.entries_.end(), more.begin(), more.end());
-  const Eigen::Index n_old = static_cast<Eigen::Index>(entries_.size());
-  const Eigen::Index n = static_cast<Eigen::Index>(out.entries_.size());
-  out.features_.resize(n, d);
-  out.sqrt_relatedness_.resize(n, envs);
-  if (n_old > 0) {
-    out.features_.topRows(n_old) = features_;
-    out.sqrt_relatedness_.topRows(n_old) = sqrt_relatedness_;
-  }
-  for (Eigen::Index i = n_old; i < n; ++i) {
-    Vector g = space.Features(out.entries_[i].raw);
-    out.features_.row(i) = g.transpose();
-    std::vector<double> v = space.Neighbourhood(g);
-    for (Eigen::Index e = 0; e < envs; ++e) {
-      out.sqrt_relatedness_(i, e) = static_cast<float>(std::sqrt(v[e]));
-    }
-  }
-  out.norms_ = out.features_.rowwise().squaredNorm();
+  KENNING_RETURN_IF_ERROR(out.Append(space, n, item));
+  return out;
+}
+
+StatusOr<Memory> Memory::With(const VisualSpace& space, const std::vector<Experience>& more) const {
+  Memory out(*this);
+  KENNING_RETURN_IF_ERROR(
+      out.Append(space, more.size(), [&](size_t i) -> Experience { return more[i]; }));
   return out;
 }
 
 Memory Memory::WithFeatures(const VisualSpace& space, const Experience& e, const Vector& g,
                             const std::vector<double>& v) const {
-  Memory out;
-  out.entries_ = entries_;
-  out.entries_.push_back(e);
-  const Eigen::Index n = static_cast<Eigen::Index>(out.entries_.size());
-  const Eigen::Index envs = static_cast<Eigen::Index>(space.environment_count());
-  out.features_.resize(n, g.size());
-  out.sqrt_relatedness_.resize(n, envs);
-  if (n > 1) {
-    out.features_.topRows(n - 1) = features_;
-    out.sqrt_relatedness_.topRows(n - 1) = sqrt_relatedness_;
-  }
-  out.features_.row(n - 1) = g.transpose();
-  for (Eigen::Index k = 0; k < envs; ++k) {
-    out.sqrt_relatedness_(n - 1, k) = static_cast<float>(std::sqrt(v[static_cast<size_t>(k)]));
-  }
-  out.norms_ = out.features_.rowwise().squaredNorm();
+  Memory out(*this);
+  out.AppendRow(e, g.data(), v, space);
+  (void)out.Reindex(space);  // a failed graph build keeps the previous graphs
   return out;
+}
+
+Status Memory::Append(const VisualSpace& space, size_t n,
+                      const std::function<Experience(size_t)>& item) {
+  const Eigen::Index d = space.dim();
+  for (size_t start = 0; start < n; start += kBatchRows) {
+    const size_t rows = std::min(kBatchRows, n - start);
+    std::vector<Experience> block;
+    block.reserve(rows);
+    Matrix raw(static_cast<Eigen::Index>(rows), d);
+    for (size_t r = 0; r < rows; ++r) {
+      block.push_back(item(start + r));
+      const Experience& e = block.back();
+      if (e.raw.size() != d) {
+        return InvalidArgumentError("memory experience " + std::to_string(e.id) +
+                                    " has dimension " + std::to_string(e.raw.size()) +
+                                    ", the visual space has " + std::to_string(d));
+      }
+      raw.row(static_cast<Eigen::Index>(r)) = e.raw.transpose();
+      block.back().raw = Vector();
+    }
+    Matrix g = space.Features(raw);
+    raw = Matrix();
+    std::vector<std::vector<double>> v;
+    if (rows >= 64) {
+      v = space.Neighbourhoods(g);
+    } else {
+      for (size_t r = 0; r < rows; ++r) {
+        v.push_back(space.Neighbourhood(g.row(static_cast<Eigen::Index>(r)).transpose()));
+      }
+    }
+    for (size_t r = 0; r < rows; ++r) {
+      AppendRow(block[r], g.row(static_cast<Eigen::Index>(r)).data(), v[r], space);
+    }
+  }
+  return Reindex(space);
+}
+
+void Memory::AppendRow(const Experience& e, const float* g, const std::vector<double>& v,
+                       const VisualSpace& space) {
+  if (size_ == 0) {
+    dim_ = space.dim();
+    environments_ = static_cast<int>(space.environment_count());
+    bound_ = space.projection();
+    projection_ = bound_ ? bound_->dim() : 0;
+    bound_width_ = projection_ > 0 ? (projection_ + 1 + 7) / 8 * 8 : 0;
+  }
+  size_t slot = chunks_.empty() ? 0 : size_ - starts_.back();
+  bool placed = false;
+  if (!chunks_.empty() && slot < chunks_.back()->capacity) {
+    Chunk& tip = *chunks_.back();
+    size_t expected = slot;
+    if (!tip.used.compare_exchange_strong(expected, slot + 1)) {
+      // Another Memory appended beyond our prefix: continue on a copy of it.
+      auto copy = std::make_shared<Chunk>(tip.capacity, dim_, environments_, bound_width_);
+      auto take = [slot](const std::vector<float>& from, std::vector<float>& to, size_t width) {
+        std::copy_n(from.begin(), slot * width, to.begin());
+      };
+      take(tip.features, copy->features, static_cast<size_t>(dim_));
+      take(tip.norms, copy->norms, 1);
+      take(tip.projected, copy->projected, static_cast<size_t>(bound_width_));
+      take(tip.sqrt_relatedness, copy->sqrt_relatedness, static_cast<size_t>(environments_));
+      std::copy_n(tip.entries.begin(), slot, copy->entries.begin());
+      copy->used = slot + 1;
+      chunks_.back() = std::move(copy);
+    }
+    placed = true;
+  }
+  if (!placed) {
+    const size_t rows = std::clamp(size_, kMinChunkRows, kMaxChunkRows);
+    chunks_.push_back(std::make_shared<Chunk>(rows, dim_, environments_, bound_width_));
+    chunks_.back()->used = 1;
+    starts_.push_back(size_);
+    slot = 0;
+  }
+  Chunk& c = *chunks_.back();
+  float* f = c.features.data() + slot * static_cast<size_t>(dim_);
+  std::copy_n(g, dim_, f);
+  c.norms[slot] = Eigen::Map<const Vector>(f, dim_).squaredNorm();
+  if (projection_ > 0) {
+    float* p = c.projected.data() + slot * static_cast<size_t>(bound_width_);
+    p[projection_] = bound_->Project(f, p);
+  }
+  float* s = c.sqrt_relatedness.data() + slot * static_cast<size_t>(environments_);
+  for (int k = 0; k < environments_; ++k) {
+    s[k] = k < static_cast<int>(v.size()) ? static_cast<float>(std::sqrt(v[static_cast<size_t>(k)]))
+                                          : 0.0f;
+  }
+  c.entries[slot] = Experience{e.id, e.competent, e.source, Vector()};
+  ++size_;
+}
+
+Status Memory::Reindex(const VisualSpace& space) {
+  const MemoryIndexConfig& config = space.method().memory_index;
+  if (static_cast<int64_t>(size_) <= config.approximate_above) return Status::Ok();
+  if (graphs_ && static_cast<int64_t>(size_ - graphs_->rows) <= config.tail_limit) {
+    return Status::Ok();
+  }
+  HnswOptions options;
+  options.m = config.m;
+  options.ef_construction = config.ef_construction;
+  options.ef_search = config.ef_search;
+  options.threads = config.build_threads;
+  auto graphs = std::make_shared<Graphs>();
+  graphs->rows = size_;
+  const int64_t n = static_cast<int64_t>(size_);
+  KENNING_ASSIGN_OR_RETURN(
+      graphs->features,
+      HnswIndex::Build(
+          n, dim_, [&](int64_t i) { return Row(static_cast<size_t>(i)); }, options));
+  if (space.method().known == KnownMeasure::kEnvironmentOverlap && environments_ > 0) {
+    auto row = [&](int64_t i) {
+      const size_t c = ChunkOf(static_cast<size_t>(i));
+      return chunks_[c]->sqrt_relatedness.data() +
+             (static_cast<size_t>(i) - starts_[c]) * static_cast<size_t>(environments_);
+    };
+    KENNING_ASSIGN_OR_RETURN(graphs->overlap, HnswIndex::Build(n, environments_, row, options));
+  }
+  graphs_ = std::move(graphs);
+  return Status::Ok();
+}
+
+size_t Memory::ChunkOf(size_t i) const {
+  return static_cast<size_t>(std::upper_bound(starts_.begin(), starts_.end(), i) - starts_.begin() -
+                             1);
+}
+
+const Experience& Memory::entry(size_t i) const {
+  const size_t c = ChunkOf(i);
+  return chunks_[c]->entries[i - starts_[c]];
+}
+
+float Memory::NormOf(size_t i) const {
+  const size_t c = ChunkOf(i);
+  return chunks_[c]->norms[i - starts_[c]];
+}
+
+const float* Memory::Row(size_t i) const {
+  const size_t c = ChunkOf(i);
+  return chunks_[c]->features.data() + (i - starts_[c]) * static_cast<size_t>(dim_);
+}
+
+float Memory::SquaredDistance(const Vector& g, size_t i) const {
+  const size_t c = ChunkOf(i);
+  const size_t r = i - starts_[c];
+  const Chunk& chunk = *chunks_[c];
+  const float dot =
+      DotProduct(chunk.features.data() + r * static_cast<size_t>(dim_), g.data(), dim_);
+  return std::max(0.0f, chunk.norms[r] - 2.0f * dot + g.squaredNorm());
+}
+
+void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
+                       std::vector<Match>* top) const {
+  thread_local std::vector<float> scratch;
+  if (!filter) {
+    for (size_t c = 0; c < chunks_.size(); ++c) {
+      const size_t first = std::max(begin, starts_[c]);
+      const size_t end = std::min(size_, starts_[c] + chunks_[c]->capacity);
+      if (first >= end) continue;
+      const Chunk& chunk = *chunks_[c];
+      const size_t offset = first - starts_[c], rows = end - first;
+      scratch.resize(rows);
+      DotProducts(chunk.features.data() + offset * static_cast<size_t>(dim_),
+                  static_cast<int64_t>(rows), dim_, q.g, scratch.data());
+      for (size_t r = 0; r < rows; ++r) {
+        const float d2 = std::max(0.0f, chunk.norms[offset + r] - 2.0f * scratch[r] + q.gg);
+        Offer(*top, k, {first + r, d2});
+      }
+    }
+    return;
+  }
+  // Lower bounds from the projection (BoundProjection), then exact scores
+  // for the rows with the k smallest bounds (a first threshold), then for
+  // every row whose bound does not exceed the k-th best distance so far.
+  scratch.resize(size_ - begin);
+  thread_local std::vector<Match> seeds;
+  seeds.clear();
+  for (size_t c = 0; c < chunks_.size(); ++c) {
+    const size_t first = std::max(begin, starts_[c]);
+    const size_t end = std::min(size_, starts_[c] + chunks_[c]->capacity);
+    if (first >= end) continue;
+    const Chunk& chunk = *chunks_[c];
+    const size_t offset = first - starts_[c];
+    float* lb = scratch.data() + (first - begin);
+    SquaredDistances(chunk.projected.data() + offset * static_cast<size_t>(bound_width_),
+                     static_cast<int64_t>(end - first), bound_width_, q.projected, lb);
+    for (size_t r = 0; r < end - first; ++r) {
+      lb[r] -= kBoundSlack * (q.gg + chunk.norms[offset + r]);
+      if (lb[r] < Worst(seeds, k)) Offer(seeds, k, {first + r, lb[r]});
+    }
+  }
+  const Eigen::Map<const Vector> g(q.g, dim_);
+  for (const Match& s : seeds) {
+    Offer(*top, k, {s.index, SquaredDistance(g, s.index)});
+    scratch[s.index - begin] = std::numeric_limits<float>::infinity();
+  }
+  constexpr size_t kGroup = 16;
+  const float* rows[kGroup];
+  size_t index[kGroup];
+  float dots[kGroup];
+  size_t pending = 0;
+  auto flush = [&] {
+    DotProductsOfRows(rows, static_cast<int64_t>(pending), dim_, q.g, dots);
+    for (size_t j = 0; j < pending; ++j) {
+      Offer(*top, k, {index[j], std::max(0.0f, NormOf(index[j]) - 2.0f * dots[j] + q.gg)});
+    }
+    pending = 0;
+  };
+  for (size_t c = 0; c < chunks_.size(); ++c) {
+    const size_t first = std::max(begin, starts_[c]);
+    const size_t end = std::min(size_, starts_[c] + chunks_[c]->capacity);
+    const Chunk& chunk = *chunks_[c];
+    for (size_t i = first; i < end; ++i) {
+      if (scratch[i - begin] > Worst(*top, k)) continue;
+      rows[pending] = chunk.features.data() + (i - starts_[c]) * static_cast<size_t>(dim_);
+      index[pending++] = i;
+      if (pending == kGroup) flush();
+    }
+  }
+  if (pending > 0) flush();
+}
+
+void Memory::Nearest(const Vector& g, int k, std::vector<Match>* out) const {
+  out->clear();
+  if (size_ == 0 || k < 1) return;
+  const size_t want = std::min(static_cast<size_t>(k), size_);
+  out->reserve(want);
+  size_t begin = 0;
+  if (graphs_) {
+    Neighbours nb = graphs_->features->SearchOne(g.data(), static_cast<int>(want));
+    for (int i : nb.indices) {
+      const size_t index = static_cast<size_t>(i);
+      Offer(*out, want, {index, SquaredDistance(g, index)});
+    }
+    begin = graphs_->rows;
+  }
+  if (begin == size_) return;
+  Query q;
+  q.g = g.data();
+  q.gg = g.squaredNorm();
+  const bool filter = projection_ > 0 && size_ - begin >= kFilterFrom;
+  thread_local std::vector<float> projected;
+  if (filter) {
+    projected.assign(static_cast<size_t>(bound_width_), 0.0f);
+    projected[static_cast<size_t>(projection_)] = bound_->Project(g.data(), projected.data());
+    q.projected = projected.data();
+  }
+  ScanExact(q, begin, filter, want, out);
+}
+
+void Memory::NearestExact(const Vector& g, int k, std::vector<Match>* out) const {
+  out->clear();
+  if (size_ == 0 || k < 1) return;
+  const size_t want = std::min(static_cast<size_t>(k), size_);
+  out->reserve(want);
+  Query q;
+  q.g = g.data();
+  q.gg = g.squaredNorm();
+  ScanExact(q, 0, false, want, out);
+}
+
+Memory::Overlap Memory::BestOverlap(const float* sqrt_v) const {
+  Overlap best{0, -std::numeric_limits<float>::infinity()};
+  auto offer = [&](size_t i, float bc) {
+    if (bc > best.coefficient || (bc == best.coefficient && i < best.index)) best = {i, bc};
+  };
+  auto row = [&](size_t c, size_t r) {
+    return chunks_[c]->sqrt_relatedness.data() + r * static_cast<size_t>(environments_);
+  };
+  size_t begin = 0;
+  if (graphs_ && graphs_->overlap) {
+    Neighbours nb = graphs_->overlap->SearchOne(sqrt_v, 4);
+    for (int i : nb.indices) {
+      const size_t index = static_cast<size_t>(i);
+      const size_t c = ChunkOf(index);
+      offer(index, DotProduct(row(c, index - starts_[c]), sqrt_v, environments_));
+    }
+    begin = graphs_->rows;
+  }
+  thread_local std::vector<float> scratch;
+  for (size_t c = 0; c < chunks_.size(); ++c) {
+    const size_t first = std::max(begin, starts_[c]);
+    const size_t end = std::min(size_, starts_[c] + chunks_[c]->capacity);
+    if (first >= end) continue;
+    scratch.resize(end - first);
+    DotProducts(row(c, first - starts_[c]), static_cast<int64_t>(end - first), environments_,
+                sqrt_v, scratch.data());
+    for (size_t i = first; i < end; ++i) offer(i, scratch[i - first]);
+  }
+  return best;
 }
 
 }  // namespace kenning

@@ -2,9 +2,12 @@
 #define KENNING_REASONING_MEMORY_H_
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "base/status_or.h"
 #include "embeddings/types.h"
 #include "reasoning/visual_space.h"
 
@@ -18,18 +21,35 @@ struct Experience {
   int64_t id = 0;
   bool competent = false;
   ExperienceSource source = ExperienceSource::kHuman;
-  Vector raw;  //!< the embedder's vector (d)
+  Vector raw;  //!< the embedder's vector (d); not kept by Memory (entry().raw is empty)
 };
 
 //! CA-zero's memory H of one skill in a visual space's units: features,
-//! squared norms and environment distributions of every experience.
+//! squared norms and environment distributions of every experience, and the
+//! nearest-experience searches CA-zero needs.
+//!
 //! Immutable once built; share it between threads. Adding experiences makes
-//! a new Memory (see With), leaving readers of the old one undisturbed.
+//! a new Memory (With, WithFeatures) that shares the old one's storage:
+//! experiences sit in append-only chunks, and a Memory is a prefix of them,
+//! so appending to the newest Memory copies no rows (amortised O(1) per
+//! experience) while readers of older ones see exactly their own prefix.
+//! Above MemoryIndexConfig::approximate_above experiences (taken from the
+//! space's method) the searches use HNSW graphs; see MemoryIndexConfig.
 class Memory {
  public:
-  Memory() = default;
+  Memory();
+  ~Memory();
+  Memory(const Memory&);
+  Memory& operator=(const Memory&);
+  Memory(Memory&&) noexcept;
+  Memory& operator=(Memory&&) noexcept;
+
   //! InvalidArgument when an experience's dimension is not the space's.
   static StatusOr<Memory> Build(const VisualSpace& space, const std::vector<Experience>& items);
+  //! The same for `n` experiences that `item(i)` makes one at a time (a bulk
+  //! import that never holds every raw vector at once).
+  static StatusOr<Memory> Build(const VisualSpace& space, size_t n,
+                                const std::function<Experience(size_t)>& item);
 
   //! A copy with `more` appended (computed against `space`).
   StatusOr<Memory> With(const VisualSpace& space, const std::vector<Experience>& more) const;
@@ -40,19 +60,58 @@ class Memory {
   Memory WithFeatures(const VisualSpace& space, const Experience& e, const Vector& g,
                       const std::vector<double>& v) const;
 
-  size_t size() const { return entries_.size(); }
-  bool empty() const { return entries_.empty(); }
-  const Experience& entry(size_t i) const { return entries_[i]; }
-  const Matrix& features() const { return features_; }  //!< n × d
-  const Vector& norms() const { return norms_; }        //!< n, squared
-  //! n × E, element-wise square roots of each experience's v_e distribution.
-  const Matrix& sqrt_relatedness() const { return sqrt_relatedness_; }
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const Experience& entry(size_t i) const;
+  //! Whether the searches go through HNSW graphs (see MemoryIndexConfig).
+  bool approximate() const { return graphs_ != nullptr; }
+
+  struct Match {
+    size_t index = 0;
+    float squared_distance = 0;  //!< ‖g − h‖², normalised units
+  };
+  //! The min(k, size()) experiences nearest to features `g`, nearest first,
+  //! ties to the lower index. Exact: the rows a distance bound cannot rule
+  //! out are scored like a full scan would score them. Approximate above the
+  //! threshold. `out` is reused (no allocation once it has grown).
+  void Nearest(const Vector& g, int k, std::vector<Match>* out) const;
+  //! Always exact: a full scan (for measuring the approximate search).
+  void NearestExact(const Vector& g, int k, std::vector<Match>* out) const;
+
+  //! The experience whose environment distribution overlaps most with the
+  //! frame's: the largest Bhattacharyya coefficient Σ_e sqrt_v[e]·sqrt(h_e),
+  //! `sqrt_v` holding the square roots of the frame's distribution (one per
+  //! environment). Not empty.
+  struct Overlap {
+    size_t index = 0;
+    float coefficient = 0;
+  };
+  Overlap BestOverlap(const float* sqrt_v) const;
+
+  //! ‖g − h_i‖² as Nearest scores it.
+  float SquaredDistance(const Vector& g, size_t i) const;
 
  private:
-  std::vector<Experience> entries_;
-  Matrix features_;
-  Vector norms_;
-  Matrix sqrt_relatedness_;
+  struct Chunk;
+  struct Graphs;
+  struct Query;
+
+  Status Append(const VisualSpace& space, size_t n, const std::function<Experience(size_t)>& item);
+  void AppendRow(const Experience& e, const float* g, const std::vector<double>& v,
+                 const VisualSpace& space);
+  Status Reindex(const VisualSpace& space);
+  size_t ChunkOf(size_t row) const;
+  const float* Row(size_t i) const;
+  float NormOf(size_t i) const;
+  void ScanExact(const Query& q, size_t begin, bool filter, size_t k,
+                 std::vector<Match>* top) const;
+
+  std::vector<std::shared_ptr<Chunk>> chunks_;
+  std::vector<size_t> starts_;  // first row of each chunk
+  size_t size_ = 0;
+  int dim_ = 0, environments_ = 0, projection_ = 0, bound_width_ = 0;
+  std::shared_ptr<const BoundProjection> bound_;
+  std::shared_ptr<const Graphs> graphs_;  // over rows [0, graphs_->rows)
 };
 
 }  // namespace kenning

@@ -1,6 +1,7 @@
 #ifndef KENNING_REASONING_METHOD_H_
 #define KENNING_REASONING_METHOD_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,20 @@ enum class SemanticRelatedness {
   kCosine,
 };
 
+//! How CA-zero searches its memory. Exact search up to `approximate_above`
+//! experiences (a filtered scan, the same answer as a full one); above it,
+//! HNSW graphs (embeddings/hnsw_index.h) over the experiences present when
+//! the graphs were built, plus an exact scan of those added since (up to
+//! `tail_limit`, then the graphs are rebuilt on the writer's thread).
+struct MemoryIndexConfig {
+  int64_t approximate_above = 100'000;
+  int64_t tail_limit = 8192;
+  int m = 16;                 //!< HNSW graph degree
+  int ef_construction = 100;  //!< HNSW build-time candidate list
+  int ef_search = 64;         //!< HNSW query-time candidate list
+  int build_threads = 0;      //!< 0: all cores
+};
+
 //! A complete assessment method. Every answer names it.
 struct MethodConfig {
   std::string name;
@@ -56,9 +71,10 @@ struct MethodConfig {
   //! is close to the class prior (the far images' mass dominates) and every
   //! frame would overlap every memory; the nearest ones give a sharp one.
   int overlap_k = 0;
-  double known_threshold = 0.5;   //!< P(known) at or above: the environment is known
-  int competence_k = 1;           //!< 1: nearest label (paper); >1: kernel-weighted k nearest
-  double expert_threshold = 0.5;  //!< P(statement) at or above: the statement applies
+  double known_threshold = 0.5;    //!< P(known) at or above: the environment is known
+  int competence_k = 1;            //!< 1: nearest label (paper); >1: kernel-weighted k nearest
+  double expert_threshold = 0.5;   //!< P(statement) at or above: the statement applies
+  MemoryIndexConfig memory_index;  //!< how the memory is searched (not the answer's meaning)
 };
 
 //! The paper's method, taken literally (reproducible baseline).

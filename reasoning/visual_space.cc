@@ -4,7 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/QR>
+
 #include "embeddings/calibration.h"
+#include "embeddings/dot_product.h"
+#include "embeddings/knn.h"
 #include "embeddings/normalization.h"
 
 namespace kenning {
@@ -83,7 +87,30 @@ StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& e
     row += env.embeddings.rows();
   }
   space.image_norms_ = space.images_.rowwise().squaredNorm();
+  space.projection_ = std::make_shared<const BoundProjection>(BoundProjection::Spanning(
+      space.prototypes_, Vector(space.images_.colwise().mean().transpose())));
   return space;
+}
+
+BoundProjection BoundProjection::Spanning(const Matrix& prototypes, const Vector& mean) {
+  BoundProjection p;
+  p.mean = mean;
+  Eigen::MatrixXf centred = (prototypes.rowwise() - mean.transpose()).transpose();  // d × E
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXf> qr(centred);
+  const Eigen::Index rank = qr.rank();
+  Eigen::MatrixXf q = qr.householderQ() * Eigen::MatrixXf::Identity(centred.rows(), rank);
+  p.basis = q.transpose();
+  return p;
+}
+
+float BoundProjection::Project(const float* x, float* projected) const {
+  const Eigen::Index d = mean.size();
+  thread_local Vector rest;
+  rest = Eigen::Map<const Vector>(x, d) - mean;
+  DotProducts(basis.data(), basis.rows(), static_cast<int>(d), rest.data(), projected);
+  // The rest explicitly (not sqrt(‖x−μ‖² − ‖P(x−μ)‖²), which cancels).
+  for (Eigen::Index j = 0; j < basis.rows(); ++j) rest -= projected[j] * basis.row(j).transpose();
+  return rest.norm();
 }
 
 Vector VisualSpace::Features(const Vector& raw) const {
@@ -107,8 +134,17 @@ std::vector<double> VisualSpace::PrototypeKernels(const Vector& g) const {
   return v;
 }
 
-Eigen::VectorXf VisualSpace::SquaredDistances(const Vector& g) const {
-  return (image_norms_.array() - 2.0f * (images_ * g).array() + g.squaredNorm()).max(0.0f).matrix();
+const float* VisualSpace::SquaredDistances(const Vector& g) const {
+  thread_local std::vector<float> d2;
+  const Eigen::Index n = images_.rows();
+  d2.resize(static_cast<size_t>(n));
+  DotProducts(images_.data(), n, static_cast<int>(images_.cols()), g.data(), d2.data());
+  const float gg = g.squaredNorm();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    d2[static_cast<size_t>(i)] =
+        std::max(0.0f, image_norms_[i] - 2.0f * d2[static_cast<size_t>(i)] + gg);
+  }
+  return d2.data();
 }
 
 std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
@@ -125,17 +161,32 @@ VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_re
   const bool overlap = method_.known == KnownMeasure::kEnvironmentOverlap;
   if (with_relatedness && prototypes) out.relatedness = PrototypeKernels(g);
   if (!overlap && (!with_relatedness || prototypes)) return out;
-  Eigen::VectorXf d2 = SquaredDistances(g);
+  const float* d2 = SquaredDistances(g);
   if (with_relatedness && !prototypes) out.relatedness = KernelShare(d2, 0);
   if (overlap) out.neighbourhood = KernelShare(d2, method_.overlap_k);
   return out;
 }
 
-std::vector<double> VisualSpace::KernelShare(const Eigen::VectorXf& d2, Eigen::Index k) const {
+std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) const {
+  constexpr Eigen::Index kBlock = 1024;
+  std::vector<std::vector<double>> out;
+  out.reserve(static_cast<size_t>(g.rows()));
+  for (Eigen::Index start = 0; start < g.rows(); start += kBlock) {
+    const Eigen::Index rows = std::min(kBlock, g.rows() - start);
+    Matrix d2 = PairwiseSquaredDistances(g.middleRows(start, rows), images_);
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      out.push_back(KernelShare(d2.row(r).data(), method_.overlap_k));
+    }
+  }
+  return out;
+}
+
+std::vector<double> VisualSpace::KernelShare(const float* d2, Eigen::Index k) const {
   // A softmax of −d²/S² over the (k nearest) reference images, summed per
   // environment. Subtracting the smallest d² keeps far frames from underflowing.
   std::vector<double> v(names_.size(), 0.0);
-  const double min_d2 = d2.minCoeff();
+  const Eigen::Index n = images_.rows();
+  const double min_d2 = *std::min_element(d2, d2 + n);
   const double s2 = kernel_width_ * kernel_width_;
   double total = 0;
   auto add = [&](Eigen::Index i) {
@@ -143,14 +194,15 @@ std::vector<double> VisualSpace::KernelShare(const Eigen::VectorXf& d2, Eigen::I
     v[env_of_[i]] += w;
     total += w;
   };
-  if (k > 0 && k < d2.size()) {
-    std::vector<Eigen::Index> order(static_cast<size_t>(d2.size()));
-    for (Eigen::Index i = 0; i < d2.size(); ++i) order[static_cast<size_t>(i)] = i;
+  if (k > 0 && k < n) {
+    thread_local std::vector<Eigen::Index> order;
+    order.resize(static_cast<size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
     std::nth_element(order.begin(), order.begin() + k - 1, order.end(),
                      [&](Eigen::Index a, Eigen::Index b) { return d2[a] < d2[b]; });
     for (Eigen::Index j = 0; j < k; ++j) add(order[static_cast<size_t>(j)]);
   } else {
-    for (Eigen::Index i = 0; i < d2.size(); ++i) add(i);
+    for (Eigen::Index i = 0; i < n; ++i) add(i);
   }
   for (double& x : v) x /= total;
   return v;

@@ -1,6 +1,7 @@
 #ifndef KENNING_REASONING_VISUAL_SPACE_H_
 #define KENNING_REASONING_VISUAL_SPACE_H_
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,20 @@
 #include "reasoning/method.h"
 
 namespace kenning {
+
+//! An orthonormal basis P (r × d) of a subspace and a centre μ, for exact
+//! lower bounds on distances: Project stores P(x − μ) in `projected` (r
+//! floats) and returns ‖(I − PᵀP)(x − μ)‖, the rest. For any x, y,
+//! ‖P(x−μ) − P(y−μ)‖² + (rest_x − rest_y)² ≤ ‖x − y‖² (Pythagoras and the
+//! triangle inequality), so a search may skip rows whose bound is too large.
+struct BoundProjection {
+  Vector mean;   //!< d
+  Matrix basis;  //!< r × d, orthonormal rows
+  int dim() const { return static_cast<int>(basis.rows()); }
+  float Project(const float* x, float* projected) const;
+  //! Spans the environment prototypes (E × d) around the mean image `mean`.
+  static BoundProjection Spanning(const Matrix& prototypes, const Vector& mean);
+};
 
 //! One reference environment as the reasoning layer sees it.
 struct EnvironmentImages {
@@ -52,6 +67,16 @@ class VisualSpace {
   };
   Distributions Distribute(const Vector& g, bool with_relatedness) const;
 
+  //! Neighbourhood of every row of `g` (n × d features), from blocked matrix
+  //! products: for bulk memory builds. Equal to Neighbourhood row by row up to
+  //! float rounding.
+  std::vector<std::vector<double>> Neighbourhoods(const Matrix& g) const;
+
+  //! The span of the environment prototypes, for Memory's distance bounds.
+  const std::shared_ptr<const BoundProjection>& projection() const { return projection_; }
+
+  const MethodConfig& method() const { return method_; }
+
   size_t environment_count() const { return names_.size(); }
   const std::string& name(size_t e) const { return names_[e]; }
   const std::vector<std::string>& names() const { return names_; }
@@ -62,9 +87,11 @@ class VisualSpace {
   const std::vector<int>& image_environment() const { return env_of_; }  //!< N
 
  private:
-  Eigen::VectorXf SquaredDistances(const Vector& g) const;  // to every reference image
+  // To every reference image, into a per-thread buffer (valid until the
+  // thread's next call).
+  const float* SquaredDistances(const Vector& g) const;
   std::vector<double> PrototypeKernels(const Vector& g) const;
-  std::vector<double> KernelShare(const Eigen::VectorXf& d2, Eigen::Index k) const;
+  std::vector<double> KernelShare(const float* d2, Eigen::Index k) const;
 
   MethodConfig method_;
   std::vector<std::string> names_;
@@ -72,6 +99,7 @@ class VisualSpace {
   Vector image_norms_;  // N, squared norms of images_ rows
   std::vector<int> env_of_;
   Matrix prototypes_;  // E × d, class means of images_ rows
+  std::shared_ptr<const BoundProjection> projection_;
   double scale_ = 1;
   double kernel_width_ = 1;
 };

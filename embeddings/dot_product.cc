@@ -1,0 +1,139 @@
+#include "embeddings/dot_product.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+
+namespace kenning {
+namespace {
+
+// Both paths sum lane j of eight partial sums over elements j, j+8, ...,
+// reduce the lanes as ((0+1)+(2+3)) + ((4+5)+(6+7)), then add the remaining
+// n mod 8 products in order: one row alone and a row of a 4-row block give
+// the same bits.
+
+// Out of line, so that no caller's target can contract it into an FMA.
+__attribute__((noinline)) float Tail(const float* x, const float* y, int from, int n, float sum) {
+  for (int j = from; j < n; ++j) sum += x[j] * y[j];
+  return sum;
+}
+
+float PortableDot(const float* x, const float* y, int n) {
+  float lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  const int body = n - n % 8;
+  for (int j = 0; j < body; j += 8) {
+    for (int l = 0; l < 8; ++l) lane[l] += x[j + l] * y[j + l];
+  }
+  float sum =
+      ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
+  return Tail(x, y, body, n, sum);
+}
+
+__attribute__((target("avx2,fma"))) float Reduce(__m256 s) {
+  alignas(32) float lane[8];
+  _mm256_store_ps(lane, s);
+  return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
+}
+
+__attribute__((target("avx2,fma"))) float AvxDot(const float* x, const float* y, int n) {
+  __m256 s = _mm256_setzero_ps();
+  const int body = n - n % 8;
+  for (int j = 0; j < body; j += 8) {
+    s = _mm256_fmadd_ps(_mm256_loadu_ps(x + j), _mm256_loadu_ps(y + j), s);
+  }
+  return Tail(x, y, body, n, Reduce(s));
+}
+
+__attribute__((target("avx2,fma"))) void AvxDotsOfRows(const float* const* rows, int64_t count,
+                                                       int cols, const float* x, float* out) {
+  const int body = cols - cols % 8;
+  int64_t r = 0;
+  for (; r + 4 <= count; r += 4) {
+    const float* a0 = rows[r];
+    const float* a1 = rows[r + 1];
+    const float* a2 = rows[r + 2];
+    const float* a3 = rows[r + 3];
+    __m256 s0 = _mm256_setzero_ps(), s1 = s0, s2 = s0, s3 = s0;
+    for (int j = 0; j < body; j += 8) {
+      const __m256 xv = _mm256_loadu_ps(x + j);
+      s0 = _mm256_fmadd_ps(_mm256_loadu_ps(a0 + j), xv, s0);
+      s1 = _mm256_fmadd_ps(_mm256_loadu_ps(a1 + j), xv, s1);
+      s2 = _mm256_fmadd_ps(_mm256_loadu_ps(a2 + j), xv, s2);
+      s3 = _mm256_fmadd_ps(_mm256_loadu_ps(a3 + j), xv, s3);
+    }
+    out[r] = Tail(a0, x, body, cols, Reduce(s0));
+    out[r + 1] = Tail(a1, x, body, cols, Reduce(s1));
+    out[r + 2] = Tail(a2, x, body, cols, Reduce(s2));
+    out[r + 3] = Tail(a3, x, body, cols, Reduce(s3));
+  }
+  for (; r < count; ++r) out[r] = AvxDot(rows[r], x, cols);
+}
+
+__attribute__((target("avx2,fma"))) void AvxDots(const float* a, int64_t rows, int cols,
+                                                 const float* x, float* out) {
+  constexpr int64_t kStep = 64;
+  const float* pointers[kStep];
+  for (int64_t start = 0; start < rows; start += kStep) {
+    const int64_t count = std::min(kStep, rows - start);
+    for (int64_t r = 0; r < count; ++r) pointers[r] = a + (start + r) * cols;
+    AvxDotsOfRows(pointers, count, cols, x, out + start);
+  }
+}
+
+__attribute__((target("avx2,fma"))) void AvxSquaredDistances(const float* a, int64_t rows, int cols,
+                                                             const float* x, float* out) {
+  const int body = cols - cols % 8;
+  for (int64_t r = 0; r < rows; ++r) {
+    const float* row = a + r * cols;
+    __m256 s = _mm256_setzero_ps();
+    for (int j = 0; j < body; j += 8) {
+      const __m256 diff = _mm256_sub_ps(_mm256_loadu_ps(row + j), _mm256_loadu_ps(x + j));
+      s = _mm256_fmadd_ps(diff, diff, s);
+    }
+    float sum = Reduce(s);
+    for (int j = body; j < cols; ++j) sum += (row[j] - x[j]) * (row[j] - x[j]);
+    out[r] = sum;
+  }
+}
+
+bool HaveAvx2() {
+  static const bool have = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return have;
+}
+
+}  // namespace
+
+float DotProduct(const float* x, const float* y, int n) {
+  return HaveAvx2() ? AvxDot(x, y, n) : PortableDot(x, y, n);
+}
+
+void DotProducts(const float* a, int64_t rows, int cols, const float* x, float* out) {
+  if (HaveAvx2()) {
+    AvxDots(a, rows, cols, x, out);
+    return;
+  }
+  for (int64_t r = 0; r < rows; ++r) out[r] = PortableDot(a + r * cols, x, cols);
+}
+
+void DotProductsOfRows(const float* const* rows, int64_t count, int cols, const float* x,
+                       float* out) {
+  if (HaveAvx2()) {
+    AvxDotsOfRows(rows, count, cols, x, out);
+    return;
+  }
+  for (int64_t r = 0; r < count; ++r) out[r] = PortableDot(rows[r], x, cols);
+}
+
+void SquaredDistances(const float* a, int64_t rows, int cols, const float* x, float* out) {
+  if (HaveAvx2()) {
+    AvxSquaredDistances(a, rows, cols, x, out);
+    return;
+  }
+  for (int64_t r = 0; r < rows; ++r) {
+    float sum = 0;
+    for (int j = 0; j < cols; ++j) sum += (a[r * cols + j] - x[j]) * (a[r * cols + j] - x[j]);
+    out[r] = sum;
+  }
+}
+
+}  // namespace kenning

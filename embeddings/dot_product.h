@@ -1,0 +1,34 @@
+#ifndef KENNING_EMBEDDINGS_DOT_PRODUCT_H_
+#define KENNING_EMBEDDINGS_DOT_PRODUCT_H_
+
+#include <cstdint>
+
+namespace kenning {
+
+//! x · y over `n` floats. Single-threaded; AVX2+FMA when the processor has
+//! them (checked once at run time), else portable code.
+float DotProduct(const float* x, const float* y, int n);
+
+//! out[i] = row i of `a` · x, for a row-major, contiguous `a` (rows × cols):
+//! one query against stored embeddings, on the calling thread. Every out[i]
+//! is bit-identical to DotProduct(a + i·cols, x, cols), so a caller may
+//! compute a few rows alone and get the values a full scan would.
+//!
+//! Why not OpenBLAS sgemv: it wakes its thread pool for every call of this
+//! size (the service runs one assessment per request thread) and its results
+//! depend on the row blocking; the scan is bound by memory bandwidth, where a
+//! 4-row AVX2 kernel is as fast (bench/assess_bench).
+void DotProducts(const float* a, int64_t rows, int cols, const float* x, float* out);
+
+//! The same for `count` rows anywhere (rows[i] points to `cols` floats):
+//! out[i] = rows[i] · x, bit-identical to DotProduct(rows[i], x, cols).
+void DotProductsOfRows(const float* const* rows, int64_t count, int cols, const float* x,
+                       float* out);
+
+//! out[i] = Σ_j (a[i·cols + j] − x[j])² for a row-major, contiguous `a`,
+//! computed from the differences (no cancellation).
+void SquaredDistances(const float* a, int64_t rows, int cols, const float* x, float* out);
+
+}  // namespace kenning
+
+#endif  // KENNING_EMBEDDINGS_DOT_PRODUCT_H_

@@ -1,0 +1,127 @@
+#include "reasoning/memory.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace kenning {
+namespace {
+
+constexpr int kDim = 64, kEnvironments = 4;
+
+// Clustered random data: four environments of 50 reference images each.
+class MemoryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::normal_distribution<float> normal;
+    for (int e = 0; e < kEnvironments; ++e) {
+      Vector c(kDim);
+      for (int j = 0; j < kDim; ++j) c[j] = 3 * normal(rng_);
+      centres_.push_back(c);
+      EnvironmentImages env;
+      env.name = "env" + std::to_string(e);
+      env.embeddings.resize(50, kDim);
+      for (int i = 0; i < 50; ++i) env.embeddings.row(i) = Around(e).transpose();
+      envs_.push_back(std::move(env));
+    }
+    method_ = DefaultMethod();
+    method_.overlap_k = 10;
+  }
+  Vector Around(int e) {
+    std::normal_distribution<float> normal;
+    Vector v = centres_[static_cast<size_t>(e)];
+    for (int j = 0; j < kDim; ++j) v[j] += normal(rng_);
+    return v;
+  }
+  VisualSpace Space(const MethodConfig& m) {
+    auto cal = CalibrateSpace(envs_, m);
+    EXPECT_TRUE(cal.ok());
+    return *VisualSpace::Build(envs_, m, cal->scale, cal->kernel_width);
+  }
+  std::vector<Experience> Items(int n) {
+    std::vector<Experience> items;
+    for (int i = 0; i < n; ++i)
+      items.push_back({i, i % 2 == 0, ExperienceSource::kHuman, Around(i % kEnvironments)});
+    return items;
+  }
+
+  std::mt19937 rng_{3};
+  std::vector<Vector> centres_;
+  std::vector<EnvironmentImages> envs_;
+  MethodConfig method_;
+};
+
+TEST_F(MemoryTest, BoundedSearchEqualsFullScan) {
+  VisualSpace space = Space(method_);
+  auto memory = Memory::Build(space, Items(3000));
+  ASSERT_TRUE(memory.ok());
+  std::vector<Memory::Match> fast, full;
+  for (int q = 0; q < 50; ++q) {
+    Vector g = space.Features(Around(q % kEnvironments));
+    for (int k : {1, 5}) {
+      memory->Nearest(g, k, &fast);
+      memory->NearestExact(g, k, &full);
+      ASSERT_EQ(fast.size(), full.size());
+      for (size_t i = 0; i < fast.size(); ++i) {
+        EXPECT_EQ(fast[i].index, full[i].index);
+        EXPECT_EQ(fast[i].squared_distance, full[i].squared_distance);
+        EXPECT_EQ(fast[i].squared_distance, memory->SquaredDistance(g, fast[i].index));
+      }
+    }
+  }
+}
+
+TEST_F(MemoryTest, AppendingKeepsOlderMemoriesAsTheyWere) {
+  VisualSpace space = Space(method_);
+  Memory base = *Memory::Build(space, Items(20));
+  Experience e{100, true, ExperienceSource::kHuman, Around(0)};
+  Vector g = space.Features(e.raw);
+  Memory tip = base.WithFeatures(space, e, g, space.Neighbourhood(g));
+  // A second append to the old memory (a branch) must not disturb the first.
+  Experience other{200, false, ExperienceSource::kHuman, Around(1)};
+  Vector h = space.Features(other.raw);
+  Memory branch = base.WithFeatures(space, other, h, space.Neighbourhood(h));
+  EXPECT_EQ(base.size(), 20u);
+  ASSERT_EQ(tip.size(), 21u);
+  ASSERT_EQ(branch.size(), 21u);
+  EXPECT_EQ(tip.entry(20).id, 100);
+  EXPECT_EQ(branch.entry(20).id, 200);
+  EXPECT_EQ(tip.SquaredDistance(g, 20), 0.0f);
+  EXPECT_EQ(branch.SquaredDistance(h, 20), 0.0f);
+  std::vector<Memory::Match> m;
+  base.Nearest(g, 1, &m);
+  EXPECT_LT(m[0].index, 20u);
+}
+
+TEST_F(MemoryTest, LargeMemoriesUseTheGraphWithAnExactTail) {
+  MethodConfig m = method_;
+  m.memory_index.approximate_above = 1000;
+  m.memory_index.tail_limit = 100;
+  VisualSpace space = Space(m);
+  Memory memory = *Memory::Build(space, Items(1500));
+  EXPECT_TRUE(memory.approximate());
+  Memory more = *memory.With(space, Items(50));
+  EXPECT_TRUE(more.approximate());
+  std::vector<Memory::Match> found, exact;
+  int hits = 0;
+  for (int q = 0; q < 100; ++q) {
+    Vector g = space.Features(Around(q % kEnvironments));
+    more.Nearest(g, 1, &found);
+    more.NearestExact(g, 1, &exact);
+    hits += found[0].index == exact[0].index;
+  }
+  EXPECT_GE(hits, 95);
+  // A frame identical to an experience of the tail is found exactly.
+  Experience last = Items(1)[0];
+  last.id = 999;
+  Vector g = space.Features(last.raw);
+  Memory tail = more.WithFeatures(space, last, g, space.Neighbourhood(g));
+  tail.Nearest(g, 1, &found);
+  EXPECT_EQ(tail.entry(found[0].index).id, 999);
+  std::vector<float> sqrt_v;
+  for (double x : space.Neighbourhood(g)) sqrt_v.push_back(static_cast<float>(std::sqrt(x)));
+  EXPECT_NEAR(tail.BestOverlap(sqrt_v.data()).coefficient, 1.0f, 1e-5);
+}
+
+}  // namespace
+}  // namespace kenning
