@@ -27,7 +27,7 @@ StatusOr<AuditFormat> ParseAuditFormat(std::string_view name) {
                               "'; use ndjson or csv");
 }
 
-std::string AuditNdjsonLine(const AuditRecord& row) {
+nlohmann::json AuditJson(const AuditRecord& row) {
   auto parsed = ParseJson(row.details_json, "audit details");
   nlohmann::json details = parsed.ok() ? *std::move(parsed) : nlohmann::json(row.details_json);
   nlohmann::json j = {{"seq", row.seq},
@@ -41,8 +41,10 @@ std::string AuditNdjsonLine(const AuditRecord& row) {
                       {"details", details},
                       {"prev_hash", row.prev_hash},
                       {"hash", row.hash}};
-  return DumpJson(j) + "\n";
+  return j;
 }
+
+std::string AuditNdjsonLine(const AuditRecord& row) { return DumpJson(AuditJson(row)) + "\n"; }
 
 std::string AuditCsvHeader() {
   return "seq,time,actor,role,action,entity,entity_id,outcome,details,prev_hash,hash\r\n";

@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 #include "base/status_or.h"
 #include "ontology/audit_record.h"
 #include "ontology/store.h"
@@ -15,8 +17,10 @@ enum class AuditFormat { kNdjson, kCsv };
 
 StatusOr<AuditFormat> ParseAuditFormat(std::string_view name);  //!< "ndjson" / "csv"
 
-//! One JSON object per line: every field of the row, with `details` as the
-//! stored JSON object (as a string if the stored text is not JSON).
+//! Every field of the row, with `details` as the stored JSON object (as a
+//! string if the stored text is not JSON).
+nlohmann::json AuditJson(const AuditRecord& row);
+//! AuditJson(row) on one line, "\n"-terminated.
 std::string AuditNdjsonLine(const AuditRecord& row);
 //! RFC 4180: the header line, then one line per row (fields quoted when they
 //! hold a comma, quote or line break; quotes doubled; CRLF line ends).

@@ -39,12 +39,8 @@ std::string Identifier(const std::optional<std::string>& value, const char* fiel
 
 void EmbedImage(const std::string& bytes, ApiState& state, Frame* frame) {
   const ApiLimits& limits = state.deps.limits;
-  if (!state.deps.embedder) {
-    throw Problem(503, "unavailable",
-                  "this server has no image embedder; send `embedding` instead, or start it "
-                  "with --embedder",
-                  "image");
-  }
+  // The input is judged before the server's ability to embed it, so a bad
+  // image answers 400/413 on every server, with or without an embedder.
   if (bytes.empty()) throw Problem(400, "invalid-input", "the image is empty", "image");
   if (bytes.size() > limits.max_image_bytes) {
     throw Problem(413, "too-large",
@@ -58,6 +54,12 @@ void EmbedImage(const std::string& bytes, ApiState& state, Frame* frame) {
       std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()),
       options);
   Check(image.status(), "image");
+  if (!state.deps.embedder) {
+    throw Problem(503, "unavailable",
+                  "this server has no image embedder; send `embedding` instead, or start it "
+                  "with --embedder",
+                  "image");
+  }
   auto embedding = state.deps.embedder->Embed(*image);
   Check(embedding.status(), "image");
   frame->embedding = *std::move(embedding);

@@ -56,16 +56,20 @@ void FromResponse(HttpResponse out, httplib::Response& res) {
 
 // The library answers some requests itself (413 over the payload limit, 400
 // for a malformed request line): give those a problem+json body too.
-std::string LibraryProblem(int status) {
-  std::string title = status == 413   ? "Payload Too Large"
+// 413 carries the same stable type as the API's own size limits.
+std::string LibraryProblem(int status, size_t max_body_bytes) {
+  std::string title = status == 413   ? "Content Too Large"
                       : status == 414 ? "URI Too Long"
                       : status == 404 ? "Not Found"
                                       : "Bad Request";
-  std::string type = status == 413 ? "payload-too-large" : "bad-request";
+  std::string type = status == 413 ? "too-large" : "bad-request";
+  std::string detail =
+      status == 413
+          ? "The request body is over the limit of " + std::to_string(max_body_bytes) +
+                " bytes; send a smaller body."
+          : "The HTTP layer refused the request (" + title + "); check its size and framing.";
   return "{\"type\":\"/problems/" + type + "\",\"title\":\"" + title +
-         "\",\"status\":" + std::to_string(status) +
-         ",\"detail\":\"The HTTP layer refused the request (" + title +
-         "); check its size and framing.\"}";
+         "\",\"status\":" + std::to_string(status) + ",\"detail\":\"" + detail + "\"}";
 }
 
 }  // namespace
@@ -107,10 +111,10 @@ HttpServer::HttpServer(HttpLimits limits, HttpHandler handler) : impl_(std::make
     s.Delete(pattern, route);
     s.Options(pattern, route);
   }
-  s.set_error_handler(
-      httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
+  s.set_error_handler(httplib::Server::HandlerWithResponse(
+      [max_body = limits.max_body_bytes](const httplib::Request&, httplib::Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-        res.set_content(LibraryProblem(res.status), "application/problem+json");
+        res.set_content(LibraryProblem(res.status, max_body), "application/problem+json");
         return httplib::Server::HandlerResponse::Handled;
       }));
   s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
