@@ -54,7 +54,12 @@ HttpResponse Preview(RequestContext& ctx, ApiState& state) {
   auto ranked = state.deps.service->Preview(statement["concept"].get<std::string>(),
                                             d.polarity == ontology::Polarity::kCompetent,
                                             d.source_text, statement["skill"].get<std::string>());
-  Check(ranked.status(), d.source_text.empty() ? "concept" : "text");
+  const char* field = d.source_text.empty() ? "concept" : "text";
+  // A concept no word vector and no relation knows is the caller's to fix.
+  if (ranked.status().code() == StatusCode::kNotFound) {
+    throw Problem(400, "invalid-input", ranked.status().message(), field);
+  }
+  Check(ranked.status(), field);
   json environments = json::array();
   for (const ExpertEvidence& e : *ranked) {
     environments.push_back({{"environment", e.environment},

@@ -207,6 +207,11 @@ TEST_F(ServerTest, PreviewOfNatureRanksTheForestFirst) {
                           {{"polarity", "not_competent"}, {"concept", "nature"}}, token("expert"))
                     .json();
   EXPECT_EQ(fields["environments"][0]["environment"], "forest");
+  // Neither the word vectors nor the graph know "zzyzx".
+  HttpResult unknown = client().Post("/v1/statements/preview", {{"text", "not competent in zzyzx"}},
+                                     token("expert"));
+  EXPECT_EQ(unknown.status, 400) << unknown.body;
+  EXPECT_EQ(unknown.json()["field"], "text");
 }
 
 TEST_F(ServerTest, PostedStatementSendsForestFramesToAssistance) {
