@@ -310,9 +310,6 @@ TEST_F(BadInputTest, AnsweredPrompt) {
 TEST_F(BadInputTest, StaleVersion) {
   HttpResult created =
       client().Post("/v1/statements", {{"text", "not competent in nature"}}, token("expert"));
-  if (created.status == 404 || created.status == 405) {
-    GTEST_SKIP() << "needs the statement routes";
-  }
   ASSERT_EQ(created.status, 201) << created.body;
   const json s = created.json();
   const std::string path = "/v1/statements/" + std::to_string(s["id"].get<int64_t>());
@@ -336,7 +333,6 @@ TEST_F(BadInputTest, StaleVersion) {
 TEST_F(BadInputTest, UnparseableStatement) {
   HttpResult r =
       client().Post("/v1/statements", {{"text", "the robot likes cheese"}}, token("expert"));
-  if (r.status == 404 || r.status == 405) GTEST_SKIP() << "needs the statement routes";
   ExpectProblem(r, 422, "unparseable-statement", "text", "an unparseable text");
   EXPECT_TRUE(r.json()["accepted_forms"].is_array()) << r.body;
   EXPECT_FALSE(r.json()["accepted_forms"].empty());

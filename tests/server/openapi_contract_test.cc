@@ -130,19 +130,6 @@ TEST_F(ServerTest, OpenApiDescribesExactlyTheRegisteredRoutes) {
     if (!doc.count(op)) undocumented.insert(op);
   for (const auto& [op, roles] : doc)
     if (!server.count(op)) unserved.insert(op);
-  // The knowledge routes are written in parallel with this test; while the
-  // server registers none of them, their absence is not a contract failure.
-  const bool knowledge_pending = !server.count("GET /v1/statements");
-  if (knowledge_pending) {
-    for (auto it = unserved.begin(); it != unserved.end();) {
-      const bool knowledge = it->find("/v1/statements") != std::string::npos ||
-                             it->find("/v1/concepts") != std::string::npos ||
-                             it->find("/v1/relations") != std::string::npos ||
-                             it->find("/v1/environments") != std::string::npos ||
-                             it->find("/v1/skills") != std::string::npos;
-      it = knowledge ? unserved.erase(it) : std::next(it);
-    }
-  }
   EXPECT_TRUE(undocumented.empty())
       << "registered but not in docs/openapi.yaml: " << Join(undocumented);
   EXPECT_TRUE(unserved.empty()) << "in docs/openapi.yaml but not registered: " << Join(unserved);
@@ -151,7 +138,6 @@ TEST_F(ServerTest, OpenApiDescribesExactlyTheRegisteredRoutes) {
     if (it == doc.end()) continue;
     EXPECT_EQ(Join(it->second), Join(roles)) << op << ": x-roles disagree with the route table";
   }
-  if (knowledge_pending) GTEST_SKIP() << "needs the knowledge routes (server/knowledge_routes.cc)";
 }
 
 TEST_F(ServerTest, OpenApiDocumentIsServedAndDeclaresBearerAuth) {
