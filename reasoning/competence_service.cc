@@ -122,7 +122,7 @@ Status CompetenceService::Load() {
     if (static_cast<int>(p.embedding.size()) != snap->visual->dim()) continue;
     Vector g = snap->visual->Features(ToVector(p.embedding));
     std::vector<double> n = snap->visual->Neighbourhood(g);
-    open_[Key(p.skill, p.robot)].push_back({p.id, p.session, std::move(g), std::move(n)});
+    open_[Key(p.skill, p.robot)].push_back(MakeOpenPrompt(*snap->visual, p.id, p.session, g, n));
   }
   Publish(std::move(snap));
   return Status::Ok();
@@ -199,14 +199,18 @@ StatusOr<std::map<std::string, SkillModel>> CompetenceService::BuildExperts(
 }
 
 bool CompetenceService::Near(const ModelSnapshot& snap, const Vector& g,
-                             const std::vector<double>& n, const OpenPrompt& p) const {
-  const double s = snap.calibration.kernel_width;
-  const double threshold = snap.method.known_threshold;
-  if (std::exp(-(g - p.g).squaredNorm() / (s * s)) >= threshold) return true;
-  if (snap.method.known != KnownMeasure::kEnvironmentOverlap) return false;
-  double bc = 0;
-  for (size_t e = 0; e < n.size() && e < p.n.size(); ++e) bc += std::sqrt(n[e] * p.n[e]);
-  return bc >= threshold;
+                             const std::vector<double>& n, const OpenPrompt& p) {
+  // The same test as a memory of the prompt's frame alone: CA-zero's kernel
+  // or (default method) environment overlap reaches the known threshold.
+  const CaZeroResult r = AssessCaZero(p.frame, g, n, snap.calibration.kernel_width, snap.method);
+  return r.p_known >= snap.method.known_threshold;
+}
+
+CompetenceService::OpenPrompt CompetenceService::MakeOpenPrompt(const VisualSpace& visual,
+                                                                int64_t id, std::string session,
+                                                                const Vector& g,
+                                                                const std::vector<double>& n) {
+  return {id, std::move(session), Memory().WithFeatures(visual, {id, false}, g, n)};
 }
 
 std::optional<PromptRef> CompetenceService::AttachOrRaise(
@@ -237,7 +241,7 @@ std::optional<PromptRef> CompetenceService::AttachOrRaise(
     *status = prompt.status();
     return std::nullopt;
   }
-  open.push_back({prompt->id, frame.session, g, n});
+  open.push_back(MakeOpenPrompt(*snap->visual, prompt->id, frame.session, g, n));
   return PromptRef{prompt->id, true};
 }
 
@@ -271,7 +275,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
         Endpoint{g, a.known.verdict == Verdict::kCompetent};
   }
   Status write_status;
-  if (a.decision.action == Action::kAskHuman) {
+  if (a.decision.action == Action::kAskHuman && options_.raise_prompts) {
     a.prompt = AttachOrRaise(frame, a.skill, g, n, a.known.p_known, actor, &write_status);
   }
   if (!write_status.ok()) return write_status.WithContext("recording the prompt failed");

@@ -26,6 +26,9 @@ struct ServiceOptions {
   std::string embedder;                       //!< embedder name and version
   const SemanticSpace* semantic = nullptr;    //!< required; must outlive the service
   bool audit_assessments = true;              //!< append an audit row for every assessment
+  //! Raise (or join) a human prompt when nobody knows the place; false for a
+  //! read-only assessment (`kenning assess`).
+  bool raise_prompts = true;
 };
 
 //! One camera frame as a robot reports it.
@@ -103,8 +106,7 @@ class CompetenceService {
   struct OpenPrompt {
     int64_t id;
     std::string session;
-    Vector g;
-    std::vector<double> n;
+    Memory frame;  //!< the prompt's frame alone, as CA-zero compares it
   };
   struct SessionState {
     std::optional<Endpoint> last;  //!< the previous answer or confidently known frame
@@ -124,8 +126,10 @@ class CompetenceService {
                                          const Vector& g, const std::vector<double>& n,
                                          double p_known, const ontology::Actor& actor,
                                          Status* status);
-  bool Near(const ModelSnapshot& snap, const Vector& g, const std::vector<double>& n,
-            const OpenPrompt& p) const;
+  static bool Near(const ModelSnapshot& snap, const Vector& g, const std::vector<double>& n,
+                   const OpenPrompt& p);
+  static OpenPrompt MakeOpenPrompt(const VisualSpace& visual, int64_t id, std::string session,
+                                   const Vector& g, const std::vector<double>& n);
   void Publish(std::shared_ptr<const ModelSnapshot> next) { snapshot_.store(std::move(next)); }
 
   ontology::Store& store_;

@@ -20,6 +20,11 @@ kenning_test_binary(base kenning_base)
 kenning_test_binary(embeddings kenning_embeddings)
 kenning_test_binary(ontology kenning_ontology)
 kenning_test_binary(reasoning kenning_reasoning)
+# tests/cli/ runs the built kenning executable.
+kenning_test_binary(cli kenning_ontology)
+if(TARGET cli_tests)
+  add_dependencies(cli_tests kenning)
+endif()
 find_package(CURL REQUIRED)
 kenning_test_binary(server kenning_server CURL::libcurl)
 
