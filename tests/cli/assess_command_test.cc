@@ -2,7 +2,6 @@
 // environments named with words of tests/data/vectors/small.glove.txt.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/kenning_binary.h"
 #include "tests/ontology/temp_dir.h"
 
 namespace kenning {
@@ -18,30 +18,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-};
+using testing::KenningResult;
 
-Result Kenning(const std::string& args) {
-  Result r;
-  const std::string binary = (fs::path(KENNING_BINARY_DIR) / "kenning").string();
-  std::FILE* pipe = popen((binary + " " + args + " 2>/dev/null").c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) r.out.append(buffer, n);
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+KenningResult Kenning(const std::string& args) { return testing::RunKenning(args); }
 
 void Write(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
 class AssessCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!fs::exists(fs::path(KENNING_BINARY_DIR) / "kenning")) {
+    if (!fs::exists(testing::KenningBinary())) {
       GTEST_SKIP() << "build the kenning executable first (ninja kenning)";
     }
     const fs::path d = dir_.path();
@@ -62,7 +48,7 @@ class AssessCommandTest : public ::testing::Test {
 TEST_F(AssessCommandTest, JsonEmbeddingOfAnUnknownPlaceAsksAHuman) {
   const fs::path frame = dir_.path() / "frame.json";
   Write(frame, "[0.95, 0.05, 0.05, 0]");
-  Result r = Kenning("assess " + frame.string() + common_ + " --json");
+  KenningResult r = Kenning("assess " + frame.string() + common_ + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["verdict"], "unknown");
@@ -79,7 +65,7 @@ TEST_F(AssessCommandTest, StatementExplainsTheVerdictInText) {
             0);
   const fs::path frame = dir_.path() / "frame.json";
   Write(frame, "{\"embedding\": [1, 0.02, 0, 0]}");
-  Result r = Kenning("assess " + frame.string() + common_);
+  KenningResult r = Kenning("assess " + frame.string() + common_);
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("verdict     incompetent"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("looks like forest"), std::string::npos) << r.out;

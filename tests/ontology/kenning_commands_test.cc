@@ -9,32 +9,16 @@
 #include <string>
 
 #include "ontology/sqlite_store.h"
+#include "tests/kenning_binary.h"
 #include "tests/ontology/raw_db.h"
 #include "tests/ontology/temp_dir.h"
 
 namespace kenning::ontology {
 namespace {
 
-std::filesystem::path KenningBinary() {
-  return std::filesystem::path(KENNING_BINARY_DIR) / "kenning";
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string out;  // stdout only
-};
-
-Result Kenning(const std::string& args) {
-  Result r;
-  std::FILE* pipe = popen((KenningBinary().string() + " " + args + " 2>/dev/null").c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) r.out.append(buffer, n);
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using testing::KenningBinary;
+using Result = testing::KenningResult;
+Result Kenning(const std::string& args) { return testing::RunKenning(args); }
 
 std::string ReadFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
