@@ -1,4 +1,5 @@
 // Robots and their timelines, the embedding map, and the live event stream.
+#include <cctype>
 #include <chrono>
 #include <map>
 #include <mutex>
@@ -73,12 +74,27 @@ json Map(ApiState& state) {
   return {{"references", refs}, {"frames", frames}};
 }
 
+// A robot id as one URL path segment (RFC 3986 unreserved kept).
+std::string PathSegment(const std::string& text) {
+  static const char* kHex = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : text) {
+    if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') {
+      out.push_back(static_cast<char>(c));
+    } else {
+      out += {'%', kHex[c >> 4], kHex[c & 15]};
+    }
+  }
+  return out;
+}
+
 json RobotJson(const RobotSummary& r) {
   return {{"robot", r.robot},
           {"assessments", r.assessments},
           {"last_seen", r.last_seen},
           {"last", r.last ? ToJson(*r.last) : json(nullptr)},
-          {"frame_url", r.has_frame ? json("/v1/robots/" + r.robot + "/frame") : json(nullptr)}};
+          {"frame_url",
+           r.has_frame ? json("/v1/robots/" + PathSegment(r.robot) + "/frame") : json(nullptr)}};
 }
 
 HttpResponse Events(RequestContext& ctx, ApiState& state) {
