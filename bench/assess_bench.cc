@@ -4,10 +4,24 @@
 // statements, 10,000 memory experiences; clustered random data shaped like
 // embeddings. One thread (the service runs one assessment per request thread).
 //
+// BM_AssessDefault1M: the default method over 1,000,000 memory experiences,
+// searched through HNSW graphs (MemoryIndexConfig). Isotropic Gaussian
+// clusters in 1280-d are the worst case for any graph index (all distances
+// concentrate); real embeddings lie near low-dimensional manifolds (HNSW
+// recall@1 0.9993 on scene15, bench/knn_bench). So this case draws memory and
+// frames from an 8-dimensional manifold per environment (plus small isotropic
+// noise) with the same spread as the 10k case, builds the memory once (the
+// build time is the build_s counter) and reports recall@1 of the memory
+// search against an exact scan over 100 held-out frames. Measured (loaded
+// 2-core machine): median 1.23 ms, recall@1 0.95, build 1420 s; filter it
+// out for quick runs (--benchmark_filter='Default$|Paper').
+//
 //   build/bench/assess_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
 
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <string>
@@ -86,27 +100,108 @@ Fixture Build(const MethodConfig& method, int memory_size, int statements) {
   return f;
 }
 
-void Assess(benchmark::State& state, const MethodConfig& method) {
-  static std::map<std::string, Fixture> cache;
-  auto it = cache.find(method.name);
-  if (it == cache.end()) it = cache.emplace(method.name, Build(method, 10000, 100)).first;
-  const Fixture& f = it->second;
+// Assesses the fixture's frames in turn, one per iteration.
+void AssessFrames(benchmark::State& state, const Fixture& f) {
   size_t i = 0;
   for (auto _ : state) {
     Vector g = f.space.Features(f.frames[i++ % f.frames.size()]);
     VisualSpace::Distributions dist = f.space.Distribute(g, true);
     CaZeroResult zero =
-        AssessCaZero(f.memory, g, dist.neighbourhood, f.calibration.kernel_width, method);
+        AssessCaZero(f.memory, g, dist.neighbourhood, f.calibration.kernel_width, f.method);
     ExpertResult expert = f.expert.Assess(dist.relatedness);
     Decision d = Decide(zero, expert);
     benchmark::DoNotOptimize(d);
   }
 }
 
+void Assess(benchmark::State& state, const MethodConfig& method) {
+  static std::map<std::string, Fixture> cache;
+  auto it = cache.find(method.name);
+  if (it == cache.end()) it = cache.emplace(method.name, Build(method, 10000, 100)).first;
+  AssessFrames(state, it->second);
+}
+
+// Manifold data: centre + B_e z (z ∈ R^8) + small noise.
+struct Manifolds {
+  std::vector<Vector> centres;
+  std::vector<Matrix> bases;  // 1280 × 8 each, stored as rows of d
+  Vector Sample(int e, std::mt19937& rng) const {
+    std::normal_distribution<float> normal;
+    Vector z(8);
+    for (int j = 0; j < 8; ++j) z[j] = normal(rng);
+    Vector v = centres[static_cast<size_t>(e)] + bases[static_cast<size_t>(e)] * z;
+    for (int j = 0; j < v.size(); ++j) v[j] += 0.05f * normal(rng);
+    return v;
+  }
+};
+
+struct LargeFixture {
+  Fixture base;
+  Manifolds manifolds;
+  double build_seconds = 0, recall = 0;
+};
+
+const LargeFixture& Large() {
+  static LargeFixture* f = [] {
+    auto* out = new LargeFixture;
+    MethodConfig method = DefaultMethod();
+    method.memory_index.m = 12;
+    method.memory_index.ef_construction = 48;
+    method.memory_index.ef_search = 48;
+    out->base = Build(method, 0, 100);
+    std::mt19937 rng(11);
+    std::normal_distribution<float> normal;
+    const float spread = 0.5f / std::sqrt(8.0f);
+    for (int e = 0; e < kEnvironments; ++e) {
+      Vector c(kDim);
+      for (int j = 0; j < kDim; ++j) c[j] = std::abs(normal(rng));
+      Matrix b(kDim, 8);
+      for (int i = 0; i < kDim; ++i) {
+        for (int j = 0; j < 8; ++j) b(i, j) = spread * normal(rng);
+      }
+      out->manifolds.centres.push_back(c);
+      out->manifolds.bases.push_back(b);
+    }
+    const size_t n = 1'000'000;
+    auto start = std::chrono::steady_clock::now();
+    out->base.memory = *Memory::Build(out->base.space, n, [&](size_t i) {
+      return Experience{static_cast<int64_t>(i), i % 3 != 0, ExperienceSource::kImported,
+                        out->manifolds.Sample(static_cast<int>(i % kEnvironments), rng)};
+    });
+    out->build_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out->base.frames.clear();
+    for (int i = 0; i < 100; ++i) {
+      out->base.frames.push_back(out->manifolds.Sample(i % kEnvironments, rng));
+    }
+    int hits = 0;
+    std::vector<Memory::Match> found, exact;
+    for (const Vector& frame : out->base.frames) {
+      Vector g = out->base.space.Features(frame);
+      out->base.memory.Nearest(g, 1, &found);
+      out->base.memory.NearestExact(g, 1, &exact);
+      hits += found[0].index == exact[0].index;
+    }
+    out->recall = hits / static_cast<double>(out->base.frames.size());
+    std::fprintf(stderr, "1M memory: built in %.1f s, approximate %d, recall@1 %.3f\n",
+                 out->build_seconds, out->base.memory.approximate() ? 1 : 0, out->recall);
+    return out;
+  }();
+  return *f;
+}
+
+void BM_AssessDefault1M(benchmark::State& state) {
+  const LargeFixture& large = Large();
+  AssessFrames(state, large.base);
+  state.counters["recall@1"] = large.recall;
+  state.counters["build_s"] = large.build_seconds;
+}
+
 void BM_AssessDefault(benchmark::State& state) { Assess(state, DefaultMethod()); }
 void BM_AssessPaper(benchmark::State& state) { Assess(state, PaperMethod()); }
 BENCHMARK(BM_AssessDefault)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AssessPaper)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AssessDefault1M)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace kenning
