@@ -62,8 +62,11 @@ std::vector<double> ExpertModel::SemanticRelatedness(const Vector& c) const {
 
 std::vector<double> ExpertModel::RelatednessFor(const ExpertStatement& st) const {
   std::vector<double> s = SemanticRelatedness(st.concept_vector);
+  // The graph's statement about an environment replaces the word similarity
+  // (see CompetenceService::Compile: once it places any environment under the
+  // concept, it speaks for every environment).
   for (const auto& [e, rel] : st.graph) {
-    if (e < s.size()) s[e] = std::max(s[e], rel.first);
+    if (e < s.size()) s[e] = rel.first;
   }
   return s;
 }
@@ -96,7 +99,8 @@ ExpertEvidence ExpertModel::Evidence(size_t k, size_t arg, const std::vector<dou
   return ev;
 }
 
-ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternatives) const {
+ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternatives,
+                                 const std::vector<double>& membership) const {
   ExpertResult r;
   r.has_statements = !statements_.empty();
   if (statements_.empty()) return r;
@@ -118,7 +122,15 @@ ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternativ
         arg = e;
       }
     }
-    const double p = v[arg] * semantic_[k][arg];
+    double p = v[arg] * semantic_[k][arg];
+    // A concept the knowledge graph defines is a crisp set of environments,
+    // and the membership share is a distribution over environments, so the
+    // frame's probability of being in the set is the sum over its members.
+    if (!statements_[k].graph.empty() && membership.size() == env_names_.size()) {
+      p = 0;
+      for (size_t e = 0; e < env_names_.size(); ++e) p += membership[e] * semantic_[k][e];
+      p = std::min(p, 1.0);
+    }
     if (statements_[k].competent) {
       r.p_competent = std::max(r.p_competent, p);
     } else {
@@ -134,6 +146,7 @@ ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternativ
   auto winner = std::find_if(best.begin(), best.end(),
                              [&](const Best& b) { return polarity(b) == r.competent; });
   r.explanation = Evidence(winner->statement, winner->environment, v);
+  r.explanation.p = winner->p;
   r.applies = r.explanation.p >= method_.expert_threshold;
   best.erase(winner);
   // The other polarity's best first, so a conflict is always visible.
@@ -142,6 +155,7 @@ ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternativ
   if (other != best.end()) std::rotate(best.begin(), other, other + 1);
   for (size_t i = 0; i < best.size() && i < alternatives; ++i) {
     r.alternatives.push_back(Evidence(best[i].statement, best[i].environment, v));
+    r.alternatives.back().p = best[i].p;
   }
   return r;
 }

@@ -19,9 +19,10 @@ struct ExpertStatement {
   std::string text;
   std::string concept_name;
   Vector concept_vector;  //!< the concept's phrase in the word space
-  //! Relations the knowledge graph states between an environment (by index)
-  //! and the concept: semantic relatedness 1 (times the edge weight), with the
-  //! path that explains it ("forest is_a nature (alice)").
+  //! What the knowledge graph states about an environment (by index) and the
+  //! concept: semantic relatedness 1 (times the edge weights) along an is_a
+  //! path, 0 for environments it leaves out once it places any; it replaces
+  //! the word similarity, with the path that explains it.
   std::map<size_t, std::pair<double, std::string>> graph;
 };
 
@@ -67,7 +68,12 @@ class ExpertModel {
   //! Combines the frame's visual relatedness `v` (size E) with every statement.
   //! Conflicts: the larger probability wins, ties go to "not competent" (the
   //! safe side); the losing side's best stays in `alternatives`.
-  ExpertResult Assess(const std::vector<double>& v, size_t alternatives = 3) const;
+  //! `membership` (may be empty): the frame's distribution over environments
+  //! for statements whose concept the graph defines; they score the sum of
+  //! membership over the concept's environments (a probability), the others
+  //! the paper's max of v × semantic.
+  ExpertResult Assess(const std::vector<double>& v, size_t alternatives = 3,
+                      const std::vector<double>& membership = {}) const;
 
   //! For a statement not saved: every environment's evidence, best first, for
   //! a frame that looks exactly like the environment (v_e = 1).

@@ -162,6 +162,18 @@ StatusOr<ExpertStatement> CompetenceService::Compile(const ontology::KnowledgeGr
         path->empty() ? env->name + " is " + concept_node->name : graph.DescribePath(*path);
     out.graph[e] = {weight, described};
   }
+  // Once the graph places some reference environments under the concept, it
+  // is the expert's definition of it: the others are not under it, whatever
+  // the word vectors say (wink puts "living room" nearer "nature" than
+  // "mountain"). A concept the graph places nothing under keeps the words.
+  if (!out.graph.empty()) {
+    for (size_t e = 0; e < visual.environment_count(); ++e) {
+      if (!out.graph.count(e)) {
+        out.graph[e] = {0.0, visual.name(e) + " is not under " + concept_node->name +
+                                 " in the knowledge graph"};
+      }
+    }
+  }
   return out;
 }
 
@@ -266,7 +278,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   VisualSpace::Distributions dist = visual.Distribute(g, has_statements);
   const std::vector<double>& n = dist.neighbourhood;
   a.known = AssessCaZero(*model.memory, g, n, snap->calibration.kernel_width, snap->method);
-  if (has_statements) a.expert = model.expert->Assess(dist.relatedness);
+  if (has_statements) a.expert = model.expert->Assess(dist.relatedness, 3, dist.membership);
   a.decision = Decide(a.known, a.expert);
 
   if (a.known.verdict != Verdict::kUnknown) {

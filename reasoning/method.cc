@@ -21,6 +21,7 @@ MethodConfig DefaultMethod() {
   m.features = VisualFeatures::kL2Normalised;
   m.known = KnownMeasure::kEnvironmentOverlap;
   m.overlap_k = 20;
+  m.fit_share_width = true;
   m.visual = VisualRelatedness::kKernelMassShare;
   m.semantic = SemanticRelatedness::kCosine;
   m.known_threshold = 0.5;

@@ -71,6 +71,12 @@ struct MethodConfig {
   //! is close to the class prior (the far images' mass dominates) and every
   //! frame would overlap every memory; the nearest ones give a sharp one.
   int overlap_k = 0;
+  //! For concepts the knowledge graph defines (a set of environments), use a
+  //! kernel-mass share whose width is fitted to the references (leave-one-out
+  //! likelihood of each image's own environment) and sum it over the set.
+  //! At S* the share is spread thin (a forest photo ~0.13 forest), which
+  //! ranks well under the paper's max but never reaches a threshold as a sum.
+  bool fit_share_width = false;
   double known_threshold = 0.5;    //!< P(known) at or above: the environment is known
   int competence_k = 1;            //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;   //!< P(statement) at or above: the statement applies

@@ -48,6 +48,58 @@ StatusOr<SpaceCalibration> CalibrateSpace(const std::vector<EnvironmentImages>& 
   return SpaceCalibration{scale.mean, s.s, total};
 }
 
+double FitShareWidth(const Matrix& images, const std::vector<int>& env_of, double kernel_width) {
+  // Temperature scaling: the width w maximising the mean leave-one-out log
+  // share of each image's own environment, over a log grid from S*/20 to
+  // 2 S* (ratio 1.1 between steps). At most 600 images serve as queries
+  // (every k-th, so each environment keeps its proportion).
+  const Eigen::Index n = images.rows();
+  const Eigen::Index step = std::max<Eigen::Index>(1, n / 600);
+  std::vector<Eigen::Index> queries;
+  for (Eigen::Index i = 0; i < n; i += step) queries.push_back(i);
+  Matrix q(static_cast<Eigen::Index>(queries.size()), images.cols());
+  for (size_t j = 0; j < queries.size(); ++j)
+    q.row(static_cast<Eigen::Index>(j)) = images.row(queries[j]);
+  const Vector norms = images.rowwise().squaredNorm();
+  Matrix d2 = (q * images.transpose() * -2.0f).eval();
+  for (Eigen::Index r = 0; r < d2.rows(); ++r) {
+    d2.row(r) += norms.transpose();
+    d2.row(r).array() += norms[queries[static_cast<size_t>(r)]];
+  }
+  double best_width = kernel_width, best_nll = std::numeric_limits<double>::infinity();
+  for (double w = kernel_width / 20; w <= 2 * kernel_width; w *= 1.1) {
+    const double s2 = w * w;
+    double nll = 0;
+    int used = 0;
+    for (Eigen::Index r = 0; r < d2.rows(); ++r) {
+      const Eigen::Index self = queries[static_cast<size_t>(r)];
+      double min_d2 = std::numeric_limits<double>::infinity();
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (i != self) min_d2 = std::min<double>(min_d2, d2(r, i));
+      }
+      double own = 0, total = 0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (i == self) continue;
+        const double k = std::exp(-(d2(r, i) - min_d2) / s2);
+        total += k;
+        if (env_of[static_cast<size_t>(i)] == env_of[static_cast<size_t>(self)]) own += k;
+      }
+      if (own <= 0) {
+        if (total > 0) nll += 745;  // exp underflow: log(share) below −745
+        ++used;
+        continue;
+      }
+      nll -= std::log(own / total);
+      ++used;
+    }
+    if (used > 0 && nll / used < best_nll) {
+      best_nll = nll / used;
+      best_width = w;
+    }
+  }
+  return best_width;
+}
+
 StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& environments,
                                          const MethodConfig& method, double mean_pairwise_distance,
                                          double kernel_width) {
@@ -87,6 +139,10 @@ StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& e
     row += env.embeddings.rows();
   }
   space.image_norms_ = space.images_.rowwise().squaredNorm();
+  space.share_width_ = kernel_width;
+  if (method.fit_share_width && method.visual == VisualRelatedness::kKernelMassShare) {
+    space.share_width_ = FitShareWidth(space.images_, space.env_of_, kernel_width);
+  }
   space.projection_ = std::make_shared<const BoundProjection>(BoundProjection::Spanning(
       space.prototypes_, Vector(space.images_.colwise().mean().transpose())));
   return space;
@@ -152,7 +208,7 @@ std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
 }
 
 std::vector<double> VisualSpace::Neighbourhood(const Vector& g) const {
-  return KernelShare(SquaredDistances(g), method_.overlap_k);
+  return KernelShare(SquaredDistances(g), method_.overlap_k, kernel_width_);
 }
 
 VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_relatedness) const {
@@ -162,8 +218,11 @@ VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_re
   if (with_relatedness && prototypes) out.relatedness = PrototypeKernels(g);
   if (!overlap && (!with_relatedness || prototypes)) return out;
   const float* d2 = SquaredDistances(g);
-  if (with_relatedness && !prototypes) out.relatedness = KernelShare(d2, 0);
-  if (overlap) out.neighbourhood = KernelShare(d2, method_.overlap_k);
+  if (with_relatedness && !prototypes) {
+    out.relatedness = KernelShare(d2, 0, kernel_width_);
+    if (method_.fit_share_width) out.membership = KernelShare(d2, 0, share_width_);
+  }
+  if (overlap) out.neighbourhood = KernelShare(d2, method_.overlap_k, kernel_width_);
   return out;
 }
 
@@ -175,19 +234,19 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
     const Eigen::Index rows = std::min(kBlock, g.rows() - start);
     Matrix d2 = PairwiseSquaredDistances(g.middleRows(start, rows), images_);
     for (Eigen::Index r = 0; r < rows; ++r) {
-      out.push_back(KernelShare(d2.row(r).data(), method_.overlap_k));
+      out.push_back(KernelShare(d2.row(r).data(), method_.overlap_k, kernel_width_));
     }
   }
   return out;
 }
 
-std::vector<double> VisualSpace::KernelShare(const float* d2, Eigen::Index k) const {
+std::vector<double> VisualSpace::KernelShare(const float* d2, Eigen::Index k, double width) const {
   // A softmax of −d²/S² over the (k nearest) reference images, summed per
   // environment. Subtracting the smallest d² keeps far frames from underflowing.
   std::vector<double> v(names_.size(), 0.0);
   const Eigen::Index n = images_.rows();
   const double min_d2 = *std::min_element(d2, d2 + n);
-  const double s2 = kernel_width_ * kernel_width_;
+  const double s2 = width * width;
   double total = 0;
   auto add = [&](Eigen::Index i) {
     double w = std::exp(-(d2[i] - min_d2) / s2);

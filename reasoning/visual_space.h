@@ -64,6 +64,10 @@ class VisualSpace {
   //! `neighbourhood` only when the method uses the environment overlap.
   struct Distributions {
     std::vector<double> relatedness, neighbourhood;
+    //! The kernel-mass share at share_width() (only when the method fits it):
+    //! the frame's distribution over environments, for concepts the
+    //! knowledge graph defines as sets of environments.
+    std::vector<double> membership;
   };
   Distributions Distribute(const Vector& g, bool with_relatedness) const;
 
@@ -82,6 +86,9 @@ class VisualSpace {
   const std::vector<std::string>& names() const { return names_; }
   int dim() const { return static_cast<int>(prototypes_.cols()); }
   double kernel_width() const { return kernel_width_; }
+  //! The width of the membership share (= kernel_width() unless the method
+  //! fits it, see MethodConfig::fit_share_width).
+  double share_width() const { return share_width_; }
   double scale() const { return scale_; }
   const Matrix& images() const { return images_; }                       //!< N × d normalised
   const std::vector<int>& image_environment() const { return env_of_; }  //!< N
@@ -91,9 +98,10 @@ class VisualSpace {
   // thread's next call).
   const float* SquaredDistances(const Vector& g) const;
   std::vector<double> PrototypeKernels(const Vector& g) const;
-  std::vector<double> KernelShare(const float* d2, Eigen::Index k) const;
+  std::vector<double> KernelShare(const float* d2, Eigen::Index k, double width) const;
 
   MethodConfig method_;
+  double share_width_ = 0;
   std::vector<std::string> names_;
   Matrix images_;       // N × d, features / scale_
   Vector image_norms_;  // N, squared norms of images_ rows
@@ -116,6 +124,12 @@ StatusOr<SpaceCalibration> CalibrateSpace(const std::vector<EnvironmentImages>& 
 
 //! Applies the method's feature transform (L2 normalisation or none) to `raw`.
 Vector TransformFeatures(const Vector& raw, VisualFeatures features);
+
+//! The kernel width for kernel-mass shares that best predicts each reference
+//! image's own environment from the others (leave-one-out likelihood over a
+//! log grid from kernel_width/20 to 2·kernel_width). `images` are N × d
+//! normalised features, `env_of` their environments.
+double FitShareWidth(const Matrix& images, const std::vector<int>& env_of, double kernel_width);
 
 }  // namespace kenning
 

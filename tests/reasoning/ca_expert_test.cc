@@ -15,6 +15,7 @@ Vector V2(float x, float y) { return (Vector(2) << x, y).finished(); }
 MethodConfig Default() {
   MethodConfig m = DefaultMethod();
   m.features = VisualFeatures::kRaw;  // toy points, read off the plane
+  m.fit_share_width = false;          // the shares below use the given S
   return m;
 }
 

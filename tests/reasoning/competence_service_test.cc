@@ -171,6 +171,36 @@ TEST_F(CompetenceServiceTest, SkillsKeepSeparateMemories) {
   EXPECT_EQ(At(0.2, 0.25, "d", "").decision.action, Action::kAskHuman);
 }
 
+// Once the graph places an environment under a concept, the graph defines the
+// concept: kitchen's word similarity to "nature" (cos = 0.06 / (1 · sqrt(0.82))
+// ≈ 0.066) no longer counts, forest gets 1 through the path.
+TEST_F(CompetenceServiceTest, GraphMembershipDefinesTheConcept) {
+  auto before = service_->Preview("nature", false, "not competent in nature", "");
+  ASSERT_TRUE(before.ok()) << before.status().ToString();
+  double kitchen_before = -1;
+  for (const auto& e : *before) {
+    if (e.environment == "kitchen") kitchen_before = e.semantic;
+  }
+  EXPECT_NEAR(kitchen_before, 0.06 / std::sqrt(0.82), 1e-5);
+
+  auto merged =
+      store_->MergeGraph({{"nature", "", {}, ontology::ConceptKind::kEnvironment},
+                          {"forest", "", {}, ontology::ConceptKind::kEnvironment}},
+                         {{"forest", "nature", ontology::RelationType::kIsA, {}}}, expert_);
+  ASSERT_TRUE(merged.ok()) << merged.status().ToString();
+  auto after = service_->Preview("nature", false, "not competent in nature", "");
+  ASSERT_TRUE(after.ok()) << after.status().ToString();
+  for (const auto& e : *after) {
+    if (e.environment == "forest") {
+      EXPECT_EQ(e.semantic, 1.0);
+      EXPECT_NE(e.path.find("forest is_a nature"), std::string::npos) << e.path;
+    } else {
+      EXPECT_EQ(e.semantic, 0.0) << e.environment;
+      EXPECT_NE(e.path.find("not under nature"), std::string::npos) << e.path;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace kenning
 

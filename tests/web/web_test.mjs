@@ -255,6 +255,19 @@ try {
   let statementId = null;
   await check('"not competent in nature": live parse, preview ranks natural environments first, save',
       async () => {
+        // The expert's taxonomy first (what the graph page edits): the word
+        // vectors alone put "living room" near "nature" (cosine 0.48, above
+        // mountain's 0.44), the graph says which scenes are natural.
+        const nature = await api('POST', '/v1/concepts', tokens.expert, {name: 'nature'});
+        assert(nature.status === 201, `nature concept: ${nature.status}`);
+        const concepts = (await api('GET', '/v1/concepts', tokens.expert)).json.concepts;
+        for (const env of NATURAL) {
+          const c = concepts.find((x) => x.name === env);
+          assert(c, `no concept for the reference environment ${env}`);
+          const r = await api('POST', `/v1/concepts/${c.id}/relations`, tokens.expert,
+              {type: 'is_a', to: 'nature'});
+          assert(r.status === 201, `${env} is_a nature: ${r.status} ${r.text || ''}`);
+        }
         await view(page, 'statements');
         await page.fill('#statement-text', 'not competent in nature');
         await page.waitForSelector('#parse-result.ok', {timeout: 10000});
