@@ -4,7 +4,8 @@ file(GLOB cli_srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.cc")
 list(FILTER cli_srcs EXCLUDE REGEX "_test\\.cc$")
 add_executable(kenning ${cli_srcs})
 target_include_directories(kenning PRIVATE "${CMAKE_SOURCE_DIR}")
-target_link_libraries(kenning PRIVATE kenning_server nlohmann_json::nlohmann_json)
+find_package(CURL REQUIRED)
+target_link_libraries(kenning PRIVATE kenning_server nlohmann_json::nlohmann_json CURL::libcurl)
 kenning_warnings(kenning)
 # Where `kenning serve` finds the page and the OpenAPI document by default.
 target_compile_definitions(kenning PRIVATE KENNING_WEB_DIR="${CMAKE_SOURCE_DIR}/web"

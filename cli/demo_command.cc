@@ -1,0 +1,188 @@
+// `kenning demo`: replays a robot drive (the paper's section 5) against a
+// running kenning or one started in this process, playing the human expert.
+
+#include <signal.h>
+#include <stdlib.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "base/paths.h"
+#include "cli/command_registry.h"
+#include "cli/demo_route.h"
+#include "cli/demo_svg.h"
+#include "cli/http_client.h"
+#include "ontology/audit_record.h"
+#include "server/host.h"
+
+namespace kenning::cli {
+namespace {
+
+struct DemoArgs {
+  std::string url = "http://127.0.0.1:8080";
+  std::string token;
+  std::string expert_token;
+  bool self_start = false;
+  server::HostOptions host;
+  bool data_given = false;
+  std::string route_file;
+  std::string images;
+  int answer_delay_ms = 0;
+  bool no_answer = false;
+  std::string svg;
+  std::string json;
+};
+
+// A kenning served from a thread of this process for the length of the demo,
+// with a temporary store unless --data was given.
+class SelfStarted {
+ public:
+  ~SelfStarted() {
+    if (host_ != nullptr) host_->Stop();
+    if (thread_.joinable()) thread_.join();
+    host_.reset();
+    if (!temp_dir_.empty()) {
+      std::error_code ec;
+      std::filesystem::remove_all(temp_dir_, ec);
+    }
+  }
+
+  Status Start(DemoArgs& a, const std::string& robot) {
+    if (!a.data_given) {
+      std::string tmpl = (std::filesystem::temp_directory_path() / "kenning-demo-XXXXXX").string();
+      if (mkdtemp(tmpl.data()) == nullptr) return InternalError("cannot create a temporary folder");
+      temp_dir_ = tmpl;
+      a.host.data_dir = tmpl;
+    }
+    a.host.host = "127.0.0.1";
+    a.host.port = 0;
+    a.host.create_admin_token = false;
+    auto host = server::Host::Start(a.host);
+    if (!host.ok()) return host.status();
+    host_ = std::move(*host);
+    const ontology::Actor actor = ontology::LocalOperator();
+    auto r = host_->store().CreateToken(robot, ontology::Role::kRobot, "", actor);
+    if (!r.ok()) return r.status();
+    auto e = host_->store().CreateToken("demo-expert", ontology::Role::kExpert, "", actor);
+    if (!e.ok()) return e.status();
+    a.token = r->plaintext;
+    a.expert_token = e->plaintext;
+    a.url = "http://127.0.0.1:" + std::to_string(host_->port());
+    server::Host* h = host_.get();
+    thread_ = std::thread([h] {
+      Status served = h->Run();
+      if (!served.ok()) std::fprintf(stderr, "kenning: %s\n", served.ToString().c_str());
+    });
+    std::fprintf(stderr, "kenning: demo server on %s/ (data: %s)\n", a.url.c_str(),
+                 a.host.data_dir.c_str());
+    if (a.no_answer) {
+      std::fprintf(stderr, "kenning: sign in on the page with the expert token %s\n",
+                   a.expert_token.c_str());
+    }
+    return Status::Ok();
+  }
+
+ private:
+  std::unique_ptr<server::Host> host_;
+  std::thread thread_;
+  std::filesystem::path temp_dir_;
+};
+
+void Run(DemoArgs& a) {
+  signal(SIGPIPE, SIG_IGN);
+  Route route = DefaultRoute();
+  if (!a.route_file.empty()) {
+    auto loaded = LoadRoute(a.route_file);
+    if (!loaded.ok()) Fail(loaded.status());
+    route = *loaded;
+  }
+  if (a.answer_delay_ms < 0) Fail(InvalidArgumentError("--answer-delay must be 0 or more (ms)"));
+  ReplayOptions o;
+  if (a.images.empty()) {
+    auto found = FindSharedData("datasets/scene15/test");
+    if (!found) {
+      Fail(
+          NotFoundError("no shared scene15 test split (datasets/scene15/test); pass --images DIR"));
+    }
+    o.images = *found;
+  } else {
+    o.images = a.images;
+  }
+  SelfStarted self;
+  if (a.self_start) {
+    Status started = self.Start(a, route.robot);
+    if (!started.ok()) Fail(started);
+  } else if (a.token.empty() || (a.expert_token.empty() && !a.no_answer)) {
+    Fail(InvalidArgumentError(
+        "--token (a robot token) and --expert-token (or --no-answer) are needed with --url; "
+        "or use --self-start"));
+  }
+  o.robot_token = a.token;
+  o.expert_token = a.expert_token;
+  o.answer = !a.no_answer;
+  o.answer_delay_ms = a.answer_delay_ms;
+  HttpClient http(a.url);
+  auto frames = ReplayRoute(route, o, http);
+  if (!frames.ok()) Fail(frames.status());
+  const std::vector<DemoSummaryRow> rows = Summarize(*frames);
+  PrintSummary(rows, stdout);
+  std::fflush(stdout);
+  if (!a.svg.empty()) {
+    Status written = WriteDemoTimelineSvg(*frames, a.svg);
+    if (!written.ok()) Fail(written);
+    std::fprintf(stderr, "kenning: wrote %s\n", a.svg.c_str());
+  }
+  if (!a.json.empty()) {
+    std::ofstream out(a.json);
+    out << SummaryJson(rows, *frames).dump(2) << "\n";
+    out.close();
+    if (!out) Fail(InternalError("cannot write " + a.json));
+    std::fprintf(stderr, "kenning: wrote %s\n", a.json.c_str());
+  }
+}
+
+const CommandRegistration kDemo(15, [](CLI::App& root) {
+  auto args = std::make_shared<DemoArgs>();
+  server::HostOptions& h = args->host;
+  h.web_dir = KENNING_WEB_DIR;
+  h.openapi_path = KENNING_OPENAPI_PATH;
+  CLI::App* cmd =
+      root.add_subcommand("demo", "Replay a robot drive against kenning, playing the human expert");
+  cmd->add_option("--url", args->url, "A running kenning")->capture_default_str();
+  cmd->add_option("--token", args->token, "Robot token (with --url)")->envname("KENNING_TOKEN");
+  cmd->add_option("--expert-token", args->expert_token,
+                  "Expert token the simulated human answers prompts with (with --url)")
+      ->envname("KENNING_EXPERT_TOKEN");
+  cmd->add_flag("--self-start", args->self_start,
+                "Start kenning in this process on a free port (temporary --data unless given)");
+  cmd->add_option("--data", h.data_dir, "With --self-start: the store's folder")
+      ->each([args](const std::string&) { args->data_given = true; });
+  cmd->add_option("--references", h.references,
+                  "With --self-start: image folder or reference file (as serve)");
+  cmd->add_option("--vectors", h.vectors, "With --self-start: word-vector file")
+      ->capture_default_str();
+  cmd->add_option("--embedder", h.embedder, "With --self-start: mobilenetv2, gist or ONNX config")
+      ->capture_default_str();
+  cmd->add_option("--method", h.method, "With --self-start: default or paper")
+      ->capture_default_str();
+  cmd->add_option("--route", args->route_file,
+                  "Route JSON {robot, passes, segments: [{environment, frames, competent}]}; "
+                  "default: office (competent) then kitchen (not), 15 frames, 2 passes");
+  cmd->add_option("--images", args->images,
+                  "Photo folder, one subfolder per environment (default: shared scene15 test)");
+  cmd->add_option("--answer-delay", args->answer_delay_ms,
+                  "Milliseconds the simulated human takes to answer")
+      ->capture_default_str();
+  cmd->add_flag("--no-answer", args->no_answer,
+                "Do not answer prompts; wait for a person to answer them on the page");
+  cmd->add_option("--svg", args->svg, "Write the timeline plot as SVG");
+  cmd->add_option("--json", args->json, "Write the summary and frames as JSON");
+  cmd->callback([args] { Run(*args); });
+});
+
+}  // namespace
+}  // namespace kenning::cli
