@@ -18,13 +18,12 @@ std::string ReadFile(const std::filesystem::path& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-// The error the server sent ({"error": {"code", "message"}}), else the body.
+// The problem the server sent (application/problem+json "detail"), else the body.
 std::string ServerError(const HttpResponse& r) {
   json j = json::parse(r.body, nullptr, /*allow_exceptions=*/false);
   std::string message = r.body.substr(0, 200);
-  if (j.is_object() && j.contains("error")) {
-    const json& e = j["error"];
-    message = e.is_object() ? e.value("message", e.dump()) : e.dump();
+  if (j.is_object() && j.contains("detail") && j["detail"].is_string()) {
+    message = j["detail"].get<std::string>();
   }
   return "HTTP " + std::to_string(r.status) + ": " + message;
 }
