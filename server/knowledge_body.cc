@@ -102,7 +102,8 @@ int64_t ExpectedVersion(const HttpRequest& request, const json* body) {
     }
   }
   if (request.Query("version")) return QueryInt(request, "version", 0, 1, INT64_MAX);
-  std::string_view tag = request.Header("If-Match");
+  const std::string if_match = request.Header("If-Match");  // Header returns a copy
+  std::string_view tag = if_match;
   if (tag.empty()) {
     throw Problem(428, "precondition-required",
                   "say which version you edit: \"version\" in the body, ?version=N or "

@@ -196,7 +196,8 @@ TEST_F(AuditApiTest, CreatedTokenWorksAndIsShownOnce) {
   EXPECT_EQ(list.json()["tokens"].size(), 5u);
   EXPECT_EQ(list.body.find(text), std::string::npos);
   EXPECT_EQ(list.body.find(ontology::HashTokenText(text)), std::string::npos);
-  for (const json& row : list.json()["tokens"]) {
+  const json tokens = list.json()["tokens"];  // owned: json() returns a temporary
+  for (const json& row : tokens) {
     EXPECT_FALSE(row.contains("token"));
     EXPECT_TRUE(row["revoked_at"].is_null());
   }
