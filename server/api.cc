@@ -102,6 +102,7 @@ Api::Api(ApiDeps deps) : state_(std::make_unique<ApiState>()) {
                      RobotRoutes, SystemRoutes}) {
     for (Route& r : group(*state_)) routes_.push_back(std::move(r));
   }
+  for (const Route& r : routes_) route_segments_.push_back(Segments(r.pattern));
 }
 
 Api::~Api() { Shutdown(); }
@@ -139,9 +140,10 @@ HttpResponse Api::Dispatch(const HttpRequest& request, std::string* route_name) 
   const Route* found = nullptr;
   std::map<std::string, std::string> params;
   std::vector<std::string> allowed;
-  for (const Route& r : routes_) {
+  for (size_t i = 0; i < routes_.size(); ++i) {
+    const Route& r = routes_[i];
     std::map<std::string, std::string> p;
-    if (!Match(Segments(r.pattern), path, &p)) continue;
+    if (!Match(route_segments_[i], path, &p)) continue;
     if (r.method == request.method) {
       found = &r;
       params = std::move(p);

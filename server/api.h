@@ -92,6 +92,7 @@ class Api {
   HttpResponse Dispatch(const HttpRequest& request, std::string* route_name);
   std::unique_ptr<ApiState> state_;
   std::vector<Route> routes_;
+  std::vector<std::vector<std::string>> route_segments_;  // routes_[i].pattern split once
 };
 
 }  // namespace kenning::server

@@ -57,16 +57,10 @@ json CalibrationHistogram(const VisualSpace& visual) {
   json j = {{"edges", json::array()}, {"counts", json::array()}};
   auto distances = NearestOtherDistances(visual.images(), 1);
   if (!distances.ok() || distances->empty()) return j;
-  const std::vector<double>& d = *distances;
-  const double hi = *std::max_element(d.begin(), d.end());
-  const int bins = 30;
-  std::vector<int64_t> counts(bins, 0);
-  for (double x : d) {
-    int b = hi > 0 ? static_cast<int>(x / hi * bins) : 0;
-    counts[std::min(b, bins - 1)]++;
-  }
-  for (int i = 0; i <= bins; ++i) j["edges"].push_back(hi * i / bins);
-  j["counts"] = counts;
+  const Histogram h = MakeHistogram(*distances, 30);
+  const size_t bins = h.counts.size();
+  for (size_t i = 0; i <= bins; ++i) j["edges"].push_back(h.lo + (h.hi - h.lo) * i / bins);
+  j["counts"] = h.counts;
   return j;
 }
 
