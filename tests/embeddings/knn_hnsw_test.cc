@@ -35,7 +35,9 @@ double RecallAt1(const KnnResult& approx, const KnnResult& exact) {
 
 TEST(KnnHnswTest, RecallAt1OnClusteredData) {
   Matrix base = Clustered(4000, 64, 1), queries = Clustered(300, 64, 2);
-  auto hnsw = HnswIndex::Build(base);
+  HnswOptions single;
+  single.threads = 1;  // a threaded build inserts in a racy order: recall would vary run to run
+  auto hnsw = HnswIndex::Build(base, single);
   ASSERT_TRUE(hnsw.ok()) << hnsw.status().ToString();
   KnnResult approx = *(*hnsw)->Search(queries, 1);
   KnnOptions options;
