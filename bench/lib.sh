@@ -1,0 +1,100 @@
+# Shared parts of the HTTP benchmarks, sourced (not run) by bench/*.sh:
+# a real `kenning serve` on a free port with a fresh data folder, the
+# default method, MobileNetV2 and the scene15 train references.
+#
+# Environment: KENNING_BUILD_DIR (default build), KENNING_REFERENCES (a
+# .knref file or image folder; default var/references/scene15_train_mobilenetv2.knref,
+# else the shared scene15 train folder, embedded once), KENNING_SHARED.
+#
+# After bench_start_kenning: bench_url, bench_port, bench_pid (the server
+# process itself, for /proc/<pid>/status), bench_data (removed on exit),
+# bench_robot (a robot token named wrk-robot) and bench_expert.
+# Everything started through bench_track is stopped on exit.
+
+bench_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bench_build="${KENNING_BUILD_DIR:-$bench_root/build}"
+bench_shared="${KENNING_SHARED:-$bench_root/../shared}"
+bench_name="$(basename "$0" .sh)"
+bench_pids=()
+bench_dirs=()
+
+bench_skip() { echo "$bench_name: $*" >&2; exit 77; }
+
+# bench_need TOOL... — exits 77 naming the first missing tool.
+bench_need() {
+  local t
+  for t in "$@"; do
+    command -v "$t" >/dev/null || bench_skip "$t is not installed (apt-get install $t)"
+  done
+}
+
+bench_cleanup() {
+  local p
+  for p in "${bench_pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  for p in "${bench_pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  if ((${#bench_dirs[@]})); then rm -rf "${bench_dirs[@]}"; fi
+}
+trap bench_cleanup EXIT
+
+# bench_track PID — stopped (SIGTERM) on exit.
+bench_track() { bench_pids+=("$1"); }
+
+# bench_tempdir VAR — a fresh folder removed on exit, its path in VAR.
+bench_tempdir() {
+  local d
+  d="$(mktemp -d)"
+  bench_dirs+=("$d")
+  printf -v "$1" '%s' "$d"
+}
+
+bench_free_port() { echo $((20000 + RANDOM % 20000)); }
+
+# bench_start_kenning [serve flags...] — starts kenning and waits until ready.
+bench_start_kenning() {
+  [[ -x "$bench_build/kenning" ]] || bench_skip "no $bench_build/kenning (run scripts/setup)"
+  local vectors="$bench_root/var/vectors/wink-100d.kvec"
+  [[ -f "$vectors" ]] || bench_skip "no $vectors (run scripts/setup)"
+  local refs="${KENNING_REFERENCES:-$bench_root/var/references/scene15_train_mobilenetv2.knref}"
+  if [[ ! -e "$refs" ]]; then
+    refs="$bench_shared/datasets/scene15/train"
+    [[ -d "$refs" ]] || bench_skip "no references (set KENNING_REFERENCES)"
+  fi
+  bench_tempdir bench_data
+  bench_port="$(bench_free_port)"
+  bench_url="http://127.0.0.1:$bench_port"
+  "$bench_build/kenning" serve --listen "127.0.0.1:$bench_port" --data "$bench_data" \
+    --references "$refs" --vectors "$vectors" "$@" >"$bench_data/serve.log" 2>&1 &
+  bench_pid=$!
+  bench_track "$bench_pid"
+  local _
+  for _ in $(seq 1 600); do
+    curl -sf "$bench_url/readyz" >/dev/null 2>&1 && break
+    kill -0 "$bench_pid" 2>/dev/null || { cat "$bench_data/serve.log" >&2; exit 1; }
+    sleep 0.5
+  done
+  curl -sf "$bench_url/readyz" >/dev/null || { echo "$bench_name: kenning never became ready" >&2; exit 1; }
+  bench_robot="$(bench_token robot wrk-robot)"
+  bench_expert="$(bench_token expert bench-expert)"
+}
+
+# bench_token ROLE NAME — prints a new token for the running server's store.
+bench_token() {
+  "$bench_build/kenning" token create --data "$bench_data" --role "$1" --name "$2" 2>/dev/null
+}
+
+# Teaches the memory bench/wrk/assess.lua's frame, so later runs measure the
+# common case (a known place: no prompt, no synchronous write).
+bench_teach_frame() {
+  KENNING_TOKEN="$bench_robot" KENNING_DIM=1280 \
+    wrk -t1 -c1 -d1s -s "$bench_root/bench/wrk/assess.lua" "$bench_url" >/dev/null 2>&1
+  local first
+  first=$(curl -s -H "Authorization: Bearer $bench_expert" "$bench_url/v1/prompts?status=pending" |
+    python3 -c 'import json,sys; p=json.load(sys.stdin)["prompts"]; print(p[0]["id"] if p else "")')
+  if [[ -n "$first" ]]; then
+    curl -s -o /dev/null -H "Authorization: Bearer $bench_expert" -H 'Content-Type: application/json' \
+      -d '{"competent": true}' "$bench_url/v1/prompts/$first/answer"
+  fi
+}
+
+# bench_rss_kb PID — resident set size in kB (VmRSS), empty when gone.
+bench_rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null || true; }
