@@ -98,3 +98,52 @@ bench_teach_frame() {
 
 # bench_rss_kb PID — resident set size in kB (VmRSS), empty when gone.
 bench_rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null || true; }
+
+# The expert side of the mixed load (bench/wrk/mix.lua): a robot token named
+# mix-robot and one statement for it to edit.
+bench_mix_setup() {
+  local mix_robot statement
+  mix_robot="$(bench_token robot mix-robot)"
+  statement=$(curl -sf -H "Authorization: Bearer $bench_expert" -H 'Content-Type: application/json' \
+    -d '{"text": "not competent in nature"}' "$bench_url/v1/statements") ||
+    { echo "$bench_name: cannot create the statement to edit" >&2; exit 1; }
+  export KENNING_MIX_ROBOT_TOKEN="$mix_robot" KENNING_EXPERT_TOKEN="$bench_expert" KENNING_DIM=1280
+  KENNING_STATEMENT_ID=$(python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])' <<<"$statement")
+  KENNING_STATEMENT_VERSION=$(python3 -c 'import json,sys; print(json.load(sys.stdin)["version"])' <<<"$statement")
+  export KENNING_STATEMENT_ID KENNING_STATEMENT_VERSION
+}
+
+# bench_mixed_load CONNECTIONS SECONDS WRK_THREADS OUT — POST /v1/assess
+# with wrk on CONNECTIONS connections and, alongside on one more, the expert
+# stream of bench/wrk/mix.lua, both for SECONDS. Writes the summary lines
+# ("wrk: ..." and "mix: ...") to OUT and the mix stream's failures to OUT.err.
+bench_mixed_load() {
+  local connections="$1" seconds="$2" threads="$3" out="$4" mix
+  KENNING_STATEMENT_VERSION=$(curl -sf -H "Authorization: Bearer $bench_expert" \
+    "$bench_url/v1/statements/$KENNING_STATEMENT_ID" |
+    python3 -c 'import json,sys; print(json.load(sys.stdin)["version"])')
+  wrk -t1 -c1 -d"${seconds}s" -s "$bench_root/bench/wrk/mix.lua" "$bench_url" \
+    >"$out.mix" 2>"$out.err" &
+  mix=$!
+  KENNING_TOKEN="$bench_robot" KENNING_DIM=1280 \
+    wrk -t"$threads" -c"$connections" -d"${seconds}s" -s "$bench_root/bench/wrk/assess.lua" \
+    "$bench_url" | grep '^wrk:' >"$out" || true
+  wait "$mix" || true
+  grep '^mix:' "$out.mix" >>"$out" || true
+}
+
+# bench_row LABEL LINE — one markdown table row from a "wrk:"/"mix:" summary:
+# | LABEL | requests/s | p50 | p99 | max | errors (non-2xx + socket) |
+bench_row() {
+  python3 - "$1" "$2" <<'PY'
+import re, sys
+label, line = sys.argv[1], sys.argv[2]
+m = re.search(r"(\d+) req/s, p50 ([\d.]+) ms, p99 ([\d.]+) ms, max ([\d.]+) ms, "
+              r"non-2xx (\d+), socket errors (\d+)", line)
+if not m:
+    print(f"| {label} | (no result) | | | | |")
+else:
+    rps, p50, p99, mx, status, sock = m.groups()
+    print(f"| {label} | {rps} | {p50} | {p99} | {mx} | {int(status) + int(sock)} |")
+PY
+}
