@@ -20,7 +20,16 @@ Status SqliteError(sqlite3* db, int rc, std::string_view what) {
     case SQLITE_PERM:
     case SQLITE_READONLY:
       return FailedPreconditionError(message + "; check the path and its permissions");
-    case SQLITE_FULL: return ResourceExhaustedError(message + "; the disk is full");
+    // A service answer, not the request's fault: the transaction was rolled
+    // back, and the same request succeeds once the disk is fixed.
+    case SQLITE_FULL:
+      return UnavailableError(message +
+                              "; the disk holding the store is full, so nothing was saved: free "
+                              "space on it, then retry");
+    case SQLITE_IOERR:
+      return UnavailableError(message +
+                              "; the disk holding the store failed to write, so nothing was "
+                              "saved: check the disk and its free space, then retry");
     default: return InternalError(message);
   }
 }
@@ -133,11 +142,12 @@ StatusOr<std::vector<float>> SqliteStatement::Floats(int column, int64_t dim) co
 }
 
 StatusOr<std::unique_ptr<SqliteConnection>> SqliteConnection::Open(
-    const std::filesystem::path& path, bool read_only, int busy_timeout_ms) {
+    const std::filesystem::path& path, bool read_only, int busy_timeout_ms,
+    const std::string& vfs) {
   sqlite3* db = nullptr;
   int flags = SQLITE_OPEN_NOMUTEX |
               (read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-  int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
+  int rc = sqlite3_open_v2(path.c_str(), &db, flags, vfs.empty() ? nullptr : vfs.c_str());
   if (rc != SQLITE_OK) {
     Status status = SqliteError(db, rc, "opening database '" + path.string() + "'");
     sqlite3_close(db);

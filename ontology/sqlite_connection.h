@@ -88,9 +88,11 @@ class SqliteStatement {
 class SqliteConnection {
  public:
   //! `read_only` opens without write access; `busy_timeout_ms` is how long a
-  //! statement waits for another process's lock before Unavailable.
+  //! statement waits for another process's lock before Unavailable; `vfs`
+  //! names a registered sqlite3_vfs (empty: the default).
   static StatusOr<std::unique_ptr<SqliteConnection>> Open(const std::filesystem::path& path,
-                                                          bool read_only, int busy_timeout_ms);
+                                                          bool read_only, int busy_timeout_ms,
+                                                          const std::string& vfs = "");
   ~SqliteConnection();
   SqliteConnection(const SqliteConnection&) = delete;
   SqliteConnection& operator=(const SqliteConnection&) = delete;
@@ -110,8 +112,9 @@ class SqliteConnection {
   sqlite3* db_;
 };
 
-//! Maps an SQLite result code to a Status: BUSY/LOCKED -> Unavailable,
-//! CORRUPT/NOTADB -> DataLoss, CONSTRAINT -> Conflict, else Internal.
+//! Maps an SQLite result code to a Status: BUSY/LOCKED and FULL/IOERR (a full
+//! or failing disk) -> Unavailable, CORRUPT/NOTADB -> DataLoss, CONSTRAINT ->
+//! Conflict, CANTOPEN/PERM/READONLY -> FailedPrecondition, else Internal.
 Status SqliteError(sqlite3* db, int rc, std::string_view what);
 
 }  // namespace kenning::ontology

@@ -14,8 +14,8 @@ static_assert(std::endian::native == std::endian::little,
 
 StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::filesystem::path& file,
                                                          SqliteStoreOptions options) {
-  KENNING_ASSIGN_OR_RETURN(auto writer,
-                           SqliteConnection::Open(file, false, options.busy_timeout_ms));
+  KENNING_ASSIGN_OR_RETURN(
+      auto writer, SqliteConnection::Open(file, false, options.busy_timeout_ms, options.vfs));
   {
     KENNING_ASSIGN_OR_RETURN(auto stmt, writer->Prepare("PRAGMA journal_mode = WAL"));
     KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
@@ -89,7 +89,8 @@ Status SqliteStore::Read(const Body& body) {
     }
   }
   if (db == nullptr) {
-    KENNING_ASSIGN_OR_RETURN(db, SqliteConnection::Open(path_, true, options_.busy_timeout_ms));
+    KENNING_ASSIGN_OR_RETURN(
+        db, SqliteConnection::Open(path_, true, options_.busy_timeout_ms, options_.vfs));
   }
   Status status = db->Exec("BEGIN");
   if (status.ok()) {

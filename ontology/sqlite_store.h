@@ -20,6 +20,9 @@ struct SqliteStoreOptions {
   Clock clock = NowUnixMillis;  //!< time source for every stored time; must be thread-safe
   int busy_timeout_ms = 5000;   //!< wait for another process's lock this long
   size_t max_idle_readers = 8;  //!< reader connections kept open between calls
+  //! The registered sqlite3_vfs every connection opens through (empty: the
+  //! default); tests register one that injects I/O errors.
+  std::string vfs;
 };
 
 //! The embedded store: one SQLite file in WAL mode with synchronous=FULL (a
