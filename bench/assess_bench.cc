@@ -17,9 +17,11 @@
 // out for quick runs (--benchmark_filter='Default$|Paper').
 //
 //   build/bench/assess_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+//   bench/run runs the 10k cases (not the 1M one) next to bench/assess_numpy.py.
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -100,10 +102,14 @@ Fixture Build(const MethodConfig& method, int memory_size, int statements) {
   return f;
 }
 
-// Assesses the fixture's frames in turn, one per iteration.
+// Assesses the fixture's frames in turn, one per iteration. The p50_us
+// counter is the median of the iterations' own times (a loaded machine's
+// stalls move the mean, not the median; bench/assess_numpy.py reports the same).
 void AssessFrames(benchmark::State& state, const Fixture& f) {
   size_t i = 0;
+  std::vector<double> micros;
   for (auto _ : state) {
+    auto start = std::chrono::steady_clock::now();
     Vector g = f.space.Features(f.frames[i++ % f.frames.size()]);
     VisualSpace::Distributions dist = f.space.Distribute(g, true);
     CaZeroResult zero =
@@ -111,7 +117,13 @@ void AssessFrames(benchmark::State& state, const Fixture& f) {
     ExpertResult expert = f.expert.Assess(dist.relatedness);
     Decision d = Decide(zero, expert);
     benchmark::DoNotOptimize(d);
+    micros.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+            .count());
   }
+  if (micros.empty()) return;
+  std::nth_element(micros.begin(), micros.begin() + micros.size() / 2, micros.end());
+  state.counters["p50_us"] = micros[micros.size() / 2];
 }
 
 void Assess(benchmark::State& state, const MethodConfig& method) {
