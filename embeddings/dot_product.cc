@@ -80,6 +80,52 @@ __attribute__((target("avx2,fma"))) void AvxDots(const float* a, int64_t rows, i
   }
 }
 
+// R rows × Q queries: R·Q accumulators, each summed exactly as AvxDot sums
+// one row (the same FMA per 8 lanes in the same order, then Reduce and Tail).
+template <int R, int Q>
+__attribute__((target("avx2,fma"))) void AvxTile(const float* a, int cols, const float* const* xs,
+                                                 float* const* outs, int64_t row) {
+  const int body = cols - cols % 8;
+  __m256 s[R][Q];
+  for (int i = 0; i < R; ++i)
+    for (int q = 0; q < Q; ++q) s[i][q] = _mm256_setzero_ps();
+  for (int j = 0; j < body; j += 8) {
+    __m256 rv[R];
+    for (int i = 0; i < R; ++i) rv[i] = _mm256_loadu_ps(a + (row + i) * cols + j);
+    for (int q = 0; q < Q; ++q) {
+      const __m256 xv = _mm256_loadu_ps(xs[q] + j);
+      for (int i = 0; i < R; ++i) s[i][q] = _mm256_fmadd_ps(rv[i], xv, s[i][q]);
+    }
+  }
+  for (int i = 0; i < R; ++i) {
+    const float* ai = a + (row + i) * cols;
+    for (int q = 0; q < Q; ++q) outs[q][row + i] = Tail(ai, xs[q], body, cols, Reduce(s[i][q]));
+  }
+}
+
+template <int R>
+__attribute__((target("avx2,fma"))) void AvxTileRows(const float* a, int cols,
+                                                     const float* const* xs, int count,
+                                                     float* const* outs, int64_t row) {
+  int q = 0;
+  for (; q + 4 <= count; q += 4) AvxTile<R, 4>(a, cols, xs + q, outs + q, row);
+  switch (count - q) {
+    case 3: AvxTile<R, 3>(a, cols, xs + q, outs + q, row); break;
+    case 2: AvxTile<R, 2>(a, cols, xs + q, outs + q, row); break;
+    case 1: AvxTile<R, 1>(a, cols, xs + q, outs + q, row); break;
+    default: break;
+  }
+}
+
+__attribute__((target("avx2,fma"))) void AvxDotsMany(const float* a, int64_t rows, int cols,
+                                                     const float* const* xs, int count,
+                                                     float* const* outs) {
+  // Two rows at a time stay in L1 while every query passes over them.
+  int64_t r = 0;
+  for (; r + 2 <= rows; r += 2) AvxTileRows<2>(a, cols, xs, count, outs, r);
+  if (r < rows) AvxTileRows<1>(a, cols, xs, count, outs, r);
+}
+
 __attribute__((target("avx2,fma"))) void AvxSquaredDistances(const float* a, int64_t rows, int cols,
                                                              const float* x, float* out) {
   const int body = cols - cols % 8;
@@ -122,6 +168,17 @@ void DotProductsOfRows(const float* const* rows, int64_t count, int cols, const 
     return;
   }
   for (int64_t r = 0; r < count; ++r) out[r] = PortableDot(rows[r], x, cols);
+}
+
+void DotProductsMany(const float* a, int64_t rows, int cols, const float* const* xs, int count,
+                     float* const* outs) {
+  if (HaveAvx2()) {
+    AvxDotsMany(a, rows, cols, xs, count, outs);
+    return;
+  }
+  for (int q = 0; q < count; ++q) {
+    for (int64_t r = 0; r < rows; ++r) outs[q][r] = PortableDot(a + r * cols, xs[q], cols);
+  }
 }
 
 void SquaredDistances(const float* a, int64_t rows, int cols, const float* x, float* out) {

@@ -25,6 +25,14 @@ void DotProducts(const float* a, int64_t rows, int cols, const float* x, float* 
 void DotProductsOfRows(const float* const* rows, int64_t count, int cols, const float* x,
                        float* out);
 
+//! Several queries against the same rows in one pass: outs[q][i] = row i of
+//! `a` · xs[q] for q < count, each bit-identical to DotProducts(a, rows, cols,
+//! xs[q], outs[q]). A scan of a few thousand 1280-d rows alone is bound by
+//! memory bandwidth; here each row is read from memory once for all queries,
+//! so a batch costs little more than its first query (bench/knn_bench).
+void DotProductsMany(const float* a, int64_t rows, int cols, const float* const* xs, int count,
+                     float* const* outs);
+
 //! out[i] = Σ_j (a[i·cols + j] − x[j])² for a row-major, contiguous `a`,
 //! computed from the differences (no cancellation).
 void SquaredDistances(const float* a, int64_t rows, int cols, const float* x, float* out);

@@ -194,7 +194,7 @@ const float* VisualSpace::SquaredDistances(const Vector& g) const {
   thread_local std::vector<float> d2;
   const Eigen::Index n = images_.rows();
   d2.resize(static_cast<size_t>(n));
-  DotProducts(images_.data(), n, static_cast<int>(images_.cols()), g.data(), d2.data());
+  scan_->DotProducts(images_.data(), n, static_cast<int>(images_.cols()), g.data(), d2.data());
   const float gg = g.squaredNorm();
   for (Eigen::Index i = 0; i < n; ++i) {
     d2[static_cast<size_t>(i)] =

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "base/status_or.h"
+#include "embeddings/batched_scan.h"
 #include "embeddings/types.h"
 #include "reasoning/method.h"
 
@@ -108,6 +109,9 @@ class VisualSpace {
   std::vector<int> env_of_;
   Matrix prototypes_;  // E × d, class means of images_ rows
   std::shared_ptr<const BoundProjection> projection_;
+  // Concurrent frames' scans of images_ share passes (copies share it too;
+  // it only groups scans of the same matrix).
+  std::shared_ptr<BatchedScan> scan_ = std::make_shared<BatchedScan>();
   double scale_ = 1;
   double kernel_width_ = 1;
 };

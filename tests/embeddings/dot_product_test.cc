@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <thread>
 #include <vector>
+
+#include "embeddings/batched_scan.h"
 
 namespace kenning {
 namespace {
@@ -36,6 +39,81 @@ TEST(DotProductTest, RowsOfABlockMatchSingleDotsBitForBit) {
     }
     EXPECT_NEAR(d2[0], exact, 1e-3 * exact);
   }
+}
+
+TEST(DotProductTest, ManyQueriesOfASmallMatrixByHand) {
+  const std::vector<float> a = {1, 2, 3, 4, 5, 6};  // 3 rows × 2
+  const std::vector<float> x1 = {1, 0}, x2 = {0, 1}, x3 = {1, 1};
+  std::vector<float> o1(3), o2(3), o3(3);
+  const float* xs[] = {x1.data(), x2.data(), x3.data()};
+  float* outs[] = {o1.data(), o2.data(), o3.data()};
+  DotProductsMany(a.data(), 3, 2, xs, 3, outs);
+  EXPECT_EQ(o1, (std::vector<float>{1, 3, 5}));
+  EXPECT_EQ(o2, (std::vector<float>{2, 4, 6}));
+  EXPECT_EQ(o3, (std::vector<float>{3, 7, 11}));
+}
+
+TEST(DotProductTest, ManyQueriesMatchOneQueryScansBitForBit) {
+  std::mt19937 rng(2);
+  std::normal_distribution<float> normal;
+  for (int cols : {1, 7, 8, 15, 1280}) {
+    for (int rows : {1, 2, 5}) {
+      for (int count = 1; count <= 9; ++count) {
+        std::vector<float> a(static_cast<size_t>(rows * cols));
+        for (auto& v : a) v = normal(rng);
+        std::vector<std::vector<float>> x(count, std::vector<float>(cols));
+        std::vector<std::vector<float>> out(count, std::vector<float>(rows));
+        std::vector<const float*> xs;
+        std::vector<float*> outs;
+        for (int q = 0; q < count; ++q) {
+          for (auto& v : x[q]) v = normal(rng);
+          xs.push_back(x[q].data());
+          outs.push_back(out[q].data());
+        }
+        DotProductsMany(a.data(), rows, cols, xs.data(), count, outs.data());
+        for (int q = 0; q < count; ++q) {
+          std::vector<float> one(static_cast<size_t>(rows));
+          DotProducts(a.data(), rows, cols, x[q].data(), one.data());
+          EXPECT_EQ(out[q], one) << "cols " << cols << " rows " << rows << " query " << q;
+        }
+      }
+    }
+  }
+}
+
+TEST(BatchedScanTest, ConcurrentScansOfTwoMatricesGetTheirOwnExactResults) {
+  std::mt19937 rng(3);
+  std::normal_distribution<float> normal;
+  const int cols = 96, rows_a = 37, rows_b = 20, threads = 8, per_thread = 150;
+  std::vector<float> a(rows_a * cols), b(rows_b * cols);
+  for (auto& v : a) v = normal(rng);
+  for (auto& v : b) v = normal(rng);
+  std::vector<std::vector<float>> queries(threads * per_thread, std::vector<float>(cols));
+  for (auto& q : queries)
+    for (auto& v : q) v = normal(rng);
+  BatchedScan scan;
+  std::vector<int> wrong(threads, 0);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      for (int i = 0; i < per_thread; ++i) {
+        const std::vector<float>& x = queries[t * per_thread + i];
+        const bool use_a = (t + i) % 3 != 0;
+        const float* m = use_a ? a.data() : b.data();
+        const int rows = use_a ? rows_a : rows_b;
+        std::vector<float> got(rows), want(rows);
+        scan.DotProducts(m, rows, cols, x.data(), got.data());
+        DotProducts(m, rows, cols, x.data(), want.data());
+        if (got != want) ++wrong[t];
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  for (int t = 0; t < threads; ++t) EXPECT_EQ(wrong[t], 0) << "thread " << t;
+  const BatchedScan::Counts counts = scan.counts();
+  EXPECT_EQ(counts.scans, threads * per_thread);
+  EXPECT_GE(counts.passes, 1);
+  EXPECT_LE(counts.passes, counts.scans);
 }
 
 }  // namespace

@@ -1,0 +1,96 @@
+// Concurrent reference scans: every request thread of the server scans the
+// whole reference set (2,985 × 1280 floats for scene15 train) once per frame.
+// Side by side, with the same threads and queries: each thread scanning
+// alone (DotProducts), and the scans coalesced into shared passes
+// (BatchedScan). items_per_second is scans per second over all threads.
+//
+//   build/bench/scan_bench [--benchmark_filter=...]
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "embeddings/batched_scan.h"
+#include "embeddings/dot_product.h"
+
+namespace kenning {
+namespace {
+
+constexpr int kRows = 2985, kCols = 1280;
+
+const std::vector<float>& References() {
+  static const std::vector<float> a = [] {
+    std::mt19937 rng(11);
+    std::normal_distribution<float> normal;
+    std::vector<float> v(static_cast<size_t>(kRows) * kCols);
+    for (auto& x : v) x = normal(rng);
+    return v;
+  }();
+  return a;
+}
+
+std::vector<float> Query(int seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> normal;
+  std::vector<float> x(kCols);
+  for (auto& v : x) v = normal(rng);
+  return x;
+}
+
+BatchedScan& Shared() {
+  static BatchedScan scan;
+  return scan;
+}
+
+// Each thread scans with its own query: alone, or through one shared BatchedScan.
+template <bool kBatched>
+void BM_Scan(benchmark::State& state) {
+  const std::vector<float>& a = References();
+  const std::vector<float> x = Query(state.thread_index());
+  std::vector<float> out(kRows);
+  for (auto _ : state) {
+    if (kBatched) {
+      Shared().DotProducts(a.data(), kRows, kCols, x.data(), out.data());
+    } else {
+      DotProducts(a.data(), kRows, kCols, x.data(), out.data());
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+// One thread computing `range(0)` queries in one pass: the pass's cost
+// against its size.
+void BM_ScanMany(benchmark::State& state) {
+  const std::vector<float>& a = References();
+  const int count = static_cast<int>(state.range(0));
+  std::vector<std::vector<float>> x, out;
+  std::vector<const float*> xs;
+  std::vector<float*> outs;
+  for (int q = 0; q < count; ++q) {
+    x.push_back(Query(q));
+    out.emplace_back(kRows);
+  }
+  for (int q = 0; q < count; ++q) {
+    xs.push_back(x[q].data());
+    outs.push_back(out[q].data());
+  }
+  for (auto _ : state) {
+    DotProductsMany(a.data(), kRows, kCols, xs.data(), count, outs.data());
+    benchmark::DoNotOptimize(outs.data());
+  }
+  state.SetItemsProcessed(state.iterations() * count);
+}
+
+BENCHMARK_TEMPLATE(BM_Scan, false)
+    ->ThreadRange(1, 16)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Scan, true)->ThreadRange(1, 16)->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ScanMany)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace kenning
+
+BENCHMARK_MAIN();
