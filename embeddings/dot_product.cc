@@ -86,20 +86,30 @@ template <int R, int Q>
 __attribute__((target("avx2,fma"))) void AvxTile(const float* a, int cols, const float* const* xs,
                                                  float* const* outs, int64_t row) {
   const int body = cols - cols % 8;
+  const float* x[Q];
+  const float* r[R];
   __m256 s[R][Q];
-  for (int i = 0; i < R; ++i)
+#pragma GCC unroll 4
+  for (int q = 0; q < Q; ++q) x[q] = xs[q];
+#pragma GCC unroll 2
+  for (int i = 0; i < R; ++i) {
+    r[i] = a + (row + i) * cols;
+#pragma GCC unroll 4
     for (int q = 0; q < Q; ++q) s[i][q] = _mm256_setzero_ps();
+  }
   for (int j = 0; j < body; j += 8) {
     __m256 rv[R];
-    for (int i = 0; i < R; ++i) rv[i] = _mm256_loadu_ps(a + (row + i) * cols + j);
+#pragma GCC unroll 2
+    for (int i = 0; i < R; ++i) rv[i] = _mm256_loadu_ps(r[i] + j);
+#pragma GCC unroll 4
     for (int q = 0; q < Q; ++q) {
-      const __m256 xv = _mm256_loadu_ps(xs[q] + j);
+      const __m256 xv = _mm256_loadu_ps(x[q] + j);
+#pragma GCC unroll 2
       for (int i = 0; i < R; ++i) s[i][q] = _mm256_fmadd_ps(rv[i], xv, s[i][q]);
     }
   }
   for (int i = 0; i < R; ++i) {
-    const float* ai = a + (row + i) * cols;
-    for (int q = 0; q < Q; ++q) outs[q][row + i] = Tail(ai, xs[q], body, cols, Reduce(s[i][q]));
+    for (int q = 0; q < Q; ++q) outs[q][row + i] = Tail(r[i], x[q], body, cols, Reduce(s[i][q]));
   }
 }
 
