@@ -4,7 +4,8 @@
 # resident memory (VmRSS of /proc/<pid>/status). Fails when RSS keeps
 # growing after warm-up: when the largest sample of the second half is more
 # than --bound percent (default 10) above the sample at half time. Prints
-# every sample and the load's summary.
+# every sample (with its anonymous, file-backed and shared parts) and the
+# load's summary.
 #
 #   bench/soak.sh [--hours 0.1] [--every 10] [--connections 16] [--bound 10]
 set -euo pipefail
@@ -19,7 +20,7 @@ while (($#)); do
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
-bench_need wrk curl python3
+bench_need wrk curl python3 bc
 seconds=$(python3 -c "import sys; print(max(2 * int(sys.argv[2]), round(float(sys.argv[1]) * 3600)))" "$hours" "$every")
 bench_start_kenning
 bench_teach_frame
@@ -32,14 +33,16 @@ bench_track "$load"
 samples="$bench_data/rss"
 start=$(date +%s)
 echo "soak: ${seconds}s of mixed load on $connections + 1 connections, RSS every ${every}s"
-echo "| t s | RSS MB |"
-echo "|---|---|"
+echo "| t s | RSS MB | anonymous MB | file MB | shared MB |"
+echo "|---|---|---|---|---|"
 while kill -0 "$load" 2>/dev/null; do
   rss=$(bench_rss_kb "$bench_pid")
   [[ -n "$rss" ]] || { echo "soak: kenning exited" >&2; cat "$bench_data/serve.log" >&2; exit 1; }
   t=$(($(date +%s) - start))
   echo "$t $rss" >>"$samples"
-  printf '| %d | %.1f |\n' "$t" "$(echo "$rss / 1024" | bc -l)"
+  read -r anon file shmem < <(awk '/^RssAnon:/ {a=$2} /^RssFile:/ {f=$2} /^RssShmem:/ {s=$2}
+    END {printf "%.1f %.1f %.1f\n", a / 1024, f / 1024, s / 1024}' "/proc/$bench_pid/status")
+  printf '| %d | %.1f | %s | %s | %s |\n' "$t" "$(echo "$rss / 1024" | bc -l)" "$anon" "$file" "$shmem"
   sleep "$every"
 done
 wait "$load" || true
