@@ -17,7 +17,8 @@
 // out for quick runs (--benchmark_filter='Default$|Paper').
 //
 //   build/bench/assess_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
-//   bench/run runs the 10k cases (not the 1M one) next to bench/assess_numpy.py.
+//   bench/run runs the 10k cases (not the 1M one) next to bench/assess_numpy.py;
+//   --dump=DIR writes their inputs and answers for its --check (see Dump).
 
 #include <benchmark/benchmark.h>
 
@@ -29,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "embeddings/npy_reader.h"
 #include "reasoning/ca_expert.h"
 #include "reasoning/ca_zero.h"
 #include "reasoning/decision.h"
@@ -47,6 +49,8 @@ struct Fixture {
   ExpertModel expert;
   SpaceCalibration calibration;
   std::vector<Vector> frames;
+  // The raw inputs, one row each, for --dump (empty in the 1M case).
+  Matrix references, memory_raw, env_words, concepts;
 };
 
 Vector Around(const Vector& centre, std::mt19937& rng, float spread) {
@@ -81,6 +85,14 @@ Fixture Build(const MethodConfig& method, int memory_size, int statements) {
                      Around(centres[static_cast<size_t>(i % kEnvironments)], rng, 0.5f)});
   }
   f.memory = *Memory::Build(f.space, items);
+  f.references.resize(kEnvironments * kPerEnvironment, kDim);
+  for (int e = 0; e < kEnvironments; ++e) {
+    f.references.middleRows(e * kPerEnvironment, kPerEnvironment) =
+        envs[static_cast<size_t>(e)].embeddings;
+  }
+  f.memory_raw.resize(memory_size, kDim);
+  for (int i = 0; i < memory_size; ++i)
+    f.memory_raw.row(i) = items[static_cast<size_t>(i)].raw.transpose();
   Matrix words(kEnvironments, kWords);
   for (int e = 0; e < kEnvironments; ++e) {
     for (int j = 0; j < kWords; ++j) words(e, j) = normal(rng);
@@ -95,11 +107,26 @@ Fixture Build(const MethodConfig& method, int memory_size, int statements) {
     for (int j = 0; j < kWords; ++j) st.concept_vector[j] = normal(rng);
     list.push_back(std::move(st));
   }
+  f.env_words = words;
+  f.concepts.resize(statements, kWords);
+  for (int s = 0; s < statements; ++s)
+    f.concepts.row(s) = list[static_cast<size_t>(s)].concept_vector.transpose();
   f.expert = *ExpertModel::Build(words, f.space.names(), std::move(list), method);
   for (int i = 0; i < 64; ++i) {
     f.frames.push_back(Around(centres[static_cast<size_t>(i % kEnvironments)], rng, 0.5f));
   }
   return f;
+}
+
+// The whole per-frame path: features, both distributions, CA-zero, CA-expert, the decision.
+Decision AssessOne(const Fixture& f, const Vector& frame, double* p_known = nullptr) {
+  Vector g = f.space.Features(frame);
+  VisualSpace::Distributions dist = f.space.Distribute(g, true);
+  CaZeroResult zero =
+      AssessCaZero(f.memory, g, dist.neighbourhood, f.calibration.kernel_width, f.method);
+  ExpertResult expert = f.expert.Assess(dist.relatedness);
+  if (p_known != nullptr) *p_known = zero.p_known;
+  return Decide(zero, expert);
 }
 
 // Assesses the fixture's frames in turn, one per iteration. The p50_us
@@ -110,12 +137,7 @@ void AssessFrames(benchmark::State& state, const Fixture& f) {
   std::vector<double> micros;
   for (auto _ : state) {
     auto start = std::chrono::steady_clock::now();
-    Vector g = f.space.Features(f.frames[i++ % f.frames.size()]);
-    VisualSpace::Distributions dist = f.space.Distribute(g, true);
-    CaZeroResult zero =
-        AssessCaZero(f.memory, g, dist.neighbourhood, f.calibration.kernel_width, f.method);
-    ExpertResult expert = f.expert.Assess(dist.relatedness);
-    Decision d = Decide(zero, expert);
+    Decision d = AssessOne(f, f.frames[i++ % f.frames.size()]);
     benchmark::DoNotOptimize(d);
     micros.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
@@ -215,7 +237,47 @@ BENCHMARK(BM_AssessDefault)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AssessPaper)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AssessDefault1M)->Unit(benchmark::kMicrosecond);
 
+// --dump=DIR: the 10k fixture's raw inputs as float32 .npy files
+// (references, memory, env_words, concepts, frames) and, per method, each
+// frame's verdict (1 competent, −1 incompetent, 0 unknown) and P(known) as
+// answers_<method>.npy (64 × 2), so that bench/assess_numpy.py --check DIR
+// can show it computes the same assessment.
+int Dump(const std::string& dir) {
+  for (const MethodConfig& method : {DefaultMethod(), PaperMethod()}) {
+    Fixture f = Build(method, 10000, 100);
+    Matrix frames(static_cast<Eigen::Index>(f.frames.size()), kDim);
+    Matrix answers(frames.rows(), 2);
+    for (Eigen::Index i = 0; i < frames.rows(); ++i) {
+      frames.row(i) = f.frames[static_cast<size_t>(i)].transpose();
+      double p_known = 0;
+      Verdict v = AssessOne(f, f.frames[static_cast<size_t>(i)], &p_known).verdict;
+      answers(i, 0) = v == Verdict::kCompetent ? 1.0f : v == Verdict::kIncompetent ? -1.0f : 0.0f;
+      answers(i, 1) = static_cast<float>(p_known);
+    }
+    const std::vector<std::pair<std::string, const Matrix*>> files = {
+        {"references", &f.references}, {"memory", &f.memory_raw},
+        {"env_words", &f.env_words},   {"concepts", &f.concepts},
+        {"frames", &frames},           {"answers_" + method.name, &answers}};
+    for (const auto& [name, m] : files) {
+      Status s = WriteNpyFloat32(*m, dir + "/" + name + ".npy");
+      if (!s.ok()) {
+        std::fprintf(stderr, "%s\n", s.ToString().c_str());
+        return 1;
+      }
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 }  // namespace kenning
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]).rfind("--dump=", 0) == 0) return kenning::Dump(argv[i] + 7);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -19,6 +19,7 @@ statements over 100-d word vectors. numpy's BLAS runs on one thread (as
 assess_bench does; --threads to change) and is set before numpy is imported.
 
   /usr/bin/python3 bench/assess_numpy.py [--method default|paper] [--frames 2000] [--json]
+      [--check DIR]   (DIR from build/bench/assess_bench --dump=DIR)
 """
 
 import argparse
@@ -39,6 +40,9 @@ def parse_args():
     p.add_argument("--frames", type=int, default=2000, help="timed frames (after 50 warm-up)")
     p.add_argument("--threads", type=int, default=1, help="BLAS threads")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.add_argument("--check", metavar="DIR",
+                   help="assess_bench --dump=DIR's inputs instead of generated ones, and compare "
+                        "every frame's verdict and P(known) with kenning's")
     return p.parse_args()
 
 
@@ -67,6 +71,26 @@ def make_data(rng, memory, statements):
         "statement_competent": np.arange(statements) % 2 == 0,
         "frames": around(np.arange(64) % ENVIRONMENTS),
     }
+
+
+def load_data(directory, memory, statements):
+    """The inputs assess_bench --dump wrote (the same conventions as make_data)."""
+    data = {name: np.load(os.path.join(directory, name + ".npy"))
+            for name in ("references", "memory", "env_words", "concepts", "frames")}
+    data["env_words"] = data["env_words"].astype(np.float64)
+    data["concepts"] = data["concepts"].astype(np.float64)
+    data.update(env_of=np.repeat(np.arange(ENVIRONMENTS), PER_ENVIRONMENT),
+                memory_competent=np.arange(len(data["memory"])) % 3 != 0,
+                statement_competent=np.arange(len(data["concepts"])) % 2 == 0)
+    return data
+
+
+def check(model, frames, answers):
+    """Frames whose verdict differs from kenning's, and the largest P(known) difference."""
+    codes = {"competent": 1, "incompetent": -1, "unknown": 0}
+    results = [model.assess(f) for f in frames]
+    differ = sum(codes[r[0]] != a for r, a in zip(results, answers[:, 0]))
+    return int(differ), float(max(abs(r[2] - a) for r, a in zip(results, answers[:, 1])))
 
 
 def l2_normalise(x):
@@ -213,12 +237,20 @@ class Model:
 
 
 def main():
-    rng = np.random.default_rng(7)
-    data = make_data(rng, ARGS.memory, ARGS.statements)
+    if ARGS.check:
+        data = load_data(ARGS.check, ARGS.memory, ARGS.statements)
+    else:
+        data = make_data(np.random.default_rng(7), ARGS.memory, ARGS.statements)
     start = time.perf_counter()
     model = Model(data, ARGS.method)
     setup = time.perf_counter() - start
     frames = data["frames"]
+    agreement = {}
+    if ARGS.check:
+        answers = np.load(os.path.join(ARGS.check, "answers_%s.npy" % ARGS.method))
+        differ, p_diff = check(model, frames, answers)
+        agreement = {"checked_frames": len(frames), "verdicts_differ": differ,
+                     "max_p_known_diff": p_diff}
     for i in range(50):
         model.assess(frames[i % len(frames)])
     times, verdicts = [], {}
@@ -231,14 +263,18 @@ def main():
     result = {"method": ARGS.method, "frames": ARGS.frames, "threads": ARGS.threads,
               "median_us": float(np.median(us)), "p10_us": float(np.percentile(us, 10)),
               "p90_us": float(np.percentile(us, 90)), "setup_s": setup, "verdicts": verdicts,
-              "numpy": np.__version__}
+              "numpy": np.__version__, **agreement}
     if ARGS.json:
         print(json.dumps(result))
     else:
-        print("numpy %s, %s method, %d frames, %d BLAS thread(s): median %.0f us "
+        print("%s method, numpy %s, %d frames, %d BLAS thread(s): median %.0f us "
               "(p10 %.0f, p90 %.0f); setup %.1f s; %s" %
               (ARGS.method, np.__version__, ARGS.frames, ARGS.threads, result["median_us"],
                result["p10_us"], result["p90_us"], setup, verdicts), file=sys.stdout)
+        if agreement:
+            print("against kenning (assess_bench --dump): %(verdicts_differ)d of "
+                  "%(checked_frames)d verdicts differ, largest P(known) difference "
+                  "%(max_p_known_diff).2g" % agreement)
 
 
 if __name__ == "__main__":
