@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """The kernel-width calibration (paper 3.2) of a reference set: kenning against faiss + numpy.
 
-kenning: `kenning calibrate FILE --json`, the whole process (start-up and
-reading the file included). The baseline: faiss IndexFlatL2 finds every
-image's nearest other image (bench/knn_vs_faiss.py), then numpy solves
-mean exp(−d²/S²) = 0.5 by bisection; the file is read before timing. Both
-must give the same S*. Medians of --runs runs; prints JSON.
+kenning: `kenning calibrate FILE --json`. The baseline, `--solve FILE`: read
+the file, faiss IndexFlatL2 finds every image's nearest other image
+(bench/knn_vs_faiss.py), then numpy solves mean exp(−d²/S²) = 0.5 by
+bisection. Each side is timed as a whole process (start-up, imports and
+reading the file included: what running it costs) and both must give the
+same S*. Medians of --runs runs; prints JSON.
 
   /usr/bin/python3 bench/calibrate_vs_faiss.py [--kenning build/kenning]
       [--references var/references/scene15_train_mobilenetv2.knref] [--runs 3]
@@ -16,6 +17,7 @@ import json
 import os
 import statistics
 import subprocess
+import sys
 import time
 
 import numpy as np
@@ -36,18 +38,18 @@ def solve_s(d2, tolerance=1e-10):
     return (lo + hi) / 2
 
 
-def baseline(x):
-    start = time.perf_counter()
+def solve(path):
+    x, _ = read_knref(path)
     _, _, nearest_d2 = faiss_self_knn(x, repeat=1)
-    s = solve_s(np.maximum(nearest_d2.astype(np.float64), 0))
-    return time.perf_counter() - start, s
+    return {"s_star": solve_s(np.maximum(nearest_d2.astype(np.float64), 0)),
+            "images": int(x.shape[0]), "dim": int(x.shape[1])}
 
 
-def kenning(binary, path):
+def timed(cmd):
+    """Wall seconds and the JSON a command prints."""
     start = time.perf_counter()
-    out = subprocess.run([binary, "calibrate", path, "--json"], check=True, capture_output=True,
-                         text=True).stdout
-    return time.perf_counter() - start, json.loads(out)["s_star"]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    return time.perf_counter() - start, json.loads(out)
 
 
 def main():
@@ -56,17 +58,21 @@ def main():
     p.add_argument("--references",
                    default=os.path.join(ROOT, "var", "references", "scene15_train_mobilenetv2.knref"))
     p.add_argument("--runs", type=int, default=3)
+    p.add_argument("--solve", metavar="FILE", help="the baseline alone: print its S* as JSON")
     a = p.parse_args()
-    x, _ = read_knref(a.references)
+    if a.solve:
+        print(json.dumps(solve(a.solve)))
+        return
     k_runs, b_runs = [], []
     for _ in range(a.runs):
-        k_runs.append(kenning(a.kenning, a.references))
-        b_runs.append(baseline(x))
+        k_runs.append(timed([a.kenning, "calibrate", a.references, "--json"]))
+        b_runs.append(timed([sys.executable, os.path.abspath(__file__), "--solve",
+                             a.references]))
     print(json.dumps({
-        "images": int(x.shape[0]), "dim": int(x.shape[1]),
+        "images": b_runs[0][1]["images"], "dim": b_runs[0][1]["dim"],
         "kenning_s": statistics.median(t for t, _ in k_runs),
         "faiss_numpy_s": statistics.median(t for t, _ in b_runs),
-        "kenning_s_star": k_runs[0][1], "faiss_numpy_s_star": b_runs[0][1],
+        "kenning_s_star": k_runs[0][1]["s_star"], "faiss_numpy_s_star": b_runs[0][1]["s_star"],
     }))
 
 
