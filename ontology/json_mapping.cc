@@ -1,5 +1,7 @@
 #include "ontology/json_mapping.h"
 
+#include <type_traits>
+
 namespace kenning::ontology {
 namespace {
 
@@ -20,6 +22,10 @@ class FieldReader {
     if (!status_.ok()) return;
     auto it = j_.find(key);
     if (it == j_.end()) return Fail(key, "present");
+    // get<int64_t>() converts a float such as 1e300 without a check (UB).
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      if (!it->is_number_integer()) return Fail(key, "an integer");
+    }
     try {
       *out = it->template get<T>();
     } catch (const json::exception&) {

@@ -55,12 +55,13 @@ std::string KnowledgeToJson(const Knowledge& k) {
 
 StatusOr<Knowledge> KnowledgeFromJson(std::string_view text) {
   KENNING_ASSIGN_OR_RETURN(json root, ParseJson(text, "the knowledge file"));
-  if (!root.is_object() || root.value("format", "") != kFormat) {
+  // find + compare, not value(): value() throws for a member of another type.
+  if (!root.is_object() || root.find("format") == root.end() || root["format"] != kFormat) {
     return InvalidArgumentError(
         "not a kenning knowledge file: expected an object with \"format\": \"kenning-knowledge\" "
         "(write one with 'kenning knowledge export')");
   }
-  if (root.value("version", 0) != kFormatVersion) {
+  if (root.find("version") == root.end() || root["version"] != kFormatVersion) {
     return InvalidArgumentError("unsupported knowledge file version; this kenning reads version " +
                                 std::to_string(kFormatVersion));
   }

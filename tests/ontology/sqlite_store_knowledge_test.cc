@@ -137,6 +137,25 @@ TEST(SqliteStoreKnowledgeTest, ReadsAHandWrittenVersionOneFile) {
   EXPECT_EQ(store->CreateConcept(Named("desert"), kAlice)->id, 6);
 }
 
+TEST(SqliteStoreKnowledgeTest, RejectsMistypedHeaderAndIds) {
+  // InvalidArgument, not a json::type_error thrown out of the reader (found
+  // by knowledge_import_fuzz).
+  for (const char* text :
+       {R"({"format": 2, "version": 1})", R"({"format": "kenning-knowledge", "version": "1"})",
+        R"({"format": null})", R"({"format": "kenning-knowledge"})"}) {
+    auto parsed = KnowledgeFromJson(text);
+    EXPECT_EQ(parsed.status().code(), StatusCode::kInvalidArgument) << text;
+  }
+  EXPECT_TRUE(KnowledgeFromJson(R"({"format": "kenning-knowledge", "version": 1})").ok());
+  // An id must be an integer: 1e300 was converted to int64_t unchecked (UB).
+  auto float_id = KnowledgeFromJson(R"({"format": "kenning-knowledge", "version": 1,
+      "skills": [{"id": 1e300, "name": "x", "description": "", "created_by": "a",
+                  "created_at": "2024-01-01T00:00:00.000Z"}]})");
+  EXPECT_EQ(float_id.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(float_id.status().message().find("'id' must be an integer"), std::string::npos)
+      << float_id.status().message();
+}
+
 TEST(SqliteStoreKnowledgeTest, RejectsBadKnowledgeFiles) {
   EXPECT_EQ(KnowledgeFromJson("{").status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(KnowledgeFromJson("[]").status().code(), StatusCode::kInvalidArgument);
