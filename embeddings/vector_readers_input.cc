@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -31,7 +32,8 @@ StatusOr<std::unique_ptr<VectorInput>> VectorInput::Open(const std::filesystem::
 
 VectorInput::VectorInput(int fd, std::string name, uint64_t file_size, Progress* progress)
     : fd_(fd), name_(std::move(name)), file_size_(file_size), progress_(progress) {
-  buffer_.resize(kWindowBytes);
+  // A small file gets a window of its size, not 4 MiB (Fill grows it on demand).
+  buffer_.resize(static_cast<size_t>(std::min<uint64_t>(kWindowBytes, file_size + 1)));
 }
 
 VectorInput::~VectorInput() {

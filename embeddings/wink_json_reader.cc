@@ -97,7 +97,8 @@ StatusOr<std::string> WinkReader::Read() {
   nlohmann::json extra = {{"max_l2norm_deviation", max_norm_error_}};
   if (precision_) extra["precision"] = *precision_;
   if (!skipped_.empty()) extra["skipped_keys"] = skipped_;
-  return extra.dump();
+  // Skipped keys are raw bytes from the file: invalid UTF-8 is replaced, not thrown.
+  return extra.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 Status WinkReader::ReadInteger(const std::string& key, std::optional<uint64_t>* out) {

@@ -43,11 +43,19 @@ StatusOr<WordVectors> WordVectors::FromStorage(std::unique_ptr<Storage> storage,
                          std::to_string(view.header->sections[kvec::kMetadata].offset) +
                          " is not a JSON object; re-create the file with 'kenning vectors import'");
   }
-  info.source_file = meta.value("source_file", "");
-  info.source_format = meta.value("source_format", "");
-  info.source_sha256 = meta.value("source_sha256", "");
-  info.source_bytes = meta.value("source_bytes", uint64_t{0});
-  info.created = meta.value("created", "");
+  // Provenance is informational: a member of the wrong type reads as absent
+  // (json::value() would throw).
+  auto text = [&](const char* key) {
+    auto it = meta.find(key);
+    return it != meta.end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
+  info.source_file = text("source_file");
+  info.source_format = text("source_format");
+  info.source_sha256 = text("source_sha256");
+  auto bytes = meta.find("source_bytes");
+  info.source_bytes =
+      bytes != meta.end() && bytes->is_number_unsigned() ? bytes->get<uint64_t>() : 0;
+  info.created = text("created");
   return WordVectors(std::move(storage), view, std::move(info));
 }
 

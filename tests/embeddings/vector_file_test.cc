@@ -155,6 +155,23 @@ TEST(VectorFileTest, InconsistentHeaderIsRejectedNamingTheSection) {
                   {"matrix section at offset 4096", "should be 192"});
 }
 
+TEST(VectorFileTest, MistypedProvenanceReadsAsAbsent) {
+  // The metadata section is outside the header checksum; a member of the
+  // wrong type must neither throw nor fail the open (found by kvec_fuzz).
+  ScratchDir dir;
+  std::string bytes = ReadFile(ImportFixture(dir));
+  const std::string field = "\"source_file\":\"small.glove.txt\"";
+  size_t at = bytes.find(field);
+  ASSERT_NE(at, std::string::npos);
+  std::string number = "\"source_file\":7";
+  bytes.replace(at, field.size(), number + std::string(field.size() - number.size(), ' '));
+  StatusOr<WordVectors> v = WordVectors::Open(dir.Write("meta.kvec", bytes));
+  ASSERT_TRUE(v.ok()) << v.status().ToString();
+  EXPECT_EQ(v->info().source_file, "");
+  EXPECT_EQ(v->info().source_format, "glove");
+  EXPECT_TRUE(v->Verify().ok());
+}
+
 TEST(VectorFileTest, VerifyFindsDamageOpenDoesNotRead) {
   ScratchDir dir;
   std::string bytes = ReadFile(ImportFixture(dir));

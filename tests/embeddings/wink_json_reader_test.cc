@@ -166,5 +166,17 @@ TEST(WinkJsonReaderTest, SkipsUnknownKeysAndRecordsThem) {
       << v->info().metadata_json;
 }
 
+TEST(WinkJsonReaderTest, RecordsAnUnknownKeyThatIsNotUtf8) {
+  // The key's bytes are not valid UTF-8: the metadata gets U+FFFD instead of
+  // the reader throwing json::type_error (found by vector_readers_fuzz).
+  ScratchDir dir;
+  std::string json =
+      "{\"dimensions\":2,\"words\":[\"a\"],\"vectors\":{\"a\":[1,0,1,0]},\"\xff\":0}";
+  StatusOr<WordVectors> v = LoadWink(dir, json);
+  ASSERT_TRUE(v.ok()) << v.status().ToString();
+  EXPECT_NE(v->info().metadata_json.find("\"skipped_keys\":[\"\xef\xbf\xbd\"]"), std::string::npos)
+      << v->info().metadata_json;
+}
+
 }  // namespace
 }  // namespace kenning
