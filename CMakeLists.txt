@@ -12,8 +12,22 @@ endif()
 option(ENABLE_SANITIZERS "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(KENNING_BUILD_TESTS "Build the GoogleTest binaries" ON)
 option(KENNING_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(KENNING_BUILD_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
 set(KENNING_SHARED "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the shared data set, model and metadata (read in place, never copied)")
+
+# Fuzzing: every object carries coverage instrumentation (fuzzer-no-link),
+# only the targets in tests/fuzz link the libFuzzer driver. ASan + UBSan are
+# part of it: a fuzzer without them finds little but plain crashes.
+if(KENNING_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "KENNING_BUILD_FUZZ=ON needs clang (libFuzzer), not "
+                        "${CMAKE_CXX_COMPILER_ID}: configure a fresh build directory with "
+                        "-DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(ENABLE_SANITIZERS ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 if(ENABLE_SANITIZERS)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -31,9 +45,11 @@ find_package(PkgConfig REQUIRED)
 
 # Warnings as errors apply to kenning's own targets only (not to system headers).
 function(kenning_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-missing-field-initializers
-                         # GCC 12 reports false positives inside Eigen expression templates.
-                         -Wno-maybe-uninitialized)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-missing-field-initializers)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports false positives inside Eigen expression templates.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
 
 # One static library per folder. Sources are the folder's *.cc files except *_test.cc.
@@ -75,6 +91,10 @@ if(KENNING_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(KENNING_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(KENNING_BUILD_BENCH)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <ctime>
 
@@ -24,6 +25,17 @@ double Quantile(const std::vector<double>& sorted, double p) {
   size_t lo = static_cast<size_t>(std::floor(h));
   size_t hi = std::min(lo + 1, sorted.size() - 1);
   return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+// Appends printf-style text (a line of at most 255 bytes); the attribute
+// lets the compiler check each format against its arguments.
+__attribute__((format(printf, 2, 3))) void AppendF(std::string* out, const char* fmt, ...) {
+  char line[256];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(line, sizeof line, fmt, args);
+  va_end(args);
+  *out += line;
 }
 
 std::string NowUtc() {
@@ -155,31 +167,30 @@ StatusOr<CalibrationReport> Calibrate(const Matrix& embeddings, const Calibratio
 
 std::string CalibrationReportText(const CalibrationReport& r) {
   std::string out;
-  char line[256];
-  auto add = [&](const char* fmt, auto... args) {
-    std::snprintf(line, sizeof line, fmt, args...);
-    out += line;
-  };
-  add("data set        %s\n", r.dataset.c_str());
-  add("embedder        %s (%s)\n", r.embedder_name.c_str(), r.embedder_version.c_str());
-  add("date (UTC)      %s\n", r.date_utc.c_str());
-  add("images n        %lld\n", static_cast<long long>(r.n));
+  AppendF(&out, "data set        %s\n", r.dataset.c_str());
+  AppendF(&out, "embedder        %s (%s)\n", r.embedder_name.c_str(), r.embedder_version.c_str());
+  AppendF(&out, "date (UTC)      %s\n", r.date_utc.c_str());
+  AppendF(&out, "images n        %lld\n", static_cast<long long>(r.n));
   const DistanceSummary& d = r.distances;
-  add("d(E) mean       %.6g\n", d.mean);
-  add("d(E) quantiles  min %.6g  p10 %.6g  p25 %.6g  median %.6g  p75 %.6g  p90 %.6g  max %.6g\n",
+  AppendF(&out, "d(E) mean       %.6g\n", d.mean);
+  AppendF(
+      &out,
+      "d(E) quantiles  min %.6g  p10 %.6g  p25 %.6g  median %.6g  p75 %.6g  p90 %.6g  max %.6g\n",
       d.min, d.p10, d.p25, d.median, d.p75, d.p90, d.max);
-  add("S*              %.9g  (mean exp(-d^2/S*^2) = 0.5; bisection, |error| <= %.2g, %d steps)\n",
+  AppendF(
+      &out,
+      "S*              %.9g  (mean exp(-d^2/S*^2) = 0.5; bisection, |error| <= %.2g, %d steps)\n",
       r.s_star, r.tolerance, r.iterations);
-  add("histogram of d(E):\n");
+  AppendF(&out, "histogram of d(E):\n");
   int64_t peak = 1;
   for (int64_t c : r.histogram.counts) peak = std::max(peak, c);
   const int bins = static_cast<int>(r.histogram.counts.size());
   const double width = bins > 0 ? (r.histogram.hi - r.histogram.lo) / bins : 0;
   for (int b = 0; b < bins; ++b) {
     int64_t c = r.histogram.counts[b];
-    add("  %10.4g - %-10.4g %6lld %s\n", r.histogram.lo + b * width,
-        r.histogram.lo + (b + 1) * width, static_cast<long long>(c),
-        std::string(static_cast<size_t>(40 * c / peak), '#').c_str());
+    AppendF(&out, "  %10.4g - %-10.4g %6lld %s\n", r.histogram.lo + b * width,
+            r.histogram.lo + (b + 1) * width, static_cast<long long>(c),
+            std::string(static_cast<size_t>(40 * c / peak), '#').c_str());
   }
   return out;
 }
