@@ -133,7 +133,8 @@ std::vector<Route> SystemRoutes(ApiState& state) {
        }},
       {"GET", "/metrics", kAuditor,
        [&state](RequestContext&) {
-         return HttpResponse::Text(200, "text/plain; version=0.0.4", state.metrics.Render());
+         return HttpResponse::Text(200, "text/plain; version=0.0.4",
+                                   state.metrics.Render() + state.audit->RenderMetrics());
        }},
       {"GET", "/v1/openapi.yaml", kPublic,
        [&state](RequestContext&) {
