@@ -43,7 +43,12 @@ int ExitCode(StatusCode code) {
 }
 
 void Fail(const Status& status) {
-  if (!status.ok()) std::fprintf(stderr, "kenning: %s\n", status.message().c_str());
+  // One line, whatever a library put in the message (OpenCV's span several).
+  std::string line = status.message();
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  if (!status.ok()) std::fprintf(stderr, "kenning: %s\n", line.c_str());
   throw CLI::RuntimeError(ExitCode(status.code()));
 }
 

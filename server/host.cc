@@ -1,6 +1,7 @@
 #include "server/host.h"
 
 #include <filesystem>
+#include <optional>
 
 #include "base/paths.h"
 #include "embeddings/embedder_factory.h"
@@ -17,6 +18,12 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string EmbedderId(const VisualEmbedder& e) { return e.name() + " " + e.version(); }
+
+// `status` with what to do about it appended, unless its message says it.
+Status WithFix(const Status& status, const std::string& fix) {
+  if (status.message().find(fix.substr(0, fix.find(' '))) != std::string::npos) return status;
+  return Status(status.code(), status.message() + "; " + fix);
+}
 
 // The store keeps reference sets in its own record type (and makes every
 // environment a concept); these convert between that and the embeddings'.
@@ -56,12 +63,38 @@ ReferenceSet FromStored(const ontology::ReferenceSet& set, const VisualEmbedder&
   return out;
 }
 
-// The references to serve: the --references folder or file when given (and
-// then saved in the store), else the set the store has, else the shared
-// scene15 train split.
+// A --references file, read and checked before the store opens so that a
+// missing or damaged file leaves the store untouched; nullopt for a folder
+// or none.
+StatusOr<std::optional<ReferenceSet>> ReferenceFile(const HostOptions& o,
+                                                    const VisualEmbedder& embedder) {
+  const std::string& source = o.references;
+  if (source.empty() || fs::is_directory(source)) return std::optional<ReferenceSet>();
+  if (!fs::is_regular_file(source)) {
+    return NotFoundError("--references '" + source +
+                         "' is neither a reference file nor an image folder; check the path");
+  }
+  auto set = LoadReferenceSet(source);
+  if (!set.ok()) {
+    return WithFix(set.status().WithContext("--references " + source),
+                   "rebuild it ('kenning references build' or 'import') or pass another file");
+  }
+  if (set->embedder_version != embedder.version()) {
+    return InvalidArgumentError("--references " + source + " was embedded with '" +
+                                set->embedder_version + "', not with this --embedder ('" +
+                                embedder.version() + "'); rebuild it or pick that embedder");
+  }
+  return std::optional<ReferenceSet>(*std::move(set));
+}
+
+// The references to serve: the --references file (`file`, already read) or
+// folder when given (and then saved in the store), else the set the store
+// has, else the shared scene15 train split.
 StatusOr<ReferenceSet> OpenReferences(const HostOptions& o, ontology::Store& store,
-                                      const VisualEmbedder& embedder, bool* save) {
-  *save = false;
+                                      const VisualEmbedder& embedder,
+                                      std::optional<ReferenceSet> file, bool* save) {
+  *save = file.has_value();
+  if (file) return *std::move(file);
   std::string source = o.references;
   if (source.empty()) {
     auto stored = store.LoadReferenceSet();
@@ -79,16 +112,6 @@ StatusOr<ReferenceSet> OpenReferences(const HostOptions& o, ontology::Store& sto
     source = shared->string();
   }
   *save = true;
-  if (fs::is_regular_file(source)) {
-    auto set = LoadReferenceSet(source);
-    if (!set.ok()) return set.status().WithContext("--references " + source);
-    if (set->embedder_version != embedder.version()) {
-      return InvalidArgumentError("--references " + source + " was embedded with '" +
-                                  set->embedder_version + "', not with this --embedder ('" +
-                                  embedder.version() + "'); rebuild it or pick that embedder");
-    }
-    return set;
-  }
   if (!fs::is_directory(source)) {
     return NotFoundError("--references '" + source +
                          "' is neither a reference file nor an image folder");
@@ -143,13 +166,22 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
   p.vectors = std::make_unique<WordVectors>(*std::move(vectors));
   p.semantic = std::make_unique<SemanticSpace>(*p.vectors);
   auto embedder = MakeEmbedder(o.embedder);
-  if (!embedder.ok()) return embedder.status().WithContext("--embedder " + o.embedder);
+  if (!embedder.ok()) {
+    const StatusCode code = embedder.status().code();
+    return WithFix(embedder.status().WithContext("--embedder " + o.embedder),
+                   code == StatusCode::kNotFound   ? "check the path, or use --embedder gist"
+                   : code == StatusCode::kDataLoss ? "re-download or re-export the model file"
+                                                   : "fix the config (see "
+                                                     "embeddings/models/mobilenetv2.json)");
+  }
   p.embedder = *std::move(embedder);
+  auto file = ReferenceFile(o, *p.embedder);
+  if (!file.ok()) return file.status();
   auto store = ontology::SqliteStore::OpenDataDir(o.data_dir);
   if (!store.ok()) return store.status().WithContext("--data " + o.data_dir);
   p.store = *std::move(store);
   bool save = false;
-  auto refs = OpenReferences(o, *p.store, *p.embedder, &save);
+  auto refs = OpenReferences(o, *p.store, *p.embedder, *std::move(file), &save);
   if (!refs.ok()) return refs.status();
   if (save) {
     auto saved = p.store->SaveReferenceSet(

@@ -27,6 +27,8 @@ if(TARGET cli_tests)
 endif()
 find_package(CURL REQUIRED)
 kenning_test_binary(server kenning_server CURL::libcurl)
+# tests/server/ also runs the built kenning (kill -9, start-up faults).
+add_dependencies(server_tests kenning)
 
 # The expert page in a real Chromium against a real `kenning serve`
 # (tests/web/web_test.mjs); exits 77 without chromium, npm packages or ../shared.

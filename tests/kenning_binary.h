@@ -16,13 +16,15 @@ inline std::filesystem::path KenningBinary() {
 
 struct KenningResult {
   int exit_code = -1;
-  std::string out;  //!< stdout only
+  std::string out;  //!< stdout (and stderr when asked)
 };
 
-//! Runs `kenning ARGS` through the shell (stderr discarded).
-inline KenningResult RunKenning(const std::string& args) {
+//! Runs `kenning ARGS` through the shell (stderr discarded, or with
+//! `with_stderr` read into `out` after stdout's lines as they come).
+inline KenningResult RunKenning(const std::string& args, bool with_stderr = false) {
   KenningResult r;
-  std::FILE* pipe = popen((KenningBinary().string() + " " + args + " 2>/dev/null").c_str(), "r");
+  const std::string redirect = with_stderr ? " 2>&1" : " 2>/dev/null";
+  std::FILE* pipe = popen((KenningBinary().string() + " " + args + redirect).c_str(), "r");
   if (pipe == nullptr) return r;
   char buffer[4096];
   size_t n;
