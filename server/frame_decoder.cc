@@ -7,6 +7,7 @@
 #include "embeddings/image_decoder.h"
 #include "embeddings/thumbnail.h"
 #include "ontology/json_mapping.h"
+#include "server/embedding_json.h"
 #include "server/json_body.h"
 #include "server/problem.h"
 
@@ -98,7 +99,9 @@ Vector Embedding(const json& j, const ApiLimits& limits) {
 }
 
 // One frame from a JSON object; robot/skill/session fall back to `outer`.
-Frame FrameFromJson(const json& j, const json& outer, ApiState& state) {
+// `embedding`, when given, was already taken out of the body (SplitEmbedding).
+Frame FrameFromJson(const json& j, const json& outer, ApiState& state,
+                    Vector* embedding = nullptr) {
   auto field = [&](const char* name) {
     auto v = OptionalString(j, name);
     return v ? v : OptionalString(outer, name);
@@ -107,14 +110,17 @@ Frame FrameFromJson(const json& j, const json& outer, ApiState& state) {
   f.robot = Identifier(field("robot"), "robot", true);
   f.skill = Identifier(field("skill"), "skill", false);
   f.session = Identifier(field("session"), "session", false);
-  const bool has_embedding = j.contains("embedding") && !j["embedding"].is_null();
+  const bool has_embedding =
+      embedding != nullptr || (j.contains("embedding") && !j["embedding"].is_null());
   const bool has_image = j.contains("image") && !j["image"].is_null();
   if (has_embedding == has_image) {
     throw Problem(400, "invalid-input",
                   "send exactly one of 'embedding' (numbers) or 'image' (base64)",
                   has_embedding ? "image" : "embedding");
   }
-  if (has_embedding) {
+  if (embedding != nullptr) {
+    f.embedding = std::move(*embedding);
+  } else if (has_embedding) {
     f.embedding = Embedding(j["embedding"], state.deps.limits);
   } else {
     auto text = OptionalString(j, "image");
@@ -147,6 +153,13 @@ std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext
   const std::string type = request.Header("Content-Type");
   std::vector<Frame> frames;
   if (type.rfind("application/json", 0) == 0) {
+    if (!batch) {
+      if (auto split = SplitEmbedding(request.body, state.deps.limits.max_embedding_dim)) {
+        frames.push_back(
+            FrameFromJson(ParseJsonObject(split->rest), json::object(), state, &split->embedding));
+        return frames;
+      }
+    }
     json body = ParseJsonObject(request);
     if (!batch) {
       frames.push_back(FrameFromJson(body, json::object(), state));

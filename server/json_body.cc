@@ -16,7 +16,11 @@ nlohmann::json ParseJsonObject(const HttpRequest& request) {
                   "send the body as application/json (got '" +
                       (type.empty() ? std::string("no content type") : type) + "')");
   }
-  auto parsed = ontology::ParseJson(request.body, "the request body", kMaxJsonDepth);
+  return ParseJsonObject(std::string_view(request.body));
+}
+
+nlohmann::json ParseJsonObject(std::string_view body) {
+  auto parsed = ontology::ParseJson(body, "the request body", kMaxJsonDepth);
   if (!parsed.ok()) throw Problem(400, "malformed-json", parsed.status().message());
   if (!parsed->is_object()) {
     throw Problem(400, "invalid-input", "the request body must be a JSON object");

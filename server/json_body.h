@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,8 @@ inline constexpr int kMaxJsonDepth = 64;
 //! is application/json, 400 "malformed-json" for bad syntax or nesting
 //! deeper than kMaxJsonDepth, 400 "invalid-input" unless it is an object.
 nlohmann::json ParseJsonObject(const HttpRequest& request);
+//! The same for a body already known to be JSON (no content-type check).
+nlohmann::json ParseJsonObject(std::string_view body);
 
 //! Typed field access that throws a 400 Problem naming the field when it is
 //! missing (Required*) or of the wrong type.
