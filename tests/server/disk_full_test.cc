@@ -157,13 +157,26 @@ TEST_F(DiskFullTest, FailingDiskRefusesWritesWith503ThenResumes) {
   WritesAreRefusedThenResume(SQLITE_IOERR, "the disk holding the store failed to write");
 }
 
-// The fault lands after 0, 1, 2, ... successful writes, i.e. at every point
+// The fault lands after 0, 1, 2, ... 63 successful writes, i.e. at every point
 // of a transaction (its pages, the commit frame, the sync). Whatever was
 // answered 2xx must be in the store after a reopen; every refusal is a 503.
 TEST_F(DiskFullTest, NothingAcknowledgedIsMissingWhereverTheFaultLands) {
-  constexpr int kRounds = 48;
-  std::vector<int64_t> prompts;  // before any statement, so that every far frame asks
-  for (int i = 0; i < kRounds / 4; ++i) prompts.push_back(NewPrompt());
+  constexpr int kRounds = 64;
+  // Pending prompts to answer, one per answering round, created in the store
+  // (frames near each other would join one prompt); the restarted service
+  // loads them.
+  std::vector<int64_t> prompts;
+  for (int i = 0; i < kRounds / 4; ++i) {
+    ontology::PromptDraft draft;
+    draft.robot = "r1";
+    draft.session = "drive-1";
+    draft.embedding = {static_cast<float>(i), 3.0f};
+    draft.embedder = "toy-2d";
+    auto p = store_->CreatePrompt(draft, {"r1", "robot"});
+    ASSERT_TRUE(p.ok()) << p.status().ToString();
+    prompts.push_back(p->id);
+  }
+  ReopenStore(FailingVfs::Name());
   HttpResult created =
       client().Post("/v1/statements", {{"text", "not competent in nature"}}, token("expert"));
   ASSERT_EQ(created.status, 201) << created.body;
@@ -175,7 +188,7 @@ TEST_F(DiskFullTest, NothingAcknowledgedIsMissingWhereverTheFaultLands) {
   int64_t version = 1, acked_version = 1, refused = 0, stale = 0;
   for (int round = 0; round < kRounds; ++round) {
     SCOPED_TRACE("round " + std::to_string(round));
-    FailingVfs::FailAfter(round / 4, round % 8 < 4 ? SQLITE_FULL : SQLITE_IOERR);
+    FailingVfs::FailAfter(round, round % 8 < 4 ? SQLITE_FULL : SQLITE_IOERR);
     HttpResult r;
     switch (round % 4) {
       case 0:
