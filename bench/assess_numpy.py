@@ -35,8 +35,8 @@ OVERLAP_K, SPREAD = 20, 0.5
 def parse_args():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--method", choices=["default", "paper"], default="default")
-    p.add_argument("--memory", type=int, default=10000)
-    p.add_argument("--statements", type=int, default=100)
+    p.add_argument("--memory", type=int, default=10000, help="experiences (without --check)")
+    p.add_argument("--statements", type=int, default=100, help="(without --check)")
     p.add_argument("--frames", type=int, default=2000, help="timed frames (after 50 warm-up)")
     p.add_argument("--threads", type=int, default=1, help="BLAS threads")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -73,7 +73,7 @@ def make_data(rng, memory, statements):
     }
 
 
-def load_data(directory, memory, statements):
+def load_data(directory):
     """The inputs assess_bench --dump wrote (the same conventions as make_data)."""
     data = {name: np.load(os.path.join(directory, name + ".npy"))
             for name in ("references", "memory", "env_words", "concepts", "frames")}
@@ -238,7 +238,7 @@ class Model:
 
 def main():
     if ARGS.check:
-        data = load_data(ARGS.check, ARGS.memory, ARGS.statements)
+        data = load_data(ARGS.check)  # its own sizes
     else:
         data = make_data(np.random.default_rng(7), ARGS.memory, ARGS.statements)
     start = time.perf_counter()
