@@ -138,6 +138,14 @@ const CommandRegistration kServe(10, [](CLI::App& root) {
   cmd->add_option("--read-timeout", o.http.read_timeout_s, "Seconds a client may take per read")
       ->envname("KENNING_READ_TIMEOUT")
       ->capture_default_str();
+  cmd->add_option("--max-headers", o.http.max_headers, "Most header fields in a request")
+      ->envname("KENNING_MAX_HEADERS")
+      ->capture_default_str();
+  cmd->add_option("--trusted-proxy", o.http.trusted_proxies,
+                  "Address of a reverse proxy whose X-Forwarded-For names the client "
+                  "(repeatable; see docs/deploy/)")
+      ->envname("KENNING_TRUSTED_PROXY")
+      ->delimiter(',');
   cmd->callback([args] { Run(*args); });
 });
 

@@ -4,7 +4,11 @@
 #include <netinet/tcp.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <atomic>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "httplib.h"
 
@@ -24,7 +28,56 @@ class SinkAdapter : public StreamSink {
   httplib::DataSink& sink_;
 };
 
-HttpRequest ToRequest(const httplib::Request& in) {
+// The client's address: the connection's peer, or for a trusted proxy the
+// last address it appended to X-Forwarded-For (earlier entries come from the
+// client and prove nothing).
+std::string ClientAddress(const httplib::Request& in, const std::vector<std::string>& proxies) {
+  if (std::find(proxies.begin(), proxies.end(), in.remote_addr) == proxies.end()) {
+    return in.remote_addr;
+  }
+  std::string forwarded = in.get_header_value("X-Forwarded-For");
+  size_t comma = forwarded.rfind(',');
+  std::string last = comma == std::string::npos ? forwarded : forwarded.substr(comma + 1);
+  const size_t b = last.find_first_not_of(" \t");
+  const size_t e = last.find_last_not_of(" \t");
+  return b == std::string::npos ? in.remote_addr : last.substr(b, e - b + 1);
+}
+
+// What the HTTP layer must refuse before it reads a body: the library would
+// inflate a compressed body without bound and read a chunked one past the
+// payload limit. Answered with Connection: close (the unread body must not be
+// taken for the next request).
+struct Refusal {
+  int status = 0;
+  std::string type, title, detail;
+};
+
+std::optional<Refusal> RefuseEarly(const httplib::Request& req, const HttpLimits& limits) {
+  // The library files the connection's addresses among the headers.
+  size_t fields = req.headers.size();
+  for (const char* own : {"REMOTE_ADDR", "REMOTE_PORT", "LOCAL_ADDR", "LOCAL_PORT"}) {
+    if (req.has_header(own) && fields > 0) --fields;
+  }
+  if (fields > limits.max_headers) {
+    return Refusal{431, "too-large", "Request Header Fields Too Large",
+                   "The request has " + std::to_string(fields) + " header fields; the limit is " +
+                       std::to_string(limits.max_headers) + "."};
+  }
+  std::string encoding = req.get_header_value("Content-Encoding");
+  if (!encoding.empty() && encoding != "identity") {
+    return Refusal{
+        415, "unsupported-media-type", "Unsupported Media Type",
+        "Content-Encoding '" + encoding + "' is not accepted; send the body uncompressed."};
+  }
+  if (req.has_header("Transfer-Encoding")) {
+    return Refusal{411, "length-required", "Length Required",
+                   "Chunked request bodies are not accepted; send the body with a "
+                   "Content-Length header."};
+  }
+  return std::nullopt;
+}
+
+HttpRequest ToRequest(const httplib::Request& in, const HttpLimits& limits) {
   HttpRequest r;
   r.method = in.method;
   r.path = in.path;
@@ -34,7 +87,7 @@ HttpRequest ToRequest(const httplib::Request& in) {
   for (const auto& [name, part] : in.files) {
     r.form.push_back({part.name, part.filename, part.content_type, part.content});
   }
-  r.remote_addr = in.remote_addr;
+  r.remote_addr = ClientAddress(in, limits.trusted_proxies);
   return r;
 }
 
@@ -101,7 +154,7 @@ HttpServer::HttpServer(HttpLimits limits, HttpHandler handler) : impl_(std::make
     impl->listen_fd = fd;
   });
   auto route = [impl](const httplib::Request& req, httplib::Response& res) {
-    FromResponse(impl->handler(ToRequest(req)), res);
+    FromResponse(impl->handler(ToRequest(req, impl->limits)), res);
   };
   for (const char* pattern : {"/.*", "\\*"}) {
     s.Get(pattern, route);
@@ -111,6 +164,18 @@ HttpServer::HttpServer(HttpLimits limits, HttpHandler handler) : impl_(std::make
     s.Delete(pattern, route);
     s.Options(pattern, route);
   }
+  s.set_pre_routing_handler([impl](const httplib::Request& req, httplib::Response& res) {
+    auto refusal = RefuseEarly(req, impl->limits);
+    if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
+    res.status = refusal->status;
+    res.set_header("Connection", "close");
+    nlohmann::json problem = {{"type", "/problems/" + refusal->type},
+                              {"title", refusal->title},
+                              {"status", refusal->status},
+                              {"detail", refusal->detail}};
+    res.set_content(problem.dump(), "application/problem+json");
+    return httplib::Server::HandlerResponse::Handled;
+  });
   s.set_error_handler(httplib::Server::HandlerWithResponse(
       [max_body = limits.max_body_bytes](const httplib::Request&, httplib::Response& res) {
         if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;

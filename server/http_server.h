@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "base/status_or.h"
 #include "server/http.h"
@@ -20,6 +21,11 @@ struct HttpLimits {
   size_t keep_alive_max_requests = 10000;  //!< per connection, then it is closed
   size_t threads = 64;                     //!< connection threads (one per open connection)
   int listen_backlog = 1024;
+  size_t max_headers = 100;  //!< header fields per request; more get 431
+  //! Addresses of reverse proxies (nginx, docs/deploy/) whose X-Forwarded-For
+  //! names the client: for requests from them the client address (rate limits,
+  //! audit) is the address the proxy appended last. Empty: trust no header.
+  std::vector<std::string> trusted_proxies;
 };
 
 //! The whole application as the HTTP layer sees it: one function from
