@@ -5,6 +5,7 @@
 // reads `input` to its end into `writer`; errors name input.name() and the
 // line, byte offset or word.
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -25,6 +26,13 @@ Status ReadTextVectors(VectorInput& input, bool has_header, VectorFileWriter& wr
 bool ParseFloatToken(std::string_view token, float* out);
 //! Parses the "count dim" header line of the word2vec layouts.
 std::optional<std::pair<uint64_t, uint32_t>> ParseCountDimHeader(std::string_view line);
+
+//! The word count a header announces, as a VectorFileWriter::Reserve hint
+//! bounded by what the file can hold (every word takes 2 bytes or more), so
+//! a damaged header cannot make a 20-byte file reserve gigabytes.
+inline uint64_t ReserveHint(uint64_t announced, const VectorInput& input) {
+  return std::min<uint64_t>(announced, input.file_size() / 2);
+}
 
 }  // namespace kenning
 

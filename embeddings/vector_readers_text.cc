@@ -74,7 +74,7 @@ Status ReadTextVectors(VectorInput& input, bool has_header, VectorFileWriter& wr
     announced = header->first;
     Status s = writer.SetDimension(header->second);
     if (!s.ok()) return s.WithContext("'" + input.name() + "' line 1");
-    writer.Reserve(announced);
+    writer.Reserve(ReserveHint(announced, input));
   }
   std::vector<std::string_view> fields;
   std::vector<float> row;

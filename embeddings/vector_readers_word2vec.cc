@@ -22,7 +22,7 @@ Status ReadWord2VecBinary(VectorInput& input, VectorFileWriter& writer) {
   const auto [count, dim] = *header;
   Status s = writer.SetDimension(dim);
   if (!s.ok()) return s.WithContext("'" + input.name() + "' header");
-  writer.Reserve(count);
+  writer.Reserve(ReserveHint(count, input));
   std::vector<float> row(dim);
   std::string word;
   for (uint64_t i = 0; i < count; ++i) {

@@ -73,7 +73,7 @@ StatusOr<std::string> WinkReader::Read() {
       KENNING_RETURN_IF_ERROR(ReadInteger(key, &word_index_));
     } else if (key == "size") {
       KENNING_RETURN_IF_ERROR(ReadInteger(key, &size_));
-      writer_.Reserve(*size_);
+      writer_.Reserve(ReserveHint(*size_, input_));
     } else if (key == "dimensions") {
       uint64_t at = json_.offset();
       KENNING_RETURN_IF_ERROR(ReadInteger(key, &dimensions_));
