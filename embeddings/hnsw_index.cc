@@ -11,9 +11,15 @@
 // file only.
 // hnswlib 0.6.2's SSE prefetches read one link past the end of a list
 // (harmless on hardware, an AddressSanitizer report); the sanitizer build
-// uses its plain loops instead.
+// uses its plain loops instead. GCC says ASan with __SANITIZE_ADDRESS__,
+// clang 14 only through __has_feature.
 #if defined(__SANITIZE_ADDRESS__) && !defined(NO_MANUAL_VECTORIZATION)
 #define NO_MANUAL_VECTORIZATION
+#endif
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) && !defined(NO_MANUAL_VECTORIZATION)
+#define NO_MANUAL_VECTORIZATION
+#endif
 #endif
 #include <hnswlib/hnswlib.h>
 
