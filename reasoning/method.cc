@@ -22,6 +22,7 @@ MethodConfig DefaultMethod() {
   m.known = KnownMeasure::kEnvironmentOverlap;
   m.overlap_k = 20;
   m.fit_share_width = true;
+  m.sharp_overlap = true;
   m.visual = VisualRelatedness::kKernelMassShare;
   m.semantic = SemanticRelatedness::kCosine;
   m.known_threshold = 0.5;

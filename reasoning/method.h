@@ -77,6 +77,9 @@ struct MethodConfig {
   //! At S* the share is spread thin (a forest photo ~0.13 forest), which
   //! ranks well under the paper's max but never reaches a threshold as a sum.
   bool fit_share_width = false;
+  //! The environment overlap's shares at the fitted width too (with
+  //! fit_share_width), not at S*.
+  bool sharp_overlap = false;
   double known_threshold = 0.5;    //!< P(known) at or above: the environment is known
   int competence_k = 1;            //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;   //!< P(statement) at or above: the statement applies

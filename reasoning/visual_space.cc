@@ -208,7 +208,7 @@ std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
 }
 
 std::vector<double> VisualSpace::Neighbourhood(const Vector& g) const {
-  return KernelShare(SquaredDistances(g), method_.overlap_k, kernel_width_);
+  return KernelShare(SquaredDistances(g), method_.overlap_k, overlap_width());
 }
 
 VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_relatedness) const {
@@ -222,7 +222,7 @@ VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_re
     out.relatedness = KernelShare(d2, 0, kernel_width_);
     if (method_.fit_share_width) out.membership = KernelShare(d2, 0, share_width_);
   }
-  if (overlap) out.neighbourhood = KernelShare(d2, method_.overlap_k, kernel_width_);
+  if (overlap) out.neighbourhood = KernelShare(d2, method_.overlap_k, overlap_width());
   return out;
 }
 
@@ -234,7 +234,7 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
     const Eigen::Index rows = std::min(kBlock, g.rows() - start);
     Matrix d2 = PairwiseSquaredDistances(g.middleRows(start, rows), images_);
     for (Eigen::Index r = 0; r < rows; ++r) {
-      out.push_back(KernelShare(d2.row(r).data(), method_.overlap_k, kernel_width_));
+      out.push_back(KernelShare(d2.row(r).data(), method_.overlap_k, overlap_width()));
     }
   }
   return out;

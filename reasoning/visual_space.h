@@ -90,6 +90,9 @@ class VisualSpace {
   //! The width of the membership share (= kernel_width() unless the method
   //! fits it, see MethodConfig::fit_share_width).
   double share_width() const { return share_width_; }
+  //! The width of the environment overlap's shares (share_width() with
+  //! MethodConfig::sharp_overlap, else kernel_width()).
+  double overlap_width() const { return method_.sharp_overlap ? share_width_ : kernel_width_; }
   double scale() const { return scale_; }
   const Matrix& images() const { return images_; }                       //!< N × d normalised
   const std::vector<int>& image_environment() const { return env_of_; }  //!< N

@@ -81,13 +81,12 @@ TEST(DemoCommandTest, AsksInNewEnvironmentsAndNoMoreOnTheSecondPass) {
     EXPECT_GE(env1["asks"].get<int>(), 1);
     EXPECT_LE(env1["asks"].get<int>(), 3) << j["passes"].dump(2);
     EXPECT_EQ(env1["wrong"], 0) << j["passes"].dump(2);
-    // The same route again: no more asks than the first time.
+    // The same route again: no more asks than the first time, and no wrong
+    // verdict on the frames it did not ask about.
     EXPECT_LE(env2["asks"].get<int>(), env1["asks"].get<int>()) << j["passes"].dump(2);
+    EXPECT_EQ(env2["wrong"], 0) << j["passes"].dump(2);
   }
-  // Not asserted: no wrong verdict on the second pass. With two answered
-  // prompts in memory, a few second-pass kitchen photos have an office
-  // experience nearest and are taken as competent (4 of 15 with this set).
-  std::printf("second pass: %d wrong verdicts\n", second["wrong"].get<int>());
+  EXPECT_EQ(second["wrong"], 0);
 
   std::ifstream svg(svg_file);
   const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
