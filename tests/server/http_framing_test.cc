@@ -60,6 +60,14 @@ TEST_F(HttpFramingTest, HeaderFieldsAreLimitedAtTheLimitAndOnePast) {
             std::string::npos);
 }
 
+// GET /v1/whoami with `bearer` as the token and `forwarded` as X-Forwarded-For.
+long Whoami(const HttpClient& client, const std::string& bearer, const std::string& forwarded) {
+  return client
+      .Request("GET", "/v1/whoami", "",
+               {"Authorization: Bearer " + bearer, "X-Forwarded-For: " + forwarded})
+      .status;
+}
+
 // 21 failed attempts limit an address (RoleMatrixTest); behind a trusted
 // proxy the address is the one the proxy appended, so one guessing client
 // does not lock out the others.
@@ -67,39 +75,20 @@ TEST_F(HttpFramingTest, ATrustedProxysForwardedAddressIsTheClient) {
   server::HttpLimits http;
   http.trusted_proxies = {"127.0.0.1"};
   StartServer({}, http);
-  const std::vector<std::string> guess = {"Authorization: Bearer kn_guess",
-                                          "X-Forwarded-For: 203.0.113.9, 10.0.0.1"};
-  for (int i = 0; i < 20; ++i)
-    ASSERT_EQ(client().Request("GET", "/v1/whoami", "", guess).status, 401);
-  EXPECT_EQ(client().Request("GET", "/v1/whoami", "", guess).status, 429);
+  const std::string claimed = "203.0.113.9, 10.0.0.1";
+  for (int i = 0; i < 20; ++i) ASSERT_EQ(Whoami(client(), "kn_guess", claimed), 401);
+  EXPECT_EQ(Whoami(client(), "kn_guess", claimed), 429);
   // The client's own claim (203.0.113.9) is not what counts: 10.0.0.1 is limited.
-  EXPECT_EQ(client()
-                .Request("GET", "/v1/whoami", "",
-                         {"Authorization: Bearer " + token("admin"), "X-Forwarded-For: 10.0.0.1"})
-                .status,
-            429);
-  EXPECT_EQ(client()
-                .Request("GET", "/v1/whoami", "",
-                         {"Authorization: Bearer " + token("admin"), "X-Forwarded-For: 10.0.0.2"})
-                .status,
-            200);
+  EXPECT_EQ(Whoami(client(), token("admin"), "10.0.0.1"), 429);
+  EXPECT_EQ(Whoami(client(), token("admin"), "10.0.0.2"), 200);
 }
 
 TEST_F(HttpFramingTest, WithoutATrustedProxyTheHeaderIsIgnored) {
   StartServer();
   for (int i = 0; i < 20; ++i) {
-    ASSERT_EQ(client()
-                  .Request("GET", "/v1/whoami", "",
-                           {"Authorization: Bearer kn_guess",
-                            "X-Forwarded-For: 10.0.0." + std::to_string(i)})
-                  .status,
-              401);
+    ASSERT_EQ(Whoami(client(), "kn_guess", "10.0.0." + std::to_string(i)), 401);
   }
-  EXPECT_EQ(client()
-                .Request("GET", "/v1/whoami", "",
-                         {"Authorization: Bearer " + token("admin"), "X-Forwarded-For: 10.0.0.99"})
-                .status,
-            429);
+  EXPECT_EQ(Whoami(client(), token("admin"), "10.0.0.99"), 429);
 }
 
 }  // namespace
