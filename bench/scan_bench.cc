@@ -49,6 +49,7 @@ void BM_Scan(benchmark::State& state) {
   const std::vector<float>& a = References();
   const std::vector<float> x = Query(state.thread_index());
   std::vector<float> out(kRows);
+  const BatchedScan::Counts before = Shared().counts();  // no scan runs before the loop
   for (auto _ : state) {
     if (kBatched) {
       Shared().DotProducts(a.data(), kRows, kCols, x.data(), out.data());
@@ -58,6 +59,11 @@ void BM_Scan(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(state.iterations());
+  if (kBatched && state.thread_index() == 0) {
+    const BatchedScan::Counts c = Shared().counts();
+    const double passes = double(c.passes - before.passes);
+    state.counters["scans_per_pass"] = passes > 0 ? double(c.scans - before.scans) / passes : 0.0;
+  }
 }
 
 // One thread computing `range(0)` queries in one pass: the pass's cost

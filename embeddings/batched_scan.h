@@ -1,29 +1,39 @@
 #ifndef KENNING_EMBEDDINGS_BATCHED_SCAN_H_
 #define KENNING_EMBEDDINGS_BATCHED_SCAN_H_
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <mutex>
 
 namespace kenning {
 
-//! Coalesces concurrent scans of the same matrix into shared passes.
+//! Coalesces concurrent scans of the same matrix into shared passes that
+//! every waiting thread works on.
 //!
 //! Every request thread of the server scans the whole reference set once per
-//! frame. Alone, such a scan is bound by memory bandwidth; scans that arrive
-//! while another is running wait for it and then run together as one
-//! DotProductsMany pass, which reads each row once for all of them. A scan
-//! that finds nothing running starts at once, so an idle service adds no
-//! latency. Results are bit-identical to DotProducts.
+//! frame. Alone, such a scan is bound by memory bandwidth. Scans that arrive
+//! while a pass is running queue, and the moment it ends they start together
+//! as the next pass: one DotProductsMany pass that reads each row once for
+//! all of them (bench/scan_bench: a pass of 8 costs about as much as 2 lone
+//! scans). A pass is cut into blocks of rows, and every thread waiting in
+//! DotProducts takes blocks of the running pass, so a pass uses every core.
+//! A scan that finds nothing running starts at once, so an idle service adds
+//! no latency. Results are bit-identical to DotProducts.
 //!
 //! Thread-safe; one instance may serve several matrices (a pass only groups
 //! scans of the same matrix and shape).
 class BatchedScan {
+  struct Pass;
+
  public:
   //! At most this many queries share one pass (beyond it the pass's own
-  //! latency grows while bandwidth is no longer the limit).
+  //! latency grows while the tiles are no faster).
   static constexpr int kMaxBatch = 8;
+  //! Rows per block of a pass.
+  static constexpr int64_t kBlockRows = 128;
 
   //! out[i] = row i of `a` (rows × cols, row-major) · x, like DotProducts.
   void DotProducts(const float* a, int64_t rows, int cols, const float* x, float* out);
@@ -41,13 +51,21 @@ class BatchedScan {
     int cols;
     const float* x;
     float* out;
+    const Pass* pass = nullptr;  // the pass it is in, once started
     bool done = false;
   };
+
+  // Makes a pass of pending scans the running one (mu_ held, pending_ not
+  // empty).
+  void StartPass();
+  // Computes blocks of `pass` until none is left; true if this thread
+  // finished the pass's last block.
+  static bool Work(Pass& pass);
 
   mutable std::mutex mu_;
   std::condition_variable finished_;
   std::deque<Scan*> pending_;
-  bool running_ = false;
+  std::shared_ptr<Pass> running_;
   Counts counts_;
 };
 

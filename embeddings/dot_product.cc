@@ -3,6 +3,8 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 
 namespace kenning {
 namespace {
@@ -152,39 +154,245 @@ __attribute__((target("avx2,fma"))) void AvxSquaredDistances(const float* a, int
   }
 }
 
-bool HaveAvx2() {
-  static const bool have = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return have;
+// AVX-512 paths: sixteen lanes, lane j summing elements j, j+16, ... with
+// the last n mod 16 elements folded in by one masked step, then the lanes
+// reduced as the upper eight added to the lower eight and those as Reduce
+// does. Every AVX-512 function sums one row in that order, so again a row
+// alone, in a block or in a tile gives the same bits.
+
+#define KENNING_AVX512 __attribute__((target("avx512f,avx512vl,avx2,fma")))
+
+KENNING_AVX512 float Reduce512(__m512 s) {
+  alignas(64) float lane[16];
+  _mm512_store_ps(lane, s);
+  return Reduce(_mm256_add_ps(_mm256_load_ps(lane), _mm256_load_ps(lane + 8)));
+}
+
+KENNING_AVX512 __mmask16 TailMask(int cols) {
+  return static_cast<__mmask16>((1u << (cols % 16)) - 1u);
+}
+
+KENNING_AVX512 float Avx512Dot(const float* x, const float* y, int n) {
+  __m512 s = _mm512_setzero_ps();
+  const int body = n - n % 16;
+  for (int j = 0; j < body; j += 16) {
+    s = _mm512_fmadd_ps(_mm512_loadu_ps(x + j), _mm512_loadu_ps(y + j), s);
+  }
+  if (body < n) {
+    const __mmask16 m = TailMask(n);
+    s = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(m, x + body), _mm512_maskz_loadu_ps(m, y + body), s);
+  }
+  return Reduce512(s);
+}
+
+// R rows (pointers) against one query: R independent accumulators.
+template <int R>
+KENNING_AVX512 void Avx512RowBlock(const float* const* a, int cols, const float* x, float* out) {
+  const int body = cols - cols % 16;
+  __m512 s[R];
+#pragma GCC unroll 8
+  for (int i = 0; i < R; ++i) s[i] = _mm512_setzero_ps();
+  for (int j = 0; j < body; j += 16) {
+    const __m512 xv = _mm512_loadu_ps(x + j);
+#pragma GCC unroll 8
+    for (int i = 0; i < R; ++i) s[i] = _mm512_fmadd_ps(_mm512_loadu_ps(a[i] + j), xv, s[i]);
+  }
+  if (body < cols) {
+    const __mmask16 m = TailMask(cols);
+    const __m512 xv = _mm512_maskz_loadu_ps(m, x + body);
+#pragma GCC unroll 8
+    for (int i = 0; i < R; ++i) {
+      s[i] = _mm512_fmadd_ps(_mm512_maskz_loadu_ps(m, a[i] + body), xv, s[i]);
+    }
+  }
+#pragma GCC unroll 8
+  for (int i = 0; i < R; ++i) out[i] = Reduce512(s[i]);
+}
+
+KENNING_AVX512 void Avx512DotsOfRows(const float* const* rows, int64_t count, int cols,
+                                     const float* x, float* out) {
+  int64_t r = 0;
+  for (; r + 8 <= count; r += 8) Avx512RowBlock<8>(rows + r, cols, x, out + r);
+  for (; r + 4 <= count; r += 4) Avx512RowBlock<4>(rows + r, cols, x, out + r);
+  for (; r < count; ++r) Avx512RowBlock<1>(rows + r, cols, x, out + r);
+}
+
+KENNING_AVX512 void Avx512Dots(const float* a, int64_t rows, int cols, const float* x, float* out) {
+  constexpr int64_t kStep = 64;
+  const float* pointers[kStep];
+  for (int64_t start = 0; start < rows; start += kStep) {
+    const int64_t count = std::min(kStep, rows - start);
+    for (int64_t r = 0; r < count; ++r) pointers[r] = a + (start + r) * cols;
+    Avx512DotsOfRows(pointers, count, cols, x, out + start);
+  }
+}
+
+// R rows × Q queries, R·Q accumulators: each pair summed as Avx512Dot sums it.
+template <int R, int Q>
+KENNING_AVX512 void Avx512Tile(const float* a, int cols, const float* const* xs, float* const* outs,
+                               int64_t row) {
+  const int body = cols - cols % 16;
+  const float* r[R];
+  __m512 s[R][Q];
+#pragma GCC unroll 4
+  for (int i = 0; i < R; ++i) {
+    r[i] = a + (row + i) * cols;
+#pragma GCC unroll 4
+    for (int q = 0; q < Q; ++q) s[i][q] = _mm512_setzero_ps();
+  }
+  for (int j = 0; j < body; j += 16) {
+    __m512 rv[R];
+#pragma GCC unroll 4
+    for (int i = 0; i < R; ++i) rv[i] = _mm512_loadu_ps(r[i] + j);
+#pragma GCC unroll 4
+    for (int q = 0; q < Q; ++q) {
+      const __m512 xv = _mm512_loadu_ps(xs[q] + j);
+#pragma GCC unroll 4
+      for (int i = 0; i < R; ++i) s[i][q] = _mm512_fmadd_ps(rv[i], xv, s[i][q]);
+    }
+  }
+  if (body < cols) {
+    const __mmask16 m = TailMask(cols);
+    __m512 rv[R];
+#pragma GCC unroll 4
+    for (int i = 0; i < R; ++i) rv[i] = _mm512_maskz_loadu_ps(m, r[i] + body);
+#pragma GCC unroll 4
+    for (int q = 0; q < Q; ++q) {
+      const __m512 xv = _mm512_maskz_loadu_ps(m, xs[q] + body);
+#pragma GCC unroll 4
+      for (int i = 0; i < R; ++i) s[i][q] = _mm512_fmadd_ps(rv[i], xv, s[i][q]);
+    }
+  }
+  for (int i = 0; i < R; ++i) {
+    for (int q = 0; q < Q; ++q) outs[q][row + i] = Reduce512(s[i][q]);
+  }
+}
+
+template <int R>
+KENNING_AVX512 void Avx512TileRows(const float* a, int cols, const float* const* xs, int count,
+                                   float* const* outs, int64_t row) {
+  int q = 0;
+  for (; q + 4 <= count; q += 4) Avx512Tile<R, 4>(a, cols, xs + q, outs + q, row);
+  switch (count - q) {
+    case 3: Avx512Tile<R, 3>(a, cols, xs + q, outs + q, row); break;
+    case 2: Avx512Tile<R, 2>(a, cols, xs + q, outs + q, row); break;
+    case 1: Avx512Tile<R, 1>(a, cols, xs + q, outs + q, row); break;
+    default: break;
+  }
+}
+
+KENNING_AVX512 void Avx512DotsMany(const float* a, int64_t rows, int cols, const float* const* xs,
+                                   int count, float* const* outs) {
+  if (count == 1) {  // one query: the row blocks keep more sums in flight
+    Avx512Dots(a, rows, cols, xs[0], outs[0]);
+    return;
+  }
+  // Four rows at a time stay in L1 while every query passes over them.
+  int64_t r = 0;
+  for (; r + 4 <= rows; r += 4) Avx512TileRows<4>(a, cols, xs, count, outs, r);
+  for (; r < rows; ++r) Avx512TileRows<1>(a, cols, xs, count, outs, r);
+}
+
+KENNING_AVX512 void Avx512SquaredDistances(const float* a, int64_t rows, int cols, const float* x,
+                                           float* out) {
+  // No bit-identity contract here: four accumulators keep the FMAs in flight.
+  const int body = cols - cols % 64;
+  const int body16 = cols - cols % 16;
+  for (int64_t r = 0; r < rows; ++r) {
+    const float* row = a + r * cols;
+    __m512 s0 = _mm512_setzero_ps(), s1 = s0, s2 = s0, s3 = s0;
+    int j = 0;
+    for (; j < body; j += 64) {
+      const __m512 d0 = _mm512_sub_ps(_mm512_loadu_ps(row + j), _mm512_loadu_ps(x + j));
+      const __m512 d1 = _mm512_sub_ps(_mm512_loadu_ps(row + j + 16), _mm512_loadu_ps(x + j + 16));
+      const __m512 d2 = _mm512_sub_ps(_mm512_loadu_ps(row + j + 32), _mm512_loadu_ps(x + j + 32));
+      const __m512 d3 = _mm512_sub_ps(_mm512_loadu_ps(row + j + 48), _mm512_loadu_ps(x + j + 48));
+      s0 = _mm512_fmadd_ps(d0, d0, s0);
+      s1 = _mm512_fmadd_ps(d1, d1, s1);
+      s2 = _mm512_fmadd_ps(d2, d2, s2);
+      s3 = _mm512_fmadd_ps(d3, d3, s3);
+    }
+    for (; j < body16; j += 16) {
+      const __m512 d = _mm512_sub_ps(_mm512_loadu_ps(row + j), _mm512_loadu_ps(x + j));
+      s0 = _mm512_fmadd_ps(d, d, s0);
+    }
+    if (body16 < cols) {
+      const __mmask16 m = TailMask(cols);
+      const __m512 d = _mm512_sub_ps(_mm512_maskz_loadu_ps(m, row + body16),
+                                     _mm512_maskz_loadu_ps(m, x + body16));
+      s0 = _mm512_fmadd_ps(d, d, s0);
+    }
+    out[r] = Reduce512(_mm512_add_ps(_mm512_add_ps(s0, s1), _mm512_add_ps(s2, s3)));
+  }
+}
+
+#undef KENNING_AVX512
+
+enum class Isa { kPortable, kAvx2, kAvx512 };
+
+Isa Detect() {
+  if (const char* forced = std::getenv("KENNING_ISA")) {  // for comparisons and tests
+    const std::string name(forced);
+    if (name == "portable") return Isa::kPortable;
+    if (name == "avx2" && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+      return Isa::kAvx2;
+    }
+  }
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")) return Isa::kAvx512;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Isa::kAvx2;
+  return Isa::kPortable;
+}
+
+Isa Kernels() {
+  static const Isa isa = Detect();
+  return isa;
 }
 
 }  // namespace
 
+const char* DotProductKernels() {
+  switch (Kernels()) {
+    case Isa::kAvx512: return "avx512";
+    case Isa::kAvx2: return "avx2";
+    case Isa::kPortable: break;
+  }
+  return "portable";
+}
+
 float DotProduct(const float* x, const float* y, int n) {
-  return HaveAvx2() ? AvxDot(x, y, n) : PortableDot(x, y, n);
+  switch (Kernels()) {
+    case Isa::kAvx512: return Avx512Dot(x, y, n);
+    case Isa::kAvx2: return AvxDot(x, y, n);
+    case Isa::kPortable: break;
+  }
+  return PortableDot(x, y, n);
 }
 
 void DotProducts(const float* a, int64_t rows, int cols, const float* x, float* out) {
-  if (HaveAvx2()) {
-    AvxDots(a, rows, cols, x, out);
-    return;
+  switch (Kernels()) {
+    case Isa::kAvx512: return Avx512Dots(a, rows, cols, x, out);
+    case Isa::kAvx2: return AvxDots(a, rows, cols, x, out);
+    case Isa::kPortable: break;
   }
   for (int64_t r = 0; r < rows; ++r) out[r] = PortableDot(a + r * cols, x, cols);
 }
 
 void DotProductsOfRows(const float* const* rows, int64_t count, int cols, const float* x,
                        float* out) {
-  if (HaveAvx2()) {
-    AvxDotsOfRows(rows, count, cols, x, out);
-    return;
+  switch (Kernels()) {
+    case Isa::kAvx512: return Avx512DotsOfRows(rows, count, cols, x, out);
+    case Isa::kAvx2: return AvxDotsOfRows(rows, count, cols, x, out);
+    case Isa::kPortable: break;
   }
   for (int64_t r = 0; r < count; ++r) out[r] = PortableDot(rows[r], x, cols);
 }
 
 void DotProductsMany(const float* a, int64_t rows, int cols, const float* const* xs, int count,
                      float* const* outs) {
-  if (HaveAvx2()) {
-    AvxDotsMany(a, rows, cols, xs, count, outs);
-    return;
+  switch (Kernels()) {
+    case Isa::kAvx512: return Avx512DotsMany(a, rows, cols, xs, count, outs);
+    case Isa::kAvx2: return AvxDotsMany(a, rows, cols, xs, count, outs);
+    case Isa::kPortable: break;
   }
   for (int q = 0; q < count; ++q) {
     for (int64_t r = 0; r < rows; ++r) outs[q][r] = PortableDot(a + r * cols, xs[q], cols);
@@ -192,9 +400,10 @@ void DotProductsMany(const float* a, int64_t rows, int cols, const float* const*
 }
 
 void SquaredDistances(const float* a, int64_t rows, int cols, const float* x, float* out) {
-  if (HaveAvx2()) {
-    AvxSquaredDistances(a, rows, cols, x, out);
-    return;
+  switch (Kernels()) {
+    case Isa::kAvx512: return Avx512SquaredDistances(a, rows, cols, x, out);
+    case Isa::kAvx2: return AvxSquaredDistances(a, rows, cols, x, out);
+    case Isa::kPortable: break;
   }
   for (int64_t r = 0; r < rows; ++r) {
     float sum = 0;

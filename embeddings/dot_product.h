@@ -5,9 +5,15 @@
 
 namespace kenning {
 
-//! x · y over `n` floats. Single-threaded; AVX2+FMA when the processor has
-//! them (checked once at run time), else portable code.
+//! x · y over `n` floats. Single-threaded; AVX-512 when the processor has
+//! it, else AVX2+FMA, else portable code (checked once at run time;
+//! KENNING_ISA=avx2 or =portable in the environment picks a lesser path, for
+//! comparisons). Each path has its own summation order, the same in every
+//! function below, so the bit-identity promises hold within one process.
 float DotProduct(const float* x, const float* y, int n);
+
+//! The path the functions here run: "avx512", "avx2" or "portable".
+const char* DotProductKernels();
 
 //! out[i] = row i of `a` · x, for a row-major, contiguous `a` (rows × cols):
 //! one query against stored embeddings, on the calling thread. Every out[i]
@@ -16,8 +22,8 @@ float DotProduct(const float* x, const float* y, int n);
 //!
 //! Why not OpenBLAS sgemv: it wakes its thread pool for every call of this
 //! size (the service runs one assessment per request thread) and its results
-//! depend on the row blocking; the scan is bound by memory bandwidth, where a
-//! 4-row AVX2 kernel is as fast (bench/assess_bench).
+//! depend on the row blocking; blocks of 8 rows (AVX-512) or 4 (AVX2) keep
+//! as many sums in flight (bench/scan_bench).
 void DotProducts(const float* a, int64_t rows, int cols, const float* x, float* out);
 
 //! The same for `count` rows anywhere (rows[i] points to `cols` floats):

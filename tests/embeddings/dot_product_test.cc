@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -14,7 +16,7 @@ namespace {
 TEST(DotProductTest, RowsOfABlockMatchSingleDotsBitForBit) {
   std::mt19937 rng(1);
   std::normal_distribution<float> normal;
-  for (int cols : {1, 7, 8, 15, 1280}) {
+  for (int cols : {1, 7, 8, 15, 16, 17, 33, 100, 1280}) {
     const int rows = 11;
     std::vector<float> a(static_cast<size_t>(rows * cols)), x(static_cast<size_t>(cols));
     for (auto& v : a) v = normal(rng);
@@ -41,6 +43,18 @@ TEST(DotProductTest, RowsOfABlockMatchSingleDotsBitForBit) {
   }
 }
 
+TEST(DotProductTest, RunsThePathTheEnvironmentAsksFor) {
+  const char* forced = std::getenv("KENNING_ISA");
+  const std::string path = DotProductKernels();
+  if (forced == nullptr) {
+    EXPECT_TRUE(path == "avx512" || path == "avx2" || path == "portable") << path;
+  } else if (std::string(forced) == "portable") {
+    EXPECT_EQ(path, "portable");
+  } else if (std::string(forced) == "avx2" && path != "portable") {  // portable: no AVX2 here
+    EXPECT_EQ(path, "avx2");
+  }
+}
+
 TEST(DotProductTest, ManyQueriesOfASmallMatrixByHand) {
   const std::vector<float> a = {1, 2, 3, 4, 5, 6};  // 3 rows × 2
   const std::vector<float> x1 = {1, 0}, x2 = {0, 1}, x3 = {1, 1};
@@ -56,8 +70,8 @@ TEST(DotProductTest, ManyQueriesOfASmallMatrixByHand) {
 TEST(DotProductTest, ManyQueriesMatchOneQueryScansBitForBit) {
   std::mt19937 rng(2);
   std::normal_distribution<float> normal;
-  for (int cols : {1, 7, 8, 15, 1280}) {
-    for (int rows : {1, 2, 5}) {
+  for (int cols : {1, 7, 8, 15, 16, 17, 33, 100, 1280}) {
+    for (int rows : {1, 2, 5, 9}) {
       for (int count = 1; count <= 9; ++count) {
         std::vector<float> a(static_cast<size_t>(rows * cols));
         for (auto& v : a) v = normal(rng);
@@ -81,10 +95,12 @@ TEST(DotProductTest, ManyQueriesMatchOneQueryScansBitForBit) {
   }
 }
 
+// rows_a spans three blocks of a pass (BatchedScan::kBlockRows), so waiting
+// threads compute parts of other threads' scans.
 TEST(BatchedScanTest, ConcurrentScansOfTwoMatricesGetTheirOwnExactResults) {
   std::mt19937 rng(3);
   std::normal_distribution<float> normal;
-  const int cols = 96, rows_a = 37, rows_b = 20, threads = 8, per_thread = 150;
+  const int cols = 96, rows_a = 300, rows_b = 20, threads = 8, per_thread = 150;
   std::vector<float> a(rows_a * cols), b(rows_b * cols);
   for (auto& v : a) v = normal(rng);
   for (auto& v : b) v = normal(rng);
