@@ -257,13 +257,18 @@ std::optional<PromptRef> CompetenceService::AttachOrRaise(
   return PromptRef{prompt->id, true};
 }
 
+Status CompetenceService::CheckFrame(const Frame& frame) const {
+  KENNING_RETURN_IF_ERROR(ValidateEmbedding(
+      std::span<const float>(frame.embedding.data(), static_cast<size_t>(frame.embedding.size())),
+      snapshot()->visual->dim()));
+  if (frame.robot.empty()) return InvalidArgumentError("'robot' is required: name the robot");
+  return Status::Ok();
+}
+
 StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontology::Actor& actor) {
   std::shared_ptr<const ModelSnapshot> snap = snapshot();
   const VisualSpace& visual = *snap->visual;
-  KENNING_RETURN_IF_ERROR(ValidateEmbedding(
-      std::span<const float>(frame.embedding.data(), static_cast<size_t>(frame.embedding.size())),
-      visual.dim()));
-  if (frame.robot.empty()) return InvalidArgumentError("'robot' is required: name the robot");
+  KENNING_RETURN_IF_ERROR(CheckFrame(frame));
   Assessment a;
   a.robot = frame.robot;
   a.skill = frame.skill.empty() ? ontology::kDefaultSkill : frame.skill;

@@ -84,6 +84,11 @@ class CompetenceService {
   //! it as an observation). InvalidArgument for a wrong dimension or NaN/Inf.
   StatusOr<Assessment> Assess(const Frame& frame, const ontology::Actor& actor);
 
+  //! What Assess would refuse the frame for (InvalidArgument), without
+  //! assessing it: a caller with several frames checks them all first, so a
+  //! bad one leaves nothing half done.
+  Status CheckFrame(const Frame& frame) const;
+
   //! Records a human's answer: the prompt's frame joins the memory with the
   //! label, and the session's observations since the previous endpoint are
   //! labelled by the nearer endpoint. NotFound / Conflict (already answered).

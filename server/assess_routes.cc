@@ -12,14 +12,19 @@ namespace {
 
 using nlohmann::json;
 
-// Assesses one frame and tells everyone who follows: the audit batch, the
-// robot's timeline, the event stream (and the inbox when it asked).
-json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
+// A robot token assesses only as its own robot.
+void CheckRobot(const Frame& frame, const RequestContext& ctx, const std::string& field) {
   if (ctx.role == kRobot && frame.robot != ctx.actor.name) {
     throw Problem(403, "forbidden",
                   "a robot token may assess only as its own robot ('" + ctx.actor.name + "')",
-                  "robot");
+                  field);
   }
+}
+
+// Assesses one frame and tells everyone who follows: the audit batch, the
+// robot's timeline, the event stream (and the inbox when it asked).
+json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
+  CheckRobot(frame, ctx, "robot");
   auto a = state.deps.service->Assess(frame, ctx.actor);
   Check(a.status(), "embedding");
   const std::string time = ontology::FormatUtcMillis(ontology::NowUnixMillis());
@@ -72,6 +77,19 @@ std::vector<Route> AssessRoutes(ApiState& state) {
       {"POST", "/v1/assess/batch", kRobot,
        [&state](RequestContext& ctx) {
          std::vector<Frame> frames = DecodeFrames(ctx.http, ctx, state, true);
+         // Every frame is checked before any is assessed: a refused batch
+         // records nothing, so the robot can fix it and send it again whole.
+         for (size_t i = 0; i < frames.size(); ++i) {
+           const std::string at = "frames[" + std::to_string(i) + "]";
+           CheckRobot(frames[i], ctx, at + ".robot");
+           const Status checked = state.deps.service->CheckFrame(frames[i]);
+           if (!checked.ok()) {
+             throw Problem(400, "invalid-input",
+                           "frame " + std::to_string(i) + ": " + checked.message() +
+                               "; no frame of this batch was assessed",
+                           at + (frames[i].robot.empty() ? ".robot" : ".embedding"));
+           }
+         }
          json out = json::array();
          for (const Frame& f : frames) out.push_back(AssessOne(f, ctx, state));
          return JsonResponse({{"assessments", out}});

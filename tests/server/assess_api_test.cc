@@ -102,6 +102,34 @@ TEST_F(ServerTest, BatchAnswersFramesInOrder) {
   EXPECT_FALSE(list[1]["prompt"]["created"].get<bool>());
 }
 
+TEST_F(ServerTest, BatchWithOneBadFrameAssessesNone) {
+  // The second frame has three numbers in a 2-d space.
+  nlohmann::json body = {
+      {"robot", "r1"},
+      {"session", "bad-batch"},
+      {"frames", {{{"embedding", {0.2, 0.2}}}, {{"embedding", {0.3, 0.2, 0.1}}}}}};
+  HttpResult r = client().Post("/v1/assess/batch", body, token("robot"));
+  ASSERT_EQ(r.status, 400) << r.body;
+  EXPECT_EQ(r.json()["field"], "frames[1].embedding");
+  EXPECT_NE(r.json()["detail"].get<std::string>().find("no frame of this batch was assessed"),
+            std::string::npos)
+      << r.body;
+  // Nothing of the first frame was kept: no prompt, no timeline point.
+  HttpResult prompts = client().Get("/v1/prompts?robot=r1", token("expert"));
+  ASSERT_EQ(prompts.status, 200) << prompts.body;
+  EXPECT_TRUE(prompts.json()["prompts"].empty()) << prompts.body;
+  HttpResult timeline = client().Get("/v1/robots/r1/timeline", token("auditor"));
+  EXPECT_EQ(timeline.status, 404) << timeline.body;  // the robot has not reported
+
+  // A frame of another robot is refused the same way.
+  body["frames"] = {{{"embedding", {0.2, 0.2}}}, {{"robot", "r2"}, {"embedding", {0.3, 0.2}}}};
+  r = client().Post("/v1/assess/batch", body, token("robot"));
+  EXPECT_EQ(r.status, 403) << r.body;
+  EXPECT_EQ(r.json()["field"], "frames[1].robot");
+  prompts = client().Get("/v1/prompts?robot=r1", token("expert"));
+  EXPECT_TRUE(prompts.json()["prompts"].empty()) << prompts.body;
+}
+
 TEST_F(ServerTest, RobotTokenAssessesOnlyAsItself) {
   HttpResult r =
       client().Post("/v1/assess", {{"robot", "r2"}, {"embedding", {0.2, 0.2}}}, token("robot"));
