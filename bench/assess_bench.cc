@@ -4,17 +4,25 @@
 // statements, 10,000 memory experiences; clustered random data shaped like
 // embeddings. One thread (the service runs one assessment per request thread).
 //
-// BM_AssessDefault1M: the default method over 1,000,000 memory experiences,
-// searched through HNSW graphs (MemoryIndexConfig). Isotropic Gaussian
-// clusters in 1280-d are the worst case for any graph index (all distances
-// concentrate); real embeddings lie near low-dimensional manifolds (HNSW
-// recall@1 0.9993 on scene15, bench/knn_bench). So this case draws memory and
-// frames from an 8-dimensional manifold per environment (plus small isotropic
-// noise) with the same spread as the 10k case, builds the memory once (the
-// build time is the build_s counter) and reports recall@1 of the memory
-// search against an exact scan over 100 held-out frames. Measured (loaded
-// 2-core machine): median 1.23 ms, recall@1 0.95, build 1420 s; filter it
-// out for quick runs (--benchmark_filter='Default$|Paper').
+// BM_AssessDefault1M: the default method over 1,000,000 memory experiences
+// (--large_memory=N for another size), searched through HNSW graphs with the
+// service's MemoryIndexConfig. Isotropic Gaussian clusters in 1280-d are the
+// worst case for any graph index (all distances concentrate); real embeddings
+// lie near low-dimensional manifolds (HNSW recall@1 0.9993 on scene15,
+// bench/knn_bench). So this case draws memory and frames from an
+// 8-dimensional manifold per environment (plus small isotropic noise) with
+// the same spread as the 10k case, builds the memory once (the build time is
+// the build_s counter) and reports recall@1 of the memory search against an
+// exact scan over 100 held-out frames. Measured (2-core machine, load
+// average 4-10 from other work) with M=24, ef_construction=100,
+// ef_search=64: median 1.19 ms, recall@1 0.99, build 1089 s (before,
+// hnswlib's SSE distances with M=12, ef_construction=48, ef_search=48:
+// 1.23 ms, 0.95, 1420 s). On this data a query's misses do not depend on
+// ef_search (200,000 experiences: recall@1 0.948 at ef 48 and at 128;
+// 20,000: 0.988 even at 1000); the degree and ef_construction decide, and
+// the degree costs little build time (20,000, ef_construction=48: M=24 0.993
+// built in 5.6 s, M=12 0.967 in 5.5 s). Filter the case out for quick runs
+// (--benchmark_filter='Default$|Paper').
 //
 //   build/bench/assess_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
 //   bench/run runs the 10k cases (not the 1M one) next to bench/assess_numpy.py;
@@ -175,14 +183,14 @@ struct LargeFixture {
   double build_seconds = 0, recall = 0;
 };
 
+// --large_memory=N: the large case's memory size (1,000,000 unless given;
+// above MemoryIndexConfig::approximate_above for the graphs to be used).
+size_t large_memory = 1'000'000;
+
 const LargeFixture& Large() {
   static LargeFixture* f = [] {
     auto* out = new LargeFixture;
-    MethodConfig method = DefaultMethod();
-    method.memory_index.m = 12;
-    method.memory_index.ef_construction = 48;
-    method.memory_index.ef_search = 48;
-    out->base = Build(method, 0, 100);
+    out->base = Build(DefaultMethod(), 0, 100);
     std::mt19937 rng(11);
     std::normal_distribution<float> normal;
     const float spread = 0.5f / std::sqrt(8.0f);
@@ -196,7 +204,7 @@ const LargeFixture& Large() {
       out->manifolds.centres.push_back(c);
       out->manifolds.bases.push_back(b);
     }
-    const size_t n = 1'000'000;
+    const size_t n = large_memory;
     auto start = std::chrono::steady_clock::now();
     out->base.memory = *Memory::Build(out->base.space, n, [&](size_t i) {
       return Experience{static_cast<int64_t>(i), i % 3 != 0, ExperienceSource::kImported,
@@ -217,8 +225,8 @@ const LargeFixture& Large() {
       hits += found[0].index == exact[0].index;
     }
     out->recall = hits / static_cast<double>(out->base.frames.size());
-    std::fprintf(stderr, "1M memory: built in %.1f s, approximate %d, recall@1 %.3f\n",
-                 out->build_seconds, out->base.memory.approximate() ? 1 : 0, out->recall);
+    std::fprintf(stderr, "%zu-experience memory: built in %.1f s, approximate %d, recall@1 %.3f\n",
+                 n, out->build_seconds, out->base.memory.approximate() ? 1 : 0, out->recall);
     return out;
   }();
   return *f;
@@ -274,7 +282,15 @@ int Dump(const std::string& dir) {
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]).rfind("--dump=", 0) == 0) return kenning::Dump(argv[i] + 7);
+    const std::string arg(argv[i]);
+    if (arg.rfind("--dump=", 0) == 0) return kenning::Dump(argv[i] + 7);
+    if (arg.rfind("--large_memory=", 0) == 0) {
+      kenning::large_memory = std::stoul(arg.substr(15));
+      // Taken out before the benchmark library reads the rest.
+      std::copy(argv + i + 1, argv + argc + 1, argv + i);
+      --argc;
+      --i;
+    }
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
