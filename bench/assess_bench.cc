@@ -186,6 +186,8 @@ struct LargeFixture {
 // --large_memory=N: the large case's memory size (1,000,000 unless given;
 // above MemoryIndexConfig::approximate_above for the graphs to be used).
 size_t large_memory = 1'000'000;
+// --large_queries=N: held-out frames for its recall@1 (100 unless given).
+int large_queries = 100;
 
 const LargeFixture& Large() {
   static LargeFixture* f = [] {
@@ -213,7 +215,7 @@ const LargeFixture& Large() {
     out->build_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out->base.frames.clear();
-    for (int i = 0; i < 100; ++i) {
+    for (int i = 0; i < large_queries; ++i) {
       out->base.frames.push_back(out->manifolds.Sample(i % kEnvironments, rng));
     }
     int hits = 0;
@@ -284,8 +286,11 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg(argv[i]);
     if (arg.rfind("--dump=", 0) == 0) return kenning::Dump(argv[i] + 7);
-    if (arg.rfind("--large_memory=", 0) == 0) {
-      kenning::large_memory = std::stoul(arg.substr(15));
+    const bool memory = arg.rfind("--large_memory=", 0) == 0;
+    const bool queries = arg.rfind("--large_queries=", 0) == 0;
+    if (memory || queries) {
+      if (memory) kenning::large_memory = std::stoul(arg.substr(15));
+      if (queries) kenning::large_queries = std::stoi(arg.substr(16));
       // Taken out before the benchmark library reads the rest.
       std::copy(argv + i + 1, argv + argc + 1, argv + i);
       --argc;

@@ -65,8 +65,8 @@ void BatchedScan::DotProducts(const float* a, int64_t rows, int cols, const floa
   if (!running_) StartPass();
   while (!mine.done) {
     std::shared_ptr<Pass> pass = running_;
-    if (pass == nullptr || pass->next.load() >= pass->blocks) {
-      finished_.wait(lock);  // nothing left to take
+    if (mine.pass != pass.get() || pass->next.load() >= pass->blocks) {
+      finished_.wait(lock);  // not in the running pass, or nothing left to take
       continue;
     }
     lock.unlock();

@@ -11,17 +11,20 @@
 namespace kenning {
 
 //! Coalesces concurrent scans of the same matrix into shared passes that
-//! every waiting thread works on.
+//! the threads of the pass's scans work on together.
 //!
 //! Every request thread of the server scans the whole reference set once per
 //! frame. Alone, such a scan is bound by memory bandwidth. Scans that arrive
 //! while a pass is running queue, and the moment it ends they start together
 //! as the next pass: one DotProductsMany pass that reads each row once for
 //! all of them (bench/scan_bench: a pass of 8 costs about as much as 2 lone
-//! scans). A pass is cut into blocks of rows, and every thread waiting in
-//! DotProducts takes blocks of the running pass, so a pass uses every core.
-//! A scan that finds nothing running starts at once, so an idle service adds
-//! no latency. Results are bit-identical to DotProducts.
+//! scans). A pass is cut into blocks of rows that every thread whose scan is
+//! in it takes, so a pass of several scans uses every core. Threads queued
+//! for the next pass only wait: a thread that helped the running pass would
+//! end it sooner and keep the next one small, which measured slower in the
+//! service (more lone, bandwidth-bound scans). A scan that finds nothing
+//! running starts at once, so an idle service adds no latency. Results are
+//! bit-identical to DotProducts.
 //!
 //! Thread-safe; one instance may serve several matrices (a pass only groups
 //! scans of the same matrix and shape).

@@ -82,6 +82,10 @@ class VisualSpace {
 
   const MethodConfig& method() const { return method_; }
 
+  //! Passes over the reference images so far and the frames they served
+  //! (concurrent frames share passes; see BatchedScan).
+  BatchedScan::Counts scan_counts() const { return scan_->counts(); }
+
   size_t environment_count() const { return names_.size(); }
   const std::string& name(size_t e) const { return names_[e]; }
   const std::vector<std::string>& names() const { return names_; }
