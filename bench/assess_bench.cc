@@ -13,9 +13,11 @@
 // 8-dimensional manifold per environment (plus small isotropic noise) with
 // the same spread as the 10k case, builds the memory once (the build time is
 // the build_s counter) and reports recall@1 of the memory search against an
-// exact scan over 100 held-out frames. Measured (2-core machine, load
-// average 4-10 from other work) with M=24, ef_construction=100,
-// ef_search=64: median 1.19 ms, recall@1 0.99, build 1089 s (before,
+// exact scan over 100 held-out frames (--large_queries=N for more). Measured
+// (2-core machine, load average 4-10 from other work) with M=24,
+// ef_construction=100, ef_search=64: median 1.19 ms, recall@1 0.99, build
+// 1089 s; with --large_queries=1000: recall@1 0.985, median 1.71 ms, build
+// 1007 s, so the 0.99 target is not met yet (before,
 // hnswlib's SSE distances with M=12, ef_construction=48, ef_search=48:
 // 1.23 ms, 0.95, 1420 s). On this data a query's misses do not depend on
 // ef_search (200,000 experiences: recall@1 0.948 at ef 48 and at 128;
