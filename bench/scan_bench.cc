@@ -94,7 +94,14 @@ BENCHMARK_TEMPLATE(BM_Scan, false)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_TEMPLATE(BM_Scan, true)->ThreadRange(1, 16)->UseRealTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_ScanMany)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ScanMany)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Arg(4)
+    ->Arg(6)
+    ->Arg(8)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace kenning
