@@ -37,6 +37,15 @@ ExperienceSource FromStore(ontology::ExperienceSource s) {
   return ExperienceSource::kImported;
 }
 
+// What Assess refuses a frame for, in a visual space of `dim` dimensions.
+Status CheckFrameIn(const Frame& frame, int dim) {
+  KENNING_RETURN_IF_ERROR(ValidateEmbedding(
+      std::span<const float>(frame.embedding.data(), static_cast<size_t>(frame.embedding.size())),
+      dim));
+  if (frame.robot.empty()) return InvalidArgumentError("'robot' is required: name the robot");
+  return Status::Ok();
+}
+
 }  // namespace
 
 CompetenceService::CompetenceService(ontology::Store& store, ServiceOptions options)
@@ -258,17 +267,13 @@ std::optional<PromptRef> CompetenceService::AttachOrRaise(
 }
 
 Status CompetenceService::CheckFrame(const Frame& frame) const {
-  KENNING_RETURN_IF_ERROR(ValidateEmbedding(
-      std::span<const float>(frame.embedding.data(), static_cast<size_t>(frame.embedding.size())),
-      snapshot()->visual->dim()));
-  if (frame.robot.empty()) return InvalidArgumentError("'robot' is required: name the robot");
-  return Status::Ok();
+  return CheckFrameIn(frame, snapshot()->visual->dim());
 }
 
 StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontology::Actor& actor) {
   std::shared_ptr<const ModelSnapshot> snap = snapshot();
   const VisualSpace& visual = *snap->visual;
-  KENNING_RETURN_IF_ERROR(CheckFrame(frame));
+  KENNING_RETURN_IF_ERROR(CheckFrameIn(frame, visual.dim()));
   Assessment a;
   a.robot = frame.robot;
   a.skill = frame.skill.empty() ? ontology::kDefaultSkill : frame.skill;

@@ -1,5 +1,6 @@
 #include "server/metrics.h"
 
+#include <iomanip>
 #include <sstream>
 #include <tuple>
 
@@ -26,7 +27,12 @@ void Metrics::Record(const std::string& method, const std::string& route, int st
 
 void Metrics::AddGauge(std::string name, std::string help, std::function<double()> value) {
   std::lock_guard<std::mutex> lock(mu_);
-  gauges_.push_back({std::move(name), std::move(help), std::move(value)});
+  gauges_.push_back({std::move(name), "gauge", std::move(help), std::move(value)});
+}
+
+void Metrics::AddCounter(std::string name, std::string help, std::function<double()> value) {
+  std::lock_guard<std::mutex> lock(mu_);
+  gauges_.push_back({std::move(name), "counter", std::move(help), std::move(value)});
 }
 
 std::string Metrics::Render() const {
@@ -57,8 +63,8 @@ std::string Metrics::Render() const {
     }
   }
   for (const Gauge& g : gauges) {
-    out << "# HELP " << g.name << " " << g.help << "\n# TYPE " << g.name << " gauge\n"
-        << g.name << " " << g.value() << "\n";
+    out << "# HELP " << g.name << " " << g.help << "\n# TYPE " << g.name << " " << g.type << "\n"
+        << g.name << " " << std::setprecision(15) << g.value() << "\n";
   }
   return out.str();
 }

@@ -21,8 +21,10 @@ class Metrics {
                                                       0.05,   0.1,   0.25,   0.5,   1,    5};
 
   void Record(const std::string& method, const std::string& route, int status, double seconds);
-  //! A gauge computed at scrape time (prompts open, memory size).
+  //! A gauge or a counter whose value is read at scrape time from whoever
+  //! keeps it (prompts open, memory size, reference-scan passes).
   void AddGauge(std::string name, std::string help, std::function<double()> value);
+  void AddCounter(std::string name, std::string help, std::function<double()> value);
   std::string Render() const;
 
  private:
@@ -32,7 +34,7 @@ class Metrics {
     double sum = 0;
   };
   struct Gauge {
-    std::string name, help;
+    std::string name, type, help;
     std::function<double()> value;
   };
   mutable std::mutex mu_;

@@ -116,26 +116,25 @@ json Info(ApiState& state) {
           {"started_at", state.started_at}};
 }
 
-// How well concurrent frames share passes over the reference images.
-std::string ScanMetrics(const ApiState& state) {
-  if (!state.deps.service) return "";
-  auto snap = state.deps.service->snapshot();
-  if (!snap || !snap->visual) return "";
-  const BatchedScan::Counts c = snap->visual->scan_counts();
-  return "# HELP kenning_reference_scan_passes_total Passes over the reference images.\n"
-         "# TYPE kenning_reference_scan_passes_total counter\n"
-         "kenning_reference_scan_passes_total " +
-         std::to_string(c.passes) +
-         "\n# HELP kenning_reference_scans_total Frames scanned against the reference images "
-         "(passes are shared).\n"
-         "# TYPE kenning_reference_scans_total counter\n"
-         "kenning_reference_scans_total " +
-         std::to_string(c.scans) + "\n";
+// How well concurrent frames share passes over the reference images, read
+// from the current snapshot at scrape time.
+void AddScanCounters(ApiState& state) {
+  auto counts = [&state]() -> BatchedScan::Counts {
+    auto snap = state.deps.service ? state.deps.service->snapshot() : nullptr;
+    return snap && snap->visual ? snap->visual->scan_counts() : BatchedScan::Counts{};
+  };
+  state.metrics.AddCounter("kenning_reference_scan_passes_total",
+                           "Passes over the reference images.",
+                           [counts] { return static_cast<double>(counts().passes); });
+  state.metrics.AddCounter("kenning_reference_scans_total",
+                           "Frames scanned against the reference images (passes are shared).",
+                           [counts] { return static_cast<double>(counts().scans); });
 }
 
 }  // namespace
 
 std::vector<Route> SystemRoutes(ApiState& state) {
+  AddScanCounters(state);
   return {
       {"GET", "/healthz", kPublic,
        [](RequestContext&) {
@@ -150,9 +149,8 @@ std::vector<Route> SystemRoutes(ApiState& state) {
        }},
       {"GET", "/metrics", kAuditor,
        [&state](RequestContext&) {
-         return HttpResponse::Text(
-             200, "text/plain; version=0.0.4",
-             state.metrics.Render() + state.audit->RenderMetrics() + ScanMetrics(state));
+         return HttpResponse::Text(200, "text/plain; version=0.0.4",
+                                   state.metrics.Render() + state.audit->RenderMetrics());
        }},
       {"GET", "/v1/openapi.yaml", kPublic,
        [&state](RequestContext&) {

@@ -102,16 +102,10 @@ TEST_F(ServerTest, BatchAnswersFramesInOrder) {
   EXPECT_FALSE(list[1]["prompt"]["created"].get<bool>());
 }
 
-// The value of an unlabelled Prometheus sample, -1 when absent.
-double Sample(const std::string& text, const std::string& name) {
-  const size_t at = text.find("\n" + name + " ");
-  return at == std::string::npos ? -1 : std::stod(text.substr(at + name.size() + 2));
-}
-
 TEST_F(ServerTest, MetricsCountTheReferenceScans) {
   const std::string before = client().Get("/metrics", token("auditor")).body;
-  const double scans = Sample(before, "kenning_reference_scans_total");
-  const double passes = Sample(before, "kenning_reference_scan_passes_total");
+  const double scans = MetricValue(before, "kenning_reference_scans_total");
+  const double passes = MetricValue(before, "kenning_reference_scan_passes_total");
   ASSERT_GE(scans, 0) << before;
   ASSERT_GE(passes, 0) << before;
   for (double x : {0.2, 0.25, 0.3}) {
@@ -122,8 +116,9 @@ TEST_F(ServerTest, MetricsCountTheReferenceScans) {
   }
   // One scan of the reference images per frame; one at a time, one pass each.
   const std::string after = client().Get("/metrics", token("auditor")).body;
-  EXPECT_EQ(Sample(after, "kenning_reference_scans_total"), scans + 3) << after;
-  EXPECT_EQ(Sample(after, "kenning_reference_scan_passes_total"), passes + 3) << after;
+  EXPECT_EQ(MetricValue(after, "kenning_reference_scans_total"), scans + 3) << after;
+  EXPECT_EQ(MetricValue(after, "kenning_reference_scan_passes_total"), passes + 3) << after;
+  EXPECT_NE(after.find("# TYPE kenning_reference_scans_total counter\n"), std::string::npos);
 }
 
 TEST_F(ServerTest, BatchWithOneBadFrameAssessesNone) {

@@ -65,12 +65,6 @@ class DiskFullTest : public ServerTest {
   int far_frames_ = 0;
 };
 
-// The value of an unlabelled Prometheus sample, -1 when absent.
-double MetricValue(const std::string& text, const std::string& name) {
-  const size_t at = text.find("\n" + name + " ");
-  return at == std::string::npos ? -1 : std::stod(text.substr(at + name.size() + 2));
-}
-
 void ExpectDiskProblem(const HttpResult& r, const std::string& says) {
   EXPECT_EQ(r.status, 503) << r.body;
   EXPECT_EQ(r.header("content-type"), "application/problem+json");

@@ -51,6 +51,13 @@ class ServerTest : public ::testing::Test {
   int port_ = 0;
 };
 
+//! The value of an unlabelled Prometheus sample in /metrics text, -1 when
+//! absent.
+inline double MetricValue(const std::string& text, const std::string& name) {
+  const size_t at = text.find("\n" + name + " ");
+  return at == std::string::npos ? -1 : std::stod(text.substr(at + name.size() + 2));
+}
+
 }  // namespace kenning::testing
 
 #endif  // KENNING_TESTS_SERVER_SERVER_FIXTURE_H_
