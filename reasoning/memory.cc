@@ -14,6 +14,10 @@ namespace {
 constexpr size_t kMinChunkRows = 16, kMaxChunkRows = 8192;
 // Below this many rows a full scan is as fast as the bounded one.
 constexpr size_t kFilterFrom = 512;
+// Chunks of at least this many rows are scanned whole through the shared
+// passes (BatchedScan) when the bound rules out fewer than 3 in 4 of their
+// rows: for smaller chunks the pass's bookkeeping costs more than it saves.
+constexpr size_t kSharedFrom = 128;
 // Bulk appends compute features and neighbourhoods this many rows at a time.
 constexpr size_t kBatchRows = 4096;
 // Rows whose distance lower bound exceeds the k-th best distance by more than
@@ -270,8 +274,7 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
       const Chunk& chunk = *chunks_[c];
       const size_t offset = first - starts_[c], rows = end - first;
       scratch.resize(rows);
-      DotProducts(chunk.features.data() + offset * static_cast<size_t>(dim_),
-                  static_cast<int64_t>(rows), dim_, q.g, scratch.data());
+      ChunkDots(chunk, offset, rows, q.g, scratch.data());
       for (size_t r = 0; r < rows; ++r) {
         const float d2 = std::max(0.0f, chunk.norms[offset + r] - 2.0f * scratch[r] + q.gg);
         Offer(*top, k, {first + r, d2});
@@ -316,10 +319,29 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
     }
     pending = 0;
   };
+  thread_local std::vector<float> whole;
   for (size_t c = 0; c < chunks_.size(); ++c) {
     const size_t first = std::max(begin, starts_[c]);
     const size_t end = std::min(size_, starts_[c] + chunks_[c]->capacity);
     const Chunk& chunk = *chunks_[c];
+    if (end >= first + kSharedFrom) {
+      // Many near-duplicate experiences (a robot standing still) leave the
+      // bound little to rule out; then one shared pass over the chunk is
+      // cheaper than scoring the open rows one group at a time.
+      const float worst = Worst(*top, k);
+      size_t open = 0;
+      for (size_t i = first; i < end; ++i) open += scratch[i - begin] <= worst;
+      if (4 * open > end - first) {
+        whole.resize(end - first);
+        ChunkDots(chunk, first - starts_[c], end - first, q.g, whole.data());
+        for (size_t i = first; i < end; ++i) {
+          if (scratch[i - begin] > Worst(*top, k)) continue;  // ruled out, or a seed
+          const float dot = whole[i - first];
+          Offer(*top, k, {i, std::max(0.0f, chunk.norms[i - starts_[c]] - 2.0f * dot + q.gg)});
+        }
+        continue;
+      }
+    }
     for (size_t i = first; i < end; ++i) {
       if (scratch[i - begin] > Worst(*top, k)) continue;
       rows[pending] = chunk.features.data() + (i - starts_[c]) * static_cast<size_t>(dim_);
@@ -328,6 +350,16 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
     }
   }
   if (pending > 0) flush();
+}
+
+void Memory::ChunkDots(const Chunk& chunk, size_t offset, size_t rows, const float* g,
+                       float* out) const {
+  const float* a = chunk.features.data() + offset * static_cast<size_t>(dim_);
+  if (scan_ && rows >= kSharedFrom) {
+    scan_->DotProducts(a, static_cast<int64_t>(rows), dim_, g, out);
+  } else {
+    DotProducts(a, static_cast<int64_t>(rows), dim_, g, out);
+  }
 }
 
 void Memory::Nearest(const Vector& g, int k, std::vector<Match>* out) const {

@@ -105,6 +105,9 @@ class Memory {
   float NormOf(size_t i) const;
   void ScanExact(const Query& q, size_t begin, bool filter, size_t k,
                  std::vector<Match>* top) const;
+  // out[r] = row offset + r of `chunk` · g for `rows` rows (shared passes for
+  // large scans).
+  void ChunkDots(const Chunk& chunk, size_t offset, size_t rows, const float* g, float* out) const;
 
   std::vector<std::shared_ptr<Chunk>> chunks_;
   std::vector<size_t> starts_;  // first row of each chunk
@@ -112,6 +115,9 @@ class Memory {
   int dim_ = 0, environments_ = 0, projection_ = 0, bound_width_ = 0;
   std::shared_ptr<const BoundProjection> bound_;
   std::shared_ptr<const Graphs> graphs_;  // over rows [0, graphs_->rows)
+  // Concurrent frames' full scans of a chunk share passes. Every Memory
+  // grown from one Build shares it (their chunks are mostly the same).
+  std::shared_ptr<BatchedScan> scan_ = std::make_shared<BatchedScan>();
 };
 
 }  // namespace kenning

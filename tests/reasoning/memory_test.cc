@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <random>
+#include <thread>
 
 namespace kenning {
 namespace {
@@ -69,6 +71,46 @@ TEST_F(MemoryTest, BoundedSearchEqualsFullScan) {
       }
     }
   }
+}
+
+// A robot standing still: hundreds of identical experiences, which no
+// distance bound can tell apart, searched from several threads at once (their
+// scans share passes). Identical rows are equally near, so the k nearest are
+// the k lowest indices of the copies.
+TEST_F(MemoryTest, StandingStillSearchedConcurrentlyFindsTheFirstCopies) {
+  VisualSpace space = Space(method_);
+  std::vector<Experience> items = Items(100);
+  const Vector still = Around(2);
+  for (int i = 100; i < 600; ++i) items.push_back({i, true, ExperienceSource::kPropagated, still});
+  auto memory = Memory::Build(space, items);
+  ASSERT_TRUE(memory.ok());
+  const Vector g = space.Features(still);
+  const Vector other = space.Features(Around(1));
+  std::vector<Memory::Match> expected_other;
+  memory->NearestExact(other, 3, &expected_other);
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&] {
+      std::vector<Memory::Match> m;
+      for (int round = 0; round < 50; ++round) {
+        memory->Nearest(g, 3, &m);
+        bool ok = m.size() == 3;
+        for (size_t i = 0; ok && i < 3; ++i) {
+          ok =
+              m[i].index == 100 + i && m[i].squared_distance == memory->SquaredDistance(g, 100 + i);
+        }
+        memory->Nearest(other, 3, &m);
+        for (size_t i = 0; ok && i < 3; ++i) {
+          ok = m[i].index == expected_other[i].index &&
+               m[i].squared_distance == expected_other[i].squared_distance;
+        }
+        if (!ok) ++wrong;
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(wrong.load(), 0);
 }
 
 TEST_F(MemoryTest, AppendingKeepsOlderMemoriesAsTheyWere) {
