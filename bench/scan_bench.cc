@@ -3,6 +3,8 @@
 // Side by side, with the same threads and queries: each thread scanning
 // alone (DotProducts), and the scans coalesced into shared passes
 // (BatchedScan). items_per_second is scans per second over all threads.
+// The service keeps the references as halves (VisualSpace): every benchmark
+// runs on float rows and on half rows of the same values.
 //
 //   build/bench/scan_bench [--benchmark_filter=...]
 
@@ -13,18 +15,34 @@
 
 #include "embeddings/batched_scan.h"
 #include "embeddings/dot_product.h"
+#include "embeddings/half.h"
 
 namespace kenning {
 namespace {
 
 constexpr int kRows = 2985, kCols = 1280;
 
+template <typename T>
+const std::vector<T>& References();
+
+template <>
 const std::vector<float>& References() {
   static const std::vector<float> a = [] {
     std::mt19937 rng(11);
     std::normal_distribution<float> normal;
     std::vector<float> v(static_cast<size_t>(kRows) * kCols);
     for (auto& x : v) x = normal(rng);
+    return v;
+  }();
+  return a;
+}
+
+template <>
+const std::vector<Half>& References() {
+  static const std::vector<Half> a = [] {
+    const std::vector<float>& f = References<float>();
+    std::vector<Half> v(f.size());
+    ToHalf(f.data(), static_cast<int64_t>(f.size()), v.data());
     return v;
   }();
   return a;
@@ -44,9 +62,9 @@ BatchedScan& Shared() {
 }
 
 // Each thread scans with its own query: alone, or through one shared BatchedScan.
-template <bool kBatched>
+template <bool kBatched, typename T>
 void BM_Scan(benchmark::State& state) {
-  const std::vector<float>& a = References();
+  const std::vector<T>& a = References<T>();
   const std::vector<float> x = Query(state.thread_index());
   std::vector<float> out(kRows);
   const BatchedScan::Counts before = Shared().counts();  // no scan runs before the loop
@@ -68,8 +86,9 @@ void BM_Scan(benchmark::State& state) {
 
 // One thread computing `range(0)` queries in one pass: the pass's cost
 // against its size.
+template <typename T>
 void BM_ScanMany(benchmark::State& state) {
-  const std::vector<float>& a = References();
+  const std::vector<T>& a = References<T>();
   const int count = static_cast<int>(state.range(0));
   std::vector<std::vector<float>> x, out;
   std::vector<const float*> xs;
@@ -89,16 +108,25 @@ void BM_ScanMany(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * count);
 }
 
-BENCHMARK_TEMPLATE(BM_Scan, false)
+BENCHMARK_TEMPLATE(BM_Scan, false, float)
     ->ThreadRange(1, 16)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_Scan, true)->ThreadRange(1, 16)->UseRealTime()->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_ScanMany)
-    ->Arg(1)
-    ->Arg(2)
-    ->Arg(3)
-    ->Arg(4)
+BENCHMARK_TEMPLATE(BM_Scan, true, float)
+    ->ThreadRange(1, 16)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_Scan, true, Half)
+    ->ThreadRange(1, 16)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_ScanMany, float)
+    ->DenseRange(1, 4)
+    ->Arg(6)
+    ->Arg(8)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_TEMPLATE(BM_ScanMany, Half)
+    ->DenseRange(1, 4)
     ->Arg(6)
     ->Arg(8)
     ->Unit(benchmark::kMicrosecond);

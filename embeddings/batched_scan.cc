@@ -7,7 +7,7 @@
 namespace kenning {
 
 struct BatchedScan::Pass {
-  const float* a = nullptr;
+  Rows a{nullptr, false};
   int64_t rows = 0;
   int cols = 0;
   int count = 0;
@@ -51,13 +51,28 @@ bool BatchedScan::Work(Pass& pass) {
     const int64_t n = std::min(kBlockRows, pass.rows - first);
     float* outs[kMaxBatch];
     for (int q = 0; q < pass.count; ++q) outs[q] = pass.outs[q] + first;
-    DotProductsMany(pass.a + first * pass.cols, n, pass.cols, pass.xs, pass.count, outs);
+    const int64_t offset = first * pass.cols;
+    if (pass.a.half) {
+      DotProductsMany(static_cast<const Half*>(pass.a.data) + offset, n, pass.cols, pass.xs,
+                      pass.count, outs);
+    } else {
+      DotProductsMany(static_cast<const float*>(pass.a.data) + offset, n, pass.cols, pass.xs,
+                      pass.count, outs);
+    }
     last = pass.finished.fetch_add(1) + 1 == pass.blocks;
   }
   return last;
 }
 
 void BatchedScan::DotProducts(const float* a, int64_t rows, int cols, const float* x, float* out) {
+  Run({a, false}, rows, cols, x, out);
+}
+
+void BatchedScan::DotProducts(const Half* a, int64_t rows, int cols, const float* x, float* out) {
+  Run({a, true}, rows, cols, x, out);
+}
+
+void BatchedScan::Run(Rows a, int64_t rows, int cols, const float* x, float* out) {
   if (rows <= 0) return;
   Scan mine{a, rows, cols, x, out};
   std::unique_lock lock(mu_);

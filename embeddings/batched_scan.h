@@ -8,6 +8,8 @@
 #include <memory>
 #include <mutex>
 
+#include "embeddings/half.h"
+
 namespace kenning {
 
 //! Coalesces concurrent scans of the same matrix into shared passes that
@@ -40,6 +42,8 @@ class BatchedScan {
 
   //! out[i] = row i of `a` (rows × cols, row-major) · x, like DotProducts.
   void DotProducts(const float* a, int64_t rows, int cols, const float* x, float* out);
+  //! The same for half rows (bit-identical to the Half DotProducts).
+  void DotProducts(const Half* a, int64_t rows, int cols, const float* x, float* out);
 
   //! Passes run so far and the scans they served (for metrics and tests).
   struct Counts {
@@ -48,8 +52,14 @@ class BatchedScan {
   Counts counts() const;
 
  private:
+  // The rows of a scan: floats or halves.
+  struct Rows {
+    const void* data;
+    bool half;
+    bool operator==(const Rows& o) const { return data == o.data && half == o.half; }
+  };
   struct Scan {
-    const float* a;
+    Rows a;
     int64_t rows;
     int cols;
     const float* x;
@@ -58,6 +68,7 @@ class BatchedScan {
     bool done = false;
   };
 
+  void Run(Rows a, int64_t rows, int cols, const float* x, float* out);
   // Makes a pass of pending scans the running one (mu_ held, pending_ not
   // empty).
   void StartPass();

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include "embeddings/half.h"
+
 namespace kenning {
 
 //! x · y over `n` floats. Single-threaded; AVX-512 when the processor has
@@ -11,6 +13,9 @@ namespace kenning {
 //! comparisons). Each path has its own summation order, the same in every
 //! function below, so the bit-identity promises hold within one process.
 float DotProduct(const float* x, const float* y, int n);
+//! The same for a stored half row: bit-identical to DotProduct on the row
+//! widened to floats (so are the Half overloads below).
+float DotProduct(const Half* x, const float* y, int n);
 
 //! The path the functions here run: "avx512", "avx2" or "portable".
 const char* DotProductKernels();
@@ -25,6 +30,7 @@ const char* DotProductKernels();
 //! depend on the row blocking; blocks of 8 rows (AVX-512) or 4 (AVX2) keep
 //! as many sums in flight (bench/scan_bench).
 void DotProducts(const float* a, int64_t rows, int cols, const float* x, float* out);
+void DotProducts(const Half* a, int64_t rows, int cols, const float* x, float* out);
 
 //! The same for `count` rows anywhere (rows[i] points to `cols` floats):
 //! out[i] = rows[i] · x, bit-identical to DotProduct(rows[i], x, cols).
@@ -37,6 +43,8 @@ void DotProductsOfRows(const float* const* rows, int64_t count, int cols, const 
 //! memory bandwidth; here each row is read from memory once for all queries,
 //! so a batch costs little more than its first query (bench/knn_bench).
 void DotProductsMany(const float* a, int64_t rows, int cols, const float* const* xs, int count,
+                     float* const* outs);
+void DotProductsMany(const Half* a, int64_t rows, int cols, const float* const* xs, int count,
                      float* const* outs);
 
 //! out[i] = Σ_j (a[i·cols + j] − x[j])² for a row-major, contiguous `a`,

@@ -127,12 +127,14 @@ StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& e
   space.scale_ = mean_pairwise_distance;
   space.kernel_width_ = kernel_width;
   space.images_.resize(total, dim);
+  space.images_half_.resize(static_cast<size_t>(total * dim));
   space.prototypes_.resize(static_cast<Eigen::Index>(environments.size()), dim);
   Eigen::Index row = 0;
   for (size_t e = 0; e < environments.size(); ++e) {
     const auto& env = environments[e];
     space.names_.push_back(env.name);
     space.images_.middleRows(row, env.embeddings.rows()) = space.Features(env.embeddings);
+    space.RoundToHalf(row, env.embeddings.rows());
     space.prototypes_.row(static_cast<Eigen::Index>(e)) =
         space.images_.middleRows(row, env.embeddings.rows()).colwise().mean();
     space.env_of_.insert(space.env_of_.end(), env.embeddings.rows(), static_cast<int>(e));
@@ -146,6 +148,14 @@ StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& e
   space.projection_ = std::make_shared<const BoundProjection>(BoundProjection::Spanning(
       space.prototypes_, Vector(space.images_.colwise().mean().transpose())));
   return space;
+}
+
+void VisualSpace::RoundToHalf(Eigen::Index first, Eigen::Index rows) {
+  const Eigen::Index dim = images_.cols();
+  float* features = images_.data() + first * dim;
+  Half* half = images_half_.data() + first * dim;
+  ToHalf(features, rows * dim, half);
+  ToFloat(half, rows * dim, features);
 }
 
 BoundProjection BoundProjection::Spanning(const Matrix& prototypes, const Vector& mean) {
@@ -194,7 +204,7 @@ const float* VisualSpace::SquaredDistances(const Vector& g) const {
   thread_local std::vector<float> d2;
   const Eigen::Index n = images_.rows();
   d2.resize(static_cast<size_t>(n));
-  scan_->DotProducts(images_.data(), n, static_cast<int>(images_.cols()), g.data(), d2.data());
+  scan_->DotProducts(images_half_.data(), n, static_cast<int>(images_.cols()), g.data(), d2.data());
   const float gg = g.squaredNorm();
   for (Eigen::Index i = 0; i < n; ++i) {
     d2[static_cast<size_t>(i)] =

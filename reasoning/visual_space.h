@@ -7,6 +7,7 @@
 
 #include "base/status_or.h"
 #include "embeddings/batched_scan.h"
+#include "embeddings/half.h"
 #include "embeddings/types.h"
 #include "reasoning/method.h"
 
@@ -105,14 +106,20 @@ class VisualSpace {
   // To every reference image, into a per-thread buffer (valid until the
   // thread's next call).
   const float* SquaredDistances(const Vector& g) const;
+  // Stores rows [first, first + rows) of images_ as halves and puts the
+  // halves' values back into images_, so that every use of the reference
+  // images (the per-frame scan of the halves, bulk products, prototypes)
+  // sees the same numbers.
+  void RoundToHalf(Eigen::Index first, Eigen::Index rows);
   std::vector<double> PrototypeKernels(const Vector& g) const;
   std::vector<double> KernelShare(const float* d2, Eigen::Index k, double width) const;
 
   MethodConfig method_;
   double share_width_ = 0;
   std::vector<std::string> names_;
-  Matrix images_;       // N × d, features / scale_
-  Vector image_norms_;  // N, squared norms of images_ rows
+  Matrix images_;                  // N × d, features / scale_, rounded to half precision
+  std::vector<Half> images_half_;  // the same, N × d row-major, for the per-frame scan
+  Vector image_norms_;             // N, squared norms of images_ rows
   std::vector<int> env_of_;
   Matrix prototypes_;  // E × d, class means of images_ rows
   std::shared_ptr<const BoundProjection> projection_;

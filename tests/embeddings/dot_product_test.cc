@@ -95,6 +95,54 @@ TEST(DotProductTest, ManyQueriesMatchOneQueryScansBitForBit) {
   }
 }
 
+// Half rows give the bits of the float functions on the rows widened, for
+// one query, several, and through a shared pass.
+TEST(DotProductTest, HalfRowsMatchTheirWidenedFloatsBitForBit) {
+  std::mt19937 rng(4);
+  std::normal_distribution<float> normal(0.0f, 0.05f);
+  for (int cols : {1, 7, 8, 15, 16, 17, 33, 1280}) {
+    for (int rows : {1, 5, 9, 130}) {
+      std::vector<float> raw(static_cast<size_t>(rows * cols)), wide(raw.size());
+      for (auto& v : raw) v = normal(rng);
+      std::vector<Half> half(raw.size());
+      ToHalf(raw.data(), static_cast<int64_t>(raw.size()), half.data());
+      ToFloat(half.data(), static_cast<int64_t>(half.size()), wide.data());
+      const int count = 3;
+      std::vector<std::vector<float>> x(count, std::vector<float>(cols));
+      std::vector<std::vector<float>> got(count, std::vector<float>(rows));
+      std::vector<const float*> xs;
+      std::vector<float*> outs;
+      for (int q = 0; q < count; ++q) {
+        for (auto& v : x[q]) v = normal(rng);
+        xs.push_back(x[q].data());
+        outs.push_back(got[q].data());
+      }
+      DotProductsMany(half.data(), rows, cols, xs.data(), count, outs.data());
+      for (int q = 0; q < count; ++q) {
+        std::vector<float> want(static_cast<size_t>(rows)), one(want.size()), shared(want.size());
+        DotProducts(wide.data(), rows, cols, x[q].data(), want.data());
+        DotProducts(half.data(), rows, cols, x[q].data(), one.data());
+        BatchedScan scan;
+        scan.DotProducts(half.data(), rows, cols, x[q].data(), shared.data());
+        EXPECT_EQ(got[q], want) << "cols " << cols << " rows " << rows;
+        EXPECT_EQ(one, want) << "cols " << cols << " rows " << rows;
+        EXPECT_EQ(shared, want) << "cols " << cols << " rows " << rows;
+        EXPECT_EQ(DotProduct(half.data(), x[q].data(), cols),
+                  DotProduct(wide.data(), x[q].data(), cols));
+      }
+    }
+  }
+}
+
+TEST(DotProductTest, HalfRowsByHand) {
+  // 1.5, −0.25 and 3 are halves exactly: 1.5·2 − 0.25·4 = 2; 3·2 + 1.5·4 = 12.
+  const std::vector<Half> a = {ToHalf(1.5f), ToHalf(-0.25f), ToHalf(3.0f), ToHalf(1.5f)};
+  const std::vector<float> x = {2, 4};
+  std::vector<float> out(2);
+  DotProducts(a.data(), 2, 2, x.data(), out.data());
+  EXPECT_EQ(out, (std::vector<float>{2, 12}));
+}
+
 // rows_a spans three blocks of a pass (BatchedScan::kBlockRows), so waiting
 // threads compute parts of other threads' scans.
 TEST(BatchedScanTest, ConcurrentScansOfTwoMatricesGetTheirOwnExactResults) {
