@@ -1,5 +1,6 @@
 #include "embeddings/dot_product.h"
 
+#include <cpuid.h>
 #include <immintrin.h>
 
 #include <algorithm>
@@ -356,10 +357,15 @@ KENNING_AVX512 void Avx512SquaredDistances(const float* a, int64_t rows, int col
 
 enum class Isa { kPortable, kAvx2, kAvx512 };
 
-// F16C (half loads) came with every processor that has AVX2 and FMA.
+// F16C (half loads) came with every processor that has AVX2 and FMA. Not
+// every compiler's __builtin_cpu_supports knows it: CPUID leaf 1, ECX bit 29.
+bool HasF16c() {
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  return __get_cpuid(1, &eax, &ebx, &ecx, &edx) && (ecx & (1u << 29)) != 0;
+}
+
 bool HasAvx2() {
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-         __builtin_cpu_supports("f16c");
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && HasF16c();
 }
 
 Isa Detect() {
