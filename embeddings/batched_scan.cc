@@ -51,13 +51,13 @@ bool BatchedScan::Work(Pass& pass) {
     const int64_t n = std::min(kBlockRows, pass.rows - first);
     float* outs[kMaxBatch];
     for (int q = 0; q < pass.count; ++q) outs[q] = pass.outs[q] + first;
-    const int64_t offset = first * pass.cols;
+    auto block = [&](const auto* rows) {
+      DotProductsMany(rows + first * pass.cols, n, pass.cols, pass.xs, pass.count, outs);
+    };
     if (pass.a.half) {
-      DotProductsMany(static_cast<const Half*>(pass.a.data) + offset, n, pass.cols, pass.xs,
-                      pass.count, outs);
+      block(static_cast<const Half*>(pass.a.data));
     } else {
-      DotProductsMany(static_cast<const float*>(pass.a.data) + offset, n, pass.cols, pass.xs,
-                      pass.count, outs);
+      block(static_cast<const float*>(pass.a.data));
     }
     last = pass.finished.fetch_add(1) + 1 == pass.blocks;
   }

@@ -355,7 +355,7 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
 void Memory::ChunkDots(const Chunk& chunk, size_t offset, size_t rows, const float* g,
                        float* out) const {
   const float* a = chunk.features.data() + offset * static_cast<size_t>(dim_);
-  if (scan_ && rows >= kSharedFrom) {
+  if (rows >= kSharedFrom) {
     scan_->DotProducts(a, static_cast<int64_t>(rows), dim_, g, out);
   } else {
     DotProducts(a, static_cast<int64_t>(rows), dim_, g, out);
