@@ -1,4 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
+# RelWithDebInfo carries line tables only (-g1): enough for perf, gdb
+# backtraces and sanitizer reports, while full DWARF makes every object take a
+# third longer to compile and link.
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG" CACHE STRING
+    "Flags of the RelWithDebInfo build (line tables only)")
 project(kenning VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -47,19 +52,47 @@ find_package(PkgConfig REQUIRED)
 function(kenning_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-missing-field-initializers)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    # GCC 12 reports false positives inside Eigen expression templates.
-    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    # GCC 12 reports false positives inside Eigen expression templates, and,
+    # once <string> comes from the precompiled header, on std::string's
+    # inlined memcpy (array-bounds, stringop-overflow/overread; GCC stops
+    # treating those inlined frames as system code). The clang sanitizer
+    # build keeps -Warray-bounds, and ASan checks the real accesses.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-array-bounds
+                                             -Wno-stringop-overflow -Wno-stringop-overread)
   endif()
+endfunction()
+
+# The headers nearly every translation unit parses (the standard library,
+# nlohmann/json, and Eigen or GoogleTest where the target has them), compiled
+# once per target. kenning's own headers never go in: an edit to one of them
+# would rebuild everything. Pass EIGEN and/or GTEST for targets that use them.
+option(KENNING_PCH "Precompile the common third-party headers per target" ON)
+function(kenning_pch target)
+  if(NOT KENNING_PCH)
+    return()
+  endif()
+  set(headers <algorithm> <atomic> <chrono> <cmath> <cstdint> <cstring> <filesystem> <fstream>
+              <functional> <map> <memory> <mutex> <optional> <random> <regex> <sstream> <string>
+              <string_view> <thread> <vector> <nlohmann/json.hpp>)
+  if("EIGEN" IN_LIST ARGN)
+    list(APPEND headers <Eigen/Core>)
+  endif()
+  if("GTEST" IN_LIST ARGN)
+    list(APPEND headers <gtest/gtest.h>)
+  endif()
+  target_precompile_headers(${target} PRIVATE ${headers})
 endfunction()
 
 # One static library per folder. Sources are the folder's *.cc files except *_test.cc.
 function(kenning_library name folder)
+  set(pch_options ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/${folder}/*.cc")
   list(FILTER srcs EXCLUDE REGEX "_test\\.cc$")
   if(srcs)
     add_library(${name} STATIC ${srcs})
     target_include_directories(${name} PUBLIC "${CMAKE_SOURCE_DIR}")
     kenning_warnings(${name})
+    kenning_pch(${name} ${pch_options})
   else()
     # A layer with no compiled code yet still carries its dependencies.
     add_library(${name} INTERFACE)

@@ -7,6 +7,7 @@ target_include_directories(kenning PRIVATE "${CMAKE_SOURCE_DIR}")
 find_package(CURL REQUIRED)
 target_link_libraries(kenning PRIVATE kenning_server nlohmann_json::nlohmann_json CURL::libcurl)
 kenning_warnings(kenning)
+kenning_pch(kenning EIGEN)
 # jemalloc instead of glibc's malloc for the service: its per-thread caches
 # take about a tenth off the CPU of an assessment over HTTP, where glibc's
 # fast bins are consolidated on every request's larger buffers (bench/run,

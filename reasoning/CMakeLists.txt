@@ -1,2 +1,2 @@
-kenning_library(kenning_reasoning reasoning)
+kenning_library(kenning_reasoning reasoning EIGEN)
 kenning_link(kenning_reasoning PUBLIC kenning_embeddings kenning_ontology)

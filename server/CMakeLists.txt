@@ -1,4 +1,4 @@
-kenning_library(kenning_server server)
+kenning_library(kenning_server server EIGEN)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 kenning_link(kenning_server PUBLIC kenning_reasoning nlohmann_json::nlohmann_json
              PRIVATE PkgConfig::HTTPLIB)

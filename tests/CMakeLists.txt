@@ -1,4 +1,5 @@
 # One GoogleTest binary per layer: tests/<folder>/*_test.cc -> <folder>_tests.
+# Precompiled with Eigen's headers when the layer under test links Eigen.
 function(kenning_test_binary folder)
   file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cc")
   if(NOT srcs)
@@ -12,6 +13,11 @@ function(kenning_test_binary folder)
       KENNING_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       KENNING_BINARY_DIR="${CMAKE_BINARY_DIR}")
   kenning_warnings(${folder}_tests)
+  if(folder MATCHES "^(embeddings|reasoning|server)$")
+    kenning_pch(${folder}_tests GTEST EIGEN)
+  else()
+    kenning_pch(${folder}_tests GTEST)
+  endif()
   gtest_discover_tests(${folder}_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "KENNING_BINARY_DIR=${CMAKE_BINARY_DIR}")
 endfunction()
