@@ -135,6 +135,11 @@ const CommandRegistration kServe(10, [](CLI::App& root) {
   cmd->add_option("--max-dim", o.api.max_embedding_dim, "Longest accepted embedding")
       ->envname("KENNING_MAX_DIM")
       ->capture_default_str();
+  cmd->add_option("--max-sessions", o.max_sessions,
+                  "Robot sessions whose last known frame is kept for propagation")
+      ->envname("KENNING_MAX_SESSIONS")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--read-timeout", o.http.read_timeout_s, "Seconds a client may take per read")
       ->envname("KENNING_READ_TIMEOUT")
       ->capture_default_str();

@@ -1,9 +1,11 @@
 #include "reasoning/competence_service.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <span>
 #include <utility>
+#include <vector>
 
 #include "base/sha256.h"
 #include "embeddings/embedder_validation.h"
@@ -293,8 +295,8 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
 
   if (a.known.verdict != Verdict::kUnknown) {
     std::lock_guard<std::mutex> lock(session_mu_);
-    sessions_[Key(a.skill, Key(a.robot, a.session))].last =
-        Endpoint{g, a.known.verdict == Verdict::kCompetent};
+    RememberEndpoint(Key(a.skill, Key(a.robot, a.session)),
+                     Endpoint{g, a.known.verdict == Verdict::kCompetent});
   }
   Status write_status;
   if (a.decision.action == Action::kAskHuman && options_.raise_prompts) {
@@ -347,7 +349,7 @@ StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool compet
   std::optional<Endpoint> previous;
   {
     std::lock_guard<std::mutex> lock(session_mu_);
-    previous = sessions_[session_key].last;
+    if (auto it = sessions_.find(session_key); it != sessions_.end()) previous = it->second.last;
     auto& open = open_[Key(skill, p.robot)];
     std::erase_if(open, [&](const OpenPrompt& o) { return o.id == prompt_id; });
   }
@@ -393,9 +395,31 @@ StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool compet
     next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
     Publish(std::move(next));
     std::lock_guard<std::mutex> lock(session_mu_);
-    sessions_[session_key].last = Endpoint{g, competent};
+    RememberEndpoint(session_key, Endpoint{g, competent});
   }
   return out;
+}
+
+void CompetenceService::RememberEndpoint(const std::string& key, Endpoint endpoint) {
+  SessionState& state = sessions_[key];
+  state.last = std::move(endpoint);
+  state.touched = ++session_clock_;
+  const size_t cap = std::max<size_t>(options_.max_sessions, 1);
+  if (sessions_.size() <= cap) return;
+  // Drop down to 7/8 of the cap at once, so that a stream of new sessions
+  // costs one pass over the map per cap/8 of them.
+  const size_t keep = std::max<size_t>(cap - cap / 8, 1);
+  std::vector<uint64_t> touched;
+  touched.reserve(sessions_.size());
+  for (const auto& [k, s] : sessions_) touched.push_back(s.touched);
+  std::nth_element(touched.begin(), touched.end() - keep, touched.end());
+  const uint64_t oldest_kept = *(touched.end() - keep);
+  std::erase_if(sessions_, [&](const auto& entry) { return entry.second.touched < oldest_kept; });
+}
+
+size_t CompetenceService::session_count() const {
+  std::lock_guard<std::mutex> lock(session_mu_);
+  return sessions_.size();
 }
 
 Status CompetenceService::ReloadKnowledge() {

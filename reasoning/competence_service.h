@@ -29,6 +29,11 @@ struct ServiceOptions {
   //! Raise (or join) a human prompt when nobody knows the place; false for a
   //! read-only assessment (`kenning assess`).
   bool raise_prompts = true;
+  //! Robot sessions whose last endpoint (see Propagate) is kept in memory;
+  //! beyond it the least recently updated are dropped, and an answer in a
+  //! dropped session propagates as after a restart (from the answer alone).
+  //! One endpoint is a feature vector, ~5 kB at 1280 dimensions.
+  size_t max_sessions = 4096;
 };
 
 //! One camera frame as a robot reports it.
@@ -104,6 +109,9 @@ class CompetenceService {
                                                 const std::string& text,
                                                 const std::string& skill) const;
 
+  //! Sessions whose last endpoint is kept (at most ServiceOptions::max_sessions).
+  size_t session_count() const;
+
   //! The snapshot assessments read now.
   std::shared_ptr<const ModelSnapshot> snapshot() const { return snapshot_.load(); }
 
@@ -115,6 +123,7 @@ class CompetenceService {
   };
   struct SessionState {
     std::optional<Endpoint> last;  //!< the previous answer or confidently known frame
+    uint64_t touched = 0;          //!< session_clock_ when `last` was set
   };
 
   CompetenceService(ontology::Store& store, ServiceOptions options);
@@ -136,14 +145,18 @@ class CompetenceService {
   static OpenPrompt MakeOpenPrompt(const VisualSpace& visual, int64_t id, std::string session,
                                    const Vector& g, const std::vector<double>& n);
   void Publish(std::shared_ptr<const ModelSnapshot> next) { snapshot_.store(std::move(next)); }
+  // Sets the session's last endpoint and drops the least recently updated
+  // sessions beyond max_sessions (session_mu_ held).
+  void RememberEndpoint(const std::string& key, Endpoint endpoint);
 
   ontology::Store& store_;
   ServiceOptions options_;
   Matrix env_words_raw_, env_words_unit_;
   std::atomic<std::shared_ptr<const ModelSnapshot>> snapshot_;
   std::mutex write_mu_;                                  // Answer, ReloadKnowledge
-  std::mutex session_mu_;                                // sessions_, open_
+  mutable std::mutex session_mu_;                        // sessions_, open_
   std::map<std::string, SessionState> sessions_;         // skill \x1f robot \x1f session
+  uint64_t session_clock_ = 0;                           // RememberEndpoint calls
   std::map<std::string, std::vector<OpenPrompt>> open_;  // skill \x1f robot
   std::atomic<uint64_t> assessments_{0};
   std::string id_prefix_;  // distinguishes assessment ids across restarts

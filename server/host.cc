@@ -195,6 +195,7 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
   so.embedder = p.embedder->name() + " " + p.embedder->version();
   so.semantic = p.semantic.get();
   so.audit_assessments = false;  // the API batches them (server/audit_batcher.h)
+  so.max_sessions = o.max_sessions;
   auto service = CompetenceService::Create(*p.store, std::move(so));
   if (!service.ok()) return service.status();
   p.service = *std::move(service);

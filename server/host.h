@@ -27,6 +27,7 @@ struct HostOptions {
   std::string openapi_path;  //!< empty: /v1/openapi.yaml answers 404
   HttpLimits http;
   ApiLimits api;
+  size_t max_sessions = 4096;      //!< see ServiceOptions::max_sessions
   bool create_admin_token = true;  //!< on first start with no tokens
   std::FILE* log = stderr;         //!< progress and the start banner
 };

@@ -116,9 +116,9 @@ json Info(ApiState& state) {
           {"started_at", state.started_at}};
 }
 
-// How well concurrent frames share passes over the reference images, read
-// from the current snapshot at scrape time.
-void AddScanCounters(ApiState& state) {
+// How well concurrent frames share passes over the reference images (read
+// from the current snapshot at scrape time) and the sessions kept.
+void AddServiceMetrics(ApiState& state) {
   auto counts = [&state]() -> BatchedScan::Counts {
     auto snap = state.deps.service ? state.deps.service->snapshot() : nullptr;
     return snap && snap->visual ? snap->visual->scan_counts() : BatchedScan::Counts{};
@@ -129,12 +129,16 @@ void AddScanCounters(ApiState& state) {
   state.metrics.AddCounter("kenning_reference_scans_total",
                            "Frames scanned against the reference images (passes are shared).",
                            [counts] { return static_cast<double>(counts().scans); });
+  state.metrics.AddGauge(
+      "kenning_sessions", "Robot sessions whose last endpoint is kept.", [&state] {
+        return state.deps.service ? static_cast<double>(state.deps.service->session_count()) : 0.0;
+      });
 }
 
 }  // namespace
 
 std::vector<Route> SystemRoutes(ApiState& state) {
-  AddScanCounters(state);
+  AddServiceMetrics(state);
   return {
       {"GET", "/healthz", kPublic,
        [](RequestContext&) {

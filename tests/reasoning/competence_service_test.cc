@@ -55,6 +55,7 @@ class CompetenceServiceTest : public ::testing::Test {
     options.references_name = "toy";
     options.embedder = "toy-2d";
     options.semantic = semantic_.get();
+    options.max_sessions = max_sessions_;
     auto service = CompetenceService::Create(*store_, std::move(options));
     ASSERT_TRUE(service.ok()) << service.status().ToString();
     service_ = *std::move(service);
@@ -79,6 +80,7 @@ class CompetenceServiceTest : public ::testing::Test {
   std::unique_ptr<SemanticSpace> semantic_;
   std::unique_ptr<ontology::SqliteStore> store_;
   std::unique_ptr<CompetenceService> service_;
+  size_t max_sessions_ = 4096;
   ontology::Actor actor_{"r1", "robot"};
   ontology::Actor expert_{"alice", "expert"};
 };
@@ -109,6 +111,34 @@ TEST_F(CompetenceServiceTest, UnknownPlaceAsksOnceAndLearnsFromTheAnswer) {
   // Answering again is a conflict.
   EXPECT_EQ(service_->Answer(first.prompt->id, false, "", expert_).status().code(),
             StatusCode::kConflict);
+}
+
+// Every confidently known frame makes its session's last endpoint; a robot
+// choosing a new session id per drive must not grow the service without bound.
+TEST_F(CompetenceServiceTest, RemembersTheMostRecentSessionsOnly) {
+  max_sessions_ = 8;
+  OpenService();
+  Assessment first = At(0.2, 0.2, "teach");
+  ASSERT_TRUE(first.prompt.has_value());
+  ASSERT_TRUE(service_->Answer(first.prompt->id, true, "", expert_).ok());
+  EXPECT_EQ(service_->session_count(), 1u);  // the answer is the teaching session's endpoint
+  for (int i = 0; i < 20; ++i) {
+    Assessment a = At(0.25, 0.25, "drive-" + std::to_string(i));
+    EXPECT_EQ(a.known.verdict, Verdict::kCompetent);
+    EXPECT_LE(service_->session_count(), 8u);
+    if (i == 6) {
+      EXPECT_EQ(service_->session_count(), 8u);  // teach + drive-0..6: at the cap
+    }
+    if (i == 7) {
+      EXPECT_EQ(service_->session_count(), 7u);  // one past: down to 8 − 8/8
+    }
+  }
+  // From there it alternates 8, 7: every odd drive drops one past the cap
+  // to 7, so after drive-19, 7 remain (drive-13..19).
+  EXPECT_EQ(service_->session_count(), 7u);
+  // A session seen again is updated, not added.
+  At(0.3, 0.2, "drive-19");
+  EXPECT_EQ(service_->session_count(), 7u);
 }
 
 TEST_F(CompetenceServiceTest, IncompetentAnswerLeadsToRequestAssistanceAndSurvivesRestart) {

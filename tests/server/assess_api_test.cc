@@ -121,6 +121,34 @@ TEST_F(ServerTest, MetricsCountTheReferenceScans) {
   EXPECT_NE(after.find("# TYPE kenning_reference_scans_total counter\n"), std::string::npos);
 }
 
+// Each session with an answer or a confidently known frame keeps one endpoint
+// for propagation (ServiceOptions::max_sessions bounds them).
+TEST_F(ServerTest, MetricsCountTheSessionsKept) {
+  auto sessions = [&] {
+    return MetricValue(client().Get("/metrics", token("auditor")).body, "kenning_sessions");
+  };
+  auto assess = [&](float x, const std::string& session) {
+    return client().Post("/v1/assess",
+                         {{"robot", "r1"}, {"session", session}, {"embedding", {x, 0.2f}}},
+                         token("robot"));
+  };
+  EXPECT_EQ(sessions(), 0);
+  HttpResult first = assess(0.2f, "drive-1");
+  ASSERT_EQ(first.status, 200) << first.body;
+  EXPECT_EQ(sessions(), 0);  // unknown: nothing to propagate from yet
+  const int64_t prompt = first.json()["prompt"]["id"];
+  ASSERT_EQ(client()
+                .Post("/v1/prompts/" + std::to_string(prompt) + "/answer", {{"competent", true}},
+                      token("expert"))
+                .status,
+            200);
+  EXPECT_EQ(sessions(), 1);
+  ASSERT_EQ(assess(0.25f, "drive-2").json()["competence"]["verdict"], "competent");
+  EXPECT_EQ(sessions(), 2);
+  ASSERT_EQ(assess(0.25f, "drive-1").json()["competence"]["verdict"], "competent");
+  EXPECT_EQ(sessions(), 2);
+}
+
 TEST_F(ServerTest, BatchWithOneBadFrameAssessesNone) {
   // The second frame has three numbers in a 2-d space.
   nlohmann::json body = {
