@@ -408,7 +408,7 @@ void CompetenceService::RememberEndpoint(const std::string& key, Endpoint endpoi
   if (sessions_.size() <= cap) return;
   // Drop down to 7/8 of the cap at once, so that a stream of new sessions
   // costs one pass over the map per cap/8 of them.
-  const size_t keep = std::max<size_t>(cap - cap / 8, 1);
+  const size_t keep = cap - cap / 8;  // ≥ 1 since cap ≥ 1
   std::vector<uint64_t> touched;
   touched.reserve(sessions_.size());
   for (const auto& [k, s] : sessions_) touched.push_back(s.touched);

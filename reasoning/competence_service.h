@@ -122,8 +122,8 @@ class CompetenceService {
     Memory frame;  //!< the prompt's frame alone, as CA-zero compares it
   };
   struct SessionState {
-    std::optional<Endpoint> last;  //!< the previous answer or confidently known frame
-    uint64_t touched = 0;          //!< session_clock_ when `last` was set
+    Endpoint last;         //!< the previous answer or confidently known frame
+    uint64_t touched = 0;  //!< session_clock_ when `last` was set
   };
 
   CompetenceService(ontology::Store& store, ServiceOptions options);
