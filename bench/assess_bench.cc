@@ -210,10 +210,11 @@ const LargeFixture& Large() {
     }
     const size_t n = large_memory;
     auto start = std::chrono::steady_clock::now();
-    out->base.memory = *Memory::Build(out->base.space, n, [&](size_t i) {
+    Memory memory = *Memory::Build(out->base.space, n, [&](size_t i) {
       return Experience{static_cast<int64_t>(i), i % 3 != 0, ExperienceSource::kImported,
                         out->manifolds.Sample(static_cast<int>(i % kEnvironments), rng)};
     });
+    out->base.memory = *memory.Indexed(out->base.space);
     out->build_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out->base.frames.clear();

@@ -1,6 +1,7 @@
 #ifndef KENNING_EMBEDDINGS_HNSW_INDEX_H_
 #define KENNING_EMBEDDINGS_HNSW_INDEX_H_
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -17,6 +18,9 @@ struct HnswOptions {
   int ef_search = 64;         //!< query-time candidate list (raised to k when smaller)
   int threads = 0;            //!< build and batch-search threads; 0 = all cores
   uint64_t seed = 100;
+  //! When it becomes true during Build, the build stops with Unavailable
+  //! (a build over 10^6 rows takes minutes; a shutdown should not wait).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 //! Approximate nearest neighbours under squared L2: a hierarchical navigable

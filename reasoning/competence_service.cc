@@ -57,6 +57,16 @@ CompetenceService::CompetenceService(ontology::Store& store, ServiceOptions opti
                                     std::chrono::system_clock::now().time_since_epoch())
                                     .count())) {}
 
+CompetenceService::~CompetenceService() {
+  {
+    std::lock_guard<std::mutex> lock(index_mu_);
+    index_stop_ = true;
+  }
+  index_cancel_ = true;
+  index_cv_.notify_all();
+  if (indexer_.joinable()) indexer_.join();
+}
+
 StatusOr<std::unique_ptr<CompetenceService>> CompetenceService::Create(ontology::Store& store,
                                                                        ServiceOptions options) {
   if (options.semantic == nullptr) {
@@ -135,8 +145,69 @@ Status CompetenceService::Load() {
     std::vector<double> n = snap->visual->Neighbourhood(g);
     open_[Key(p.skill, p.robot)].push_back(MakeOpenPrompt(*snap->visual, p.id, p.session, g, n));
   }
-  Publish(std::move(snap));
+  Publish(snap);
+  for (const auto& [name, model] : snap->skills) ScheduleIndexing(*snap, name);
   return Status::Ok();
+}
+
+void CompetenceService::ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill) {
+  auto it = snap.skills.find(skill);
+  if (it == snap.skills.end() || !it->second.memory->NeedsIndex(*snap.visual)) return;
+  std::lock_guard<std::mutex> lock(index_mu_);
+  if (index_stop_) return;
+  index_queue_.insert(skill);
+  if (!indexer_.joinable()) indexer_ = std::thread([this] { IndexerLoop(); });
+  index_cv_.notify_all();
+}
+
+void CompetenceService::IndexerLoop() {
+  std::unique_lock<std::mutex> lock(index_mu_);
+  while (true) {
+    index_cv_.wait(lock, [&] { return index_stop_ || !index_queue_.empty(); });
+    if (index_stop_) return;
+    const std::string skill = *index_queue_.begin();
+    index_queue_.erase(index_queue_.begin());
+    index_busy_ = true;
+    lock.unlock();
+    // Build over the memory published now; answers meanwhile append to
+    // newer memories, which adopt the graphs below and search the rest exactly.
+    std::shared_ptr<const ModelSnapshot> snap = snapshot();
+    std::shared_ptr<const Memory> memory = snap->Skill(skill).memory;
+    bool attempted = false, built = false;
+    if (memory->NeedsIndex(*snap->visual)) {
+      attempted = true;
+      StatusOr<Memory> indexed = memory->Indexed(*snap->visual, &index_cancel_);
+      if (indexed.ok()) {
+        std::lock_guard<std::mutex> write_lock(write_mu_);
+        std::shared_ptr<const ModelSnapshot> now = snapshot();
+        auto it = now->skills.find(skill);
+        if (it != now->skills.end()) {
+          Memory adopted = it->second.memory->WithGraphsOf(*indexed);
+          if (adopted.indexed_rows() == indexed->size()) {
+            auto next = std::make_shared<ModelSnapshot>(*now);
+            next->skills[skill].memory = std::make_shared<const Memory>(std::move(adopted));
+            Publish(next);
+            built = true;
+            ScheduleIndexing(*next, skill);  // rows answered during the build
+          }
+        }
+      }
+    }
+    lock.lock();
+    if (attempted) ++(built ? index_counts_.built : index_counts_.failed);
+    index_busy_ = false;
+    index_cv_.notify_all();
+  }
+}
+
+void CompetenceService::WaitForIndexing() {
+  std::unique_lock<std::mutex> lock(index_mu_);
+  index_cv_.wait(lock, [&] { return index_stop_ || (index_queue_.empty() && !index_busy_); });
+}
+
+CompetenceService::IndexCounts CompetenceService::index_counts() const {
+  std::lock_guard<std::mutex> lock(index_mu_);
+  return index_counts_;
 }
 
 StatusOr<ExpertStatement> CompetenceService::Compile(const ontology::KnowledgeGraph& graph,
@@ -393,7 +464,8 @@ StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool compet
     KENNING_ASSIGN_OR_RETURN(Memory memory, snap->Skill(skill).memory->With(visual, learned));
     auto next = std::make_shared<ModelSnapshot>(*snap);
     next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
-    Publish(std::move(next));
+    Publish(next);
+    ScheduleIndexing(*next, skill);
     std::lock_guard<std::mutex> lock(session_mu_);
     RememberEndpoint(session_key, Endpoint{g, competent});
   }

@@ -2,12 +2,15 @@
 #define KENNING_REASONING_COMPETENCE_SERVICE_H_
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "base/status_or.h"
@@ -76,8 +79,17 @@ struct AnswerOutcome {
 //! Thread-safety: Assess may run on any number of threads at once and never
 //! waits for writers (it reads the snapshot published last). Answer and
 //! ReloadKnowledge serialise among themselves and publish a new snapshot.
+//!
+//! A skill's memory beyond MemoryIndexConfig::approximate_above experiences
+//! is indexed (HNSW graphs, minutes at 10^6) on one background thread, never
+//! on a request: until the graphs are published its new rows are searched
+//! exactly, so answers are the same, only slower.
 class CompetenceService {
  public:
+  ~CompetenceService();
+  CompetenceService(const CompetenceService&) = delete;
+  CompetenceService& operator=(const CompetenceService&) = delete;
+
   //! Calibrates the reference space, embeds the environment names, loads the
   //! memory, statements and open prompts from `store` (which must outlive the
   //! service). InvalidArgument / NotFound name what to fix.
@@ -115,6 +127,16 @@ class CompetenceService {
   //! The snapshot assessments read now.
   std::shared_ptr<const ModelSnapshot> snapshot() const { return snapshot_.load(); }
 
+  //! Blocks until no memory waits for its graphs (builds started by Create
+  //! and Answer are published); for tools and tests that want the final state.
+  void WaitForIndexing();
+  //! Graph builds published so far, and builds that failed (the memory keeps
+  //! its previous graphs and exact tail; a later change retries).
+  struct IndexCounts {
+    uint64_t built = 0, failed = 0;
+  };
+  IndexCounts index_counts() const;
+
  private:
   struct OpenPrompt {
     int64_t id;
@@ -148,6 +170,10 @@ class CompetenceService {
   // Sets the session's last endpoint and drops the least recently updated
   // sessions beyond max_sessions (session_mu_ held).
   void RememberEndpoint(const std::string& key, Endpoint endpoint);
+  // Queues the skill for the indexer when its memory in `snap` needs graphs
+  // (starting the thread on first use).
+  void ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill);
+  void IndexerLoop();
 
   ontology::Store& store_;
   ServiceOptions options_;
@@ -160,6 +186,15 @@ class CompetenceService {
   std::map<std::string, std::vector<OpenPrompt>> open_;  // skill \x1f robot
   std::atomic<uint64_t> assessments_{0};
   std::string id_prefix_;  // distinguishes assessment ids across restarts
+
+  // The indexer: skills waiting for graphs, the one being built, counts.
+  mutable std::mutex index_mu_;
+  std::condition_variable index_cv_;
+  std::set<std::string> index_queue_;
+  bool index_busy_ = false, index_stop_ = false;
+  std::atomic<bool> index_cancel_{false};
+  IndexCounts index_counts_;
+  std::thread indexer_;
 };
 
 }  // namespace kenning

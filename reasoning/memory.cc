@@ -110,7 +110,6 @@ Memory Memory::WithFeatures(const VisualSpace& space, const Experience& e, const
                             const std::vector<double>& v) const {
   Memory out(*this);
   out.AppendRow(e, g.data(), v, space);
-  (void)out.Reindex(space);  // a failed graph build keeps the previous graphs
   return out;
 }
 
@@ -147,7 +146,7 @@ Status Memory::Append(const VisualSpace& space, size_t n,
       AppendRow(block[r], g.row(static_cast<Eigen::Index>(r)).data(), v[r], space);
     }
   }
-  return Reindex(space);
+  return Status::Ok();
 }
 
 void Memory::AppendRow(const Experience& e, const float* g, const std::vector<double>& v,
@@ -204,17 +203,23 @@ void Memory::AppendRow(const Experience& e, const float* g, const std::vector<do
   ++size_;
 }
 
-Status Memory::Reindex(const VisualSpace& space) {
+size_t Memory::indexed_rows() const { return graphs_ ? graphs_->rows : 0; }
+
+bool Memory::NeedsIndex(const VisualSpace& space) const {
   const MemoryIndexConfig& config = space.method().memory_index;
-  if (static_cast<int64_t>(size_) <= config.approximate_above) return Status::Ok();
-  if (graphs_ && static_cast<int64_t>(size_ - graphs_->rows) <= config.tail_limit) {
-    return Status::Ok();
-  }
+  return static_cast<int64_t>(size_) > config.approximate_above &&
+         static_cast<int64_t>(size_ - indexed_rows()) > config.tail_limit;
+}
+
+StatusOr<Memory> Memory::Indexed(const VisualSpace& space, const std::atomic<bool>* cancel) const {
+  if (size_ == 0) return *this;
+  const MemoryIndexConfig& config = space.method().memory_index;
   HnswOptions options;
   options.m = config.m;
   options.ef_construction = config.ef_construction;
   options.ef_search = config.ef_search;
   options.threads = config.build_threads;
+  options.cancel = cancel;
   auto graphs = std::make_shared<Graphs>();
   graphs->rows = size_;
   const int64_t n = static_cast<int64_t>(size_);
@@ -230,8 +235,24 @@ Status Memory::Reindex(const VisualSpace& space) {
     };
     KENNING_ASSIGN_OR_RETURN(graphs->overlap, HnswIndex::Build(n, environments_, row, options));
   }
-  graphs_ = std::move(graphs);
-  return Status::Ok();
+  Memory out(*this);
+  out.graphs_ = std::move(graphs);
+  return out;
+}
+
+Memory Memory::WithGraphsOf(const Memory& indexed) const {
+  Memory out(*this);
+  if (indexed.indexed_rows() <= indexed_rows() || indexed.size_ > size_ ||
+      indexed.chunks_.size() > chunks_.size()) {
+    return out;
+  }
+  // Grown from `indexed`: the same chunks hold its rows (an append to an
+  // older memory copies the tip chunk, so a branch fails this test).
+  for (size_t c = 0; c < indexed.chunks_.size(); ++c) {
+    if (chunks_[c] != indexed.chunks_[c]) return out;
+  }
+  out.graphs_ = indexed.graphs_;
+  return out;
 }
 
 size_t Memory::ChunkOf(size_t i) const {

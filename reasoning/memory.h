@@ -1,6 +1,7 @@
 #ifndef KENNING_REASONING_MEMORY_H_
 #define KENNING_REASONING_MEMORY_H_
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -34,7 +35,11 @@ struct Experience {
 //! so appending to the newest Memory copies no rows (amortised O(1) per
 //! experience) while readers of older ones see exactly their own prefix.
 //! Above MemoryIndexConfig::approximate_above experiences (taken from the
-//! space's method) the searches use HNSW graphs; see MemoryIndexConfig.
+//! space's method) the searches can use HNSW graphs; see MemoryIndexConfig.
+//! Adding experiences never builds them (minutes at 10^6 rows): NeedsIndex
+//! says when a memory should be indexed, Indexed builds them (off the
+//! request path), and WithGraphsOf hands them to a memory that has grown
+//! since. Rows outside the graphs are always searched exactly.
 class Memory {
  public:
   Memory();
@@ -65,6 +70,22 @@ class Memory {
   const Experience& entry(size_t i) const;
   //! Whether the searches go through HNSW graphs (see MemoryIndexConfig).
   bool approximate() const { return graphs_ != nullptr; }
+  //! Rows the graphs cover ([0, indexed_rows()); 0 without graphs).
+  size_t indexed_rows() const;
+  //! Whether `space`'s MemoryIndexConfig asks for graphs this memory lacks:
+  //! more than approximate_above experiences and more than tail_limit of
+  //! them outside the graphs.
+  bool NeedsIndex(const VisualSpace& space) const;
+  //! A copy whose graphs cover every row. Slow (the graph build: ~3 minutes
+  //! per 200,000 rows of 1280-d on two cores); reads only rows [0, size()),
+  //! so it may run on one thread while another appends to a newer memory.
+  //! Unavailable when `cancel` becomes true during the build.
+  StatusOr<Memory> Indexed(const VisualSpace& space,
+                           const std::atomic<bool>* cancel = nullptr) const;
+  //! This memory searching through `indexed`'s graphs, when `indexed` is an
+  //! earlier state of it (it grew from `indexed` by With / WithFeatures) and
+  //! its graphs cover more rows than ours; otherwise an unchanged copy.
+  Memory WithGraphsOf(const Memory& indexed) const;
 
   struct Match {
     size_t index = 0;
@@ -99,7 +120,6 @@ class Memory {
   Status Append(const VisualSpace& space, size_t n, const std::function<Experience(size_t)>& item);
   void AppendRow(const Experience& e, const float* g, const std::vector<double>& v,
                  const VisualSpace& space);
-  Status Reindex(const VisualSpace& space);
   size_t ChunkOf(size_t row) const;
   const float* Row(size_t i) const;
   float NormOf(size_t i) const;

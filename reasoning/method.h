@@ -48,8 +48,9 @@ enum class SemanticRelatedness {
 //! How CA-zero searches its memory. Exact search up to `approximate_above`
 //! experiences (a filtered scan, the same answer as a full one); above it,
 //! HNSW graphs (embeddings/hnsw_index.h) over the experiences present when
-//! the graphs were built, plus an exact scan of those added since (up to
-//! `tail_limit`, then the graphs are rebuilt on the writer's thread).
+//! the graphs were built, plus an exact scan of those added since. Once more
+//! than `tail_limit` are outside the graphs, the competence service rebuilds
+//! them on its background thread (Memory::NeedsIndex, Memory::Indexed).
 struct MemoryIndexConfig {
   int64_t approximate_above = 100'000;
   int64_t tail_limit = 8192;

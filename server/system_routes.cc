@@ -133,6 +133,16 @@ void AddServiceMetrics(ApiState& state) {
       "kenning_sessions", "Robot sessions whose last endpoint is kept.", [&state] {
         return state.deps.service ? static_cast<double>(state.deps.service->session_count()) : 0.0;
       });
+  auto index = [&state] {
+    return state.deps.service ? state.deps.service->index_counts()
+                              : CompetenceService::IndexCounts{};
+  };
+  state.metrics.AddCounter("kenning_memory_index_builds_total",
+                           "HNSW graph builds of large memories published (background thread).",
+                           [index] { return static_cast<double>(index().built); });
+  state.metrics.AddCounter("kenning_memory_index_failures_total",
+                           "HNSW graph builds that failed; the memory keeps an exact tail.",
+                           [index] { return static_cast<double>(index().failed); });
 }
 
 }  // namespace

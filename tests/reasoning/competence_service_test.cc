@@ -56,6 +56,7 @@ class CompetenceServiceTest : public ::testing::Test {
     options.embedder = "toy-2d";
     options.semantic = semantic_.get();
     options.max_sessions = max_sessions_;
+    options.method.memory_index = index_;
     auto service = CompetenceService::Create(*store_, std::move(options));
     ASSERT_TRUE(service.ok()) << service.status().ToString();
     service_ = *std::move(service);
@@ -81,6 +82,7 @@ class CompetenceServiceTest : public ::testing::Test {
   std::unique_ptr<ontology::SqliteStore> store_;
   std::unique_ptr<CompetenceService> service_;
   size_t max_sessions_ = 4096;
+  MemoryIndexConfig index_;
   ontology::Actor actor_{"r1", "robot"};
   ontology::Actor expert_{"alice", "expert"};
 };
@@ -139,6 +141,40 @@ TEST_F(CompetenceServiceTest, RemembersTheMostRecentSessionsOnly) {
   // A session seen again is updated, not added.
   At(0.3, 0.2, "drive-19");
   EXPECT_EQ(service_->session_count(), 7u);
+}
+
+// Graphs for a large memory are built off the request path and published
+// when ready; a restart rebuilds them the same way.
+TEST_F(CompetenceServiceTest, LargeMemoriesAreIndexedInTheBackground) {
+  index_.approximate_above = 2;
+  index_.tail_limit = 0;
+  OpenService();
+  auto teach = [&](float x, float y, const std::string& session, bool competent) {
+    Assessment a = At(x, y, session);
+    ASSERT_TRUE(a.prompt.has_value()) << session;
+    ASSERT_TRUE(service_->Answer(a.prompt->id, competent, "", expert_).ok());
+  };
+  teach(0.2, 0.2, "office", true);
+  teach(0.2, 6.2, "kitchen", false);
+  service_->WaitForIndexing();
+  // Two experiences: at the threshold, searched exactly.
+  EXPECT_FALSE(service_->snapshot()->Skill("default").memory->approximate());
+  EXPECT_EQ(service_->index_counts().built, 0u);
+  teach(6.2, 0.2, "forest", false);
+  service_->WaitForIndexing();
+  const Memory& memory = *service_->snapshot()->Skill("default").memory;
+  EXPECT_EQ(memory.size(), 3u);
+  EXPECT_EQ(memory.indexed_rows(), 3u);
+  EXPECT_EQ(service_->index_counts().built, 1u);
+  EXPECT_EQ(service_->index_counts().failed, 0u);
+  EXPECT_EQ(At(0.3, 0.3, "check").known.verdict, Verdict::kCompetent);
+  EXPECT_EQ(At(0.3, 6.3, "check").known.verdict, Verdict::kIncompetent);
+
+  OpenService();  // the restart loads three experiences and indexes them again
+  service_->WaitForIndexing();
+  EXPECT_EQ(service_->snapshot()->Skill("default").memory->indexed_rows(), 3u);
+  EXPECT_EQ(service_->index_counts().built, 1u);
+  EXPECT_EQ(At(6.3, 0.3, "check").known.verdict, Verdict::kIncompetent);
 }
 
 TEST_F(CompetenceServiceTest, IncompetentAnswerLeadsToRequestAssistanceAndSurvivesRestart) {

@@ -140,10 +140,19 @@ TEST_F(MemoryTest, LargeMemoriesUseTheGraphWithAnExactTail) {
   m.memory_index.approximate_above = 1000;
   m.memory_index.tail_limit = 100;
   VisualSpace space = Space(m);
-  Memory memory = *Memory::Build(space, Items(1500));
+  Memory built = *Memory::Build(space, Items(1500));
+  // Adding never builds the graphs; Indexed does.
+  EXPECT_FALSE(built.approximate());
+  EXPECT_TRUE(built.NeedsIndex(space));
+  Memory memory = *built.Indexed(space);
   EXPECT_TRUE(memory.approximate());
+  EXPECT_EQ(memory.indexed_rows(), 1500u);
+  EXPECT_FALSE(memory.NeedsIndex(space));
   Memory more = *memory.With(space, Items(50));
   EXPECT_TRUE(more.approximate());
+  EXPECT_EQ(more.indexed_rows(), 1500u);
+  EXPECT_FALSE(more.NeedsIndex(space));  // a tail of 50 ≤ 100
+  EXPECT_TRUE(more.With(space, Items(51))->NeedsIndex(space));
   std::vector<Memory::Match> found, exact;
   int hits = 0;
   for (int q = 0; q < 100; ++q) {
@@ -163,6 +172,42 @@ TEST_F(MemoryTest, LargeMemoriesUseTheGraphWithAnExactTail) {
   std::vector<float> sqrt_v;
   for (double x : space.Neighbourhood(g)) sqrt_v.push_back(static_cast<float>(std::sqrt(x)));
   EXPECT_NEAR(tail.BestOverlap(sqrt_v.data()).coefficient, 1.0f, 1e-5);
+}
+
+TEST_F(MemoryTest, GrownMemoriesAdoptTheGraphsOfAnEarlierState) {
+  MethodConfig m = method_;
+  m.memory_index.approximate_above = 100;
+  m.memory_index.tail_limit = 10;
+  VisualSpace space = Space(m);
+  const std::vector<Experience> first = Items(200), second = Items(30);
+  Memory base = *Memory::Build(space, first);
+  Memory tip = *base.With(space, second);  // grows while `base` is indexed
+  Memory indexed = *base.Indexed(space);
+  Memory adopted = tip.WithGraphsOf(indexed);
+  EXPECT_EQ(adopted.size(), 230u);
+  EXPECT_EQ(adopted.indexed_rows(), 200u);
+  EXPECT_TRUE(adopted.NeedsIndex(space));  // 30 rows outside the graphs > 10
+  // Rows in the graphs and rows after them are both found.
+  std::vector<Memory::Match> found;
+  for (auto [e, row] : {std::pair{&first[5], 5u}, {&second[15], 215u}, {&second[29], 229u}}) {
+    adopted.Nearest(space.Features(e->raw), 1, &found);
+    EXPECT_EQ(found[0].index, row);
+    EXPECT_EQ(found[0].squared_distance, 0.0f);
+  }
+  // An unrelated memory of the same size never adopts them, nor does a
+  // memory whose own graphs cover more rows.
+  Memory other = *Memory::Build(space, Items(230));
+  EXPECT_EQ(other.WithGraphsOf(indexed).indexed_rows(), 0u);
+  Memory reindexed = *adopted.Indexed(space);
+  EXPECT_EQ(reindexed.WithGraphsOf(indexed).indexed_rows(), 230u);
+  // A branch: another append to `base` after `tip`'s continues on a copy of
+  // the shared chunk, so graphs built over the branch do not fit `tip`.
+  Memory branch = *base.With(space, Items(30));
+  Memory branch_indexed = *branch.Indexed(space);
+  EXPECT_EQ(tip.WithGraphsOf(branch_indexed).indexed_rows(), 0u);
+  // Cancelled before it starts: Unavailable.
+  std::atomic<bool> cancel{true};
+  EXPECT_EQ(tip.Indexed(space, &cancel).status().code(), StatusCode::kUnavailable);
 }
 
 }  // namespace

@@ -119,6 +119,9 @@ TEST_F(ServerTest, MetricsCountTheReferenceScans) {
   EXPECT_EQ(MetricValue(after, "kenning_reference_scans_total"), scans + 3) << after;
   EXPECT_EQ(MetricValue(after, "kenning_reference_scan_passes_total"), passes + 3) << after;
   EXPECT_NE(after.find("# TYPE kenning_reference_scans_total counter\n"), std::string::npos);
+  // Nothing answered, so no memory to index.
+  EXPECT_EQ(MetricValue(after, "kenning_memory_index_builds_total"), 0) << after;
+  EXPECT_EQ(MetricValue(after, "kenning_memory_index_failures_total"), 0) << after;
 }
 
 // Each session with an answer or a confidently known frame keeps one endpoint
