@@ -14,16 +14,14 @@
 // the same spread as the 10k case, builds the memory once (the build time is
 // the build_s counter) and reports recall@1 of the memory search against an
 // exact scan over 100 held-out frames (--large_queries=N for more). Measured
-// (2-core machine, load average 4-10 from other work) with M=24,
-// ef_construction=100, ef_search=64: median 1.19 ms, recall@1 0.99, build
-// 1089 s; with --large_queries=1000: recall@1 0.985, median 1.71 ms, build
-// 1007 s, so the 0.99 target is not met yet (before,
-// hnswlib's SSE distances with M=12, ef_construction=48, ef_search=48:
-// 1.23 ms, 0.95, 1420 s). On this data a query's misses do not depend on
-// ef_search (200,000 experiences: recall@1 0.948 at ef 48 and at 128;
-// 20,000: 0.988 even at 1000); the degree and ef_construction decide, and
-// the degree costs little build time (20,000, ef_construction=48: M=24 0.993
-// built in 5.6 s, M=12 0.967 in 5.5 s). Filter the case out for quick runs
+// on a 2 GHz EPYC (Zen 1, AVX2) with M=24, ef_construction=200, ef_search=64
+// and --large_queries=1000: recall@1 0.990, median 2.21 ms, build 1942 s
+// (other compiles on the same two cores). At ef_construction=100 recall@1
+// was 0.985 (1.71 ms, build 1007 s on Zen 5). A query's misses do not depend
+// on ef_search (200,000 experiences at ef_construction=100: the same misses
+// at ef 64, 128 and 512) but on the build: 200,000 experiences, 2,000
+// frames: ef_construction 100 0.979, M=32 0.971, ef_construction 200 1.000
+// (built in 126, 117 and 213 s). Filter the case out for quick runs
 // (--benchmark_filter='Default$|Paper').
 //
 //   build/bench/assess_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only

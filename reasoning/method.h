@@ -55,7 +55,7 @@ struct MemoryIndexConfig {
   int64_t approximate_above = 100'000;
   int64_t tail_limit = 8192;
   int m = 24;                 //!< HNSW graph degree (bench/assess_bench BM_AssessDefault1M)
-  int ef_construction = 100;  //!< HNSW build-time candidate list
+  int ef_construction = 200;  //!< HNSW build-time candidate list
   int ef_search = 64;         //!< HNSW query-time candidate list
   int build_threads = 0;      //!< 0: all cores
 };
