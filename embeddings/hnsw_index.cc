@@ -108,16 +108,13 @@ StatusOr<std::unique_ptr<HnswIndex>> HnswIndex::Build(
         &impl->space, n, options.m, options.ef_construction, options.seed);
     impl->graph->addPoint(row(0), 0);
     // hnswlib's addPoint is safe to call concurrently for distinct labels.
-    std::atomic<bool> stopped{false};
+    auto cancelled = [&] {
+      return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
+    };
     ParallelEach(1, n, Threads(options.threads), [&](int i) {
-      if (stopped.load(std::memory_order_relaxed)) return;
-      if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
-        stopped = true;
-        return;
-      }
-      impl->graph->addPoint(row(i), static_cast<size_t>(i));
+      if (!cancelled()) impl->graph->addPoint(row(i), static_cast<size_t>(i));
     });
-    if (stopped) return UnavailableError("building the HNSW graph was cancelled");
+    if (cancelled()) return UnavailableError("building the HNSW graph was cancelled");
     impl->graph->setEf(options.ef_search);
   } catch (const std::exception& e) {
     return ResourceExhaustedError(std::string("building the HNSW graph failed: ") + e.what());

@@ -169,35 +169,31 @@ void CompetenceService::IndexerLoop() {
     index_queue_.erase(index_queue_.begin());
     index_busy_ = true;
     lock.unlock();
-    // Build over the memory published now; answers meanwhile append to
-    // newer memories, which adopt the graphs below and search the rest exactly.
-    std::shared_ptr<const ModelSnapshot> snap = snapshot();
-    std::shared_ptr<const Memory> memory = snap->Skill(skill).memory;
-    bool attempted = false, built = false;
-    if (memory->NeedsIndex(*snap->visual)) {
-      attempted = true;
-      StatusOr<Memory> indexed = memory->Indexed(*snap->visual, &index_cancel_);
-      if (indexed.ok()) {
-        std::lock_guard<std::mutex> write_lock(write_mu_);
-        std::shared_ptr<const ModelSnapshot> now = snapshot();
-        auto it = now->skills.find(skill);
-        if (it != now->skills.end()) {
-          Memory adopted = it->second.memory->WithGraphsOf(*indexed);
-          if (adopted.indexed_rows() == indexed->size()) {
-            auto next = std::make_shared<ModelSnapshot>(*now);
-            next->skills[skill].memory = std::make_shared<const Memory>(std::move(adopted));
-            Publish(next);
-            built = true;
-            ScheduleIndexing(*next, skill);  // rows answered during the build
-          }
-        }
-      }
-    }
+    const std::optional<bool> published = IndexSkill(skill);
     lock.lock();
-    if (attempted) ++(built ? index_counts_.built : index_counts_.failed);
+    if (published) ++(*published ? index_counts_.built : index_counts_.failed);
     index_busy_ = false;
     index_cv_.notify_all();
   }
+}
+
+std::optional<bool> CompetenceService::IndexSkill(const std::string& skill) {
+  // Build over the memory published now; answers meanwhile append to newer
+  // memories, which adopt the graphs and search the rows after them exactly.
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  std::shared_ptr<const Memory> memory = snap->Skill(skill).memory;
+  if (!memory->NeedsIndex(*snap->visual)) return std::nullopt;
+  StatusOr<Memory> indexed = memory->Indexed(*snap->visual, &index_cancel_);
+  if (!indexed.ok()) return false;
+  std::lock_guard<std::mutex> write_lock(write_mu_);
+  std::shared_ptr<const ModelSnapshot> now = snapshot();
+  Memory adopted = now->Skill(skill).memory->WithGraphsOf(*indexed);
+  if (adopted.indexed_rows() != indexed->size()) return false;
+  auto next = std::make_shared<ModelSnapshot>(*now);
+  next->skills[skill].memory = std::make_shared<const Memory>(std::move(adopted));
+  Publish(next);
+  ScheduleIndexing(*next, skill);  // rows answered during the build
+  return true;
 }
 
 void CompetenceService::WaitForIndexing() {

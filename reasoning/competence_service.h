@@ -174,6 +174,9 @@ class CompetenceService {
   // (starting the thread on first use).
   void ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill);
   void IndexerLoop();
+  // Builds and publishes graphs for the skill's memory: nullopt when it
+  // needed none, else whether they were published.
+  std::optional<bool> IndexSkill(const std::string& skill);
 
   ontology::Store& store_;
   ServiceOptions options_;
