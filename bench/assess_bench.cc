@@ -156,10 +156,10 @@ void AssessFrames(benchmark::State& state, const Fixture& f) {
   state.counters["p50_us"] = micros[micros.size() / 2];
 }
 
-void Assess(benchmark::State& state, const MethodConfig& method) {
+void Assess(benchmark::State& state, const MethodConfig& method, const std::string& key) {
   static std::map<std::string, Fixture> cache;
-  auto it = cache.find(method.name);
-  if (it == cache.end()) it = cache.emplace(method.name, Build(method, 10000, 100)).first;
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, Build(method, 10000, 100)).first;
   AssessFrames(state, it->second);
 }
 
@@ -242,9 +242,17 @@ void BM_AssessDefault1M(benchmark::State& state) {
   state.counters["build_s"] = large.build_seconds;
 }
 
-void BM_AssessDefault(benchmark::State& state) { Assess(state, DefaultMethod()); }
-void BM_AssessPaper(benchmark::State& state) { Assess(state, PaperMethod()); }
+void BM_AssessDefault(benchmark::State& state) { Assess(state, DefaultMethod(), "default"); }
+void BM_AssessPaper(benchmark::State& state) { Assess(state, PaperMethod(), "paper"); }
+// The default method with every reference distance exact (no principal-
+// component sketch, ReferenceScanConfig::components 0), for comparison.
+void BM_AssessDefaultExact(benchmark::State& state) {
+  MethodConfig method = DefaultMethod();
+  method.reference_scan.components = 0;
+  Assess(state, method, "default-exact");
+}
 BENCHMARK(BM_AssessDefault)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AssessDefaultExact)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AssessPaper)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AssessDefault1M)->Unit(benchmark::kMicrosecond);
 

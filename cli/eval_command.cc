@@ -34,6 +34,7 @@ struct EvalArgs {
   std::string statement = "nature";
   std::vector<std::string> classes = {"coast", "forest", "mountain", "opencountry"};
   std::vector<std::string> methods = {"paper", "default"};
+  bool exact_references = false;
   EvalOptions options;
 };
 
@@ -156,6 +157,7 @@ void Run(EvalArgs args) {
   for (const auto& name : args.methods) {
     StatusOr<MethodConfig> m = MethodByName(name);
     if (!m.ok()) Fail(m.status());
+    if (args.exact_references) m->reference_scan.components = 0;
     methods.push_back(*m);
   }
   StatusOr<WordVectors> vectors = WordVectors::Open(args.vectors);
@@ -267,6 +269,8 @@ CommandRegistration reg(60, [](CLI::App& root) {
   sub->add_option("--frames", args->options.frames_per_leg, "Frames per environment per pass")
       ->capture_default_str();
   sub->add_option("--seed", args->options.seed, "Random seed")->capture_default_str();
+  sub->add_flag("--exact-references", args->exact_references,
+                "Every reference distance exact (no principal-component sketch), to compare");
   sub->add_option("--json", args->json, "Write the results as JSON to this file");
   sub->callback([args] { Run(*args); });
 });

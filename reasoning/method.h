@@ -60,6 +60,21 @@ struct MemoryIndexConfig {
   int build_threads = 0;      //!< 0: all cores
 };
 
+//! How the per-frame pass over the reference images computes distances.
+//! With `components` > 0, every distance is first estimated in the top
+//! principal components of the reference images (centred at their mean μ):
+//! ‖x−μ‖² + ‖y−μ‖² − 2 P(x−μ)·P(y−μ), the cross term of the parts outside
+//! them dropped. The `rescore` smallest estimates (at least the method's
+//! overlap_k) are then replaced by exact distances, so the nearest images
+//! (which carry nearly all of a sharp kernel's mass) are exact and the far
+//! ones, whose kernels are small, approximate. Used when there are more than
+//! 4 × `rescore` reference images of dimension above 2 × `components`;
+//! `components` 0: every distance exact.
+struct ReferenceScanConfig {
+  int components = 128;
+  int rescore = 64;
+};
+
 //! A complete assessment method. Every answer names it.
 struct MethodConfig {
   std::string name;
@@ -81,10 +96,11 @@ struct MethodConfig {
   //! The environment overlap's shares at the fitted width too (with
   //! fit_share_width), not at S*.
   bool sharp_overlap = false;
-  double known_threshold = 0.5;    //!< P(known) at or above: the environment is known
-  int competence_k = 1;            //!< 1: nearest label (paper); >1: kernel-weighted k nearest
-  double expert_threshold = 0.5;   //!< P(statement) at or above: the statement applies
-  MemoryIndexConfig memory_index;  //!< how the memory is searched (not the answer's meaning)
+  double known_threshold = 0.5;        //!< P(known) at or above: the environment is known
+  int competence_k = 1;                //!< 1: nearest label (paper); >1: kernel-weighted k nearest
+  double expert_threshold = 0.5;       //!< P(statement) at or above: the statement applies
+  MemoryIndexConfig memory_index;      //!< how the memory is searched (not the answer's meaning)
+  ReferenceScanConfig reference_scan;  //!< how the reference images are scanned (likewise)
 };
 
 //! The paper's method, taken literally (reproducible baseline).

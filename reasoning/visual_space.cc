@@ -3,15 +3,38 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
 #include "embeddings/calibration.h"
 #include "embeddings/dot_product.h"
 #include "embeddings/knn.h"
+#include "embeddings/negative_exp.h"
 #include "embeddings/normalization.h"
 
 namespace kenning {
+namespace {
+
+// The indices of the k smallest of d2[0, n), in no particular order (ties
+// at the k-th value broken by the lower index): the k-th value from a
+// selection over a copy of the values, then one pass for the indices.
+void Smallest(const float* d2, Eigen::Index n, Eigen::Index k, std::vector<Eigen::Index>* order) {
+  thread_local std::vector<float> values;
+  values.assign(d2, d2 + n);
+  std::nth_element(values.begin(), values.begin() + k - 1, values.end());
+  const float kth = values[static_cast<size_t>(k - 1)];
+  order->clear();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (d2[i] < kth) order->push_back(i);
+  }
+  for (Eigen::Index i = 0; i < n && static_cast<Eigen::Index>(order->size()) < k; ++i) {
+    if (d2[i] == kth) order->push_back(i);
+  }
+}
+
+}  // namespace
 
 Vector TransformFeatures(const Vector& raw, VisualFeatures features) {
   if (features == VisualFeatures::kRaw) return raw;
@@ -147,7 +170,55 @@ StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& e
   }
   space.projection_ = std::make_shared<const BoundProjection>(BoundProjection::Spanning(
       space.prototypes_, Vector(space.images_.colwise().mean().transpose())));
+  if (method.visual == VisualRelatedness::kKernelMassShare ||
+      method.known == KnownMeasure::kEnvironmentOverlap) {
+    space.sketch_ = BuildSketch(space.images_, method.reference_scan, method.overlap_k);
+  }
   return space;
+}
+
+std::shared_ptr<const VisualSpace::Sketch> VisualSpace::BuildSketch(
+    const Matrix& images, const ReferenceScanConfig& config, int overlap_k) {
+  const Eigen::Index n = images.rows(), d = images.cols(), r = config.components;
+  const Eigen::Index rescore = std::max(config.rescore, overlap_k);
+  if (r <= 0 || n <= 4 * rescore || d <= 2 * r) return nullptr;
+  auto sketch = std::make_shared<Sketch>();
+  sketch->rescore = rescore;
+  sketch->mean = images.colwise().mean().transpose();
+  const Eigen::MatrixXf centred = images.rowwise() - sketch->mean.transpose();
+  // The top r principal directions by subspace iteration on CᵀC from a
+  // seeded Gaussian start with 16 spare directions, then Rayleigh-Ritz: the
+  // eigenvectors of the N × (r + 16) projection's Gram matrix.
+  const Eigen::Index width = std::min(r + 16, std::min(n, d));
+  std::mt19937 rng(20240601);
+  std::normal_distribution<float> normal;
+  Eigen::MatrixXf q(d, width);
+  for (Eigen::Index j = 0; j < width; ++j) {
+    for (Eigen::Index i = 0; i < d; ++i) q(i, j) = normal(rng);
+  }
+  for (int round = 0; round < 4; ++round) {
+    const Eigen::MatrixXf y = centred.transpose() * (centred * q);
+    Eigen::HouseholderQR<Eigen::MatrixXf> qr(y);
+    q = qr.householderQ() * Eigen::MatrixXf::Identity(d, width);
+  }
+  const Eigen::MatrixXf b = centred * q;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXf> eigen(b.transpose() * b);
+  // Eigenvalues ascend: the last r columns, largest first.
+  const Eigen::MatrixXf top = eigen.eigenvectors().rightCols(r).rowwise().reverse();
+  sketch->basis = (q * top).transpose();
+  sketch->projected = centred * sketch->basis.transpose();
+  sketch->centred_norms = centred.rowwise().squaredNorm();
+  return sketch;
+}
+
+template <typename Exact>
+void VisualSpace::Rescore(float* d2, const Exact& exact) const {
+  thread_local std::vector<Eigen::Index> order;
+  thread_local std::vector<float> values;
+  Smallest(d2, images_.rows(), sketch_->rescore, &order);
+  values.resize(order.size());
+  exact(order.data(), static_cast<Eigen::Index>(order.size()), values.data());
+  for (size_t j = 0; j < order.size(); ++j) d2[order[j]] = values[j];
 }
 
 void VisualSpace::RoundToHalf(Eigen::Index first, Eigen::Index rows) {
@@ -203,13 +274,39 @@ std::vector<double> VisualSpace::PrototypeKernels(const Vector& g) const {
 const float* VisualSpace::SquaredDistances(const Vector& g) const {
   thread_local std::vector<float> d2;
   const Eigen::Index n = images_.rows();
+  const int dim = static_cast<int>(images_.cols());
   d2.resize(static_cast<size_t>(n));
-  scan_->DotProducts(images_half_.data(), n, static_cast<int>(images_.cols()), g.data(), d2.data());
   const float gg = g.squaredNorm();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    d2[static_cast<size_t>(i)] =
-        std::max(0.0f, image_norms_[i] - 2.0f * d2[static_cast<size_t>(i)] + gg);
+  if (!sketch_) {
+    scan_->DotProducts(images_half_.data(), n, dim, g.data(), d2.data());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      d2[static_cast<size_t>(i)] =
+          std::max(0.0f, image_norms_[i] - 2.0f * d2[static_cast<size_t>(i)] + gg);
+    }
+    return d2.data();
   }
+  thread_local Vector centred, projected;
+  centred = g - sketch_->mean;
+  const float cc = centred.squaredNorm();
+  const Eigen::Index r = sketch_->basis.rows();
+  projected.resize(r);
+  scan_->DotProducts(sketch_->basis.data(), r, dim, centred.data(), projected.data());
+  scan_->DotProducts(sketch_->projected.data(), n, static_cast<int>(r), projected.data(),
+                     d2.data());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    float& e = d2[static_cast<size_t>(i)];
+    e = std::max(0.0f, cc + sketch_->centred_norms[i] - 2.0f * e);
+  }
+  thread_local std::vector<const float*> rows;
+  Rescore(d2.data(), [&](const Eigen::Index* index, Eigen::Index count, float* out) {
+    rows.resize(static_cast<size_t>(count));
+    for (Eigen::Index j = 0; j < count; ++j)
+      rows[static_cast<size_t>(j)] = images_.row(index[j]).data();
+    DotProductsOfRows(rows.data(), count, dim, g.data(), out);
+    for (Eigen::Index j = 0; j < count; ++j) {
+      out[j] = std::max(0.0f, image_norms_[index[j]] - 2.0f * out[j] + gg);
+    }
+  });
   return d2.data();
 }
 
@@ -242,9 +339,27 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
   out.reserve(static_cast<size_t>(g.rows()));
   for (Eigen::Index start = 0; start < g.rows(); start += kBlock) {
     const Eigen::Index rows = std::min(kBlock, g.rows() - start);
-    Matrix d2 = PairwiseSquaredDistances(g.middleRows(start, rows), images_);
+    const Matrix block = g.middleRows(start, rows);
+    const Matrix d2 = PairwiseSquaredDistances(block, images_);
+    if (!sketch_) {
+      for (Eigen::Index r = 0; r < rows; ++r) {
+        out.push_back(KernelShare(d2.row(r).data(), method_.overlap_k, overlap_width()));
+      }
+      continue;
+    }
+    // The per-frame scan's estimates, with its exact rescores taken from d2.
+    const Matrix centred = block.rowwise() - sketch_->mean.transpose();
+    Matrix estimate = (centred * sketch_->basis.transpose()) * sketch_->projected.transpose();
     for (Eigen::Index r = 0; r < rows; ++r) {
-      out.push_back(KernelShare(d2.row(r).data(), method_.overlap_k, overlap_width()));
+      const float cc = centred.row(r).squaredNorm();
+      float* e = estimate.row(r).data();
+      for (Eigen::Index i = 0; i < estimate.cols(); ++i) {
+        e[i] = std::max(0.0f, cc + sketch_->centred_norms[i] - 2.0f * e[i]);
+      }
+      Rescore(e, [&](const Eigen::Index* index, Eigen::Index count, float* exact) {
+        for (Eigen::Index j = 0; j < count; ++j) exact[j] = d2(r, index[j]);
+      });
+      out.push_back(KernelShare(e, method_.overlap_k, overlap_width()));
     }
   }
   return out;
@@ -255,23 +370,22 @@ std::vector<double> VisualSpace::KernelShare(const float* d2, Eigen::Index k, do
   // environment. Subtracting the smallest d² keeps far frames from underflowing.
   std::vector<double> v(names_.size(), 0.0);
   const Eigen::Index n = images_.rows();
-  const double min_d2 = *std::min_element(d2, d2 + n);
-  const double s2 = width * width;
+  const float min_d2 = *std::min_element(d2, d2 + n);
+  const float inverse_s2 = static_cast<float>(1.0 / (width * width));
+  thread_local std::vector<Eigen::Index> order;
+  thread_local std::vector<float> t, w;
+  const bool nearest = k > 0 && k < n;
+  if (nearest) Smallest(d2, n, k, &order);
+  const size_t count = nearest ? order.size() : static_cast<size_t>(n);
+  auto image = [&](size_t j) { return nearest ? order[j] : static_cast<Eigen::Index>(j); };
+  t.resize(count);
+  w.resize(count);
+  for (size_t j = 0; j < count; ++j) t[j] = (d2[image(j)] - min_d2) * inverse_s2;
+  NegativeExp(t.data(), static_cast<int64_t>(count), w.data());
   double total = 0;
-  auto add = [&](Eigen::Index i) {
-    double w = std::exp(-(d2[i] - min_d2) / s2);
-    v[env_of_[i]] += w;
-    total += w;
-  };
-  if (k > 0 && k < n) {
-    thread_local std::vector<Eigen::Index> order;
-    order.resize(static_cast<size_t>(n));
-    for (Eigen::Index i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
-    std::nth_element(order.begin(), order.begin() + k - 1, order.end(),
-                     [&](Eigen::Index a, Eigen::Index b) { return d2[a] < d2[b]; });
-    for (Eigen::Index j = 0; j < k; ++j) add(order[static_cast<size_t>(j)]);
-  } else {
-    for (Eigen::Index i = 0; i < n; ++i) add(i);
+  for (size_t j = 0; j < count; ++j) {
+    v[static_cast<size_t>(env_of_[static_cast<size_t>(image(j))])] += w[j];
+    total += w[j];
   }
   for (double& x : v) x /= total;
   return v;

@@ -99,6 +99,9 @@ class VisualSpace {
   //! MethodConfig::sharp_overlap, else kernel_width()).
   double overlap_width() const { return method_.sharp_overlap ? share_width_ : kernel_width_; }
   double scale() const { return scale_; }
+  //! The principal components the per-frame scan estimates distances in
+  //! (ReferenceScanConfig); 0 when every distance is exact.
+  int sketch_components() const { return sketch_ ? static_cast<int>(sketch_->basis.rows()) : 0; }
   const Matrix& images() const { return images_; }                       //!< N × d normalised
   const std::vector<int>& image_environment() const { return env_of_; }  //!< N
 
@@ -114,6 +117,23 @@ class VisualSpace {
   std::vector<double> PrototypeKernels(const Vector& g) const;
   std::vector<double> KernelShare(const float* d2, Eigen::Index k, double width) const;
 
+  // The reference images in their top principal components (see
+  // ReferenceScanConfig): basis P (r × d, orthonormal rows), the mean μ,
+  // P(y − μ) for every image (N × r) and ‖y − μ‖² (N).
+  struct Sketch {
+    Vector mean;
+    Matrix basis, projected;
+    Vector centred_norms;
+    Eigen::Index rescore = 0;
+  };
+  static std::shared_ptr<const Sketch> BuildSketch(const Matrix& images,
+                                                   const ReferenceScanConfig& config,
+                                                   int overlap_k);
+  // Replaces the sketch's estimates in d2 (N) by exact distances for the
+  // `rescore` smallest; exact(indices, count, out) computes those.
+  template <typename Exact>
+  void Rescore(float* d2, const Exact& exact) const;
+
   MethodConfig method_;
   double share_width_ = 0;
   std::vector<std::string> names_;
@@ -123,6 +143,7 @@ class VisualSpace {
   std::vector<int> env_of_;
   Matrix prototypes_;  // E × d, class means of images_ rows
   std::shared_ptr<const BoundProjection> projection_;
+  std::shared_ptr<const Sketch> sketch_;  // null: exact distances
   // Concurrent frames' scans of images_ share passes (copies share it too;
   // it only groups scans of the same matrix).
   std::shared_ptr<BatchedScan> scan_ = std::make_shared<BatchedScan>();

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
 namespace kenning {
 namespace {
 
@@ -39,6 +44,122 @@ TEST(FitShareWidthTest, FittingChangesOnlyTheExpertShare) {
   auto fixed = VisualSpace::Build(envs, m, 1.0, 1.0);
   ASSERT_TRUE(fixed.ok());
   EXPECT_EQ(fixed->share_width(), 1.0);
+}
+
+// Environments of images around their own centre in `rank` random
+// directions of a `dim`-d space (plus isotropic noise of sd `noise`).
+std::vector<EnvironmentImages> LowRankEnvironments(int environments, int per_environment, int dim,
+                                                   int rank, float noise) {
+  std::mt19937 rng(5);
+  std::normal_distribution<float> normal;
+  Matrix basis(rank, dim);
+  for (int i = 0; i < rank; ++i) {
+    for (int j = 0; j < dim; ++j) basis(i, j) = normal(rng) / std::sqrt(static_cast<float>(dim));
+  }
+  std::vector<EnvironmentImages> envs;
+  for (int e = 0; e < environments; ++e) {
+    Vector centre(rank);
+    for (int i = 0; i < rank; ++i) centre[i] = 3 * normal(rng);
+    EnvironmentImages env;
+    env.name = "env" + std::to_string(e);
+    env.embeddings.resize(per_environment, dim);
+    for (int n = 0; n < per_environment; ++n) {
+      Vector z = centre;
+      for (int i = 0; i < rank; ++i) z[i] += normal(rng);
+      env.embeddings.row(n) = z.transpose() * basis;
+      for (int j = 0; j < dim; ++j) env.embeddings(n, j) += noise * normal(rng);
+    }
+    envs.push_back(std::move(env));
+  }
+  return envs;
+}
+
+MethodConfig RawDefault(int components) {
+  MethodConfig m = DefaultMethod();
+  m.features = VisualFeatures::kRaw;
+  m.reference_scan.components = components;
+  m.reference_scan.rescore = 30;
+  return m;
+}
+
+void ExpectNear(const std::vector<double>& a, const std::vector<double>& b, double tolerance,
+                const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t e = 0; e < a.size(); ++e) EXPECT_NEAR(a[e], b[e], tolerance) << what << " " << e;
+}
+
+// The three shares of frame `g` in both spaces, within `tolerance`; the
+// first space's neighbourhood.
+std::vector<double> ExpectSameShares(const VisualSpace& sketched, const VisualSpace& exact,
+                                     const Vector& g, double tolerance, const std::string& frame) {
+  const auto a = sketched.Distribute(g, true), b = exact.Distribute(g, true);
+  ExpectNear(a.relatedness, b.relatedness, tolerance, frame + " relatedness");
+  ExpectNear(a.membership, b.membership, tolerance, frame + " membership");
+  ExpectNear(a.neighbourhood, b.neighbourhood, tolerance, frame + " neighbourhood");
+  return a.neighbourhood;
+}
+
+// References inside the components' span: y − μ = Pᵀ P (y − μ), so the
+// estimate's dropped cross term (x − μ)·(I − PᵀP)(y − μ) is 0 for every
+// frame x and the sketch's distances, and with them all three shares, are
+// those of the exact scan, on frames in the span and off it.
+TEST(ReferenceSketchTest, ReferencesInsideItsComponentsGiveTheExactShares) {
+  const auto envs = LowRankEnvironments(3, 60, 96, 5, 0);
+  auto sketched = VisualSpace::Build(envs, RawDefault(8), 4.0, 1.0);
+  auto exact = VisualSpace::Build(envs, RawDefault(0), 4.0, 1.0);
+  ASSERT_TRUE(sketched.ok() && exact.ok());
+  EXPECT_EQ(sketched->sketch_components(), 8);
+  EXPECT_EQ(exact->sketch_components(), 0);
+  std::mt19937 rng(9);
+  std::normal_distribution<float> normal;
+  for (int f = 0; f < 6; ++f) {
+    Vector g = sketched->images().row(f * 29).transpose();
+    if (f % 2 == 1) {
+      for (int j = 0; j < g.size(); ++j) g[j] += 0.3f * normal(rng);  // off the span
+    }
+    ExpectSameShares(*sketched, *exact, g, 1e-4, "frame " + std::to_string(f));
+  }
+}
+
+// References with noise in every direction: the components leave a part
+// out, the far images' distances are estimates, and the nearest 30 (which
+// hold the 20 nearest of the neighbourhood) are exact. The shares stay
+// within 0.01 of the exact scan's; the bulk path gives the per-frame shares.
+TEST(ReferenceSketchTest, NoisyReferencesGiveNearlyTheExactShares) {
+  const auto envs = LowRankEnvironments(4, 60, 128, 6, 0.15f);
+  auto sketched = VisualSpace::Build(envs, RawDefault(16), 4.0, 1.0);
+  auto exact = VisualSpace::Build(envs, RawDefault(0), 4.0, 1.0);
+  ASSERT_TRUE(sketched.ok() && exact.ok());
+  ASSERT_EQ(sketched->sketch_components(), 16);
+  std::mt19937 rng(3);
+  std::normal_distribution<float> normal;
+  Matrix frames(8, 128);
+  for (int f = 0; f < frames.rows(); ++f) {
+    frames.row(f) = sketched->images().row(f * 31);
+    for (int j = 0; j < frames.cols(); ++j) frames(f, j) += 0.1f * normal(rng);
+  }
+  const auto bulk = sketched->Neighbourhoods(frames);
+  ASSERT_EQ(bulk.size(), 8u);
+  for (int f = 0; f < frames.rows(); ++f) {
+    const Vector g = frames.row(f).transpose();
+    const std::string frame = "frame " + std::to_string(f);
+    const auto neighbourhood = ExpectSameShares(*sketched, *exact, g, 0.01, frame);
+    ExpectNear(bulk[static_cast<size_t>(f)], neighbourhood, 1e-4, frame + " bulk");
+  }
+}
+
+// Too few references for the sketch to pay (4 × rescore or fewer), too few
+// dimensions (2 × components or fewer), or a method that never scans them:
+// every distance exact.
+TEST(ReferenceSketchTest, SmallSpacesScanExactly) {
+  auto few = VisualSpace::Build(LowRankEnvironments(2, 60, 96, 5, 0.1f), RawDefault(8), 4, 1);
+  auto narrow = VisualSpace::Build(LowRankEnvironments(3, 60, 16, 5, 0.1f), RawDefault(8), 4, 1);
+  MethodConfig paper = PaperMethod();
+  auto prototypes = VisualSpace::Build(LowRankEnvironments(3, 60, 96, 5, 0.1f), paper, 4, 1);
+  ASSERT_TRUE(few.ok() && narrow.ok() && prototypes.ok());
+  EXPECT_EQ(few->sketch_components(), 0);     // 120 ≤ 4 × 30
+  EXPECT_EQ(narrow->sketch_components(), 0);  // 16 ≤ 2 × 8
+  EXPECT_EQ(prototypes->sketch_components(), 0);
 }
 
 }  // namespace
