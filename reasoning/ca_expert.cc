@@ -140,8 +140,12 @@ ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternativ
   }
   std::stable_sort(best.begin(), best.end(),
                    [](const Best& a, const Best& b) { return a.p > b.p; });
-  // Winner: the larger probability; a tie between polarities goes to "not competent".
-  r.competent = r.p_competent > r.p_incompetent;
+  // Winner: the larger probability; a tie between polarities goes to "not
+  // competent". With statements of one polarity only, that one (also when
+  // every probability is 0: there is no "not competent" statement to win).
+  const bool any_incompetent = std::any_of(statements_.begin(), statements_.end(),
+                                           [](const ExpertStatement& s) { return !s.competent; });
+  r.competent = !any_incompetent || r.p_competent > r.p_incompetent;
   auto polarity = [&](const Best& b) { return statements_[b.statement].competent; };
   auto winner = std::find_if(best.begin(), best.end(),
                              [&](const Best& b) { return polarity(b) == r.competent; });

@@ -105,6 +105,28 @@ TEST_F(CaExpertTest, ConflictGoesToTheLargerProbabilityAndShowsBoth) {
   EXPECT_FALSE(tie.competent);
 }
 
+// Only "competent" statements, none related to any environment (cosine
+// clipped at 0): both maxima are 0, and the explanation is still a
+// competent statement (with p = 0, so it does not apply), not the winner of
+// a tie with "not competent" statements that do not exist.
+TEST_F(CaExpertTest, UnrelatedStatementsOfOnePolarityExplainWithProbabilityZero) {
+  ExpertStatement a{3, true, "competent in deserts", "desert", V2(-1, 0), {}};
+  ExpertStatement b{4, true, "competent in caves", "cave", V2(0, -1), {}};
+  auto model = ExpertModel::Build(env_words_, space_.names(), {a, b}, Default());
+  ASSERT_TRUE(model.ok());
+  for (const auto& v : {std::vector<double>{0.2, 0.3, 0.5}, std::vector<double>{0, 0, 0}}) {
+    ExpertResult r = model->Assess(v);
+    EXPECT_EQ(r.p_competent, 0.0);
+    EXPECT_EQ(r.p_incompetent, 0.0);
+    EXPECT_TRUE(r.competent);
+    EXPECT_FALSE(r.applies);
+    EXPECT_EQ(r.explanation.statement, "competent in deserts");
+    EXPECT_EQ(r.explanation.p, 0.0);
+    ASSERT_EQ(r.alternatives.size(), 1u);
+    EXPECT_EQ(r.alternatives[0].statement, "competent in caves");
+  }
+}
+
 TEST_F(CaExpertTest, PaperSemanticKernelUsesNormalisedEuclideanDistance) {
   MethodConfig paper = PaperMethod();
   Matrix words = (Matrix(2, 2) << 0, 0, 2, 0).finished();  // mean pairwise distance 2
