@@ -233,8 +233,9 @@ TEST_F(Kill9Test, AcknowledgedWritesSurviveKill9Under50Writers) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(random)));
-    ASSERT_TRUE(server.Kill()) << "the server had exited before the kill:\n" << server.Log();
-    for (std::thread& t : writers) t.join();
+    const bool killed = server.Kill();
+    for (std::thread& t : writers) t.join();  // they stop once the server is gone
+    ASSERT_TRUE(killed) << "the server had exited before the kill:\n" << server.Log();
     EXPECT_TRUE(acks.unexpected.empty())
         << acks.unexpected.size() << " unexpected answers, first: " << acks.unexpected.front();
     EXPECT_GT(acks.total.load(), 0);
