@@ -211,6 +211,16 @@ std::shared_ptr<const VisualSpace::Sketch> VisualSpace::BuildSketch(
   return sketch;
 }
 
+void VisualSpace::Sketch::Estimate(float centred_norm, float* dots) const {
+  for (Eigen::Index i = 0; i < centred_norms.size(); ++i) {
+    dots[i] = std::max(0.0f, centred_norm + centred_norms[i] - 2.0f * dots[i]);
+  }
+}
+
+float VisualSpace::FromDot(Eigen::Index i, float dot, float gg) const {
+  return std::max(0.0f, image_norms_[i] - 2.0f * dot + gg);
+}
+
 template <typename Exact>
 void VisualSpace::Rescore(float* d2, const Exact& exact) const {
   thread_local std::vector<Eigen::Index> order;
@@ -279,10 +289,8 @@ const float* VisualSpace::SquaredDistances(const Vector& g) const {
   const float gg = g.squaredNorm();
   if (!sketch_) {
     scan_->DotProducts(images_half_.data(), n, dim, g.data(), d2.data());
-    for (Eigen::Index i = 0; i < n; ++i) {
-      d2[static_cast<size_t>(i)] =
-          std::max(0.0f, image_norms_[i] - 2.0f * d2[static_cast<size_t>(i)] + gg);
-    }
+    for (Eigen::Index i = 0; i < n; ++i)
+      d2[static_cast<size_t>(i)] = FromDot(i, d2[static_cast<size_t>(i)], gg);
     return d2.data();
   }
   thread_local Vector centred, projected;
@@ -293,19 +301,14 @@ const float* VisualSpace::SquaredDistances(const Vector& g) const {
   scan_->DotProducts(sketch_->basis.data(), r, dim, centred.data(), projected.data());
   scan_->DotProducts(sketch_->projected.data(), n, static_cast<int>(r), projected.data(),
                      d2.data());
-  for (Eigen::Index i = 0; i < n; ++i) {
-    float& e = d2[static_cast<size_t>(i)];
-    e = std::max(0.0f, cc + sketch_->centred_norms[i] - 2.0f * e);
-  }
+  sketch_->Estimate(cc, d2.data());
   thread_local std::vector<const float*> rows;
   Rescore(d2.data(), [&](const Eigen::Index* index, Eigen::Index count, float* out) {
     rows.resize(static_cast<size_t>(count));
     for (Eigen::Index j = 0; j < count; ++j)
       rows[static_cast<size_t>(j)] = images_.row(index[j]).data();
     DotProductsOfRows(rows.data(), count, dim, g.data(), out);
-    for (Eigen::Index j = 0; j < count; ++j) {
-      out[j] = std::max(0.0f, image_norms_[index[j]] - 2.0f * out[j] + gg);
-    }
+    for (Eigen::Index j = 0; j < count; ++j) out[j] = FromDot(index[j], out[j], gg);
   });
   return d2.data();
 }
@@ -351,11 +354,8 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
     const Matrix centred = block.rowwise() - sketch_->mean.transpose();
     Matrix estimate = (centred * sketch_->basis.transpose()) * sketch_->projected.transpose();
     for (Eigen::Index r = 0; r < rows; ++r) {
-      const float cc = centred.row(r).squaredNorm();
       float* e = estimate.row(r).data();
-      for (Eigen::Index i = 0; i < estimate.cols(); ++i) {
-        e[i] = std::max(0.0f, cc + sketch_->centred_norms[i] - 2.0f * e[i]);
-      }
+      sketch_->Estimate(centred.row(r).squaredNorm(), e);
       Rescore(e, [&](const Eigen::Index* index, Eigen::Index count, float* exact) {
         for (Eigen::Index j = 0; j < count; ++j) exact[j] = d2(r, index[j]);
       });

@@ -125,7 +125,12 @@ class VisualSpace {
     Matrix basis, projected;
     Vector centred_norms;
     Eigen::Index rescore = 0;
+    // dots[i] = P(x − μ)·P(y_i − μ) in, the estimated ‖x − y_i‖² out, for a
+    // frame with ‖x − μ‖² = centred_norm.
+    void Estimate(float centred_norm, float* dots) const;
   };
+  // ‖g − y_i‖² from g·y_i and ‖g‖² = gg (clamped at 0).
+  float FromDot(Eigen::Index i, float dot, float gg) const;
   static std::shared_ptr<const Sketch> BuildSketch(const Matrix& images,
                                                    const ReferenceScanConfig& config,
                                                    int overlap_k);

@@ -99,17 +99,31 @@ std::vector<double> ExpectSameShares(const VisualSpace& sketched, const VisualSp
   return a.neighbourhood;
 }
 
+// The same environments with `components` and with every distance exact.
+struct SpacePair {
+  VisualSpace sketched, exact;
+};
+SpacePair SketchedAndExact(const std::vector<EnvironmentImages>& envs, int components) {
+  auto sketched = VisualSpace::Build(envs, RawDefault(components), 4.0, 1.0);
+  auto exact = VisualSpace::Build(envs, RawDefault(0), 4.0, 1.0);
+  if (!sketched.ok() || !exact.ok()) {
+    ADD_FAILURE() << "the spaces did not build";
+    return {};
+  }
+  EXPECT_EQ(sketched->sketch_components(), components);
+  EXPECT_EQ(exact->sketch_components(), 0);
+  return {*sketched, *exact};
+}
+
 // References inside the components' span: y − μ = Pᵀ P (y − μ), so the
 // estimate's dropped cross term (x − μ)·(I − PᵀP)(y − μ) is 0 for every
 // frame x and the sketch's distances, and with them all three shares, are
 // those of the exact scan, on frames in the span and off it.
 TEST(ReferenceSketchTest, ReferencesInsideItsComponentsGiveTheExactShares) {
-  const auto envs = LowRankEnvironments(3, 60, 96, 5, 0);
-  auto sketched = VisualSpace::Build(envs, RawDefault(8), 4.0, 1.0);
-  auto exact = VisualSpace::Build(envs, RawDefault(0), 4.0, 1.0);
-  ASSERT_TRUE(sketched.ok() && exact.ok());
-  EXPECT_EQ(sketched->sketch_components(), 8);
-  EXPECT_EQ(exact->sketch_components(), 0);
+  const SpacePair spaces = SketchedAndExact(LowRankEnvironments(3, 60, 96, 5, 0), 8);
+  ASSERT_FALSE(HasFailure());
+  const VisualSpace* sketched = &spaces.sketched;
+  const VisualSpace* exact = &spaces.exact;
   std::mt19937 rng(9);
   std::normal_distribution<float> normal;
   for (int f = 0; f < 6; ++f) {
@@ -126,11 +140,10 @@ TEST(ReferenceSketchTest, ReferencesInsideItsComponentsGiveTheExactShares) {
 // hold the 20 nearest of the neighbourhood) are exact. The shares stay
 // within 0.01 of the exact scan's; the bulk path gives the per-frame shares.
 TEST(ReferenceSketchTest, NoisyReferencesGiveNearlyTheExactShares) {
-  const auto envs = LowRankEnvironments(4, 60, 128, 6, 0.15f);
-  auto sketched = VisualSpace::Build(envs, RawDefault(16), 4.0, 1.0);
-  auto exact = VisualSpace::Build(envs, RawDefault(0), 4.0, 1.0);
-  ASSERT_TRUE(sketched.ok() && exact.ok());
-  ASSERT_EQ(sketched->sketch_components(), 16);
+  const SpacePair spaces = SketchedAndExact(LowRankEnvironments(4, 60, 128, 6, 0.15f), 16);
+  ASSERT_FALSE(HasFailure());
+  const VisualSpace* sketched = &spaces.sketched;
+  const VisualSpace* exact = &spaces.exact;
   std::mt19937 rng(3);
   std::normal_distribution<float> normal;
   Matrix frames(8, 128);
