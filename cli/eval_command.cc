@@ -35,6 +35,7 @@ struct EvalArgs {
   std::vector<std::string> classes = {"coast", "forest", "mountain", "opencountry"};
   std::vector<std::string> methods = {"paper", "default"};
   bool exact_references = false;
+  int reference_components = -1;  // -1: the method's own
   EvalOptions options;
 };
 
@@ -157,6 +158,7 @@ void Run(EvalArgs args) {
   for (const auto& name : args.methods) {
     StatusOr<MethodConfig> m = MethodByName(name);
     if (!m.ok()) Fail(m.status());
+    if (args.reference_components >= 0) m->reference_scan.components = args.reference_components;
     if (args.exact_references) m->reference_scan.components = 0;
     methods.push_back(*m);
   }
@@ -271,6 +273,10 @@ CommandRegistration reg(60, [](CLI::App& root) {
   sub->add_option("--seed", args->options.seed, "Random seed")->capture_default_str();
   sub->add_flag("--exact-references", args->exact_references,
                 "Every reference distance exact (no principal-component sketch), to compare");
+  sub->add_option("--reference-components", args->reference_components,
+                  "Principal components of the reference sketch (0: every distance exact; "
+                  "default: the method's)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--json", args->json, "Write the results as JSON to this file");
   sub->callback([args] { Run(*args); });
 });

@@ -407,6 +407,16 @@ void Dots(const T* a, int64_t rows, int cols, const float* x, float* out) {
 }
 
 template <typename T>
+void DotsOfRows(const T* const* rows, int64_t count, int cols, const float* x, float* out) {
+  switch (Kernels()) {
+    case Isa::kAvx512: return Avx512DotsOfRows(rows, count, cols, x, out);
+    case Isa::kAvx2: return AvxDotsOfRows(rows, count, cols, x, out);
+    case Isa::kPortable: break;
+  }
+  for (int64_t r = 0; r < count; ++r) out[r] = PortableDot(rows[r], x, cols);
+}
+
+template <typename T>
 void DotsMany(const T* a, int64_t rows, int cols, const float* const* xs, int count,
               float* const* outs) {
   switch (Kernels()) {
@@ -451,12 +461,11 @@ void DotProductsMany(const Half* a, int64_t rows, int cols, const float* const* 
 
 void DotProductsOfRows(const float* const* rows, int64_t count, int cols, const float* x,
                        float* out) {
-  switch (Kernels()) {
-    case Isa::kAvx512: return Avx512DotsOfRows(rows, count, cols, x, out);
-    case Isa::kAvx2: return AvxDotsOfRows(rows, count, cols, x, out);
-    case Isa::kPortable: break;
-  }
-  for (int64_t r = 0; r < count; ++r) out[r] = PortableDot(rows[r], x, cols);
+  DotsOfRows(rows, count, cols, x, out);
+}
+void DotProductsOfRows(const Half* const* rows, int64_t count, int cols, const float* x,
+                       float* out) {
+  DotsOfRows(rows, count, cols, x, out);
 }
 
 void SquaredDistances(const float* a, int64_t rows, int cols, const float* x, float* out) {

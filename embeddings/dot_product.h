@@ -36,6 +36,8 @@ void DotProducts(const Half* a, int64_t rows, int cols, const float* x, float* o
 //! out[i] = rows[i] · x, bit-identical to DotProduct(rows[i], x, cols).
 void DotProductsOfRows(const float* const* rows, int64_t count, int cols, const float* x,
                        float* out);
+void DotProductsOfRows(const Half* const* rows, int64_t count, int cols, const float* x,
+                       float* out);
 
 //! Several queries against the same rows in one pass: outs[q][i] = row i of
 //! `a` · xs[q] for q < count, each bit-identical to DotProducts(a, rows, cols,

@@ -35,8 +35,10 @@ class HnswIndex {
   //! empty base, NaN/Inf, or bad options.
   static StatusOr<std::unique_ptr<HnswIndex>> Build(const Matrix& base,
                                                     const HnswOptions& options = {});
-  //! The same over `n` rows of dimension `dim` that `row(i)` points to (each
-  //! pointer valid during the call), for bases not held in one Matrix.
+  //! The same over `n` rows of dimension `dim` that `row(i)` points to, for
+  //! bases not held in one Matrix. Each pointer need only stay valid until
+  //! the next call of `row` on the same thread (rows may be widened into a
+  //! thread-local buffer): the graph copies a row as soon as it has it.
   static StatusOr<std::unique_ptr<HnswIndex>> Build(int64_t n, int dim,
                                                     const std::function<const float*(int64_t)>& row,
                                                     const HnswOptions& options = {});

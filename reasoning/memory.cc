@@ -60,7 +60,7 @@ struct Memory::Chunk {
         entries(rows) {}
 
   size_t capacity;
-  std::vector<float> features;          // capacity × dim
+  std::vector<Half> features;           // capacity × dim, the features rounded to half
   std::vector<float> norms;             // squared
   std::vector<float> projected;         // capacity × bound width: P(h − μ), the rest, zeros
   std::vector<float> sqrt_relatedness;  // capacity × environments
@@ -166,7 +166,7 @@ void Memory::AppendRow(const Experience& e, const float* g, const std::vector<do
     if (!tip.used.compare_exchange_strong(expected, slot + 1)) {
       // Another Memory appended beyond our prefix: continue on a copy of it.
       auto copy = std::make_shared<Chunk>(tip.capacity, dim_, environments_, bound_width_);
-      auto take = [slot](const std::vector<float>& from, std::vector<float>& to, size_t width) {
+      auto take = [slot](const auto& from, auto& to, size_t width) {
         std::copy_n(from.begin(), slot * width, to.begin());
       };
       take(tip.features, copy->features, static_cast<size_t>(dim_));
@@ -187,12 +187,17 @@ void Memory::AppendRow(const Experience& e, const float* g, const std::vector<do
     slot = 0;
   }
   Chunk& c = *chunks_.back();
-  float* f = c.features.data() + slot * static_cast<size_t>(dim_);
-  std::copy_n(g, dim_, f);
-  c.norms[slot] = Eigen::Map<const Vector>(f, dim_).squaredNorm();
+  // The row as every scan sees it: rounded to half, its norm and bound
+  // projection taken from the rounded values.
+  Half* h = c.features.data() + slot * static_cast<size_t>(dim_);
+  ToHalf(g, dim_, h);
+  thread_local Vector f;
+  f.resize(dim_);
+  ToFloat(h, dim_, f.data());
+  c.norms[slot] = f.squaredNorm();
   if (projection_ > 0) {
     float* p = c.projected.data() + slot * static_cast<size_t>(bound_width_);
-    p[projection_] = bound_->Project(f, p);
+    p[projection_] = bound_->Project(f.data(), p);
   }
   float* s = c.sqrt_relatedness.data() + slot * static_cast<size_t>(environments_);
   for (int k = 0; k < environments_; ++k) {
@@ -223,10 +228,13 @@ StatusOr<Memory> Memory::Indexed(const VisualSpace& space, const std::atomic<boo
   auto graphs = std::make_shared<Graphs>();
   graphs->rows = size_;
   const int64_t n = static_cast<int64_t>(size_);
-  KENNING_ASSIGN_OR_RETURN(
-      graphs->features,
-      HnswIndex::Build(
-          n, dim_, [&](int64_t i) { return Row(static_cast<size_t>(i)); }, options));
+  auto widened = [&](int64_t i) {  // the graph copies each row it is given
+    thread_local std::vector<float> row;
+    row.resize(static_cast<size_t>(dim_));
+    ToFloat(Row(static_cast<size_t>(i)), dim_, row.data());
+    return static_cast<const float*>(row.data());
+  };
+  KENNING_ASSIGN_OR_RETURN(graphs->features, HnswIndex::Build(n, dim_, widened, options));
   if (space.method().known == KnownMeasure::kEnvironmentOverlap && environments_ > 0) {
     auto row = [&](int64_t i) {
       const size_t c = ChunkOf(static_cast<size_t>(i));
@@ -270,7 +278,7 @@ float Memory::NormOf(size_t i) const {
   return chunks_[c]->norms[i - starts_[c]];
 }
 
-const float* Memory::Row(size_t i) const {
+const Half* Memory::Row(size_t i) const {
   const size_t c = ChunkOf(i);
   return chunks_[c]->features.data() + (i - starts_[c]) * static_cast<size_t>(dim_);
 }
@@ -329,7 +337,7 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
     scratch[s.index - begin] = std::numeric_limits<float>::infinity();
   }
   constexpr size_t kGroup = 16;
-  const float* rows[kGroup];
+  const Half* rows[kGroup];
   size_t index[kGroup];
   float dots[kGroup];
   size_t pending = 0;
@@ -375,7 +383,7 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
 
 void Memory::ChunkDots(const Chunk& chunk, size_t offset, size_t rows, const float* g,
                        float* out) const {
-  const float* a = chunk.features.data() + offset * static_cast<size_t>(dim_);
+  const Half* a = chunk.features.data() + offset * static_cast<size_t>(dim_);
   if (rows >= kSharedFrom) {
     scan_->DotProducts(a, static_cast<int64_t>(rows), dim_, g, out);
   } else {

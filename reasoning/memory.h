@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "base/status_or.h"
+#include "embeddings/half.h"
 #include "embeddings/types.h"
 #include "reasoning/visual_space.h"
 
@@ -27,7 +28,9 @@ struct Experience {
 
 //! CA-zero's memory H of one skill in a visual space's units: features,
 //! squared norms and environment distributions of every experience, and the
-//! nearest-experience searches CA-zero needs.
+//! nearest-experience searches CA-zero needs. Features are kept as IEEE half
+//! floats, like the reference images (half the bytes every scan reads and
+//! memory holds); distances, norms and bounds all use the rounded values.
 //!
 //! Immutable once built; share it between threads. Adding experiences makes
 //! a new Memory (With, WithFeatures) that shares the old one's storage:
@@ -121,7 +124,7 @@ class Memory {
   void AppendRow(const Experience& e, const float* g, const std::vector<double>& v,
                  const VisualSpace& space);
   size_t ChunkOf(size_t row) const;
-  const float* Row(size_t i) const;
+  const Half* Row(size_t i) const;
   float NormOf(size_t i) const;
   void ScanExact(const Query& q, size_t begin, bool filter, size_t k,
                  std::vector<Match>* top) const;

@@ -71,7 +71,7 @@ struct MemoryIndexConfig {
 //! 4 × `rescore` reference images of dimension above 2 × `components`;
 //! `components` 0: every distance exact.
 struct ReferenceScanConfig {
-  int components = 128;
+  int components = 64;
   int rescore = 64;
 };
 

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace kenning::server {
@@ -72,27 +73,53 @@ class Scanner {
     return false;
   }
 
-  // One strict JSON number (RFC 8259 grammar), parsed as a double.
+  // One strict JSON number (RFC 8259 grammar), parsed as a double. Without
+  // an exponent part and with at most 15 significant digits and 22 fraction
+  // digits (a robot's "0.1234"), the digits m and the fraction length k are
+  // exact doubles, so m / 10^k is one correctly rounded division: the value
+  // from_chars gives, at a fraction of its cost. Anything else goes to
+  // from_chars.
   bool Number(double* out) {
     const size_t start = i_;
-    if (peek() == '-') ++i_;
+    const bool negative = peek() == '-';
+    if (negative) ++i_;
+    uint64_t digits = 0;
+    int counted = 0, fraction = 0;
+    auto take_digits = [&](bool in_fraction) {
+      while (IsDigit(peek())) {
+        if (counted < 19) digits = digits * 10 + static_cast<uint64_t>(peek() - '0');
+        counted += digits > 0 || counted > 0;  // leading zeros add no significance
+        fraction += in_fraction;
+        ++i_;
+      }
+    };
     if (peek() == '0') {
       ++i_;
     } else if (IsDigit(peek())) {
-      while (IsDigit(peek())) ++i_;
+      take_digits(false);
     } else {
       return false;
     }
     if (peek() == '.') {
       ++i_;
       if (!IsDigit(peek())) return false;
-      while (IsDigit(peek())) ++i_;
+      take_digits(true);
     }
+    bool exponent = false;
     if (peek() == 'e' || peek() == 'E') {
+      exponent = true;
       ++i_;
       if (peek() == '+' || peek() == '-') ++i_;
       if (!IsDigit(peek())) return false;
       while (IsDigit(peek())) ++i_;
+    }
+    static constexpr double kPowers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                         1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                         1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    if (!exponent && counted <= 15 && fraction <= 22) {
+      const double x = static_cast<double>(digits) / kPowers[fraction];
+      *out = negative ? -x : x;
+      return true;
     }
     const char* first = s_.data() + start;
     const char* last = s_.data() + i_;

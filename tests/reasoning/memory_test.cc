@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <random>
 #include <thread>
 
@@ -113,6 +115,42 @@ TEST_F(MemoryTest, StandingStillSearchedConcurrentlyFindsTheFirstCopies) {
   EXPECT_EQ(wrong.load(), 0);
 }
 
+// x rounded to the nearest IEEE half (11 significant bits, ties to even;
+// below 2^-14 the fixed quantum 2^-24 of the subnormals).
+double RoundedToHalf(double x) {
+  int e = 0;
+  std::frexp(x, &e);  // |x| = m · 2^e, 0.5 ≤ m < 1
+  const double quantum = std::ldexp(1.0, std::max(e, -13) - 11);
+  return std::nearbyint(x / quantum) * quantum;
+}
+
+// An experience's features are stored rounded to half: the distance of a
+// frame to it is the distance to the rounded row. The frame is moved off the
+// row by 0.02 per coordinate, away from where rounding moved each one, so
+// the rounding adds 2 · 0.02 · Σ|h_j − r_j| to d², far above float error.
+TEST_F(MemoryTest, RowsAreKeptAtHalfPrecision) {
+  VisualSpace space = Space(method_);
+  const Experience e{7, true, ExperienceSource::kHuman, Around(3)};
+  Memory memory = *Memory::Build(space, {e});
+  const Vector h = space.Features(e.raw);
+  Vector g = h;
+  double rounded = 0, unrounded = 0, moved = 0;
+  for (int j = 0; j < kDim; ++j) {
+    const double r = RoundedToHalf(h[j]);
+    g[j] = static_cast<float>(h[j] + (r <= h[j] ? 0.02 : -0.02));
+    rounded += (g[j] - r) * (g[j] - r);
+    unrounded += (g[j] - static_cast<double>(h[j])) * (g[j] - static_cast<double>(h[j]));
+    moved += 2 * 0.02 * std::abs(h[j] - r);
+  }
+  ASSERT_GT(moved, 1e-5);
+  EXPECT_NEAR(memory.SquaredDistance(g, 0), rounded, 1e-6);
+  EXPECT_GT(std::abs(memory.SquaredDistance(g, 0) - unrounded), moved / 2);
+  std::vector<Memory::Match> m;
+  memory.Nearest(g, 1, &m);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_NEAR(m[0].squared_distance, rounded, 1e-6);
+}
+
 TEST_F(MemoryTest, AppendingKeepsOlderMemoriesAsTheyWere) {
   VisualSpace space = Space(method_);
   Memory base = *Memory::Build(space, Items(20));
@@ -128,8 +166,10 @@ TEST_F(MemoryTest, AppendingKeepsOlderMemoriesAsTheyWere) {
   ASSERT_EQ(branch.size(), 21u);
   EXPECT_EQ(tip.entry(20).id, 100);
   EXPECT_EQ(branch.entry(20).id, 200);
-  EXPECT_EQ(tip.SquaredDistance(g, 20), 0.0f);
-  EXPECT_EQ(branch.SquaredDistance(h, 20), 0.0f);
+  // Row 20 holds each one's own frame (up to its rounding to half: ~1e-7
+  // here, where other rows lie ~1 away).
+  EXPECT_LT(tip.SquaredDistance(g, 20), 1e-5f);
+  EXPECT_LT(branch.SquaredDistance(h, 20), 1e-5f);
   std::vector<Memory::Match> m;
   base.Nearest(g, 1, &m);
   EXPECT_LT(m[0].index, 20u);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -67,16 +68,38 @@ TEST(EmbeddingJsonTest, MalformedRestStaysMalformed) {
   EXPECT_TRUE(nlohmann::json::parse(split->rest, nullptr, false).is_discarded());
 }
 
+// Values worked out by hand: decimal → nearest double → nearest float, the
+// sign of zero kept, leading zeros of a fraction adding no digits.
+TEST(EmbeddingJsonTest, ShortDecimalsRoundLikeLiterals) {
+  auto split = SplitEmbedding(
+      R"({"embedding":[0.1,-0.0,0.0000012,-2.5,123456789012345,0.000000000000000000000125]})", 10);
+  ASSERT_TRUE(split);
+  const Vector& e = split->embedding;
+  ASSERT_EQ(e.size(), 6);
+  EXPECT_EQ(e[0], 0.1f);
+  EXPECT_EQ(e[1], 0.0f);
+  EXPECT_TRUE(std::signbit(e[1]));
+  EXPECT_EQ(e[2], 1.2e-6f);
+  EXPECT_EQ(e[3], -2.5f);
+  EXPECT_EQ(e[4], 123456789012345.0f);
+  EXPECT_EQ(e[5], 1.25e-22f);
+}
+
 TEST(EmbeddingJsonTest, NumbersEqualTheOrdinaryParsersBitForBit) {
   std::mt19937 rng(5);
   std::normal_distribution<double> normal;
   std::uniform_int_distribution<int> exponent(-40, 38);
   std::string text = R"({"embedding":[)";
-  const char* formats[] = {"%.17g", "%.4f", "%.9e", "%.0f", "%.3E"};
-  for (int i = 0; i < 2000; ++i) {
-    char buf[64];
+  // Short fractions (the robots' usual form) and up to 15 significant digits
+  // take the division path; exponents, longer mantissas and 23+ fraction
+  // digits the general one.
+  const char* formats[] = {"%.17g", "%.4f", "%.9e", "%.0f", "%.3E",
+                           "%.15g", "%.16g", "%.6f", "%.22f", "%.23f"};
+  constexpr int kFormats = sizeof formats / sizeof formats[0];
+  for (int i = 0; i < 4000; ++i) {
+    char buf[400];
     const double x = normal(rng) * std::pow(10.0, exponent(rng) / 4);
-    std::snprintf(buf, sizeof buf, formats[i % 5], x);
+    std::snprintf(buf, sizeof buf, formats[i % kFormats], x);
     if (i) text += ",";
     text += buf;
   }
