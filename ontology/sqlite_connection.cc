@@ -35,12 +35,23 @@ Status SqliteError(sqlite3* db, int rc, std::string_view what) {
 }
 
 SqliteStatement::~SqliteStatement() {
-  if (stmt_ != nullptr) sqlite3_finalize(stmt_);
+  if (stmt_ == nullptr) return;
+  if (lent_ == nullptr) {
+    sqlite3_finalize(stmt_);
+    return;
+  }
+  sqlite3_reset(stmt_);
+  sqlite3_clear_bindings(stmt_);
+  *lent_ = false;
 }
 
 SqliteStatement::SqliteStatement(SqliteStatement&& other) noexcept
-    : db_(other.db_), stmt_(other.stmt_), bind_error_(std::move(other.bind_error_)) {
+    : db_(other.db_),
+      stmt_(other.stmt_),
+      lent_(other.lent_),
+      bind_error_(std::move(other.bind_error_)) {
   other.stmt_ = nullptr;
+  other.lent_ = nullptr;
 }
 
 namespace {
@@ -158,7 +169,10 @@ StatusOr<std::unique_ptr<SqliteConnection>> SqliteConnection::Open(
   return std::unique_ptr<SqliteConnection>(new SqliteConnection(db));
 }
 
-SqliteConnection::~SqliteConnection() { sqlite3_close(db_); }
+SqliteConnection::~SqliteConnection() {
+  for (auto& [sql, cached] : cache_) sqlite3_finalize(cached.stmt);
+  sqlite3_close(db_);
+}
 
 Status SqliteConnection::Exec(std::string_view sql) {
   std::string text(sql);
@@ -176,6 +190,22 @@ StatusOr<SqliteStatement> SqliteConnection::Prepare(std::string_view sql) {
     return SqliteError(db_, rc, "preparing '" + std::string(sql.substr(0, 60)) + "'");
   }
   return SqliteStatement(db_, stmt);
+}
+
+StatusOr<SqliteStatement> SqliteConnection::PrepareCached(std::string_view sql) {
+  auto it = cache_.find(sql);
+  if (it == cache_.end()) {
+    sqlite3_stmt* stmt = nullptr;
+    int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
+    if (rc != SQLITE_OK) {
+      return SqliteError(db_, rc, "preparing '" + std::string(sql.substr(0, 60)) + "'");
+    }
+    it = cache_.emplace(std::string(sql), Cached{stmt, false}).first;
+  } else if (it->second.lent) {
+    return Prepare(sql);
+  }
+  it->second.lent = true;
+  return SqliteStatement(db_, it->second.stmt, &it->second.lent);
 }
 
 StatusOr<int64_t> SqliteConnection::QueryInt(std::string_view sql) {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <span>
@@ -31,7 +32,11 @@ inline BlobRef FloatBlob(std::span<const float> values) {
 //! Not thread-safe (belongs to its connection).
 class SqliteStatement {
  public:
-  SqliteStatement(sqlite3* db, sqlite3_stmt* stmt) : db_(db), stmt_(stmt) {}
+  //! With `lent`, the statement belongs to its connection's cache: the
+  //! destructor resets it, clears its bindings and sets *lent to false
+  //! instead of finalizing it.
+  SqliteStatement(sqlite3* db, sqlite3_stmt* stmt, bool* lent = nullptr)
+      : db_(db), stmt_(stmt), lent_(lent) {}
   ~SqliteStatement();
   SqliteStatement(SqliteStatement&& other) noexcept;
   SqliteStatement& operator=(SqliteStatement&&) = delete;
@@ -81,6 +86,7 @@ class SqliteStatement {
  private:
   sqlite3* db_;
   sqlite3_stmt* stmt_;
+  bool* lent_;
   Status bind_error_;
 };
 
@@ -100,6 +106,10 @@ class SqliteConnection {
   //! Runs one or more statements without parameters.
   Status Exec(std::string_view sql);
   StatusOr<SqliteStatement> Prepare(std::string_view sql);
+  //! The same for a statement run many times (fixed SQL text): prepared once
+  //! per connection and kept; a second use while the first is alive gets a
+  //! fresh statement.
+  StatusOr<SqliteStatement> PrepareCached(std::string_view sql);
   //! The first column of the first row as an integer (NotFound when no row).
   StatusOr<int64_t> QueryInt(std::string_view sql);
 
@@ -108,8 +118,14 @@ class SqliteConnection {
   sqlite3* raw() { return db_; }
 
  private:
+  struct Cached {
+    sqlite3_stmt* stmt = nullptr;
+    bool lent = false;
+  };
+
   explicit SqliteConnection(sqlite3* db) : db_(db) {}
   sqlite3* db_;
+  std::map<std::string, Cached, std::less<>> cache_;  // nodes stay put: lent flags
 };
 
 //! Maps an SQLite result code to a Status: BUSY/LOCKED and FULL/IOERR (a full

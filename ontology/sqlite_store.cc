@@ -107,7 +107,7 @@ StatusOr<int64_t> SqliteStore::AppendAuditIn(SqliteConnection& db, const AuditEn
   AuditRecord row;
   {
     KENNING_ASSIGN_OR_RETURN(auto head,
-                             db.Prepare("SELECT rows, hash FROM audit_head WHERE id = 1"));
+                             db.PrepareCached("SELECT rows, hash FROM audit_head WHERE id = 1"));
     KENNING_ASSIGN_OR_RETURN(bool found, head.Step());
     if (!found) return DataLossError("the audit head is missing; run 'kenning audit verify'");
     row.seq = head.Int(0) + 1;
@@ -124,13 +124,14 @@ StatusOr<int64_t> SqliteStore::AppendAuditIn(SqliteConnection& db, const AuditEn
   row.hash = AuditRowHash(row.prev_hash, row);
   KENNING_ASSIGN_OR_RETURN(
       auto insert,
-      db.Prepare("INSERT INTO audit_log (seq, time, actor, role, action, entity, entity_id, "
-                 "outcome, details, prev_hash, hash) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
+      db.PrepareCached(
+          "INSERT INTO audit_log (seq, time, actor, role, action, entity, entity_id, "
+          "outcome, details, prev_hash, hash) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
   insert.BindAll(row.seq, row.time, row.actor, row.role, row.action, row.entity, row.entity_id,
                  row.outcome, row.details_json, row.prev_hash, row.hash);
   KENNING_RETURN_IF_ERROR(insert.Run());
-  KENNING_ASSIGN_OR_RETURN(auto update,
-                           db.Prepare("UPDATE audit_head SET rows = ?, hash = ? WHERE id = 1"));
+  KENNING_ASSIGN_OR_RETURN(
+      auto update, db.PrepareCached("UPDATE audit_head SET rows = ?, hash = ? WHERE id = 1"));
   update.BindAll(row.seq, row.hash);
   KENNING_RETURN_IF_ERROR(update.Run());
   return row.seq;
