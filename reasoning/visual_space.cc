@@ -13,6 +13,7 @@
 #include "embeddings/knn.h"
 #include "embeddings/negative_exp.h"
 #include "embeddings/normalization.h"
+#include "embeddings/weighted_rows.h"
 
 namespace kenning {
 namespace {
@@ -206,7 +207,7 @@ std::shared_ptr<const VisualSpace::Sketch> VisualSpace::BuildSketch(
   // Eigenvalues ascend: the last r columns, largest first.
   const Eigen::MatrixXf top = eigen.eigenvectors().rightCols(r).rowwise().reverse();
   sketch->basis = (q * top).transpose();
-  sketch->projected = centred * sketch->basis.transpose();
+  sketch->projected = sketch->basis * centred.transpose();
   sketch->centred_norms = centred.rowwise().squaredNorm();
   return sketch;
 }
@@ -299,14 +300,13 @@ const float* VisualSpace::SquaredDistances(const Vector& g) const {
   const Eigen::Index r = sketch_->basis.rows();
   projected.resize(r);
   scan_->DotProducts(sketch_->basis.data(), r, dim, centred.data(), projected.data());
-  scan_->DotProducts(sketch_->projected.data(), n, static_cast<int>(r), projected.data(),
-                     d2.data());
+  WeightedSumOfRows(sketch_->projected.data(), r, n, projected.data(), d2.data());
   sketch_->Estimate(cc, d2.data());
-  thread_local std::vector<const float*> rows;
+  thread_local std::vector<const Half*> rows;
   Rescore(d2.data(), [&](const Eigen::Index* index, Eigen::Index count, float* out) {
     rows.resize(static_cast<size_t>(count));
     for (Eigen::Index j = 0; j < count; ++j)
-      rows[static_cast<size_t>(j)] = images_.row(index[j]).data();
+      rows[static_cast<size_t>(j)] = images_half_.data() + index[j] * dim;
     DotProductsOfRows(rows.data(), count, dim, g.data(), out);
     for (Eigen::Index j = 0; j < count; ++j) out[j] = FromDot(index[j], out[j], gg);
   });
@@ -352,7 +352,7 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
     }
     // The per-frame scan's estimates, with its exact rescores taken from d2.
     const Matrix centred = block.rowwise() - sketch_->mean.transpose();
-    Matrix estimate = (centred * sketch_->basis.transpose()) * sketch_->projected.transpose();
+    Matrix estimate = (centred * sketch_->basis.transpose()) * sketch_->projected;
     for (Eigen::Index r = 0; r < rows; ++r) {
       float* e = estimate.row(r).data();
       sketch_->Estimate(centred.row(r).squaredNorm(), e);

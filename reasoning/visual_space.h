@@ -119,7 +119,8 @@ class VisualSpace {
 
   // The reference images in their top principal components (see
   // ReferenceScanConfig): basis P (r × d, orthonormal rows), the mean μ,
-  // P(y − μ) for every image (N × r) and ‖y − μ‖² (N).
+  // P(y − μ) for every image as the columns of `projected` (r × N: a frame's
+  // N estimates are one weighted sum of its r rows) and ‖y − μ‖² (N).
   struct Sketch {
     Vector mean;
     Matrix basis, projected;

@@ -24,11 +24,11 @@ endfunction()
 
 kenning_test_binary(base kenning_base)
 kenning_test_binary(embeddings kenning_embeddings)
-# The dot-product and exp kernels again on the lesser paths the processor also runs
+# The dot-product, exp and weighted-sum kernels again on the lesser paths the processor also runs
 # (embeddings/dot_product.h: KENNING_ISA), so each path keeps its promises.
 foreach(isa avx2 portable)
   add_test(NAME dot_product_kernels_${isa}
-           COMMAND embeddings_tests --gtest_filter=DotProduct*:BatchedScan*:NegativeExp*)
+           COMMAND embeddings_tests --gtest_filter=DotProduct*:BatchedScan*:NegativeExp*:WeightedSumOfRows*)
   set_tests_properties(dot_product_kernels_${isa} PROPERTIES ENVIRONMENT "KENNING_ISA=${isa}")
 endforeach()
 kenning_test_binary(ontology kenning_ontology)
