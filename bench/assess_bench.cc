@@ -15,8 +15,8 @@
 // the build_s counter) and reports recall@1 of the memory search against an
 // exact scan over 100 held-out frames (--large_queries=N for more). Measured
 // on a 2 GHz EPYC (Zen 1, AVX2) with M=24, ef_construction=200, ef_search=64
-// and --large_queries=1000: recall@1 0.990, median 2.21 ms, build 1942 s
-// (other compiles on the same two cores). At ef_construction=100 recall@1
+// and --large_queries=1000: recall@1 0.998, median 1.46 ms, build 2221 s
+// (64 sketch components, half-precision memory rows; README). At ef_construction=100 recall@1
 // was 0.985 (1.71 ms, build 1007 s on Zen 5). A query's misses do not depend
 // on ef_search (200,000 experiences at ef_construction=100: the same misses
 // at ef 64, 128 and 512) but on the build: 200,000 experiences, 2,000
