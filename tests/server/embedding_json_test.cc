@@ -93,7 +93,7 @@ TEST(EmbeddingJsonTest, NumbersEqualTheOrdinaryParsersBitForBit) {
   // Short fractions (the robots' usual form) and up to 15 significant digits
   // take the division path; exponents, longer mantissas and 23+ fraction
   // digits the general one.
-  const char* formats[] = {"%.17g", "%.4f", "%.9e", "%.0f", "%.3E",
+  const char* formats[] = {"%.17g", "%.4f",  "%.9e", "%.0f",  "%.3E",
                            "%.15g", "%.16g", "%.6f", "%.22f", "%.23f"};
   constexpr int kFormats = sizeof formats / sizeof formats[0];
   for (int i = 0; i < 4000; ++i) {
