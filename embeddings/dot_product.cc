@@ -440,6 +440,8 @@ const char* DotProductKernels() {
   return "portable";
 }
 
+bool VectorKernels() { return Kernels() != Isa::kPortable; }
+
 float DotProduct(const float* x, const float* y, int n) { return Dot(x, y, n); }
 float DotProduct(const Half* x, const float* y, int n) { return Dot(x, y, n); }
 

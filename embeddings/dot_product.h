@@ -19,6 +19,9 @@ float DotProduct(const Half* x, const float* y, int n);
 
 //! The path the functions here run: "avx512", "avx2" or "portable".
 const char* DotProductKernels();
+//! True unless that path is "portable": the other vectorised kernels
+//! (NegativeExp, WeightedSumOfRows) then take their AVX2 path.
+bool VectorKernels();
 
 //! out[i] = row i of `a` · x, for a row-major, contiguous `a` (rows × cols):
 //! one query against stored embeddings, on the calling thread. Every out[i]

@@ -54,7 +54,7 @@ KENNING_AVX2 void AvxNegativeExp(const float* t, int64_t n, float* out) {
 #undef KENNING_AVX2
 
 bool Avx2() {
-  static const bool avx2 = std::strcmp(DotProductKernels(), "portable") != 0;
+  static const bool avx2 = VectorKernels();
   return avx2;
 }
 

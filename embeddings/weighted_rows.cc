@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "embeddings/dot_product.h"
 
@@ -65,7 +64,7 @@ void PortableBlock(const float* a, int64_t rows, int64_t cols, const float* w, i
 }  // namespace
 
 void WeightedSumOfRows(const float* a, int64_t rows, int64_t cols, const float* w, float* out) {
-  static const bool avx2 = std::strcmp(DotProductKernels(), "portable") != 0;
+  static const bool avx2 = VectorKernels();
   for (int64_t from = 0; from < cols; from += kBlock) {
     const int64_t to = std::min(cols, from + kBlock);
     if (avx2) {

@@ -10,7 +10,7 @@ namespace kenning {
 //! stored column-major by the caller this is the product with every row at
 //! once, without the horizontal sums a row-by-row dot product needs: the
 //! reference sketch keeps its N × r projections as r rows of N. On the AVX2
-//! path (whenever DotProductKernels() is not "portable") eight outputs at a
+//! path (whenever VectorKernels()) eight outputs at a
 //! time, four rows per pass over a block of outputs. Both paths add the rows
 //! in order j = 0, 1, ...; the AVX2 path fuses each multiply-add, so the two
 //! may differ in the last bits.

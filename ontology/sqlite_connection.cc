@@ -183,23 +183,24 @@ Status SqliteConnection::Exec(std::string_view sql) {
   return Status::Ok();
 }
 
-StatusOr<SqliteStatement> SqliteConnection::Prepare(std::string_view sql) {
+StatusOr<sqlite3_stmt*> SqliteConnection::Compile(std::string_view sql) {
   sqlite3_stmt* stmt = nullptr;
   int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
   if (rc != SQLITE_OK) {
     return SqliteError(db_, rc, "preparing '" + std::string(sql.substr(0, 60)) + "'");
   }
+  return stmt;
+}
+
+StatusOr<SqliteStatement> SqliteConnection::Prepare(std::string_view sql) {
+  KENNING_ASSIGN_OR_RETURN(sqlite3_stmt * stmt, Compile(sql));
   return SqliteStatement(db_, stmt);
 }
 
 StatusOr<SqliteStatement> SqliteConnection::PrepareCached(std::string_view sql) {
   auto it = cache_.find(sql);
   if (it == cache_.end()) {
-    sqlite3_stmt* stmt = nullptr;
-    int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
-    if (rc != SQLITE_OK) {
-      return SqliteError(db_, rc, "preparing '" + std::string(sql.substr(0, 60)) + "'");
-    }
+    KENNING_ASSIGN_OR_RETURN(sqlite3_stmt * stmt, Compile(sql));
     it = cache_.emplace(std::string(sql), Cached{stmt, false}).first;
   } else if (it->second.lent) {
     return Prepare(sql);

@@ -124,6 +124,8 @@ class SqliteConnection {
   };
 
   explicit SqliteConnection(sqlite3* db) : db_(db) {}
+  // sqlite3_prepare_v2, its failure as a Status naming the SQL.
+  StatusOr<sqlite3_stmt*> Compile(std::string_view sql);
   sqlite3* db_;
   std::map<std::string, Cached, std::less<>> cache_;  // nodes stay put: lent flags
 };
