@@ -15,6 +15,11 @@ namespace kenning {
 //! in order j = 0, 1, ...; the AVX2 path fuses each multiply-add, so the two
 //! may differ in the last bits.
 void WeightedSumOfRows(const float* a, int64_t rows, int64_t cols, const float* w, float* out);
+//! The same over the first `cols` columns of rows that lie `stride` floats
+//! apart (row j at a + j·stride; stride ≥ cols): columns [c, c + cols) of a
+//! wider matrix when `a` points at column c.
+void WeightedSumOfRows(const float* a, int64_t rows, int64_t cols, int64_t stride, const float* w,
+                       float* out);
 
 }  // namespace kenning
 

@@ -20,6 +20,18 @@ TEST(WeightedSumOfRowsTest, SumsTheRowsWithTheirWeights) {
   EXPECT_EQ(out[1], 4.0f);
 }
 
+// Columns 1 and 2 of a 3 × 4 matrix: rows 4 floats apart, 2 outputs; the
+// columns outside the range never enter a sum.
+TEST(WeightedSumOfRowsTest, SumsAColumnRangeOfAWiderMatrix) {
+  const float a[] = {100, 1, 2, 100, 100, 3, 4, 100, 100, 6, 8, 100};
+  const float w[] = {2, -1, 0.5f};
+  float out[3] = {-7, -7, -7};
+  WeightedSumOfRows(a + 1, 3, 2, 4, w, out);
+  EXPECT_EQ(out[0], 2.0f);   // 2·1 − 3 + 0.5·6
+  EXPECT_EQ(out[1], 4.0f);   // 2·2 − 4 + 0.5·8
+  EXPECT_EQ(out[2], -7.0f);  // past the outputs asked for
+}
+
 // Every shape the blocks and tails meet (rows not a multiple of 4, outputs
 // not a multiple of 8, more outputs than one block of 1024), against the
 // sum in double: within float rounding of Σ|w_j a_ji|.
