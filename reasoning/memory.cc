@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "embeddings/dot_product.h"
 #include "embeddings/hnsw_index.h"
+#include "embeddings/weighted_rows.h"
 
 namespace kenning {
 namespace {
@@ -57,14 +59,20 @@ struct Memory::Chunk {
         norms(rows),
         projected(rows * static_cast<size_t>(bound_width)),
         sqrt_relatedness(rows * static_cast<size_t>(environments)),
+        repeats(rows),
         entries(rows) {}
 
   size_t capacity;
   std::vector<Half> features;           // capacity × dim, the features rounded to half
   std::vector<float> norms;             // squared
   std::vector<float> projected;         // capacity × bound width: P(h − μ), the rest, zeros
-  std::vector<float> sqrt_relatedness;  // capacity × environments
-  std::vector<Experience> entries;      // raw vectors dropped
+  std::vector<float> sqrt_relatedness;  // environments × capacity: one row per environment
+  // How many rows right before this one have bit-identical features (0: the
+  // row differs from the one before it). A run of copies is a robot standing
+  // still in a scene that does not change (a simulator's camera, a frame sent
+  // again): the scans score the first k of a run and skip the rest.
+  std::vector<uint32_t> repeats;
+  std::vector<Experience> entries;  // raw vectors dropped
   std::atomic<size_t> used{0};
 };
 
@@ -172,7 +180,11 @@ void Memory::AppendRow(const Experience& e, const float* g, const std::vector<do
       take(tip.features, copy->features, static_cast<size_t>(dim_));
       take(tip.norms, copy->norms, 1);
       take(tip.projected, copy->projected, static_cast<size_t>(bound_width_));
-      take(tip.sqrt_relatedness, copy->sqrt_relatedness, static_cast<size_t>(environments_));
+      for (int e = 0; e < environments_; ++e) {
+        const size_t row = static_cast<size_t>(e) * tip.capacity;
+        std::copy_n(tip.sqrt_relatedness.begin() + row, slot, copy->sqrt_relatedness.begin() + row);
+      }
+      take(tip.repeats, copy->repeats, 1);
       std::copy_n(tip.entries.begin(), slot, copy->entries.begin());
       copy->used = slot + 1;
       chunks_.back() = std::move(copy);
@@ -195,14 +207,24 @@ void Memory::AppendRow(const Experience& e, const float* g, const std::vector<do
   f.resize(dim_);
   ToFloat(h, dim_, f.data());
   c.norms[slot] = f.squaredNorm();
+  c.repeats[slot] = 0;
+  if (size_ > 0) {
+    const size_t before = ChunkOf(size_ - 1);
+    const size_t r = size_ - 1 - starts_[before];
+    const Chunk& b = *chunks_[before];
+    if (std::memcmp(b.features.data() + r * static_cast<size_t>(dim_), h,
+                    static_cast<size_t>(dim_) * sizeof(Half)) == 0) {
+      c.repeats[slot] = b.repeats[r] == UINT32_MAX ? UINT32_MAX : b.repeats[r] + 1;
+    }
+  }
   if (projection_ > 0) {
     float* p = c.projected.data() + slot * static_cast<size_t>(bound_width_);
     p[projection_] = bound_->Project(f.data(), p);
   }
-  float* s = c.sqrt_relatedness.data() + slot * static_cast<size_t>(environments_);
   for (int k = 0; k < environments_; ++k) {
-    s[k] = k < static_cast<int>(v.size()) ? static_cast<float>(std::sqrt(v[static_cast<size_t>(k)]))
-                                          : 0.0f;
+    c.sqrt_relatedness[static_cast<size_t>(k) * c.capacity + slot] =
+        k < static_cast<int>(v.size()) ? static_cast<float>(std::sqrt(v[static_cast<size_t>(k)]))
+                                       : 0.0f;
   }
   c.entries[slot] = Experience{e.id, e.competent, e.source, Vector()};
   ++size_;
@@ -236,10 +258,11 @@ StatusOr<Memory> Memory::Indexed(const VisualSpace& space, const std::atomic<boo
   };
   KENNING_ASSIGN_OR_RETURN(graphs->features, HnswIndex::Build(n, dim_, widened, options));
   if (space.method().known == KnownMeasure::kEnvironmentOverlap && environments_ > 0) {
-    auto row = [&](int64_t i) {
-      const size_t c = ChunkOf(static_cast<size_t>(i));
-      return chunks_[c]->sqrt_relatedness.data() +
-             (static_cast<size_t>(i) - starts_[c]) * static_cast<size_t>(environments_);
+    auto row = [&](int64_t i) {  // gathered: the graph copies it too
+      thread_local std::vector<float> gathered;
+      gathered.resize(static_cast<size_t>(environments_));
+      SqrtRelatedness(static_cast<size_t>(i), gathered.data());
+      return static_cast<const float*>(gathered.data());
     };
     KENNING_ASSIGN_OR_RETURN(graphs->overlap, HnswIndex::Build(n, environments_, row, options));
   }
@@ -281,6 +304,14 @@ float Memory::NormOf(size_t i) const {
 const Half* Memory::Row(size_t i) const {
   const size_t c = ChunkOf(i);
   return chunks_[c]->features.data() + (i - starts_[c]) * static_cast<size_t>(dim_);
+}
+
+void Memory::SqrtRelatedness(size_t i, float* out) const {
+  const size_t c = ChunkOf(i);
+  const Chunk& chunk = *chunks_[c];
+  for (int e = 0; e < environments_; ++e) {
+    out[e] = chunk.sqrt_relatedness[static_cast<size_t>(e) * chunk.capacity + (i - starts_[c])];
+  }
 }
 
 float Memory::SquaredDistance(const Vector& g, size_t i) const {
@@ -327,6 +358,13 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
     SquaredDistances(chunk.projected.data() + offset * static_cast<size_t>(bound_width_),
                      static_cast<int64_t>(end - first), bound_width_, q.projected, lb);
     for (size_t r = 0; r < end - first; ++r) {
+      // A row with k copies of itself right before it, all in the scan, is
+      // no nearer than any of them and comes after them: never among the k.
+      const uint32_t copies = chunk.repeats[offset + r];
+      if (copies >= k && first + r >= begin + k) {
+        lb[r] = std::numeric_limits<float>::infinity();
+        continue;
+      }
       lb[r] -= kBoundSlack * (q.gg + chunk.norms[offset + r]);
       if (lb[r] < Worst(seeds, k)) Offer(seeds, k, {first + r, lb[r]});
     }
@@ -435,27 +473,30 @@ Memory::Overlap Memory::BestOverlap(const float* sqrt_v) const {
   auto offer = [&](size_t i, float bc) {
     if (bc > best.coefficient || (bc == best.coefficient && i < best.index)) best = {i, bc};
   };
-  auto row = [&](size_t c, size_t r) {
-    return chunks_[c]->sqrt_relatedness.data() + r * static_cast<size_t>(environments_);
-  };
   size_t begin = 0;
   if (graphs_ && graphs_->overlap) {
     Neighbours nb = graphs_->overlap->SearchOne(sqrt_v, 4);
+    thread_local std::vector<float> gathered;
+    gathered.resize(static_cast<size_t>(environments_));
     for (int i : nb.indices) {
       const size_t index = static_cast<size_t>(i);
-      const size_t c = ChunkOf(index);
-      offer(index, DotProduct(row(c, index - starts_[c]), sqrt_v, environments_));
+      SqrtRelatedness(index, gathered.data());
+      offer(index, DotProduct(gathered.data(), sqrt_v, environments_));
     }
     begin = graphs_->rows;
   }
+  // Every row's coefficient at once: the environment-major rows weighted by
+  // the frame's square roots (no horizontal sums over 15-odd numbers).
   thread_local std::vector<float> scratch;
   for (size_t c = 0; c < chunks_.size(); ++c) {
     const size_t first = std::max(begin, starts_[c]);
-    const size_t end = std::min(size_, starts_[c] + chunks_[c]->capacity);
+    const Chunk& chunk = *chunks_[c];
+    const size_t end = std::min(size_, starts_[c] + chunk.capacity);
     if (first >= end) continue;
     scratch.resize(end - first);
-    DotProducts(row(c, first - starts_[c]), static_cast<int64_t>(end - first), environments_,
-                sqrt_v, scratch.data());
+    WeightedSumOfRows(chunk.sqrt_relatedness.data() + (first - starts_[c]), environments_,
+                      static_cast<int64_t>(end - first), static_cast<int64_t>(chunk.capacity),
+                      sqrt_v, scratch.data());
     for (size_t i = first; i < end; ++i) offer(i, scratch[i - first]);
   }
   return best;

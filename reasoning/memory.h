@@ -96,8 +96,10 @@ class Memory {
   };
   //! The min(k, size()) experiences nearest to features `g`, nearest first,
   //! ties to the lower index. Exact: the rows a distance bound cannot rule
-  //! out are scored like a full scan would score them. Approximate above the
-  //! threshold. `out` is reused (no allocation once it has grown).
+  //! out are scored like a full scan would score them, except a row whose
+  //! features are bit-identical to the k rows right before it (a run of
+  //! copies: only its first k can be among the nearest). Approximate above
+  //! the threshold. `out` is reused (no allocation once it has grown).
   void Nearest(const Vector& g, int k, std::vector<Match>* out) const;
   //! Always exact: a full scan (for measuring the approximate search).
   void NearestExact(const Vector& g, int k, std::vector<Match>* out) const;
@@ -125,6 +127,8 @@ class Memory {
                  const VisualSpace& space);
   size_t ChunkOf(size_t row) const;
   const Half* Row(size_t i) const;
+  // Row i's square roots of its environment distribution (environments_).
+  void SqrtRelatedness(size_t i, float* out) const;
   float NormOf(size_t i) const;
   void ScanExact(const Query& q, size_t begin, bool filter, size_t k,
                  std::vector<Match>* top) const;

@@ -76,9 +76,9 @@ TEST_F(MemoryTest, BoundedSearchEqualsFullScan) {
 }
 
 // A robot standing still: hundreds of identical experiences, which no
-// distance bound can tell apart, searched from several threads at once (their
-// scans share passes). Identical rows are equally near, so the k nearest are
-// the k lowest indices of the copies.
+// distance bound can tell apart, searched from several threads at once.
+// Identical rows are equally near, so the k nearest are the k lowest indices
+// of the copies.
 TEST_F(MemoryTest, StandingStillSearchedConcurrentlyFindsTheFirstCopies) {
   VisualSpace space = Space(method_);
   std::vector<Experience> items = Items(100);
@@ -113,6 +113,45 @@ TEST_F(MemoryTest, StandingStillSearchedConcurrentlyFindsTheFirstCopies) {
   }
   for (auto& t : threads) t.join();
   EXPECT_EQ(wrong.load(), 0);
+}
+
+// Runs of copies are skipped past their first k rows, so a run must end at
+// the first row that differs, and a copy after it starts a run of its own:
+// rows 600–604 and 606–608 hold one frame x, row 605 another frame y.
+TEST_F(MemoryTest, ARunOfCopiesEndsAtTheFirstDifferentRow) {
+  VisualSpace space = Space(method_);
+  std::vector<Experience> items = Items(600);
+  const Vector x = Around(2), y = Around(3);
+  for (int i = 600; i < 609; ++i) {
+    items.push_back({i, true, ExperienceSource::kPropagated, i == 605 ? y : x});
+  }
+  auto memory = Memory::Build(space, items);
+  ASSERT_TRUE(memory.ok());
+  std::vector<Memory::Match> m;
+  memory->Nearest(space.Features(y), 1, &m);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].index, 605u);
+  const Vector gx = space.Features(x);
+  memory->Nearest(gx, 6, &m);
+  std::vector<size_t> indices;
+  for (const Memory::Match& match : m) indices.push_back(match.index);
+  EXPECT_EQ(indices, (std::vector<size_t>{600, 601, 602, 603, 604, 606}));
+
+  // A branch (an append to an older memory) continues its own rows: after
+  // the copies 600–602 its y at 603 and x at 604; the tip has x at 603–605.
+  Memory base = *Memory::Build(space, std::vector<Experience>(items.begin(), items.begin() + 603));
+  Memory tip = *base.With(space, {items[606], items[607], items[608]});
+  Memory branch = *base.With(space, {items[605], items[606]});
+  tip.Nearest(gx, 5, &m);
+  indices.clear();
+  for (const Memory::Match& match : m) indices.push_back(match.index);
+  EXPECT_EQ(indices, (std::vector<size_t>{600, 601, 602, 603, 604}));
+  branch.Nearest(gx, 4, &m);
+  indices.clear();
+  for (const Memory::Match& match : m) indices.push_back(match.index);
+  EXPECT_EQ(indices, (std::vector<size_t>{600, 601, 602, 604}));
+  branch.Nearest(space.Features(y), 1, &m);
+  EXPECT_EQ(m[0].index, 603u);
 }
 
 // x rounded to the nearest IEEE half (11 significant bits, ties to even;
