@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -18,21 +20,32 @@
 namespace kenning {
 namespace {
 
-// The indices of the k smallest of d2[0, n), in no particular order (ties
-// at the k-th value broken by the lower index): the k-th value from a
-// selection over a copy of the values, then one pass for the indices.
+// The indices of the k smallest of d2[0, n), ties at the k-th value broken
+// by the lower index; in ascending index order, except that the indices
+// whose value equals the k-th come last. One pass keeping the k best seen so
+// far in a max-heap: once it holds small values nearly every element fails
+// the one comparison with its top.
 void Smallest(const float* d2, Eigen::Index n, Eigen::Index k, std::vector<Eigen::Index>* order) {
-  thread_local std::vector<float> values;
-  values.assign(d2, d2 + n);
-  std::nth_element(values.begin(), values.begin() + k - 1, values.end());
-  const float kth = values[static_cast<size_t>(k - 1)];
+  using Entry = std::pair<float, Eigen::Index>;  // ordered by value, then index
+  thread_local std::vector<Entry> heap;
+  heap.clear();
+  const Eigen::Index first = std::min(k, n);
+  for (Eigen::Index i = 0; i < first; ++i) heap.emplace_back(d2[i], i);
+  std::make_heap(heap.begin(), heap.end());
+  for (Eigen::Index i = first; i < n; ++i) {
+    // A later index with an equal value never displaces the top.
+    if (!(d2[i] < heap.front().first)) continue;
+    std::pop_heap(heap.begin(), heap.end());
+    heap.back() = {d2[i], i};
+    std::push_heap(heap.begin(), heap.end());
+  }
+  const float kth = heap.empty() ? 0.0f : heap.front().first;
+  std::sort(heap.begin(), heap.end(), [kth](const Entry& a, const Entry& b) {
+    const bool a_tie = a.first == kth, b_tie = b.first == kth;
+    return a_tie != b_tie ? b_tie : a.second < b.second;
+  });
   order->clear();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (d2[i] < kth) order->push_back(i);
-  }
-  for (Eigen::Index i = 0; i < n && static_cast<Eigen::Index>(order->size()) < k; ++i) {
-    if (d2[i] == kth) order->push_back(i);
-  }
+  for (const Entry& e : heap) order->push_back(e.second);
 }
 
 }  // namespace

@@ -46,6 +46,26 @@ TEST(FitShareWidthTest, FittingChangesOnlyTheExpertShare) {
   EXPECT_EQ(fixed->share_width(), 1.0);
 }
 
+// The overlap_k nearest images with ties at the k-th distance: the lower
+// indices (the reference set's order) win. Six images at the frame's own
+// point (three of a, then three of b) and one of c far away; the four
+// nearest are a's three and b's first, equally weighted: 3/4, 1/4, 0.
+TEST(NeighbourhoodTest, TiesAtTheKthImageGoToTheLowerIndices) {
+  std::vector<EnvironmentImages> envs = {{"a", (Matrix(3, 2) << 1, 1, 1, 1, 1, 1).finished(), ""},
+                                         {"b", (Matrix(3, 2) << 1, 1, 1, 1, 1, 1).finished(), ""},
+                                         {"c", (Matrix(1, 2) << 6, 1).finished(), ""}};
+  MethodConfig m = DefaultMethod();
+  m.features = VisualFeatures::kRaw;
+  m.overlap_k = 4;
+  auto space = VisualSpace::Build(envs, m, 1.0, 1.0);
+  ASSERT_TRUE(space.ok()) << space.status().ToString();
+  const std::vector<double> v = space->Neighbourhood((Vector(2) << 1, 1).finished());
+  ASSERT_EQ(v.size(), 3u);
+  EXPECT_DOUBLE_EQ(v[0], 0.75);
+  EXPECT_DOUBLE_EQ(v[1], 0.25);
+  EXPECT_DOUBLE_EQ(v[2], 0.0);
+}
+
 // Environments of images around their own centre in `rank` random
 // directions of a `dim`-d space (plus isotropic noise of sd `noise`).
 std::vector<EnvironmentImages> LowRankEnvironments(int environments, int per_environment, int dim,
