@@ -123,6 +123,12 @@ const CommandRegistration kServe(10, [](CLI::App& root) {
   cmd->add_option("--threads", o.http.threads, "Connection threads (one per open connection)")
       ->envname("KENNING_THREADS")
       ->capture_default_str();
+  cmd->add_option("--assess-slots", o.api.assess_slots,
+                  "Frames assessed at once, the others queued in arrival order (0: no limit, "
+                  "-1: the cores + 1)")
+      ->envname("KENNING_ASSESS_SLOTS")
+      ->check(CLI::Range(-1, 1 << 16))
+      ->capture_default_str();
   cmd->add_option("--max-body", o.http.max_body_bytes, "Largest request body, bytes")
       ->envname("KENNING_MAX_BODY")
       ->capture_default_str();

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <thread>
 
 #include "ontology/clock.h"
 #include "server/json_body.h"
@@ -97,6 +98,11 @@ Api::Api(ApiDeps deps) : state_(std::make_unique<ApiState>()) {
   state_->deps = std::move(deps);
   state_->auth = std::make_unique<Authenticator>(*state_->deps.store);
   state_->audit = std::make_unique<AuditBatcher>(*state_->deps.store);
+  const int slots = state_->deps.limits.assess_slots;
+  if (slots != 0) {
+    state_->assess_gate = std::make_unique<FifoGate>(
+        slots > 0 ? static_cast<size_t>(slots) : std::thread::hardware_concurrency() + 1);
+  }
   state_->started_at = ontology::FormatUtcMillis(ontology::NowUnixMillis());
   for (auto group : {AssessRoutes, PromptRoutes, KnowledgeRoutes, AuditRoutes, AdminRoutes,
                      RobotRoutes, SystemRoutes}) {

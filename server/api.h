@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/fifo_gate.h"
 #include "embeddings/visual_embedder.h"
 #include "ontology/store.h"
 #include "reasoning/competence_service.h"
@@ -29,6 +30,9 @@ struct ApiLimits {
   size_t max_embedding_dim = 65536;       //!< numbers in an `embedding`
   size_t max_batch_frames = 256;          //!< frames in one /v1/assess/batch
   int max_wait_s = 60;                    //!< longest prompt long-poll
+  //! Frames assessed at once; the others queue in arrival order (FifoGate).
+  //! 0: no limit; -1: the cores + 1.
+  int assess_slots = -1;
 };
 
 //! What the handlers work with. Everything here outlives the Api.
@@ -53,6 +57,7 @@ struct ApiState {
   std::unique_ptr<AuditBatcher> audit;
   RobotLog robots;
   std::string started_at;
+  std::unique_ptr<FifoGate> assess_gate;  //!< null: no limit (ApiLimits::assess_slots 0)
 
   //! The assessment that raised each open prompt (for the inbox), bounded.
   void RememberPrompt(int64_t id, nlohmann::json assessment);

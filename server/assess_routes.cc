@@ -25,7 +25,11 @@ void CheckRobot(const Frame& frame, const RequestContext& ctx, const std::string
 // robot's timeline, the event stream (and the inbox when it asked).
 json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
   CheckRobot(frame, ctx, "robot");
-  auto a = state.deps.service->Assess(frame, ctx.actor);
+  auto a = [&] {
+    if (!state.assess_gate) return state.deps.service->Assess(frame, ctx.actor);
+    FifoGate::Pass pass(*state.assess_gate);
+    return state.deps.service->Assess(frame, ctx.actor);
+  }();
   Check(a.status(), "embedding");
   const std::string time = ontology::FormatUtcMillis(ontology::NowUnixMillis());
   json j = ToJson(*a, time);
