@@ -127,7 +127,7 @@ bench_mixed_load() {
   mix=$!
   KENNING_TOKEN="$bench_robot" KENNING_DIM=1280 \
     wrk -t"$threads" -c"$connections" -d"${seconds}s" -s "$bench_root/bench/wrk/assess.lua" \
-    "$bench_url" | grep '^wrk:' >"$out" || true
+    "$bench_url" | grep '^wrk' >"$out" || true
   wait "$mix" || true
   grep '^mix:' "$out.mix" >>"$out" || true
 }

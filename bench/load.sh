@@ -32,6 +32,7 @@ for c in $connections; do
   rows+=("$(bench_row "$c + 1 | assess ($c conn.)" "$(grep '^wrk:' "$out" || true)")")
   rows+=("$(bench_row "$c + 1 | expert mix (1 conn.)" "$(grep '^mix:' "$out" || true)")")
   notes+=("$(sed -n 's/.*; novel frames/- expert mix beside '"$c"' connections: novel frames/p' "$out")")
+  notes+=("- assess on $c connections, socket $(sed -n 's/^wrk errors: //p' "$out")")
   if [[ -s "$out.err" ]]; then
     notes+=("- expert mix beside $c connections: $(wc -l <"$out.err") failed, the first: $(head -c 300 "$out.err")")
   fi
