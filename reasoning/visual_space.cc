@@ -20,19 +20,23 @@
 namespace kenning {
 namespace {
 
-// The indices of the k smallest of d2[0, n), ties at the k-th value broken
-// by the lower index; in ascending index order, except that the indices
-// whose value equals the k-th come last. One pass keeping the k best seen so
-// far in a max-heap: once it holds small values nearly every element fails
-// the one comparison with its top.
-void Smallest(const float* d2, Eigen::Index n, Eigen::Index k, std::vector<Eigen::Index>* order) {
+// The indices of the k smallest of d2 over `candidates` (ascending indices;
+// null: every index below n), ties at the k-th value broken by the lower
+// index; in ascending index order, except that the indices whose value
+// equals the k-th come last. Returns the k-th value. One pass keeping the k
+// best seen so far in a max-heap: once it holds small values nearly every
+// element fails the one comparison with its top.
+float Smallest(const float* d2, const Eigen::Index* candidates, Eigen::Index n, Eigen::Index k,
+               std::vector<Eigen::Index>* order) {
   using Entry = std::pair<float, Eigen::Index>;  // ordered by value, then index
   thread_local std::vector<Entry> heap;
   heap.clear();
+  auto index = [candidates](Eigen::Index j) { return candidates ? candidates[j] : j; };
   const Eigen::Index first = std::min(k, n);
-  for (Eigen::Index i = 0; i < first; ++i) heap.emplace_back(d2[i], i);
+  for (Eigen::Index j = 0; j < first; ++j) heap.emplace_back(d2[index(j)], index(j));
   std::make_heap(heap.begin(), heap.end());
-  for (Eigen::Index i = first; i < n; ++i) {
+  for (Eigen::Index j = first; j < n; ++j) {
+    const Eigen::Index i = index(j);
     // A later index with an equal value never displaces the top.
     if (!(d2[i] < heap.front().first)) continue;
     std::pop_heap(heap.begin(), heap.end());
@@ -46,6 +50,7 @@ void Smallest(const float* d2, Eigen::Index n, Eigen::Index k, std::vector<Eigen
   });
   order->clear();
   for (const Entry& e : heap) order->push_back(e.second);
+  return kth;
 }
 
 }  // namespace
@@ -236,13 +241,15 @@ float VisualSpace::FromDot(Eigen::Index i, float dot, float gg) const {
 }
 
 template <typename Exact>
-void VisualSpace::Rescore(float* d2, const Exact& exact) const {
+VisualSpace::Scan VisualSpace::Rescore(float* d2, const Exact& exact) const {
   thread_local std::vector<Eigen::Index> order;
   thread_local std::vector<float> values;
-  Smallest(d2, images_.rows(), sketch_->rescore, &order);
+  const float floor = Smallest(d2, nullptr, images_.rows(), sketch_->rescore, &order);
   values.resize(order.size());
   exact(order.data(), static_cast<Eigen::Index>(order.size()), values.data());
   for (size_t j = 0; j < order.size(); ++j) d2[order[j]] = values[j];
+  std::sort(order.begin(), order.end());
+  return {d2, order.data(), static_cast<Eigen::Index>(order.size()), floor};
 }
 
 void VisualSpace::RoundToHalf(Eigen::Index first, Eigen::Index rows) {
@@ -295,7 +302,7 @@ std::vector<double> VisualSpace::PrototypeKernels(const Vector& g) const {
   return v;
 }
 
-const float* VisualSpace::SquaredDistances(const Vector& g) const {
+VisualSpace::Scan VisualSpace::SquaredDistances(const Vector& g) const {
   thread_local std::vector<float> d2;
   const Eigen::Index n = images_.rows();
   const int dim = static_cast<int>(images_.cols());
@@ -305,7 +312,7 @@ const float* VisualSpace::SquaredDistances(const Vector& g) const {
     scan_->DotProducts(images_half_.data(), n, dim, g.data(), d2.data());
     for (Eigen::Index i = 0; i < n; ++i)
       d2[static_cast<size_t>(i)] = FromDot(i, d2[static_cast<size_t>(i)], gg);
-    return d2.data();
+    return {d2.data()};
   }
   thread_local Vector centred, projected;
   centred = g - sketch_->mean;
@@ -316,14 +323,13 @@ const float* VisualSpace::SquaredDistances(const Vector& g) const {
   WeightedSumOfRows(sketch_->projected.data(), r, n, projected.data(), d2.data());
   sketch_->Estimate(cc, d2.data());
   thread_local std::vector<const Half*> rows;
-  Rescore(d2.data(), [&](const Eigen::Index* index, Eigen::Index count, float* out) {
+  return Rescore(d2.data(), [&](const Eigen::Index* index, Eigen::Index count, float* out) {
     rows.resize(static_cast<size_t>(count));
     for (Eigen::Index j = 0; j < count; ++j)
       rows[static_cast<size_t>(j)] = images_half_.data() + index[j] * dim;
     DotProductsOfRows(rows.data(), count, dim, g.data(), out);
     for (Eigen::Index j = 0; j < count; ++j) out[j] = FromDot(index[j], out[j], gg);
   });
-  return d2.data();
 }
 
 std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
@@ -340,7 +346,7 @@ VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_re
   const bool overlap = method_.known == KnownMeasure::kEnvironmentOverlap;
   if (with_relatedness && prototypes) out.relatedness = PrototypeKernels(g);
   if (!overlap && (!with_relatedness || prototypes)) return out;
-  const float* d2 = SquaredDistances(g);
+  const Scan d2 = SquaredDistances(g);
   if (with_relatedness && !prototypes) {
     out.relatedness = KernelShare(d2, 0, kernel_width_);
     if (method_.fit_share_width) out.membership = KernelShare(d2, 0, share_width_);
@@ -359,7 +365,7 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
     const Matrix d2 = PairwiseSquaredDistances(block, images_);
     if (!sketch_) {
       for (Eigen::Index r = 0; r < rows; ++r) {
-        out.push_back(KernelShare(d2.row(r).data(), method_.overlap_k, overlap_width()));
+        out.push_back(KernelShare({d2.row(r).data()}, method_.overlap_k, overlap_width()));
       }
       continue;
     }
@@ -369,26 +375,39 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
     for (Eigen::Index r = 0; r < rows; ++r) {
       float* e = estimate.row(r).data();
       sketch_->Estimate(centred.row(r).squaredNorm(), e);
-      Rescore(e, [&](const Eigen::Index* index, Eigen::Index count, float* exact) {
-        for (Eigen::Index j = 0; j < count; ++j) exact[j] = d2(r, index[j]);
-      });
-      out.push_back(KernelShare(e, method_.overlap_k, overlap_width()));
+      const Scan scan =
+          Rescore(e, [&](const Eigen::Index* index, Eigen::Index count, float* exact) {
+            for (Eigen::Index j = 0; j < count; ++j) exact[j] = d2(r, index[j]);
+          });
+      out.push_back(KernelShare(scan, method_.overlap_k, overlap_width()));
     }
   }
   return out;
 }
 
-std::vector<double> VisualSpace::KernelShare(const float* d2, Eigen::Index k, double width) const {
+std::vector<double> VisualSpace::KernelShare(const Scan& scan, Eigen::Index k, double width) const {
   // A softmax of −d²/S² over the (k nearest) reference images, summed per
   // environment. Subtracting the smallest d² keeps far frames from underflowing.
   std::vector<double> v(names_.size(), 0.0);
+  const float* d2 = scan.d2;
   const Eigen::Index n = images_.rows();
-  const float min_d2 = *std::min_element(d2, d2 + n);
   const float inverse_s2 = static_cast<float>(1.0 / (width * width));
   thread_local std::vector<Eigen::Index> order;
   thread_local std::vector<float> t, w;
   const bool nearest = k > 0 && k < n;
-  if (nearest) Smallest(d2, n, k, &order);
+  float min_d2 = 0;
+  if (nearest) {
+    // The k nearest among the exact distances are the k nearest of all when
+    // the k-th of them lies below every other estimate.
+    if (scan.exact_count < k ||
+        !(Smallest(d2, scan.exact, scan.exact_count, k, &order) < scan.floor)) {
+      Smallest(d2, nullptr, n, k, &order);
+    }
+    min_d2 = std::numeric_limits<float>::infinity();
+    for (Eigen::Index i : order) min_d2 = std::min(min_d2, d2[i]);
+  } else {
+    min_d2 = *std::min_element(d2, d2 + n);
+  }
   const size_t count = nearest ? order.size() : static_cast<size_t>(n);
   auto image = [&](size_t j) { return nearest ? order[j] : static_cast<Eigen::Index>(j); };
   t.resize(count);

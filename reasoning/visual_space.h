@@ -106,16 +106,25 @@ class VisualSpace {
   const std::vector<int>& image_environment() const { return env_of_; }  //!< N
 
  private:
-  // To every reference image, into a per-thread buffer (valid until the
-  // thread's next call).
-  const float* SquaredDistances(const Vector& g) const;
+  // A frame's squared distances to every reference image (d2, N), and the
+  // images whose distances are exact when the others are the sketch's
+  // estimates: `exact` (ascending, exact_count of them), every other d2 at
+  // least `floor`. No sketch: exact_count 0, every distance exact.
+  struct Scan {
+    const float* d2 = nullptr;
+    const Eigen::Index* exact = nullptr;
+    Eigen::Index exact_count = 0;
+    float floor = 0;
+  };
+  // Into per-thread buffers (valid until the thread's next call).
+  Scan SquaredDistances(const Vector& g) const;
   // Stores rows [first, first + rows) of images_ as halves and puts the
   // halves' values back into images_, so that every use of the reference
   // images (the per-frame scan of the halves, bulk products, prototypes)
   // sees the same numbers.
   void RoundToHalf(Eigen::Index first, Eigen::Index rows);
   std::vector<double> PrototypeKernels(const Vector& g) const;
-  std::vector<double> KernelShare(const float* d2, Eigen::Index k, double width) const;
+  std::vector<double> KernelShare(const Scan& scan, Eigen::Index k, double width) const;
 
   // The reference images in their top principal components (see
   // ReferenceScanConfig): basis P (r × d, orthonormal rows), the mean μ,
@@ -136,9 +145,10 @@ class VisualSpace {
                                                    const ReferenceScanConfig& config,
                                                    int overlap_k);
   // Replaces the sketch's estimates in d2 (N) by exact distances for the
-  // `rescore` smallest; exact(indices, count, out) computes those.
+  // `rescore` smallest; exact(indices, count, out) computes those. The
+  // indices go into a per-thread buffer the answer points to.
   template <typename Exact>
-  void Rescore(float* d2, const Exact& exact) const;
+  Scan Rescore(float* d2, const Exact& exact) const;
 
   MethodConfig method_;
   double share_width_ = 0;
