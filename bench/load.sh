@@ -21,7 +21,13 @@ while (($#)); do
   esac
 done
 bench_need wrk curl python3
-bench_start_kenning
+# Every open connection holds one of kenning's connection threads (64 by
+# default): the largest mix, its expert connection and a few more need their
+# own, or one connection waits for a thread that frees only when another
+# connection closes (wrk counts a timeout after 2 s).
+most=0
+for c in $connections; do ((c > most)) && most=$c; done
+bench_start_kenning --threads $((most + 16))
 bench_teach_frame
 bench_mix_setup
 
