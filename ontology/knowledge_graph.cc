@@ -75,6 +75,13 @@ Status KnowledgeGraph::CheckRelation(const RelationDraft& draft) const {
 }
 
 Status KnowledgeGraph::AddConcept(Concept concept_value) {
+  // Ids start at 1: 0 is CheckConcept's "replacing no concept", and the store
+  // gives a concept without an id (0) a new one, which its relations would
+  // then miss.
+  if (concept_value.id < 1) {
+    return InvalidArgumentError("concept '" + concept_value.name + "' has id " +
+                                std::to_string(concept_value.id) + "; concept ids start at 1");
+  }
   if (Get(concept_value.id) != nullptr) {
     return ConflictError("concept id " + std::to_string(concept_value.id) + " already exists");
   }

@@ -89,6 +89,22 @@ TEST(KnowledgeGraphTest, RejectsDuplicatesAndUnknownConcepts) {
   EXPECT_TRUE(graph.CheckConcept({"forest", "", {"woods"}, ConceptKind::kEnvironment}, 2).ok());
 }
 
+// A concept with id 0 was once taken for "no concept": its names did not
+// count against the others' ("outside" and "Outside" both accepted), and the
+// store renumbered it, so its own export would not import.
+TEST(KnowledgeGraphTest, RejectsConceptIdsBelowOne) {
+  auto zero = KnowledgeGraph::Build(
+      {MakeConcept(0, "outdoor", {"outside"}), MakeConcept(3, "beach", {"Outside"})}, {});
+  EXPECT_EQ(zero.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(zero.status().message().find("'outdoor' has id 0"), std::string::npos)
+      << zero.status().message();
+  EXPECT_EQ(KnowledgeGraph::Build({MakeConcept(-2, "beach")}, {}).status().code(),
+            StatusCode::kInvalidArgument);
+  auto renumbered = KnowledgeGraph::Build(
+      {MakeConcept(1, "outdoor", {"outside"}), MakeConcept(3, "beach", {"Outside"})}, {});
+  EXPECT_EQ(renumbered.status().code(), StatusCode::kConflict);
+}
+
 TEST(KnowledgeGraphTest, ResolvesHowExpertsWriteConcepts) {
   KnowledgeGraph graph = SmallGraph();
   ASSERT_NE(graph.Resolve("nature environments"), nullptr);
