@@ -1,4 +1,6 @@
 // POST /v1/assess and /v1/assess/batch: thin handlers over CompetenceService.
+#include <optional>
+
 #include "ontology/clock.h"
 #include "ontology/json_mapping.h"
 #include "server/api.h"
@@ -25,11 +27,10 @@ void CheckRobot(const Frame& frame, const RequestContext& ctx, const std::string
 // robot's timeline, the event stream (and the inbox when it asked).
 json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
   CheckRobot(frame, ctx, "robot");
-  auto a = [&] {
-    if (!state.assess_gate) return state.deps.service->Assess(frame, ctx.actor);
-    FifoGate::Pass pass(*state.assess_gate);
-    return state.deps.service->Assess(frame, ctx.actor);
-  }();
+  std::optional<FifoGate::Pass> pass;  // held for the assessment only
+  if (state.assess_gate) pass.emplace(*state.assess_gate);
+  auto a = state.deps.service->Assess(frame, ctx.actor);
+  pass.reset();
   Check(a.status(), "embedding");
   const std::string time = ontology::FormatUtcMillis(ontology::NowUnixMillis());
   json j = ToJson(*a, time);
