@@ -83,10 +83,12 @@ bench_token() {
 }
 
 # Teaches the memory bench/wrk/assess.lua's frame, so later runs measure the
-# common case (a known place: no prompt, no synchronous write).
+# common case (a known place: no prompt, no synchronous write): the robot
+# sends the frame 600 times in one session (KENNING_TEACH_FRAMES), the expert
+# answers the first prompt, and the answer labels the session's frames.
 bench_teach_frame() {
-  KENNING_TOKEN="$bench_robot" KENNING_DIM=1280 \
-    wrk -t1 -c1 -d1s -s "$bench_root/bench/wrk/assess.lua" "$bench_url" >/dev/null 2>&1
+  KENNING_TOKEN="$bench_robot" KENNING_DIM=1280 KENNING_REQUESTS="${KENNING_TEACH_FRAMES:-600}" \
+    wrk -t1 -c1 -d60s -s "$bench_root/bench/wrk/assess.lua" "$bench_url" >/dev/null 2>&1
   local first
   first=$(curl -s -H "Authorization: Bearer $bench_expert" "$bench_url/v1/prompts?status=pending" |
     python3 -c 'import json,sys; p=json.load(sys.stdin)["prompts"]; print(p[0]["id"] if p else "")')

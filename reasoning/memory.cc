@@ -29,6 +29,13 @@ constexpr float kBoundSlack = 1e-3f;
 
 using Match = Memory::Match;
 
+// Row i of a scan of rows [begin, size) with `copies` rows bit-identical to
+// it right before it: with k of them in the scan it is no nearer than any of
+// them and comes after them, so never among the k nearest.
+bool Outranked(uint32_t copies, size_t i, size_t begin, size_t k) {
+  return copies >= k && i >= begin + k;
+}
+
 bool Before(const Match& a, const Match& b) {
   return a.squared_distance < b.squared_distance ||
          (a.squared_distance == b.squared_distance && a.index < b.index);
@@ -327,17 +334,28 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
                        std::vector<Match>* top) const {
   thread_local std::vector<float> scratch;
   if (!filter) {
+    // Every row scored, but for the copies: the runs between them in one
+    // product each (a memory of distinct rows is one run per chunk).
     for (size_t c = 0; c < chunks_.size(); ++c) {
       const size_t first = std::max(begin, starts_[c]);
       const size_t end = std::min(size_, starts_[c] + chunks_[c]->capacity);
-      if (first >= end) continue;
       const Chunk& chunk = *chunks_[c];
-      const size_t offset = first - starts_[c], rows = end - first;
-      scratch.resize(rows);
-      ChunkDots(chunk, offset, rows, q.g, scratch.data());
-      for (size_t r = 0; r < rows; ++r) {
-        const float d2 = std::max(0.0f, chunk.norms[offset + r] - 2.0f * scratch[r] + q.gg);
-        Offer(*top, k, {first + r, d2});
+      auto copy = [&](size_t i) { return Outranked(chunk.repeats[i - starts_[c]], i, begin, k); };
+      for (size_t from = first; from < end;) {
+        if (copy(from)) {
+          ++from;
+          continue;
+        }
+        size_t to = from + 1;
+        while (to < end && !copy(to)) ++to;
+        const size_t offset = from - starts_[c], rows = to - from;
+        scratch.resize(rows);
+        ChunkDots(chunk, offset, rows, q.g, scratch.data());
+        for (size_t r = 0; r < rows; ++r) {
+          const float d2 = std::max(0.0f, chunk.norms[offset + r] - 2.0f * scratch[r] + q.gg);
+          Offer(*top, k, {from + r, d2});
+        }
+        from = to;
       }
     }
     return;
@@ -358,10 +376,7 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
     SquaredDistances(chunk.projected.data() + offset * static_cast<size_t>(bound_width_),
                      static_cast<int64_t>(end - first), bound_width_, q.projected, lb);
     for (size_t r = 0; r < end - first; ++r) {
-      // A row with k copies of itself right before it, all in the scan, is
-      // no nearer than any of them and comes after them: never among the k.
-      const uint32_t copies = chunk.repeats[offset + r];
-      if (copies >= k && first + r >= begin + k) {
+      if (Outranked(chunk.repeats[offset + r], first + r, begin, k)) {
         lb[r] = std::numeric_limits<float>::infinity();
         continue;
       }

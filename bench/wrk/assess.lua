@@ -1,5 +1,6 @@
 -- wrk script: POST /v1/assess with a fixed 1280-d embedding (one robot).
--- Environment: KENNING_TOKEN (a robot token named "wrk-robot"), KENNING_DIM.
+-- Environment: KENNING_TOKEN (a robot token named "wrk-robot"), KENNING_DIM,
+-- KENNING_REQUESTS (optional: each wrk thread stops after this many answers).
 local token = os.getenv("KENNING_TOKEN")
 local dim = tonumber(os.getenv("KENNING_DIM") or "1280")
 math.randomseed(7)
@@ -11,9 +12,13 @@ wrk.headers["Content-Type"] = "application/json"
 wrk.headers["Authorization"] = "Bearer " .. token
 wrk.body = '{"robot":"wrk-robot","session":"bench","embedding":[' .. table.concat(values, ",") .. ']}'
 
+local limit = tonumber(os.getenv("KENNING_REQUESTS") or "0")
+local answered = 0
 local errors = 0
 function response(status, headers, body)
   if status ~= 200 then errors = errors + 1 end
+  answered = answered + 1
+  if limit > 0 and answered >= limit then wrk.thread:stop() end
 end
 
 function done(summary, latency, requests)

@@ -117,41 +117,43 @@ TEST_F(MemoryTest, StandingStillSearchedConcurrentlyFindsTheFirstCopies) {
 
 // Runs of copies are skipped past their first k rows, so a run must end at
 // the first row that differs, and a copy after it starts a run of its own:
-// rows 600–604 and 606–608 hold one frame x, row 605 another frame y.
+// after n distinct rows, rows n … n+4 and n+6 … n+8 hold one frame x, row
+// n+5 another frame y. Both scans skip copies: the bounded one (600 rows
+// before the copies) and the full one of a small memory (20).
 TEST_F(MemoryTest, ARunOfCopiesEndsAtTheFirstDifferentRow) {
   VisualSpace space = Space(method_);
-  std::vector<Experience> items = Items(600);
-  const Vector x = Around(2), y = Around(3);
-  for (int i = 600; i < 609; ++i) {
-    items.push_back({i, true, ExperienceSource::kPropagated, i == 605 ? y : x});
-  }
-  auto memory = Memory::Build(space, items);
-  ASSERT_TRUE(memory.ok());
-  std::vector<Memory::Match> m;
-  memory->Nearest(space.Features(y), 1, &m);
-  ASSERT_EQ(m.size(), 1u);
-  EXPECT_EQ(m[0].index, 605u);
-  const Vector gx = space.Features(x);
-  memory->Nearest(gx, 6, &m);
-  std::vector<size_t> indices;
-  for (const Memory::Match& match : m) indices.push_back(match.index);
-  EXPECT_EQ(indices, (std::vector<size_t>{600, 601, 602, 603, 604, 606}));
+  for (const size_t n : {size_t{600}, size_t{20}}) {
+    SCOPED_TRACE(n);
+    std::vector<Experience> items = Items(static_cast<int>(n));
+    const Vector x = Around(2), y = Around(3);
+    for (size_t i = n; i < n + 9; ++i) {
+      items.push_back(
+          {static_cast<int64_t>(i), true, ExperienceSource::kPropagated, i == n + 5 ? y : x});
+    }
+    auto memory = Memory::Build(space, items);
+    ASSERT_TRUE(memory.ok());
+    auto nearest = [&](const Memory& m, const Vector& g, int k) {
+      std::vector<Memory::Match> matches;
+      m.Nearest(g, k, &matches);
+      std::vector<int64_t> indices;  // from the first copy
+      for (const Memory::Match& match : matches)
+        indices.push_back(static_cast<int64_t>(match.index) - static_cast<int64_t>(n));
+      return indices;
+    };
+    const Vector gx = space.Features(x), gy = space.Features(y);
+    EXPECT_EQ(nearest(*memory, gy, 1), (std::vector<int64_t>{5}));
+    EXPECT_EQ(nearest(*memory, gx, 6), (std::vector<int64_t>{0, 1, 2, 3, 4, 6}));
 
-  // A branch (an append to an older memory) continues its own rows: after
-  // the copies 600–602 its y at 603 and x at 604; the tip has x at 603–605.
-  Memory base = *Memory::Build(space, std::vector<Experience>(items.begin(), items.begin() + 603));
-  Memory tip = *base.With(space, {items[606], items[607], items[608]});
-  Memory branch = *base.With(space, {items[605], items[606]});
-  tip.Nearest(gx, 5, &m);
-  indices.clear();
-  for (const Memory::Match& match : m) indices.push_back(match.index);
-  EXPECT_EQ(indices, (std::vector<size_t>{600, 601, 602, 603, 604}));
-  branch.Nearest(gx, 4, &m);
-  indices.clear();
-  for (const Memory::Match& match : m) indices.push_back(match.index);
-  EXPECT_EQ(indices, (std::vector<size_t>{600, 601, 602, 604}));
-  branch.Nearest(space.Features(y), 1, &m);
-  EXPECT_EQ(m[0].index, 603u);
+    // A branch (an append to an older memory) continues its own rows: after
+    // the copies n … n+2 its y at n+3 and x at n+4; the tip has x at n+3 … n+5.
+    Memory base =
+        *Memory::Build(space, std::vector<Experience>(items.begin(), items.begin() + n + 3));
+    Memory tip = *base.With(space, {items[n + 6], items[n + 7], items[n + 8]});
+    Memory branch = *base.With(space, {items[n + 5], items[n + 6]});
+    EXPECT_EQ(nearest(tip, gx, 5), (std::vector<int64_t>{0, 1, 2, 3, 4}));
+    EXPECT_EQ(nearest(branch, gx, 4), (std::vector<int64_t>{0, 1, 2, 4}));
+    EXPECT_EQ(nearest(branch, gy, 1), (std::vector<int64_t>{3}));
+  }
 }
 
 // x rounded to the nearest IEEE half (11 significant bits, ties to even;
