@@ -15,45 +15,10 @@
 #include "embeddings/knn.h"
 #include "embeddings/negative_exp.h"
 #include "embeddings/normalization.h"
+#include "embeddings/smallest.h"
 #include "embeddings/weighted_rows.h"
 
 namespace kenning {
-namespace {
-
-// The indices of the k smallest of d2 over `candidates` (ascending indices;
-// null: every index below n), ties at the k-th value broken by the lower
-// index; in ascending index order, except that the indices whose value
-// equals the k-th come last. Returns the k-th value. One pass keeping the k
-// best seen so far in a max-heap: once it holds small values nearly every
-// element fails the one comparison with its top.
-float Smallest(const float* d2, const Eigen::Index* candidates, Eigen::Index n, Eigen::Index k,
-               std::vector<Eigen::Index>* order) {
-  using Entry = std::pair<float, Eigen::Index>;  // ordered by value, then index
-  thread_local std::vector<Entry> heap;
-  heap.clear();
-  auto index = [candidates](Eigen::Index j) { return candidates ? candidates[j] : j; };
-  const Eigen::Index first = std::min(k, n);
-  for (Eigen::Index j = 0; j < first; ++j) heap.emplace_back(d2[index(j)], index(j));
-  std::make_heap(heap.begin(), heap.end());
-  for (Eigen::Index j = first; j < n; ++j) {
-    const Eigen::Index i = index(j);
-    // A later index with an equal value never displaces the top.
-    if (!(d2[i] < heap.front().first)) continue;
-    std::pop_heap(heap.begin(), heap.end());
-    heap.back() = {d2[i], i};
-    std::push_heap(heap.begin(), heap.end());
-  }
-  const float kth = heap.empty() ? 0.0f : heap.front().first;
-  std::sort(heap.begin(), heap.end(), [kth](const Entry& a, const Entry& b) {
-    const bool a_tie = a.first == kth, b_tie = b.first == kth;
-    return a_tie != b_tie ? b_tie : a.second < b.second;
-  });
-  order->clear();
-  for (const Entry& e : heap) order->push_back(e.second);
-  return kth;
-}
-
-}  // namespace
 
 Vector TransformFeatures(const Vector& raw, VisualFeatures features) {
   if (features == VisualFeatures::kRaw) return raw;
