@@ -9,13 +9,27 @@
 
 namespace kenning {
 
+namespace {
+
+// The algorithm looked up once: EVP_sha256() makes every EVP_DigestInit_ex
+// search the providers again, which costs more than hashing a token.
+const EVP_MD* Algorithm() {
+  static const EVP_MD* const md = [] {
+    const EVP_MD* fetched = EVP_MD_fetch(nullptr, "SHA256", nullptr);
+    return fetched ? fetched : EVP_sha256();
+  }();
+  return md;
+}
+
+}  // namespace
+
 struct Sha256::Impl {
   EVP_MD_CTX* ctx = nullptr;
 };
 
 Sha256::Sha256() : impl_(std::make_unique<Impl>()) {
   impl_->ctx = EVP_MD_CTX_new();
-  EVP_DigestInit_ex(impl_->ctx, EVP_sha256(), nullptr);
+  EVP_DigestInit_ex(impl_->ctx, Algorithm(), nullptr);
 }
 
 Sha256::~Sha256() { EVP_MD_CTX_free(impl_->ctx); }
