@@ -1,5 +1,7 @@
 // SqliteStore: skills, concepts, relations, and knowledge import/export.
 
+#include <unordered_set>
+
 #include "ontology/json_mapping.h"
 #include "ontology/sqlite_rows.h"
 #include "ontology/sqlite_store.h"
@@ -216,6 +218,30 @@ StatusOr<MergeResult> SqliteStore::MergeGraph(const std::vector<ConceptDraft>& c
   return result;
 }
 
+namespace {
+
+// The ids of one section of a knowledge file: the store keeps them as they
+// are (statement history and edits refer to them), so each is at least 1 (0
+// would make the store pick a new one) and none repeats.
+template <typename Row>
+Status CheckImportIds(const std::vector<Row>& rows, const std::string& what) {
+  std::unordered_set<int64_t> seen;
+  for (const Row& row : rows) {
+    if (row.id < 1) {
+      return InvalidArgumentError("the knowledge to import has a " + what + " with id " +
+                                  std::to_string(row.id) + "; " + what +
+                                  " ids start at 1, so number them from 1 and import again");
+    }
+    if (!seen.insert(row.id).second) {
+      return InvalidArgumentError("the knowledge to import has two " + what + "s with id " +
+                                  std::to_string(row.id) + "; give each its own id");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 StatusOr<KnowledgeGraph> SqliteStore::LoadGraph() {
   return ReadValue([](SqliteConnection& db) { return LoadGraphFrom(db); });
 }
@@ -237,6 +263,9 @@ Status SqliteStore::ImportKnowledge(const Knowledge& k, ImportMode mode, const A
   auto graph = KnowledgeGraph::Build(k.concepts, k.relations);
   if (!graph.ok())
     return InvalidArgumentError("the knowledge to import " + graph.status().message());
+  KENNING_RETURN_IF_ERROR(CheckImportIds(k.skills, "skill"));
+  KENNING_RETURN_IF_ERROR(CheckImportIds(k.relations, "relation"));
+  KENNING_RETURN_IF_ERROR(CheckImportIds(k.statements, "statement"));
   for (const CompetenceStatement& s : k.statements) {
     if (s.version < 1 || NormalizeName(s.concept_text).empty() || s.skill.empty()) {
       return InvalidArgumentError("statement " + std::to_string(s.id) +

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -135,6 +136,40 @@ TEST(SqliteStoreKnowledgeTest, ReadsAHandWrittenVersionOneFile) {
   EXPECT_EQ(store->UpdateStatement(4, 2, d, kAlice)->version, 3);
   // New rows get ids after the imported ones.
   EXPECT_EQ(store->CreateConcept(Named("desert"), kAlice)->id, 6);
+}
+
+// The store keeps a file's ids: a statement with id 0 got a fresh id from
+// SQLite while its history row stayed under 0. Ids below 1 and repeated ids
+// are refused, naming the section, and the knowledge already there stays.
+TEST(SqliteStoreKnowledgeTest, RefusesIdsBelowOneAndRepeatedIds) {
+  auto k = ReadKnowledgeFile(std::filesystem::path(KENNING_TEST_DATA) / "ontology" /
+                             "knowledge_v1.json");
+  ASSERT_TRUE(k.ok()) << k.status().ToString();
+  TempDir dir;
+  auto store = OpenStore(dir.path());
+  ASSERT_TRUE(store->ImportKnowledge(*k, ImportMode::kIntoEmpty, kAlice).ok());
+  const std::string before = KnowledgeToJson(*store->ExportKnowledge());
+
+  struct Case {
+    std::function<void(Knowledge&)> change;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](Knowledge& x) { x.statements[0].id = 0; }, "a statement with id 0; statement ids start"},
+      {[](Knowledge& x) { x.skills[1].id = -3; }, "a skill with id -3; skill ids start"},
+      {[](Knowledge& x) { x.relations[1].id = 0; }, "a relation with id 0"},
+      {[](Knowledge& x) { x.skills[1].id = 1; }, "two skills with id 1"},
+      {[](Knowledge& x) { x.statements.push_back(x.statements[0]); }, "two statements with id 4"},
+  };
+  for (const Case& c : cases) {
+    Knowledge changed = *k;
+    c.change(changed);
+    const Status status = store->ImportKnowledge(changed, ImportMode::kReplace, kAlice);
+    EXPECT_EQ(status.code(), StatusCode::kInvalidArgument) << c.message;
+    EXPECT_NE(status.message().find(c.message), std::string::npos) << status.message();
+    EXPECT_EQ(KnowledgeToJson(*store->ExportKnowledge()), before) << c.message;
+  }
+  EXPECT_TRUE(store->VerifyAudit()->ok);
 }
 
 TEST(SqliteStoreKnowledgeTest, RejectsMistypedHeaderAndIds) {
