@@ -20,22 +20,25 @@ void FifoGate::Enter() {
     --free_;
     return;
   }
-  Waiter me;
-  queue_.push_back(&me);
-  me.cv.wait(lock, [&me] { return me.admitted; });
+  auto me = std::make_shared<Waiter>();
+  queue_.push_back(me);
+  me->cv.wait(lock, [&me] { return me->admitted; });
 }
 
 void FifoGate::Leave() {
-  std::lock_guard<std::mutex> lock(mu_);
-  if (queue_.empty()) {
-    ++free_;
-    return;
+  std::shared_ptr<Waiter> next;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (queue_.empty()) {
+      ++free_;
+      return;
+    }
+    // The slot passes straight to the first waiter (it is not freed, so no
+    // newcomer can take it first).
+    next = std::move(queue_.front());
+    queue_.pop_front();
+    next->admitted = true;
   }
-  // The slot passes straight to the first waiter (it is not freed, so no
-  // newcomer can take it first).
-  Waiter* next = queue_.front();
-  queue_.pop_front();
-  next->admitted = true;
   next->cv.notify_one();
 }
 

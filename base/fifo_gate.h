@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
+#include <memory>
 #include <mutex>
 
 namespace kenning {
@@ -37,6 +38,9 @@ class FifoGate {
   size_t waiting() const;
 
  private:
+  // Shared between the waiting thread and the one that admits it, which
+  // wakes it after letting go of the lock (so the woken thread does not
+  // block on the lock at once) and so must keep it alive until then.
   struct Waiter {
     std::condition_variable cv;
     bool admitted = false;
@@ -47,7 +51,7 @@ class FifoGate {
   const size_t slots_;
   mutable std::mutex mu_;
   size_t free_;
-  std::deque<Waiter*> queue_;
+  std::deque<std::shared_ptr<Waiter>> queue_;
 };
 
 }  // namespace kenning
