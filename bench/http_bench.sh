@@ -25,16 +25,23 @@ wrk -t"$threads" -c"$connections" -d"${duration}s" --latency -s "$bench_root/ben
   "$bench_url" | grep -E "^wrk:|Requests/sec|Latency"
 
 img=$(find "$bench_shared/datasets/scene15/test" -name '*.jpg' 2>/dev/null | head -1 || true)
-if [[ -n "$img" ]]; then
-  n=40
-  start=$(date +%s.%N)
-  jobs_=()
-  for i in $(seq 1 $n); do
+# post_images N — N uploads of $img, 2 at a time (not the server).
+post_images() {
+  local i jobs_=()
+  for i in $(seq 1 "$1"); do
     curl -s -m 60 -o /dev/null -H "Authorization: Bearer $bench_robot" -H 'Content-Type: image/jpeg' \
       --data-binary @"$img" "$bench_url/v1/assess?robot=wrk-robot&session=img" &
     jobs_+=($!)
-    if ((i % 2 == 0)); then wait "${jobs_[@]}"; jobs_=(); fi  # not the server
+    if ((i % 2 == 0)); then wait "${jobs_[@]}"; jobs_=(); fi
   done
+}
+if [[ -n "$img" ]]; then
+  # The first uploads are slower (each concurrent request's first net and
+  # OpenCV's per-thread state): 20 untimed ones first.
+  post_images 20
+  n=100
+  start=$(date +%s.%N)
+  post_images $n
   end=$(date +%s.%N)
   echo "== POST /v1/assess, JPEG image ($(stat -c %s "$img") bytes), 2 at a time: $(echo "$n / ($end - $start)" | bc -l | xargs printf '%.1f') images/s"
 fi
