@@ -9,8 +9,10 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <limits>
 #include <utility>
 
 namespace kenning {
@@ -236,7 +238,19 @@ Status VectorFileWriter::SetRow(uint64_t index, const float* values) {
                                 " at position " + std::to_string(j) + " of " +
                                 std::to_string(dim_));
   }
-  norms_[index] = static_cast<float>(std::sqrt(row.cast<double>().squaredNorm()));
+  // Finite values can still have a length beyond float's range (two values
+  // of 3e38): such a row has no cosine similarity, and its norm would be
+  // stored as inf.
+  const double norm = std::sqrt(row.cast<double>().squaredNorm());
+  if (!(norm <= std::numeric_limits<float>::max())) {
+    char length[32];
+    std::snprintf(length, sizeof(length), "%.3g", norm);
+    return InvalidArgumentError("word '" + std::string(word(index)) + "' has a vector of length " +
+                                length +
+                                ", beyond the largest float (3.4e+38), so it has no "
+                                "cosine similarity; scale the vectors down or leave the word out");
+  }
+  norms_[index] = static_cast<float>(norm);
   has_row_[index] = true;
   ++rows_set_;
 

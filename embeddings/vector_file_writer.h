@@ -59,8 +59,9 @@ class VectorFileWriter {
   //! index it already has).
   StatusOr<uint64_t> AddWord(std::string_view word);
   //! Sets row `index` to dim() floats. InvalidArgument when the word has no
-  //! index yet, already has a row, or a value is NaN or infinite (the message
-  //! names the word and the value's position).
+  //! index yet, already has a row, a value is NaN or infinite (the message
+  //! names the word and the value's position), or the row's L2 norm exceeds
+  //! the largest float (finite values whose norm would be stored as inf).
   Status SetRow(uint64_t index, const float* values);
   //! AddWord + SetRow.
   Status Append(std::string_view word, const float* values);

@@ -45,7 +45,8 @@ struct VectorSourceInfo {
 //! Streams the vectors of `path` (never whole-file in memory) into `writer`
 //! in file order, checking as it goes. `format` may be kAuto but not kNative.
 //! Errors name the file and the line, byte offset or word: truncated file,
-//! wrong number of values, non-numeric value, duplicate word, NaN/Inf.
+//! wrong number of values, non-numeric value, duplicate word, NaN/Inf, a
+//! vector whose length overflows float.
 //! `progress` (may be null) receives bytes read out of the file size.
 StatusOr<VectorSourceInfo> ReadVectorSource(const std::filesystem::path& path, VectorFormat format,
                                             VectorFileWriter& writer, Progress* progress);

@@ -67,6 +67,17 @@ TEST(TextVectorsErrorsTest, NanAndInfinityAreRejected) {
               {"'a'", "infinite"});
 }
 
+// 3e38 is a float (the largest is 3.40e38), but the length of (3e38, 3e38)
+// is sqrt(2) · 3e38 = 4.24e38, which is not: its norm would be stored as inf.
+TEST(TextVectorsErrorsTest, AVectorLongerThanTheLargestFloatIsRejected) {
+  for (VectorFormat format : {VectorFormat::kWord2VecText, VectorFormat::kFastText}) {
+    ExpectError("2 2\na 1 0\nb 3e38 -3e38\n", format, StatusCode::kInvalidArgument,
+                {"line 3", "'b'", "length 4.24e+38", "largest float", "scale the vectors down"});
+  }
+  ExpectError("a 1 0\nb 3e38 3e38\n", VectorFormat::kGlove, StatusCode::kInvalidArgument,
+              {"line 2", "'b'", "length 4.24e+38", "largest float"});
+}
+
 TEST(TextVectorsErrorsTest, TruncatedFileIsDataLoss) {
   ExpectError("3 2\na 1 2\nb 1 2\n", VectorFormat::kWord2VecText, StatusCode::kDataLoss,
               {"announces 3 words but the file has 2", "truncated"});
@@ -101,6 +112,13 @@ TEST(Word2VecBinaryErrorsTest, NanDuplicateAndTrailingData) {
               StatusCode::kInvalidArgument, {"byte offset 14", "duplicate word 'a'"});
   ExpectError("1 2\na " + Floats({1, 2}) + "\nextra", VectorFormat::kWord2VecBinary,
               StatusCode::kInvalidArgument, {"byte offset 15", "unexpected data after the 1"});
+}
+
+TEST(Word2VecBinaryErrorsTest, AVectorLongerThanTheLargestFloatIsRejected) {
+  // "2 2\n" = bytes 0-3, "a " 4-5, a's floats 6-13, "b " from 14.
+  ExpectError("2 2\na " + Floats({1, 0}) + "b " + Floats({3e38f, 3e38f}),
+              VectorFormat::kWord2VecBinary, StatusCode::kInvalidArgument,
+              {"byte offset 14", "'b'", "length 4.24e+38", "largest float"});
 }
 
 TEST(Word2VecBinaryErrorsTest, WrongDimensionShowsAsMisalignedData) {

@@ -116,6 +116,13 @@ TEST(WinkJsonReaderTest, OverflowingValueIsRejectedAsInfinite) {
               {"'a'", "infinite"});
 }
 
+// Finite values, a matching l2norm, but a length beyond the largest float
+// (3.40e38): sqrt(2) · 3e38 = 4.24e38.
+TEST(WinkJsonReaderTest, AVectorLongerThanTheLargestFloatIsRejected) {
+  ExpectError(Wink(R"("a","b")", R"("a":[1,0,1,0],"b":[3e38,3e38,4.2426407e38,1])"),
+              StatusCode::kInvalidArgument, {"'b'", "length 4.24e+38", "largest float"});
+}
+
 TEST(WinkJsonReaderTest, DuplicateWordsAreErrors) {
   ExpectError(Wink(R"("a","b","a")", R"("a":[1,0,1,0])"), StatusCode::kInvalidArgument,
               {"word 2 of \"words\"", "duplicate word 'a'"});
