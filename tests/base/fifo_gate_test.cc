@@ -4,6 +4,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
+#include <latch>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -11,9 +13,40 @@
 namespace kenning {
 namespace {
 
-void WaitUntilQueued(const FifoGate& gate, size_t n) {
-  while (gate.waiting() < n) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+// Waits until `condition` holds; false after 30 s (a broken gate fails the
+// test instead of hanging it). Polls the real state: no fixed wait.
+bool WaitFor(const std::function<bool()>& condition) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::yield();
+  }
+  return true;
 }
+
+// A thread that takes a pass, says so, and holds it until Leave().
+class Holder {
+ public:
+  explicit Holder(FifoGate& gate)
+      : thread_([this, &gate] {
+          FifoGate::Pass pass(gate);
+          inside_ = true;
+          leave_.wait();
+        }) {}
+  ~Holder() {
+    Leave();
+    thread_.join();
+  }
+  bool inside() const { return inside_; }
+  void Leave() {
+    if (!left_.exchange(true)) leave_.count_down();
+  }
+
+ private:
+  std::atomic<bool> inside_{false}, left_{false};
+  std::latch leave_{1};
+  std::thread thread_;  // last: starts after the members it uses
+};
 
 // One slot, held; three threads queue one after another; a fourth arrives
 // after the slot is freed but while the queue is still full. They get in in
@@ -34,13 +67,34 @@ TEST(FifoGateTest, AdmitsWaitersInArrivalOrder) {
     FifoGate::Pass held(gate);
     for (int id = 1; id <= 3; ++id) {
       threads.emplace_back(visitor(id));
-      WaitUntilQueued(gate, static_cast<size_t>(id));
+      EXPECT_TRUE(WaitFor([&] { return gate.waiting() == static_cast<size_t>(id); }))
+          << "visitor " << id << " did not queue";
     }
   }
   threads.emplace_back(visitor(4));
   for (auto& t : threads) t.join();
   EXPECT_EQ(order, (std::vector<int>{1, 2, 3, 4}));
   EXPECT_EQ(gate.waiting(), 0u);
+}
+
+// Two slots: two holders are inside at once; a third queues and stays out
+// until one of them leaves, then gets in.
+TEST(FifoGateTest, AdmitsAsManyHoldersAsSlotsAndQueuesTheNext) {
+  FifoGate gate(2);
+  Holder first(gate), second(gate);
+  EXPECT_TRUE(WaitFor([&] { return first.inside() && second.inside(); }))
+      << "two slots did not admit two holders at once";
+  Holder third(gate);
+  EXPECT_TRUE(WaitFor([&] { return gate.waiting() == 1 || third.inside(); }));
+  EXPECT_FALSE(third.inside()) << "a third holder got in while both slots were held";
+  EXPECT_EQ(gate.waiting(), 1u);
+  first.Leave();  // its slot goes to the third
+  EXPECT_TRUE(WaitFor([&] { return third.inside(); })) << "the freed slot was not passed on";
+  EXPECT_EQ(gate.waiting(), 0u);
+  EXPECT_TRUE(second.inside());
+  // All told to leave before any is joined, so a broken gate ends the test too.
+  second.Leave();
+  third.Leave();
 }
 
 // Eight threads entering 200 times each through two slots: never more than
@@ -64,7 +118,10 @@ TEST(FifoGateTest, NeverAdmitsMoreThanItsSlots) {
     });
   }
   for (auto& t : threads) t.join();
-  EXPECT_EQ(most.load(), 2);
+  // How many were inside at once depends on the scheduler; that two can be
+  // is AdmitsAsManyHoldersAsSlotsAndQueuesTheNext's part.
+  EXPECT_LE(most.load(), 2);
+  EXPECT_GE(most.load(), 1);
   EXPECT_EQ(entries.load(), 1600);
 }
 

@@ -33,11 +33,18 @@ double RecallAt1(const KnnResult& approx, const KnnResult& exact) {
   return static_cast<double>(hits) / static_cast<double>(exact.indices.rows());
 }
 
+// A threaded build inserts in a racy order, so its graph and recall vary
+// from run to run; built on one thread (and the graph's fixed seed), they
+// are the same every time.
+HnswOptions SingleThreaded() {
+  HnswOptions options;
+  options.threads = 1;
+  return options;
+}
+
 TEST(KnnHnswTest, RecallAt1OnClusteredData) {
   Matrix base = Clustered(4000, 64, 1), queries = Clustered(300, 64, 2);
-  HnswOptions single;
-  single.threads = 1;  // a threaded build inserts in a racy order: recall would vary run to run
-  auto hnsw = HnswIndex::Build(base, single);
+  auto hnsw = HnswIndex::Build(base, SingleThreaded());
   ASSERT_TRUE(hnsw.ok()) << hnsw.status().ToString();
   KnnResult approx = *(*hnsw)->Search(queries, 1);
   KnnOptions options;
@@ -60,6 +67,7 @@ TEST(KnnHnswTest, SelfExclusionDropsOwnRow) {
 TEST(KnnHnswTest, KnnIndexSwitchesToApproximateAboveThreshold) {
   Matrix base = Clustered(300, 8, 4);
   KnnIndexOptions options;
+  options.hnsw = SingleThreaded();
   options.approximate_above = 299;
   auto approximate = KnnIndex::Create(base, options);
   ASSERT_TRUE(approximate.ok());
@@ -97,7 +105,7 @@ TEST(KnnHnswTest, RecallAt1OnScene15MobileNetV2) {
   options.max_per_environment = 4;
   Matrix queries = BuildReferenceSet(*test, **embedder, options)->Stacked();
   ASSERT_EQ(base.rows(), 150);
-  KnnResult approx = *(*HnswIndex::Build(base))->Search(queries, 1);
+  KnnResult approx = *(*HnswIndex::Build(base, SingleThreaded()))->Search(queries, 1);
   KnnOptions knn;
   KnnResult exact = *ExactKnnIndex::Create(base)->Search(queries, knn);
   double recall = RecallAt1(approx, exact);

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -21,11 +25,11 @@ namespace fs = std::filesystem;
 class CompetenceServiceTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("kenning-service-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    // A folder of its own (mkdtemp), so suites of two build trees running at
+    // once never share a store.
+    std::string pattern = (fs::temp_directory_path() / "kenning-service-XXXXXX").string();
+    ASSERT_NE(::mkdtemp(pattern.data()), nullptr) << pattern << ": " << std::strerror(errno);
+    dir_ = pattern;
     std::ofstream words(dir_ / "words.txt");
     words << "office 0 1 0\nkitchen 0 0.8 0.6\nforest 1 0 0\nnature 0.9 0 0.1\n"
              "woods 0.95 0.05 0\n";
@@ -148,6 +152,7 @@ TEST_F(CompetenceServiceTest, RemembersTheMostRecentSessionsOnly) {
 TEST_F(CompetenceServiceTest, LargeMemoriesAreIndexedInTheBackground) {
   index_.approximate_above = 2;
   index_.tail_limit = 0;
+  index_.build_threads = 1;  // one insertion order, one graph
   OpenService();
   auto teach = [&](float x, float y, const std::string& session, bool competent) {
     Assessment a = At(x, y, session);

@@ -220,6 +220,9 @@ TEST_F(MemoryTest, LargeMemoriesUseTheGraphWithAnExactTail) {
   MethodConfig m = method_;
   m.memory_index.approximate_above = 1000;
   m.memory_index.tail_limit = 100;
+  // Built on one thread the graph is the same every run (a threaded build
+  // inserts in a racy order), so the recall below is too.
+  m.memory_index.build_threads = 1;
   VisualSpace space = Space(m);
   Memory built = *Memory::Build(space, Items(1500));
   // Adding never builds the graphs; Indexed does.
@@ -259,6 +262,7 @@ TEST_F(MemoryTest, GrownMemoriesAdoptTheGraphsOfAnEarlierState) {
   MethodConfig m = method_;
   m.memory_index.approximate_above = 100;
   m.memory_index.tail_limit = 10;
+  m.memory_index.build_threads = 1;  // the same graphs every run
   VisualSpace space = Space(m);
   const std::vector<Experience> first = Items(200), second = Items(30);
   Memory base = *Memory::Build(space, first);
