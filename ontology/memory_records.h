@@ -53,7 +53,8 @@ struct MemoryExperience {
   friend bool operator==(const MemoryExperience&, const MemoryExperience&) = default;
 };
 
-//! A frame seen while moving, kept until the next answer labels it.
+//! A frame seen while a prompt near it was open: it joined that prompt and
+//! waits for its answer to be labelled (see Store::AnswerPrompt).
 struct ObservationDraft {
   std::string robot;
   std::string session;
@@ -61,6 +62,7 @@ struct ObservationDraft {
   std::vector<float> embedding;
   std::string embedder;
   std::string assessment_id;  //!< the audited assessment it came from
+  int64_t prompt_id = 0;      //!< the pending prompt it joined
 };
 
 struct Observation {
@@ -72,6 +74,9 @@ struct Observation {
   std::string embedder;
   std::string assessment_id;
   std::string observed_at;
+  //! The prompt it joined; nullopt for rows stored before observations
+  //! named their prompt (schema version 2).
+  std::optional<int64_t> prompt_id;
 
   friend bool operator==(const Observation&, const Observation&) = default;
 };

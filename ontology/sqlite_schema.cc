@@ -189,11 +189,18 @@ CREATE TABLE calibration_reports (
   created_at TEXT NOT NULL);
 )sql";
 
+// Version 2 -> 3. An observation names the prompt it joined, so that an
+// answer labels that prompt's frames only; rows from version 2 keep NULL.
+constexpr std::string_view kV3 = R"sql(
+ALTER TABLE observations ADD COLUMN prompt_id INTEGER REFERENCES feedback_prompts(id);
+CREATE INDEX observations_prompt ON observations (prompt_id);
+)sql";
+
 }  // namespace
 
 const std::vector<std::string_view>& SchemaMigrations() {
-  static const std::vector<std::string_view> kSteps = {kV1, kV2};
-  static_assert(kSchemaVersion == 2, "add the migration step for the new version");
+  static const std::vector<std::string_view> kSteps = {kV1, kV2, kV3};
+  static_assert(kSchemaVersion == 3, "add the migration step for the new version");
   return kSteps;
 }
 

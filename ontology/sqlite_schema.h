@@ -15,7 +15,8 @@ namespace kenning::ontology {
 //!   2: concept kinds (reference environments as concepts), memory
 //!      experiences, observations, feedback prompts, reference sets,
 //!      calibration reports.
-inline constexpr int kSchemaVersion = 2;
+//!   3: the prompt each observation joined.
+inline constexpr int kSchemaVersion = 3;
 
 //! The SQL that takes a database from version i to i + 1 (index i); never
 //! edit a released step, append a new one.

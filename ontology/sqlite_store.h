@@ -83,15 +83,13 @@ class SqliteStore final : public Store {
   StatusOr<int64_t> RetractBatch(const std::string& batch, const Actor& actor) override;
 
   StatusOr<int64_t> AddObservation(const ObservationDraft& draft, const Actor& actor) override;
-  StatusOr<std::vector<Observation>> TakeObservations(const std::string& robot,
-                                                      const std::string& session,
-                                                      const std::string& skill,
-                                                      const Actor& actor) override;
 
   StatusOr<FeedbackPrompt> CreatePrompt(const PromptDraft& draft, const Actor& actor) override;
   StatusOr<FeedbackPrompt> GetPrompt(int64_t id) override;
   StatusOr<std::vector<FeedbackPrompt>> ListPrompts(const PromptFilter& filter) override;
-  StatusOr<FeedbackPrompt> AnswerPrompt(int64_t id, const PromptAnswer& answer,
+  using Store::AnswerPrompt;
+  StatusOr<AnsweredPrompt> AnswerPrompt(int64_t id, const PromptAnswer& answer,
+                                        const PropagateAnswer& propagate,
                                         const Actor& actor) override;
 
   StatusOr<NewToken> CreateToken(const std::string& name, Role role, const std::string& expires_at,

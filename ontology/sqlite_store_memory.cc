@@ -91,6 +91,41 @@ StatusOr<FeedbackPrompt> LoadPrompt(SqliteConnection& db, int64_t id) {
   return PromptFromRow(stmt, true);
 }
 
+// Removes and returns, by id, the observations that joined `p`, and the rows
+// of its robot, session and skill that name no prompt (schema version 2).
+StatusOr<std::vector<Observation>> TakePromptObservations(SqliteConnection& db,
+                                                          const FeedbackPrompt& p) {
+  constexpr std::string_view kOwn =
+      " FROM observations WHERE prompt_id = ?1 OR (prompt_id IS NULL AND robot = ?2 AND "
+      "session = ?3 AND skill = ?4)";
+  KENNING_ASSIGN_OR_RETURN(auto stmt,
+                           db.Prepare("SELECT id, robot, session, skill, dim, embedder, embedding, "
+                                      "assessment_id, observed_at, prompt_id" +
+                                      std::string(kOwn) + " ORDER BY id"));
+  stmt.BindAll(p.id, p.robot, p.session, p.skill);
+  std::vector<Observation> out;
+  while (true) {
+    KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
+    if (!row) break;
+    Observation o;
+    o.id = stmt.Int(0);
+    o.robot = stmt.Text(1);
+    o.session = stmt.Text(2);
+    o.skill = stmt.Text(3);
+    KENNING_ASSIGN_OR_RETURN(o.embedding, stmt.Floats(6, stmt.Int(4)));
+    o.embedder = stmt.Text(5);
+    o.assessment_id = stmt.Text(7);
+    o.observed_at = stmt.Text(8);
+    o.prompt_id = stmt.OptionalInt(9);
+    out.push_back(std::move(o));
+  }
+  if (out.empty()) return out;
+  KENNING_ASSIGN_OR_RETURN(auto del, db.Prepare("DELETE" + std::string(kOwn)));
+  del.BindAll(p.id, p.robot, p.session, p.skill);
+  KENNING_RETURN_IF_ERROR(del.Run());
+  return out;
+}
+
 }  // namespace
 
 StatusOr<int64_t> SqliteStore::AddExperience(const ExperienceDraft& draft, const Actor& actor) {
@@ -182,65 +217,34 @@ StatusOr<int64_t> SqliteStore::AddObservation(const ObservationDraft& d, const A
   KENNING_RETURN_IF_ERROR(CheckEmbedding(d.embedding, "an observation"));
   int64_t id = 0;
   KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(auto status,
+                             db.Prepare("SELECT status FROM feedback_prompts WHERE id = ?"));
+    status.BindAll(d.prompt_id);
+    KENNING_ASSIGN_OR_RETURN(bool found, status.Step());
+    if (!found) {
+      return NotFoundError("an observation must join a pending prompt; there is no prompt " +
+                           std::to_string(d.prompt_id));
+    }
+    if (status.Text(0) != PromptStatusName(PromptStatus::kPending)) {
+      return FailedPreconditionError("prompt " + std::to_string(d.prompt_id) +
+                                     " was answered; the frame needs a prompt of its own");
+    }
     KENNING_ASSIGN_OR_RETURN(
         auto stmt, db.Prepare("INSERT INTO observations (robot, session, skill, dim, embedder, "
-                              "embedding, assessment_id, observed_at) VALUES (?, ?, ?, ?, ?, ?, "
-                              "?, ?)"));
+                              "embedding, assessment_id, observed_at, prompt_id) VALUES (?, ?, "
+                              "?, ?, ?, ?, ?, ?, ?)"));
     stmt.BindAll(d.robot, d.session, SkillOr(d.skill), static_cast<int64_t>(d.embedding.size()),
-                 d.embedder, FloatBlob(d.embedding), d.assessment_id, Now());
+                 d.embedder, FloatBlob(d.embedding), d.assessment_id, Now(), d.prompt_id);
     KENNING_RETURN_IF_ERROR(stmt.Run());
     id = db.LastInsertRowId();
-    json details = {{"robot", d.robot},
-                    {"session", d.session},
-                    {"skill", SkillOr(d.skill)},
-                    {"assessment_id", d.assessment_id},
-                    {"dim", d.embedding.size()}};
+    json details = {{"robot", d.robot},          {"session", d.session},
+                    {"skill", SkillOr(d.skill)}, {"assessment_id", d.assessment_id},
+                    {"prompt_id", d.prompt_id},  {"dim", d.embedding.size()}};
     return AppendAuditIn(db, ChangeEntry(actor, "observation.add", "observation",
                                          std::to_string(id), DumpJson(details)))
         .status();
   }));
   return id;
-}
-
-StatusOr<std::vector<Observation>> SqliteStore::TakeObservations(const std::string& robot,
-                                                                 const std::string& session,
-                                                                 const std::string& skill,
-                                                                 const Actor& actor) {
-  KENNING_RETURN_IF_ERROR(CheckActor(actor));
-  std::vector<Observation> out;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(
-        auto stmt, db.Prepare("SELECT id, robot, session, skill, dim, embedder, embedding, "
-                              "assessment_id, observed_at FROM observations WHERE robot = ?1 "
-                              "AND session = ?2 AND skill = ?3 ORDER BY id"));
-    stmt.BindAll(robot, session, SkillOr(skill));
-    while (true) {
-      KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
-      if (!row) break;
-      Observation o;
-      o.id = stmt.Int(0);
-      o.robot = stmt.Text(1);
-      o.session = stmt.Text(2);
-      o.skill = stmt.Text(3);
-      KENNING_ASSIGN_OR_RETURN(o.embedding, stmt.Floats(6, stmt.Int(4)));
-      o.embedder = stmt.Text(5);
-      o.assessment_id = stmt.Text(7);
-      o.observed_at = stmt.Text(8);
-      out.push_back(std::move(o));
-    }
-    if (out.empty()) return Status::Ok();
-    KENNING_ASSIGN_OR_RETURN(auto del, db.Prepare("DELETE FROM observations WHERE robot = ? AND "
-                                                  "session = ? AND skill = ? AND id <= ?"));
-    del.BindAll(robot, session, SkillOr(skill), out.back().id);
-    KENNING_RETURN_IF_ERROR(del.Run());
-    json details = {
-        {"robot", robot},      {"session", session},         {"skill", SkillOr(skill)},
-        {"count", out.size()}, {"first_id", out.front().id}, {"last_id", out.back().id}};
-    return AppendAuditIn(
-               db, ChangeEntry(actor, "observation.take", "session", session, DumpJson(details)))
-        .status();
-  }));
-  return out;
 }
 
 StatusOr<FeedbackPrompt> SqliteStore::CreatePrompt(const PromptDraft& d, const Actor& actor) {
@@ -301,13 +305,15 @@ StatusOr<std::vector<FeedbackPrompt>> SqliteStore::ListPrompts(const PromptFilte
   return out;
 }
 
-StatusOr<FeedbackPrompt> SqliteStore::AnswerPrompt(int64_t id, const PromptAnswer& answer,
+StatusOr<AnsweredPrompt> SqliteStore::AnswerPrompt(int64_t id, const PromptAnswer& answer,
+                                                   const PropagateAnswer& propagate,
                                                    const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
-  FeedbackPrompt p;
+  AnsweredPrompt out;
   AuditEntry failure = ChangeEntry(actor, "prompt.answer", "prompt", std::to_string(id), "");
   KENNING_RETURN_IF_ERROR(Write(
       [&](SqliteConnection& db) -> Status {
+        FeedbackPrompt& p = out.prompt;
         KENNING_ASSIGN_OR_RETURN(p, LoadPrompt(db, id));
         if (p.status == PromptStatus::kAnswered) {
           return ConflictError("prompt " + std::to_string(id) + " was already answered by " +
@@ -332,16 +338,34 @@ StatusOr<FeedbackPrompt> SqliteStore::AnswerPrompt(int64_t id, const PromptAnswe
         p.answered_by = actor.name;
         p.answered_at = now;
         p.experience_id = experience_id;
-        json details = {{"robot", p.robot},          {"skill", p.skill},
-                        {"session", p.session},      {"competent", answer.competent},
-                        {"comment", answer.comment}, {"experience_id", experience_id},
-                        {"p_known", p.p_known}};
+
+        KENNING_ASSIGN_OR_RETURN(std::vector<Observation> observations,
+                                 TakePromptObservations(db, p));
+        for (const Observation& o : observations) out.observations.push_back(o.id);
+        std::vector<ExperienceDraft> drafts;
+        if (propagate) {
+          KENNING_ASSIGN_OR_RETURN(drafts, propagate(p, observations));
+        }
+        for (const ExperienceDraft& d : drafts) {
+          KENNING_RETURN_IF_ERROR(CheckEmbedding(d.embedding, "a propagated experience"));
+          KENNING_ASSIGN_OR_RETURN(int64_t propagated, InsertExperience(db, d, actor.name, now));
+          out.propagated.push_back(propagated);
+        }
+        json details = {{"robot", p.robot},
+                        {"skill", p.skill},
+                        {"session", p.session},
+                        {"competent", answer.competent},
+                        {"comment", answer.comment},
+                        {"experience_id", experience_id},
+                        {"p_known", p.p_known},
+                        {"observations", out.observations.size()},
+                        {"propagated", out.propagated}};
         return AppendAuditIn(db, ChangeEntry(actor, "prompt.answer", "prompt", std::to_string(id),
                                              DumpJson(details)))
             .status();
       },
       &failure));
-  return p;
+  return out;
 }
 
 }  // namespace kenning::ontology

@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "base/status_or.h"
@@ -29,6 +30,18 @@ struct StatementFilter {
 struct PromptAnswer {
   bool competent = false;
   std::string comment;
+};
+
+//! The experiences an answer propagates to: from the prompt as answered and
+//! the observations that joined it (see Store::AnswerPrompt).
+using PropagateAnswer = std::function<StatusOr<std::vector<ExperienceDraft>>(
+    const FeedbackPrompt& answered, const std::vector<Observation>& observations)>;
+
+//! An answer as stored.
+struct AnsweredPrompt {
+  FeedbackPrompt prompt;              //!< status answered, with its experience_id
+  std::vector<int64_t> observations;  //!< ids of the observations it took
+  std::vector<int64_t> propagated;    //!< experience ids, in the order `propagate` gave
 };
 
 //! A relation between concepts given by name or alias rather than by id.
@@ -121,22 +134,41 @@ class Store {
   virtual StatusOr<int64_t> RetractBatch(const std::string& batch, const Actor& actor) = 0;
 
   // Observations awaiting propagation.
+  //! Stores a frame that joined the pending prompt `draft.prompt_id`, in one
+  //! transaction that checks the prompt is still pending: NotFound for an
+  //! unknown prompt, FailedPrecondition once it was answered (the frame then
+  //! needs a prompt of its own).
   virtual StatusOr<int64_t> AddObservation(const ObservationDraft& draft, const Actor& actor) = 0;
-  //! Removes and returns the observations of (robot, session, skill) by id.
-  virtual StatusOr<std::vector<Observation>> TakeObservations(const std::string& robot,
-                                                              const std::string& session,
-                                                              const std::string& skill,
-                                                              const Actor& actor) = 0;
 
   // Feedback prompts.
   virtual StatusOr<FeedbackPrompt> CreatePrompt(const PromptDraft& draft, const Actor& actor) = 0;
   virtual StatusOr<FeedbackPrompt> GetPrompt(int64_t id) = 0;
   //! Newest first.
   virtual StatusOr<std::vector<FeedbackPrompt>> ListPrompts(const PromptFilter& filter) = 0;
-  //! Records the answer, adds the human experience and the audit row in one
-  //! transaction; Conflict when the prompt was already answered.
-  virtual StatusOr<FeedbackPrompt> AnswerPrompt(int64_t id, const PromptAnswer& answer,
+  //! Records a human's answer as ONE transaction: the prompt's answer and
+  //! status, the human experience of its frame, the experiences `propagate`
+  //! makes of the prompt's observations (which are removed), and one audit row
+  //! "prompt.answer" naming all of them. All or nothing: after an error, or a
+  //! crash before the commit, the prompt is still pending with its
+  //! observations, and answering it again succeeds. Conflict when the prompt
+  //! was already answered, NotFound for an unknown id, InvalidArgument for a
+  //! propagated draft without an embedding (nothing is written then).
+  //!
+  //! The prompt's observations are those that joined it (ObservationDraft::
+  //! prompt_id), and rows from schema version 2, which named no prompt, of
+  //! the prompt's robot, session and skill. `propagate` (may be empty: nothing
+  //! propagated) gets the prompt as answered and those observations in id
+  //! order; it runs inside the transaction on the writer connection, so it
+  //! must not call the store. Its error rolls everything back and is returned.
+  virtual StatusOr<AnsweredPrompt> AnswerPrompt(int64_t id, const PromptAnswer& answer,
+                                                const PropagateAnswer& propagate,
                                                 const Actor& actor) = 0;
+  //! AnswerPrompt with nothing propagated; the prompt as answered.
+  StatusOr<FeedbackPrompt> AnswerPrompt(int64_t id, const PromptAnswer& answer,
+                                        const Actor& actor) {
+    KENNING_ASSIGN_OR_RETURN(AnsweredPrompt answered, AnswerPrompt(id, answer, nullptr, actor));
+    return std::move(answered.prompt);
+  }
 
   // API tokens.
   //! `expires_at` empty: never. The plaintext is returned here only.

@@ -10,18 +10,13 @@
 #include "base/sha256.h"
 #include "embeddings/embedder_validation.h"
 #include "ontology/skill.h"
-#include "reasoning/propagation.h"
+#include "reasoning/competence_service_internal.h"
 
 namespace kenning {
 namespace {
 
-std::string Key(const std::string& a, const std::string& b) { return a + '\x1f' + b; }
-
-Vector ToVector(const std::vector<float>& v) {
-  return Eigen::Map<const Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
-std::vector<float> ToFloats(const Vector& v) { return {v.data(), v.data() + v.size()}; }
+using service_internal::Key;
+using service_internal::ToVector;
 
 std::string StatementText(const ontology::CompetenceStatement& s) {
   if (!s.source_text.empty()) return s.source_text;
@@ -288,53 +283,6 @@ StatusOr<std::map<std::string, SkillModel>> CompetenceService::BuildExperts(
   return skills;
 }
 
-bool CompetenceService::Near(const ModelSnapshot& snap, const Vector& g,
-                             const std::vector<double>& n, const OpenPrompt& p) {
-  // The same test as a memory of the prompt's frame alone: CA-zero's kernel
-  // or (default method) environment overlap reaches the known threshold.
-  const CaZeroResult r = AssessCaZero(p.frame, g, n, snap.calibration.kernel_width, snap.method);
-  return r.p_known >= snap.method.known_threshold;
-}
-
-CompetenceService::OpenPrompt CompetenceService::MakeOpenPrompt(const VisualSpace& visual,
-                                                                int64_t id, std::string session,
-                                                                const Vector& g,
-                                                                const std::vector<double>& n) {
-  return {id, std::move(session), Memory().WithFeatures(visual, {id, false}, g, n)};
-}
-
-std::optional<PromptRef> CompetenceService::AttachOrRaise(
-    const Frame& frame, const std::string& skill, const Vector& g, const std::vector<double>& n,
-    double p_known, const ontology::Actor& actor, Status* status) {
-  std::shared_ptr<const ModelSnapshot> snap = snapshot();
-  std::lock_guard<std::mutex> lock(session_mu_);
-  std::vector<OpenPrompt>& open = open_[Key(skill, frame.robot)];
-  for (const OpenPrompt& p : open) {
-    if (!Near(*snap, g, n, p)) continue;
-    ontology::ObservationDraft obs{
-        frame.robot, frame.session, skill, ToFloats(frame.embedding), options_.embedder, ""};
-    auto added = store_.AddObservation(obs, actor);
-    if (!added.ok()) *status = added.status();
-    return PromptRef{p.id, false};
-  }
-  ontology::PromptDraft draft;
-  draft.robot = frame.robot;
-  draft.skill = skill;
-  draft.session = frame.session;
-  draft.thumbnail_jpeg = frame.thumbnail_jpeg;
-  draft.embedding = ToFloats(frame.embedding);
-  draft.embedder = options_.embedder;
-  draft.p_known = p_known;
-  draft.context_json = frame.context_json.empty() ? "{}" : frame.context_json;
-  auto prompt = store_.CreatePrompt(draft, actor);
-  if (!prompt.ok()) {
-    *status = prompt.status();
-    return std::nullopt;
-  }
-  open.push_back(MakeOpenPrompt(*snap->visual, prompt->id, frame.session, g, n));
-  return PromptRef{prompt->id, true};
-}
-
 Status CompetenceService::CheckFrame(const Frame& frame) const {
   return CheckFrameIn(frame, snapshot()->visual->dim());
 }
@@ -361,13 +309,13 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   a.decision = Decide(a.known, a.expert);
 
   if (a.known.verdict != Verdict::kUnknown) {
-    std::lock_guard<std::mutex> lock(session_mu_);
+    std::lock_guard<std::mutex> lock(endpoint_mu_);
     RememberEndpoint(Key(a.skill, Key(a.robot, a.session)),
                      Endpoint{g, a.known.verdict == Verdict::kCompetent});
   }
   Status write_status;
   if (a.decision.action == Action::kAskHuman && options_.raise_prompts) {
-    a.prompt = AttachOrRaise(frame, a.skill, g, n, a.known.p_known, actor, &write_status);
+    a.prompt = AttachOrRaise(frame, a, g, n, actor, &write_status);
   }
   if (!write_status.ok()) return write_status.WithContext("recording the prompt failed");
   if (options_.audit_assessments) {
@@ -390,104 +338,6 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
     if (!appended.ok()) return appended.status().WithContext("recording the assessment failed");
   }
   return a;
-}
-
-StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool competent,
-                                                  const std::string& comment,
-                                                  const ontology::Actor& actor) {
-  std::lock_guard<std::mutex> write_lock(write_mu_);
-  AnswerOutcome out;
-  KENNING_ASSIGN_OR_RETURN(out.prompt, store_.AnswerPrompt(prompt_id, {competent, comment}, actor));
-  std::shared_ptr<const ModelSnapshot> snap = snapshot();
-  const VisualSpace& visual = *snap->visual;
-  const ontology::FeedbackPrompt& p = out.prompt;
-  const std::string skill = p.skill.empty() ? ontology::kDefaultSkill : p.skill;
-  std::vector<Experience> learned;
-  Vector g;
-  const bool usable = static_cast<int>(p.embedding.size()) == visual.dim() && p.experience_id;
-  if (usable) {
-    learned.push_back(
-        {*p.experience_id, competent, ExperienceSource::kHuman, ToVector(p.embedding)});
-    g = visual.Features(learned.back().raw);
-  }
-
-  // Propagation along the session: observations since the previous endpoint.
-  const std::string session_key = Key(skill, Key(p.robot, p.session));
-  std::optional<Endpoint> previous;
-  {
-    std::lock_guard<std::mutex> lock(session_mu_);
-    if (auto it = sessions_.find(session_key); it != sessions_.end()) previous = it->second.last;
-    auto& open = open_[Key(skill, p.robot)];
-    std::erase_if(open, [&](const OpenPrompt& o) { return o.id == prompt_id; });
-  }
-  KENNING_ASSIGN_OR_RETURN(auto observations,
-                           store_.TakeObservations(p.robot, p.session, skill, actor));
-  if (usable && !observations.empty()) {
-    std::vector<Vector> features;
-    std::vector<const ontology::Observation*> kept;
-    for (const auto& o : observations) {
-      if (static_cast<int>(o.embedding.size()) != visual.dim()) continue;
-      features.push_back(visual.Features(ToVector(o.embedding)));
-      kept.push_back(&o);
-    }
-    auto labels = Propagate(features, previous, Endpoint{g, competent},
-                            snap->calibration.kernel_width, snap->method.known_threshold);
-    std::vector<ontology::ExperienceDraft> drafts;
-    for (size_t i = 0; i < kept.size(); ++i) {
-      if (!labels[i].has_value()) continue;
-      ontology::ExperienceDraft d;
-      d.skill = skill;
-      d.embedding = kept[i]->embedding;
-      d.embedder = options_.embedder;
-      d.competent = *labels[i];
-      d.source = ontology::ExperienceSource::kPropagated;
-      d.prompt_id = prompt_id;
-      d.batch = "prompt-" + std::to_string(prompt_id);
-      d.robot = p.robot;
-      d.session = p.session;
-      drafts.push_back(std::move(d));
-    }
-    if (!drafts.empty()) {
-      KENNING_ASSIGN_OR_RETURN(std::vector<int64_t> ids, store_.AddExperiences(drafts, actor));
-      for (size_t i = 0; i < ids.size(); ++i) {
-        learned.push_back({ids[i], drafts[i].competent, ExperienceSource::kPropagated,
-                           ToVector(drafts[i].embedding)});
-      }
-      out.propagated = static_cast<int64_t>(ids.size());
-    }
-  }
-  if (!learned.empty()) {
-    KENNING_ASSIGN_OR_RETURN(Memory memory, snap->Skill(skill).memory->With(visual, learned));
-    auto next = std::make_shared<ModelSnapshot>(*snap);
-    next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
-    Publish(next);
-    ScheduleIndexing(*next, skill);
-    std::lock_guard<std::mutex> lock(session_mu_);
-    RememberEndpoint(session_key, Endpoint{g, competent});
-  }
-  return out;
-}
-
-void CompetenceService::RememberEndpoint(const std::string& key, Endpoint endpoint) {
-  SessionState& state = sessions_[key];
-  state.last = std::move(endpoint);
-  state.touched = ++session_clock_;
-  const size_t cap = std::max<size_t>(options_.max_sessions, 1);
-  if (sessions_.size() <= cap) return;
-  // Drop down to 7/8 of the cap at once, so that a stream of new sessions
-  // costs one pass over the map per cap/8 of them.
-  const size_t keep = cap - cap / 8;  // ≥ 1 since cap ≥ 1
-  std::vector<uint64_t> touched;
-  touched.reserve(sessions_.size());
-  for (const auto& [k, s] : sessions_) touched.push_back(s.touched);
-  std::nth_element(touched.begin(), touched.end() - keep, touched.end());
-  const uint64_t oldest_kept = *(touched.end() - keep);
-  std::erase_if(sessions_, [&](const auto& entry) { return entry.second.touched < oldest_kept; });
-}
-
-size_t CompetenceService::session_count() const {
-  std::lock_guard<std::mutex> lock(session_mu_);
-  return sessions_.size();
 }
 
 Status CompetenceService::ReloadKnowledge() {

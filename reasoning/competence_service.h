@@ -107,8 +107,29 @@ class CompetenceService {
   Status CheckFrame(const Frame& frame) const;
 
   //! Records a human's answer: the prompt's frame joins the memory with the
-  //! label, and the session's observations since the previous endpoint are
-  //! labelled by the nearer endpoint. NotFound / Conflict (already answered).
+  //! label, and so do the prompt's own frames, each with the label of the
+  //! endpoint it is nearer to (Propagate).
+  //!
+  //! A prompt's own frames are the observations that joined it: frames of
+  //! the prompt's robot and skill that Assess would have asked a human about
+  //! while the prompt was open, and that were near the prompt's frame
+  //! (CA-zero against the prompt's frame alone reached the known threshold).
+  //! A frame near several open prompts joins the one it is most like (the
+  //! highest such P(known); the older prompt on a tie). Frames that joined
+  //! another prompt wait for that prompt's answer, in whatever order the
+  //! answers come. Each own frame lies between two feedback points: this
+  //! answer (the prompt's frame, labelled `competent`) and the previous
+  //! endpoint of the frame's session — the last answer or confidently known
+  //! frame there before this answer — and takes the label of the nearer one.
+  //! Without a previous endpoint (a new session, a restart, a session dropped
+  //! past max_sessions) only the frames this answer itself would know are
+  //! labelled; the others are dropped. The answer then becomes the last
+  //! endpoint of the prompt's session.
+  //!
+  //! One store transaction (Store::AnswerPrompt), all or nothing: on an
+  //! error nothing is stored, the prompt stays open (frames keep joining it)
+  //! and the same answer can be sent again. NotFound / Conflict (already
+  //! answered).
   StatusOr<AnswerOutcome> Answer(int64_t prompt_id, bool competent, const std::string& comment,
                                  const ontology::Actor& actor);
 
@@ -158,17 +179,25 @@ class CompetenceService {
   StatusOr<ExpertStatement> Compile(const ontology::KnowledgeGraph& graph,
                                     const ontology::CompetenceStatement& s,
                                     const VisualSpace& visual) const;
-  std::optional<PromptRef> AttachOrRaise(const Frame& frame, const std::string& skill,
-                                         const Vector& g, const std::vector<double>& n,
-                                         double p_known, const ontology::Actor& actor,
+  std::optional<PromptRef> AttachOrRaise(const Frame& frame, const Assessment& a, const Vector& g,
+                                         const std::vector<double>& n, const ontology::Actor& actor,
                                          Status* status);
-  static bool Near(const ModelSnapshot& snap, const Vector& g, const std::vector<double>& n,
-                   const OpenPrompt& p);
+  // P(known) of features (g, n) with the prompt's frame as the only memory.
+  static double Closeness(const ModelSnapshot& snap, const Vector& g, const std::vector<double>& n,
+                          const OpenPrompt& p);
+  // The experiences an answer to `p` makes of its observations (see Answer),
+  // with `answer` the prompt's frame and label. Takes endpoint_mu_.
+  std::vector<ontology::ExperienceDraft> PropagationDrafts(
+      const VisualSpace& visual, double kernel_width, double known_threshold,
+      const ontology::FeedbackPrompt& p, const Endpoint& answer,
+      const std::vector<ontology::Observation>& observations) const;
+  // Puts a prompt back among the open ones (an answer that failed).
+  void Reopen(const std::string& key, OpenPrompt prompt);
   static OpenPrompt MakeOpenPrompt(const VisualSpace& visual, int64_t id, std::string session,
                                    const Vector& g, const std::vector<double>& n);
   void Publish(std::shared_ptr<const ModelSnapshot> next) { snapshot_.store(std::move(next)); }
   // Sets the session's last endpoint and drops the least recently updated
-  // sessions beyond max_sessions (session_mu_ held).
+  // sessions beyond max_sessions (endpoint_mu_ held).
   void RememberEndpoint(const std::string& key, Endpoint endpoint);
   // Queues the skill for the indexer when its memory in `snap` needs graphs
   // (starting the thread on first use).
@@ -182,11 +211,17 @@ class CompetenceService {
   ServiceOptions options_;
   Matrix env_words_raw_, env_words_unit_;
   std::atomic<std::shared_ptr<const ModelSnapshot>> snapshot_;
-  std::mutex write_mu_;                                  // Answer, ReloadKnowledge
-  mutable std::mutex session_mu_;                        // sessions_, open_
-  std::map<std::string, SessionState> sessions_;         // skill \x1f robot \x1f session
-  uint64_t session_clock_ = 0;                           // RememberEndpoint calls
+  // Lock order: write_mu_, open_mu_, the store's writer, endpoint_mu_.
+  std::mutex write_mu_;  // Answer, ReloadKnowledge
+  // open_; held across the store write that joins or raises a prompt, so an
+  // answer that closed a prompt sees every frame that joined it.
+  std::mutex open_mu_;
   std::map<std::string, std::vector<OpenPrompt>> open_;  // skill \x1f robot
+  // sessions_, session_clock_; never held across a store call (an answer's
+  // transaction takes it for the previous endpoints).
+  mutable std::mutex endpoint_mu_;
+  std::map<std::string, SessionState> sessions_;  // skill \x1f robot \x1f session
+  uint64_t session_clock_ = 0;                    // RememberEndpoint calls
   std::atomic<uint64_t> assessments_{0};
   std::string id_prefix_;  // distinguishes assessment ids across restarts
 

@@ -145,7 +145,7 @@ TEST(SqliteSchemaTest, CreatesCurrentSchemaFromEmptyFile) {
   TempDir dir;
   ASSERT_NE(OpenStore(dir.path()), nullptr);
   RawDb raw(dir.path() / "kenning.db");
-  EXPECT_EQ(raw.Text("PRAGMA user_version"), "2");
+  EXPECT_EQ(raw.Text("PRAGMA user_version"), "3");
   EXPECT_EQ(raw.Text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(raw.Text("SELECT name FROM skills WHERE id = 1"), "default");
   EXPECT_EQ(raw.Text("SELECT count(*) FROM sqlite_master WHERE name = 'feedback_prompts'"), "1");

@@ -136,25 +136,6 @@ TEST(SqliteStoreMemoryTest, PropagatedBatchesCanBeRetracted) {
   EXPECT_EQ(store->RetractBatch("prompt-7", kAlice).status().code(), StatusCode::kNotFound);
 }
 
-TEST(SqliteStoreMemoryTest, ObservationsAreTakenOncePerSession) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
-  for (int i = 0; i < 3; ++i) {
-    ASSERT_TRUE(store
-                    ->AddObservation(
-                        {"robot-1", "s1", "", {float(i)}, "e", "a" + std::to_string(i)}, kRobot)
-                    .ok());
-  }
-  ASSERT_TRUE(store->AddObservation({"robot-1", "s2", "", {7.0f}, "e", "b"}, kRobot).ok());
-  auto taken = store->TakeObservations("robot-1", "s1", "", kRobot);
-  ASSERT_TRUE(taken.ok()) << taken.status().ToString();
-  ASSERT_EQ(taken->size(), 3u);
-  EXPECT_EQ((*taken)[2].embedding, (std::vector<float>{2.0f}));
-  EXPECT_EQ((*taken)[1].assessment_id, "a1");
-  EXPECT_TRUE(store->TakeObservations("robot-1", "s1", "", kRobot)->empty());
-  EXPECT_EQ(store->TakeObservations("robot-1", "s2", "default", kRobot)->size(), 1u);
-}
-
 TEST(SqliteStoreMemoryTest, TokensVerifyUntilRevokedOrExpired) {
   TempDir dir;
   int64_t now = *ParseUtcMillis("2024-06-01T00:00:00Z");

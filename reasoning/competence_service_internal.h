@@ -1,0 +1,24 @@
+#ifndef KENNING_REASONING_COMPETENCE_SERVICE_INTERNAL_H_
+#define KENNING_REASONING_COMPETENCE_SERVICE_INTERNAL_H_
+
+// Helpers shared by the competence service's source files; not an API.
+
+#include <string>
+#include <vector>
+
+#include "embeddings/types.h"
+
+namespace kenning::service_internal {
+
+//! Joins map key parts ("skill\x1frobot", "skill\x1frobot\x1fsession").
+inline std::string Key(const std::string& a, const std::string& b) { return a + '\x1f' + b; }
+
+inline Vector ToVector(const std::vector<float>& v) {
+  return Eigen::Map<const Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+inline std::vector<float> ToFloats(const Vector& v) { return {v.data(), v.data() + v.size()}; }
+
+}  // namespace kenning::service_internal
+
+#endif  // KENNING_REASONING_COMPETENCE_SERVICE_INTERNAL_H_

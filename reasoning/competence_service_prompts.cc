@@ -1,0 +1,209 @@
+// CompetenceService: feedback prompts — raising and joining them, answering
+// them, and propagating an answer to the frames that joined its prompt.
+#include <algorithm>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "ontology/skill.h"
+#include "reasoning/competence_service.h"
+#include "reasoning/competence_service_internal.h"
+
+namespace kenning {
+
+using service_internal::Key;
+using service_internal::ToFloats;
+using service_internal::ToVector;
+
+double CompetenceService::Closeness(const ModelSnapshot& snap, const Vector& g,
+                                    const std::vector<double>& n, const OpenPrompt& p) {
+  // The same test as a memory of the prompt's frame alone: CA-zero's kernel
+  // or (default method) environment overlap.
+  return AssessCaZero(p.frame, g, n, snap.calibration.kernel_width, snap.method).p_known;
+}
+
+CompetenceService::OpenPrompt CompetenceService::MakeOpenPrompt(const VisualSpace& visual,
+                                                                int64_t id, std::string session,
+                                                                const Vector& g,
+                                                                const std::vector<double>& n) {
+  return {id, std::move(session), Memory().WithFeatures(visual, {id, false}, g, n)};
+}
+
+std::optional<PromptRef> CompetenceService::AttachOrRaise(const Frame& frame, const Assessment& a,
+                                                          const Vector& g,
+                                                          const std::vector<double>& n,
+                                                          const ontology::Actor& actor,
+                                                          Status* status) {
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  std::lock_guard<std::mutex> lock(open_mu_);
+  std::vector<OpenPrompt>& open = open_[Key(a.skill, frame.robot)];
+  const OpenPrompt* joined = nullptr;
+  double best = snap->method.known_threshold;
+  for (const OpenPrompt& p : open) {
+    const double closeness = Closeness(*snap, g, n, p);
+    if (closeness < best) continue;
+    if (joined == nullptr || closeness > best || p.id < joined->id) {
+      joined = &p;
+      best = closeness;
+    }
+  }
+  if (joined != nullptr) {
+    ontology::ObservationDraft obs{
+        frame.robot,       frame.session, a.skill,   ToFloats(frame.embedding),
+        options_.embedder, a.id,          joined->id};
+    auto added = store_.AddObservation(obs, actor);
+    if (!added.ok()) *status = added.status();
+    return PromptRef{joined->id, false};
+  }
+  ontology::PromptDraft draft;
+  draft.robot = frame.robot;
+  draft.skill = a.skill;
+  draft.session = frame.session;
+  draft.thumbnail_jpeg = frame.thumbnail_jpeg;
+  draft.embedding = ToFloats(frame.embedding);
+  draft.embedder = options_.embedder;
+  draft.p_known = a.known.p_known;
+  draft.context_json = frame.context_json.empty() ? "{}" : frame.context_json;
+  auto prompt = store_.CreatePrompt(draft, actor);
+  if (!prompt.ok()) {
+    *status = prompt.status();
+    return std::nullopt;
+  }
+  open.push_back(MakeOpenPrompt(*snap->visual, prompt->id, frame.session, g, n));
+  return PromptRef{prompt->id, true};
+}
+
+std::vector<ontology::ExperienceDraft> CompetenceService::PropagationDrafts(
+    const VisualSpace& visual, double kernel_width, double known_threshold,
+    const ontology::FeedbackPrompt& p, const Endpoint& answer,
+    const std::vector<ontology::Observation>& observations) const {
+  // Each session's frames lie between its previous endpoint and the answer.
+  std::map<std::string, std::vector<const ontology::Observation*>> by_session;
+  for (const ontology::Observation& o : observations) {
+    if (static_cast<int>(o.embedding.size()) == visual.dim()) by_session[o.session].push_back(&o);
+  }
+  std::vector<ontology::ExperienceDraft> drafts;
+  for (const auto& [session, frames] : by_session) {
+    std::optional<Endpoint> previous;
+    {
+      std::lock_guard<std::mutex> lock(endpoint_mu_);
+      auto it = sessions_.find(Key(p.skill, Key(p.robot, session)));
+      if (it != sessions_.end()) previous = it->second.last;
+    }
+    std::vector<Vector> g;
+    for (const ontology::Observation* o : frames)
+      g.push_back(visual.Features(ToVector(o->embedding)));
+    const std::vector<std::optional<bool>> labels =
+        Propagate(g, previous, answer, kernel_width, known_threshold);
+    for (size_t i = 0; i < frames.size(); ++i) {
+      if (!labels[i].has_value()) continue;
+      ontology::ExperienceDraft d;
+      d.skill = p.skill;
+      d.embedding = frames[i]->embedding;
+      d.embedder = options_.embedder;
+      d.competent = *labels[i];
+      d.source = ontology::ExperienceSource::kPropagated;
+      d.prompt_id = p.id;
+      d.batch = "prompt-" + std::to_string(p.id);
+      d.robot = frames[i]->robot;
+      d.session = frames[i]->session;
+      drafts.push_back(std::move(d));
+    }
+  }
+  return drafts;
+}
+
+void CompetenceService::Reopen(const std::string& key, OpenPrompt prompt) {
+  std::lock_guard<std::mutex> lock(open_mu_);
+  open_[key].push_back(std::move(prompt));
+}
+
+StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool competent,
+                                                  const std::string& comment,
+                                                  const ontology::Actor& actor) {
+  std::lock_guard<std::mutex> write_lock(write_mu_);
+  KENNING_ASSIGN_OR_RETURN(const ontology::FeedbackPrompt pending, store_.GetPrompt(prompt_id));
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  const VisualSpace& visual = *snap->visual;
+  const std::string skill = pending.skill.empty() ? ontology::kDefaultSkill : pending.skill;
+  // Closed first: once no frame can join it, every frame that did is stored.
+  const std::string open_key = Key(skill, pending.robot);
+  std::optional<OpenPrompt> closed;
+  {
+    std::lock_guard<std::mutex> lock(open_mu_);
+    std::vector<OpenPrompt>& open = open_[open_key];
+    auto it = std::find_if(open.begin(), open.end(),
+                           [&](const OpenPrompt& o) { return o.id == prompt_id; });
+    if (it != open.end()) {
+      closed = std::move(*it);
+      open.erase(it);
+    }
+  }
+  const bool usable = static_cast<int>(pending.embedding.size()) == visual.dim();
+  const Endpoint answer{usable ? visual.Features(ToVector(pending.embedding)) : Vector(),
+                        competent};
+  std::vector<ontology::ExperienceDraft> drafts;  // as the transaction stored them
+  auto propagate = [&](const ontology::FeedbackPrompt& p,
+                       const std::vector<ontology::Observation>& observations)
+      -> StatusOr<std::vector<ontology::ExperienceDraft>> {
+    if (!usable) return std::vector<ontology::ExperienceDraft>();
+    drafts = PropagationDrafts(visual, snap->calibration.kernel_width, snap->method.known_threshold,
+                               p, answer, observations);
+    return drafts;
+  };
+  auto answered = store_.AnswerPrompt(prompt_id, {competent, comment}, propagate, actor);
+  if (!answered.ok()) {
+    const StatusCode code = answered.status().code();
+    if (closed && code != StatusCode::kConflict && code != StatusCode::kNotFound) {
+      Reopen(open_key, *std::move(closed));
+    }
+    return answered.status();
+  }
+
+  AnswerOutcome out;
+  out.prompt = answered->prompt;
+  out.propagated = static_cast<int64_t>(answered->propagated.size());
+  std::vector<Experience> learned;
+  if (usable && out.prompt.experience_id) {
+    learned.push_back({*out.prompt.experience_id, competent, ExperienceSource::kHuman,
+                       ToVector(out.prompt.embedding)});
+    for (size_t i = 0; i < answered->propagated.size(); ++i) {
+      learned.push_back({answered->propagated[i], drafts[i].competent,
+                         ExperienceSource::kPropagated, ToVector(drafts[i].embedding)});
+    }
+  }
+  if (!learned.empty()) {
+    KENNING_ASSIGN_OR_RETURN(Memory memory, snap->Skill(skill).memory->With(visual, learned));
+    auto next = std::make_shared<ModelSnapshot>(*snap);
+    next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
+    Publish(next);
+    ScheduleIndexing(*next, skill);
+    std::lock_guard<std::mutex> lock(endpoint_mu_);
+    RememberEndpoint(Key(skill, Key(out.prompt.robot, out.prompt.session)), answer);
+  }
+  return out;
+}
+
+void CompetenceService::RememberEndpoint(const std::string& key, Endpoint endpoint) {
+  SessionState& state = sessions_[key];
+  state.last = std::move(endpoint);
+  state.touched = ++session_clock_;
+  const size_t cap = std::max<size_t>(options_.max_sessions, 1);
+  if (sessions_.size() <= cap) return;
+  // Drop down to 7/8 of the cap at once, so that a stream of new sessions
+  // costs one pass over the map per cap/8 of them.
+  const size_t keep = cap - cap / 8;  // ≥ 1 since cap ≥ 1
+  std::vector<uint64_t> touched;
+  touched.reserve(sessions_.size());
+  for (const auto& [k, s] : sessions_) touched.push_back(s.touched);
+  std::nth_element(touched.begin(), touched.end() - keep, touched.end());
+  const uint64_t oldest_kept = *(touched.end() - keep);
+  std::erase_if(sessions_, [&](const auto& entry) { return entry.second.touched < oldest_kept; });
+}
+
+size_t CompetenceService::session_count() const {
+  std::lock_guard<std::mutex> lock(endpoint_mu_);
+  return sessions_.size();
+}
+
+}  // namespace kenning
