@@ -129,6 +129,16 @@ const CommandRegistration kServe(10, [](CLI::App& root) {
       ->envname("KENNING_ASSESS_SLOTS")
       ->check(CLI::Range(-1, 1 << 16))
       ->capture_default_str();
+  cmd->add_option("--max-waits-per-token", o.api.max_waits_per_token,
+                  "Prompt long-polls and event streams one token may hold at once")
+      ->envname("KENNING_MAX_WAITS_PER_TOKEN")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-waits", o.api.max_waits,
+                  "Long-polls and event streams held at once in all (0: three quarters of "
+                  "--threads)")
+      ->envname("KENNING_MAX_WAITS")
+      ->capture_default_str();
   cmd->add_option("--max-body", o.http.max_body_bytes, "Largest request body, bytes")
       ->envname("KENNING_MAX_BODY")
       ->capture_default_str();

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "ontology/clock.h"
+#include "server/http_server.h"
 #include "server/json_body.h"
 #include "server/problem.h"
 
@@ -94,8 +95,28 @@ void ApiState::ForgetPrompt(int64_t id) {
   prompt_assessments_.erase(id);
 }
 
+std::shared_ptr<WaitBudget::Lease> ApiState::LeaseWait(const RequestContext& ctx) {
+  auto lease = waits->Acquire(ctx.actor.role + ":" + ctx.actor.name);
+  if (lease.ok()) return *std::move(lease);
+  const bool mine = lease.status().code() == StatusCode::kResourceExhausted;
+  Problem p(mine ? 429 : 503, mine ? "too-many-requests" : "unavailable", lease.status().message());
+  p.headers["Retry-After"] = mine ? "5" : "2";
+  throw p;
+}
+
 Api::Api(ApiDeps deps) : state_(std::make_unique<ApiState>()) {
   state_->deps = std::move(deps);
+  const ApiLimits& limits = state_->deps.limits;
+  state_->waits = std::make_unique<WaitBudget>(
+      limits.max_waits_per_token,
+      limits.max_waits > 0 ? limits.max_waits : DefaultMaxWaits(HttpLimits{}.threads));
+  WaitBudget* waits = state_->waits.get();
+  state_->metrics.AddGauge("kenning_waits_active",
+                           "Prompt long-polls and event streams held now (each holds a thread).",
+                           [waits] { return static_cast<double>(waits->active()); });
+  state_->metrics.AddGauge("kenning_waits_limit",
+                           "Long-polls and event streams that may be held at once.",
+                           [waits] { return static_cast<double>(waits->total()); });
   state_->auth = std::make_unique<Authenticator>(*state_->deps.store);
   state_->audit = std::make_unique<AuditBatcher>(*state_->deps.store);
   const int slots = state_->deps.limits.assess_slots;
@@ -115,6 +136,7 @@ Api::~Api() { Shutdown(); }
 
 void Api::Shutdown() {
   state_->events.Close();
+  state_->prompt_watch.Close();
   (void)state_->audit->Flush();
 }
 
@@ -142,6 +164,19 @@ HttpResponse Api::Handle(const HttpRequest& request) {
 }
 
 HttpResponse Api::Dispatch(const HttpRequest& request, std::string* route_name) {
+  // One spelling per resource: "/v1/events/" or "//v1/events" would match
+  // the route "/v1/events" once split, and so miss a front's per-location
+  // limits (docs/deploy/nginx.conf).
+  if (request.path != "/" && (request.path.empty() || request.path.back() == '/' ||
+                              request.path.find("//") != std::string::npos)) {
+    std::string canonical = "/";
+    for (const std::string& s : Segments(request.path))
+      canonical += (canonical.size() > 1 ? "/" : "") + s;
+    throw Problem(404, "not-found",
+                  "no route " + request.method + " " + request.path +
+                      "; paths have no empty segments or trailing slash (did you mean " +
+                      canonical + "?)");
+  }
   const std::vector<std::string> path = Segments(request.path);
   const Route* found = nullptr;
   std::map<std::string, std::string> params;

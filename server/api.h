@@ -18,8 +18,10 @@
 #include "server/event_bus.h"
 #include "server/http.h"
 #include "server/metrics.h"
+#include "server/prompt_watch.h"
 #include "server/robot_log.h"
 #include "server/route.h"
+#include "server/wait_budget.h"
 
 namespace kenning::server {
 
@@ -30,10 +32,22 @@ struct ApiLimits {
   size_t max_embedding_dim = 65536;       //!< numbers in an `embedding`
   size_t max_batch_frames = 256;          //!< frames in one /v1/assess/batch
   int max_wait_s = 60;                    //!< longest prompt long-poll
+  //! Prompt long-polls and event streams one token may hold at once (429 past it).
+  size_t max_waits_per_token = 4;
+  //! Long-polls and event streams held at once by everybody (503 past it); 0:
+  //! three quarters of the HTTP connection threads, set by the host.
+  size_t max_waits = 0;
   //! Frames assessed at once; the others queue in arrival order (FifoGate).
   //! 0: no limit; -1: the cores + 1.
   int assess_slots = -1;
 };
+
+//! The waits (long-polls and event streams) allowed at once when
+//! ApiLimits::max_waits is 0: three quarters of the connection threads, so
+//! the rest always serve assessments and health checks.
+inline size_t DefaultMaxWaits(size_t http_threads) {
+  return http_threads * 3 / 4 > 0 ? http_threads * 3 / 4 : 1;
+}
 
 //! What the handlers work with. Everything here outlives the Api.
 struct ApiDeps {
@@ -52,6 +66,8 @@ struct ApiDeps {
 struct ApiState {
   ApiDeps deps;
   EventBus events;
+  PromptWatch prompt_watch;           //!< wakes a prompt's long-polls when it is answered
+  std::unique_ptr<WaitBudget> waits;  //!< long-polls and event streams held at once
   Metrics metrics;
   std::unique_ptr<Authenticator> auth;
   std::unique_ptr<AuditBatcher> audit;
@@ -63,6 +79,10 @@ struct ApiState {
   void RememberPrompt(int64_t id, nlohmann::json assessment);
   nlohmann::json PromptAssessment(int64_t id) const;
   void ForgetPrompt(int64_t id);
+  //! A lease for one long-poll or event stream of the caller, or throws the
+  //! 429 (this token holds its most) or 503 (the server holds its most)
+  //! Problem, both with Retry-After.
+  std::shared_ptr<WaitBudget::Lease> LeaseWait(const RequestContext& ctx);
 
  private:
   mutable std::mutex prompts_mu_;

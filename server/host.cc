@@ -220,6 +220,9 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
   deps.web_dir = o.web_dir;
   deps.openapi_path = o.openapi_path;
   deps.limits = o.api;
+  // Every long-poll and event stream holds a connection thread: together
+  // they may hold three quarters of them, the rest serve everything else.
+  if (deps.limits.max_waits == 0) deps.limits.max_waits = DefaultMaxWaits(o.http.threads);
   host->api_ = std::make_unique<Api>(std::move(deps));
   Api* api = host->api_.get();
   host->http_ = std::make_unique<HttpServer>(

@@ -47,6 +47,9 @@ class StreamSink {
  public:
   virtual ~StreamSink() = default;
   virtual bool Write(std::string_view data) = 0;
+  //! False once the client has closed its end (checked without writing), so a
+  //! producer that waits between writes can end when its client leaves.
+  virtual bool Alive() = 0;
 };
 
 //! A stream producer: runs on the connection's thread until it returns.

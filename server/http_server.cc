@@ -23,6 +23,9 @@ class SinkAdapter : public StreamSink {
     if (!sink_.is_writable()) return false;
     return sink_.write(data.data(), data.size());
   }
+  // The library's writability check also peeks at the socket: a client that
+  // closed its end reads as end of stream.
+  bool Alive() override { return sink_.is_writable(); }
 
  private:
   httplib::DataSink& sink_;
@@ -43,16 +46,62 @@ std::string ClientAddress(const httplib::Request& in, const std::vector<std::str
   return b == std::string::npos ? in.remote_addr : last.substr(b, e - b + 1);
 }
 
-// What the HTTP layer must refuse before it reads a body: the library would
-// inflate a compressed body without bound and read a chunked one past the
-// payload limit. Answered with Connection: close (the unread body must not be
-// taken for the next request).
+// What the HTTP layer must refuse before it reads a body. cpp-httplib 0.11.4
+// reads no body for GET, HEAD and OPTIONS, so one sent anyway would be parsed
+// as the next request on the connection (request smuggling behind a proxy
+// that shares its upstream connections); it reads a POST, PUT, PATCH or
+// DELETE without Content-Length to the end of the stream (POST, PUT and PATCH
+// are refused, a DELETE is answered without a body), inflates a
+// compressed body without bound and reads a chunked one past the payload
+// limit. Every refusal closes the connection: its unread bytes must not be
+// taken for another request.
 struct Refusal {
   int status = 0;
   std::string type, title, detail;
 };
 
+bool TakesNoBody(const std::string& method) {
+  return method == "GET" || method == "HEAD" || method == "OPTIONS" || method == "TRACE";
+}
+
+std::optional<Refusal> RefuseFraming(const httplib::Request& req) {
+  const size_t lengths = req.get_header_value_count("Content-Length");
+  const std::string length = req.get_header_value("Content-Length");
+  if (lengths > 1 ||
+      (lengths == 1 && (length.empty() || length.size() > 19 ||
+                        length.find_first_not_of("0123456789") != std::string::npos))) {
+    return Refusal{400, "bad-request", "Bad Request",
+                   "The request needs exactly one Content-Length header holding a decimal "
+                   "number of bytes; this one has " +
+                       std::to_string(lengths) + (lengths == 1 ? " ('" + length + "')" : "") + "."};
+  }
+  const bool chunked = req.has_header("Transfer-Encoding");
+  const bool has_body =
+      chunked || (lengths == 1 && length.find_first_not_of('0') != std::string::npos);
+  if (TakesNoBody(req.method) && has_body) {
+    return Refusal{400, "bad-request", "Bad Request",
+                   req.method + " requests carry no body, and this one declares one (" +
+                       (chunked ? "Transfer-Encoding" : "Content-Length: " + length) +
+                       "); send it without a body. The connection is closed."};
+  }
+  if (chunked) {
+    return Refusal{411, "length-required", "Length Required",
+                   "Chunked request bodies are not accepted; send the body with a "
+                   "Content-Length header."};
+  }
+  // A DELETE without either has no body (RFC 9112 section 6.3), as curl and
+  // browsers send it: the pre-routing handler answers it without reading.
+  if (!TakesNoBody(req.method) && req.method != "DELETE" && lengths == 0) {
+    return Refusal{411, "length-required", "Length Required",
+                   req.method +
+                       " needs a Content-Length header, also without a body "
+                       "('Content-Length: 0'; with curl: -H 'Content-Length: 0')."};
+  }
+  return std::nullopt;
+}
+
 std::optional<Refusal> RefuseEarly(const httplib::Request& req, const HttpLimits& limits) {
+  if (auto framing = RefuseFraming(req)) return framing;
   // The library files the connection's addresses among the headers.
   size_t fields = req.headers.size();
   for (const char* own : {"REMOTE_ADDR", "REMOTE_PORT", "LOCAL_ADDR", "LOCAL_PORT"}) {
@@ -69,12 +118,27 @@ std::optional<Refusal> RefuseEarly(const httplib::Request& req, const HttpLimits
         415, "unsupported-media-type", "Unsupported Media Type",
         "Content-Encoding '" + encoding + "' is not accepted; send the body uncompressed."};
   }
-  if (req.has_header("Transfer-Encoding")) {
-    return Refusal{411, "length-required", "Length Required",
-                   "Chunked request bodies are not accepted; send the body with a "
-                   "Content-Length header."};
-  }
   return std::nullopt;
+}
+
+// Answers `body` and closes the connection after it. The library closes a
+// connection whose response provider reports failure, after writing what the
+// provider wrote; 0.11.4 offers a handler no other way to close one. A HEAD
+// request is answered as a GET here (the library writes no body for HEAD, so
+// the provider would never run): only a refused HEAD gets there, and its
+// connection ends with this response.
+void AnswerAndClose(const httplib::Request& req, httplib::Response& res, std::string body,
+                    const std::string& content_type) {
+  if (req.method == "HEAD") const_cast<httplib::Request&>(req).method = "GET";
+  res.set_header("Connection", "close");
+  auto text = std::make_shared<std::string>(std::move(body));
+  res.set_content_provider(
+      text->size(), content_type, [text](size_t offset, size_t length, httplib::DataSink& sink) {
+        if (offset < text->size()) {
+          sink.write(text->data() + offset, std::min(length, text->size() - offset));
+        }
+        return false;
+      });
 }
 
 HttpRequest ToRequest(const httplib::Request& in, const HttpLimits& limits) {
@@ -166,19 +230,27 @@ HttpServer::HttpServer(HttpLimits limits, HttpHandler handler) : impl_(std::make
   }
   s.set_pre_routing_handler([impl](const httplib::Request& req, httplib::Response& res) {
     auto refusal = RefuseEarly(req, impl->limits);
-    if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
+    if (!refusal) {
+      // The library would read a body-less DELETE to the end of the stream.
+      if (req.method != "DELETE" || req.has_header("Content-Length")) {
+        return httplib::Server::HandlerResponse::Unhandled;
+      }
+      FromResponse(impl->handler(ToRequest(req, impl->limits)), res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
     res.status = refusal->status;
-    res.set_header("Connection", "close");
     nlohmann::json problem = {{"type", "/problems/" + refusal->type},
                               {"title", refusal->title},
                               {"status", refusal->status},
                               {"detail", refusal->detail}};
-    res.set_content(problem.dump(), "application/problem+json");
+    AnswerAndClose(req, res, problem.dump(), "application/problem+json");
     return httplib::Server::HandlerResponse::Handled;
   });
   s.set_error_handler(httplib::Server::HandlerWithResponse(
       [max_body = limits.max_body_bytes](const httplib::Request&, httplib::Response& res) {
-        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        if (!res.body.empty() || res.content_provider_) {
+          return httplib::Server::HandlerResponse::Unhandled;
+        }
         res.set_content(LibraryProblem(res.status, max_body), "application/problem+json");
         return httplib::Server::HandlerResponse::Handled;
       }));

@@ -52,6 +52,7 @@ HttpResponse ProblemResponse(const Problem& problem) {
   if (!problem.field.empty()) j["field"] = problem.field;
   HttpResponse r = HttpResponse::Json(problem.status, ontology::DumpJson(j));
   r.content_type = "application/problem+json";
+  for (const auto& [name, value] : problem.headers) r.headers[name] = value;
   return r;
 }
 

@@ -24,6 +24,7 @@ struct Problem : std::runtime_error {
   std::string type;
   std::string detail;
   std::string field;
+  Headers headers;  //!< sent with the answer (Retry-After, ...)
 };
 
 //! The one mapping from kenning's status codes to HTTP: invalid_argument →

@@ -25,26 +25,41 @@ ontology::FeedbackPrompt ReadPrompt(const RequestContext& ctx, ApiState& state) 
   return *std::move(p);
 }
 
+// The prompt as JSON, read again from the store (a long-poll's answer); the
+// last state read when the store fails meanwhile.
+json PromptNow(ApiState& state, const ontology::FeedbackPrompt& last) {
+  auto p = state.deps.store->GetPrompt(last.id);
+  const ontology::FeedbackPrompt& now = p.ok() ? *p : last;
+  return PromptJson(now, state.PromptAssessment(now.id));
+}
+
+// GET /v1/prompts/{id}?wait=N: answers at once unless the prompt is pending
+// and N > 0; then it streams the answer when the prompt is answered, N
+// seconds pass, the server stops, or the client leaves (checked every
+// second), whichever comes first. The wait holds a connection thread, so it
+// holds a lease of the wait budget too.
 HttpResponse GetPrompt(RequestContext& ctx, ApiState& state) {
   ontology::FeedbackPrompt p = ReadPrompt(ctx, state);
   const int64_t wait_s = QueryInt(ctx.http, "wait", 0, 0, state.deps.limits.max_wait_s);
-  if (wait_s > 0 && p.status == ontology::PromptStatus::kPending) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(wait_s);
-    uint64_t seen = state.events.last_seq();
-    while (p.status == ontology::PromptStatus::kPending && !state.events.closed()) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-          deadline - std::chrono::steady_clock::now());
-      if (left.count() <= 0) break;
-      std::vector<Event> events = state.events.WaitAfter(seen, left);
-      bool answered = false;
-      for (const Event& e : events) {
-        seen = e.seq;
-        answered = answered || e.type == "prompt.answered";
-      }
-      if (answered) p = ReadPrompt(ctx, state);
-    }
+  if (wait_s == 0 || p.status != ontology::PromptStatus::kPending) {
+    return JsonResponse(PromptJson(p, state.PromptAssessment(p.id)));
   }
-  return JsonResponse(PromptJson(p, state.PromptAssessment(p.id)));
+  std::shared_ptr<WaitBudget::Lease> lease = state.LeaseWait(ctx);
+  const auto deadline = PromptWatch::Clock::now() + std::chrono::seconds(wait_s);
+  std::shared_ptr<PromptWatch::Ticket> ticket = state.prompt_watch.Watch(p.id);
+  HttpResponse r;
+  r.stream = [&state, p, deadline, lease, ticket](StreamSink& sink) {
+    json now = PromptNow(state, p);  // after the ticket: no answer is missed
+    while (now["status"] == "pending" && !state.prompt_watch.closed() && sink.Alive()) {
+      const auto at = PromptWatch::Clock::now();
+      if (at >= deadline) break;
+      if (state.prompt_watch.Wait(*ticket, std::min(deadline, at + std::chrono::seconds(1)))) {
+        now = PromptNow(state, p);
+      }
+    }
+    if (sink.Alive()) sink.Write(ontology::DumpJson(now));
+  };
+  return r;
 }
 
 }  // namespace
@@ -100,6 +115,7 @@ std::vector<Route> PromptRoutes(ApiState& state) {
                    {"propagated", outcome->propagated}};
          state.ForgetPrompt(p.id);
          state.events.Publish("prompt.answered", ontology::DumpJson(j), p.robot);
+         state.prompt_watch.Notify(p.id);
          return JsonResponse(j);
        }},
   };

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <map>
 #include <mutex>
+#include <thread>
 
 #include "server/api.h"
 #include "server/assessment_json.h"
@@ -97,6 +98,16 @@ json RobotJson(const RobotSummary& r) {
            r.has_frame ? json("/v1/robots/" + PathSegment(r.robot) + "/frame") : json(nullptr)}};
 }
 
+// How often an event stream wakes at most: the events of one interval go
+// out together, so a stream costs the same at 10 or 10,000 assessments a
+// second, and a departed client is noticed within a second.
+constexpr auto kStreamTick = std::chrono::milliseconds(50);
+constexpr auto kStreamIdleCheck = std::chrono::seconds(1);
+constexpr int kKeepAliveTicks = 15;  // a comment after 15 idle checks
+
+// GET /v1/events: server-sent events until the client leaves or the server
+// stops. The stream holds a connection thread, so it holds a lease of the
+// wait budget too.
 HttpResponse Events(RequestContext& ctx, ApiState& state) {
   const std::string robot = ctx.http.Query("robot").value_or("");
   uint64_t after = state.events.last_seq();
@@ -105,23 +116,31 @@ HttpResponse Events(RequestContext& ctx, ApiState& state) {
       last_id.size() < 19) {
     after = std::min<uint64_t>(after, std::stoull(last_id));
   }
+  std::shared_ptr<WaitBudget::Lease> lease = state.LeaseWait(ctx);
   HttpResponse r;
   r.content_type = "text/event-stream";
-  r.stream = [&state, robot, after](StreamSink& sink) mutable {
+  r.stream = [&state, robot, after, lease](StreamSink& sink) mutable {
     if (!sink.Write(": kenning events\n\n")) return;
-    while (!state.events.closed()) {
-      std::vector<Event> events = state.events.WaitAfter(after, std::chrono::seconds(15));
+    int idle = 0;
+    while (!state.events.closed() && sink.Alive()) {
+      std::vector<Event> events = state.events.WaitAfter(after, kStreamIdleCheck);
       if (events.empty()) {
-        if (state.events.closed() || !sink.Write(": keep-alive\n\n")) return;
+        if (++idle >= kKeepAliveTicks) {
+          idle = 0;
+          if (state.events.closed() || !sink.Write(": keep-alive\n\n")) return;
+        }
         continue;
       }
+      idle = 0;
+      std::string text;
       for (const Event& e : events) {
         after = e.seq;
         if (!robot.empty() && e.robot != robot) continue;
-        std::string text = "id: " + std::to_string(e.seq) + "\nevent: " + e.type +
-                           "\ndata: " + e.data_json + "\n\n";
-        if (!sink.Write(text)) return;
+        text += "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + e.data_json +
+                "\n\n";
       }
+      if (!text.empty() && !sink.Write(text)) return;
+      std::this_thread::sleep_for(kStreamTick);
     }
   };
   return r;

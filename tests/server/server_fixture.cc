@@ -59,16 +59,23 @@ void ServerTest::StartServer(server::ApiLimits limits, server::HttpLimits http) 
   server::ApiDeps deps;
   deps.store = store_.get();
   deps.service = service_.get();
+  deps.embedder = embedder_;
   deps.embedder_name = "toy-2d";
   deps.vectors_info = "toy words";
   deps.web_dir = std::string(KENNING_SOURCE_DIR) + "/web";
   deps.openapi_path = std::string(KENNING_SOURCE_DIR) + "/docs/openapi.yaml";
+  http.threads = 16;
   deps.limits = limits;
+  if (deps.limits.max_waits == 0) deps.limits.max_waits = server::DefaultMaxWaits(http.threads);
   api_ = std::make_unique<server::Api>(std::move(deps));
   server::Api* api = api_.get();
-  http.threads = 16;
-  http_ = std::make_unique<server::HttpServer>(
-      http, [api](const server::HttpRequest& r) { return api->Handle(r); });
+  http_ = std::make_unique<server::HttpServer>(http, [this, api](const server::HttpRequest& r) {
+    {
+      std::lock_guard<std::mutex> lock(received_mu_);
+      ++received_[r.method + " " + r.path];
+    }
+    return api->Handle(r);
+  });
   auto port = http_->Bind("127.0.0.1", 0);
   ASSERT_TRUE(port.ok()) << port.status().ToString();
   port_ = *port;
@@ -90,6 +97,12 @@ void ServerTest::TearDown() {
   StopServer();
   store_.reset();
   fs::remove_all(dir_);
+}
+
+size_t ServerTest::Received(const std::string& method, const std::string& path) const {
+  std::lock_guard<std::mutex> lock(received_mu_);
+  auto it = received_.find(method + " " + path);
+  return it == received_.end() ? 0 : it->second;
 }
 
 HttpResult ServerTest::AssessAt(float x, float y, const std::string& session) {

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -37,18 +38,25 @@ class ServerTest : public ::testing::Test {
   HttpClient& client() { return *client_; }
   //! POST /v1/assess of the point (x, y) for robot r1 with the robot token.
   HttpResult AssessAt(float x, float y, const std::string& session = "drive-1");
+  //! How many requests `method path` (path without the query) have reached
+  //! the API so far, so a test can act once one is being served.
+  size_t Received(const std::string& method, const std::string& path) const;
 
   std::filesystem::path dir_;
   std::unique_ptr<WordVectors> vectors_;
   std::unique_ptr<SemanticSpace> semantic_;
   std::unique_ptr<ontology::SqliteStore> store_;
   std::unique_ptr<CompetenceService> service_;
+  //! Image input for the next StartServer (not owned; null: images answer 503).
+  VisualEmbedder* embedder_ = nullptr;
   std::unique_ptr<server::Api> api_;
   std::unique_ptr<server::HttpServer> http_;
   std::thread serving_;
   std::unique_ptr<HttpClient> client_;
   std::map<std::string, std::string> tokens_;
   int port_ = 0;
+  mutable std::mutex received_mu_;
+  std::map<std::string, size_t> received_;  // "METHOD path" -> count
 };
 
 //! The value of an unlabelled Prometheus sample in /metrics text, -1 when
