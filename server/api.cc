@@ -117,8 +117,10 @@ Api::Api(ApiDeps deps) : state_(std::make_unique<ApiState>()) {
   state_->metrics.AddGauge("kenning_waits_limit",
                            "Long-polls and event streams that may be held at once.",
                            [waits] { return static_cast<double>(waits->total()); });
-  state_->auth = std::make_unique<Authenticator>(*state_->deps.store);
   state_->audit = std::make_unique<AuditBatcher>(*state_->deps.store);
+  state_->auth = std::make_unique<Authenticator>(
+      *state_->deps.store, limits.auth,
+      [audit = state_->audit.get()](ontology::AuditEntry row) { audit->Add(std::move(row)); });
   const int slots = state_->deps.limits.assess_slots;
   if (slots != 0) {
     state_->assess_gate = std::make_unique<FifoGate>(
@@ -137,6 +139,7 @@ Api::~Api() { Shutdown(); }
 void Api::Shutdown() {
   state_->events.Close();
   state_->prompt_watch.Close();
+  state_->auth->FlushFailures();
   (void)state_->audit->Flush();
 }
 
@@ -210,20 +213,16 @@ HttpResponse Api::Dispatch(const HttpRequest& request, std::string* route_name) 
   *route_name = found->pattern;
   RequestContext ctx{request, std::move(params), {}, 0};
   if (!(found->roles & kPublic)) {
-    auto token = state_->auth->Authenticate(request.Header("Authorization"), request.remote_addr);
+    // The Authenticator counts failures per address and window; each window
+    // is one audit row (server/auth_failures.h), not one row per failure.
+    int64_t retry_after_s = 0;
+    auto token = state_->auth->Authenticate(request.Header("Authorization"), request.remote_addr,
+                                            request.method + " " + found->pattern, &retry_after_s);
     if (!token.ok()) {
-      ontology::AuditEntry entry;
-      entry.actor = request.remote_addr;
-      entry.role = "anonymous";
-      entry.action = "auth.fail";
-      entry.entity = "route";
-      entry.entity_id = request.method + " " + found->pattern;
-      entry.outcome = std::string(StatusCodeName(token.status().code()));
-      state_->audit->Add(std::move(entry));
       if (token.status().code() == StatusCode::kResourceExhausted) {
         HttpResponse r =
             ProblemResponse(Problem(429, "too-many-requests", token.status().message()));
-        r.headers["Retry-After"] = "60";
+        r.headers["Retry-After"] = std::to_string(retry_after_s);
         return r;
       }
       throw ProblemFromStatus(token.status());

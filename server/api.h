@@ -40,6 +40,8 @@ struct ApiLimits {
   //! Frames assessed at once; the others queue in arrival order (FifoGate).
   //! 0: no limit; -1: the cores + 1.
   int assess_slots = -1;
+  //! The limit on failed authentications and their audit rows.
+  AuthOptions auth;
 };
 
 //! The waits (long-polls and event streams) allowed at once when

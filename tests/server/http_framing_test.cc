@@ -68,9 +68,9 @@ long Whoami(const HttpClient& client, const std::string& bearer, const std::stri
       .status;
 }
 
-// 21 failed attempts limit an address (RoleMatrixTest); behind a trusted
-// proxy the address is the one the proxy appended, so one guessing client
-// does not lock out the others.
+// 21 failed attempts limit an address's failures (RoleMatrixTest); behind a
+// trusted proxy the address is the one the proxy appended, so one guessing
+// client is not counted against the others.
 TEST_F(HttpFramingTest, ATrustedProxysForwardedAddressIsTheClient) {
   server::HttpLimits http;
   http.trusted_proxies = {"127.0.0.1"};
@@ -79,8 +79,10 @@ TEST_F(HttpFramingTest, ATrustedProxysForwardedAddressIsTheClient) {
   for (int i = 0; i < 20; ++i) ASSERT_EQ(Whoami(client(), "kn_guess", claimed), 401);
   EXPECT_EQ(Whoami(client(), "kn_guess", claimed), 429);
   // The client's own claim (203.0.113.9) is not what counts: 10.0.0.1 is limited.
-  EXPECT_EQ(Whoami(client(), token("admin"), "10.0.0.1"), 429);
-  EXPECT_EQ(Whoami(client(), token("admin"), "10.0.0.2"), 200);
+  EXPECT_EQ(Whoami(client(), "kn_guess", "10.0.0.1"), 429);
+  EXPECT_EQ(Whoami(client(), "kn_guess", "10.0.0.2"), 401);
+  // Only failures are limited: a valid token is served from any address.
+  EXPECT_EQ(Whoami(client(), token("admin"), "10.0.0.1"), 200);
 }
 
 TEST_F(HttpFramingTest, WithoutATrustedProxyTheHeaderIsIgnored) {
@@ -88,7 +90,9 @@ TEST_F(HttpFramingTest, WithoutATrustedProxyTheHeaderIsIgnored) {
   for (int i = 0; i < 20; ++i) {
     ASSERT_EQ(Whoami(client(), "kn_guess", "10.0.0." + std::to_string(i)), 401);
   }
-  EXPECT_EQ(Whoami(client(), token("admin"), "10.0.0.99"), 429);
+  // Every attempt came from 127.0.0.1, which is now limited.
+  EXPECT_EQ(Whoami(client(), "kn_guess", "10.0.0.99"), 429);
+  EXPECT_EQ(Whoami(client(), token("admin"), "10.0.0.99"), 200);
 }
 
 }  // namespace

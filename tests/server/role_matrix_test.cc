@@ -138,43 +138,45 @@ TEST_F(RoleMatrixTest, FailedAttemptsFromOneAddressAreLimited) {
   EXPECT_EQ(limited.status, 429);
   EXPECT_EQ(limited.header("content-type"), "application/problem+json");
   EXPECT_EQ(limited.json()["type"], "/problems/too-many-requests");
-  EXPECT_EQ(limited.header("retry-after"), "60");
-  // The address is limited whatever it sends next, so guessing cannot go on;
-  // public routes still answer.
-  EXPECT_EQ(client().Get("/v1/whoami", token("admin")).status, 429);
+  // The rest of the 60 s window, rounded up.
+  const int retry = std::stoi(limited.header("retry-after"));
+  EXPECT_GE(retry, 1);
+  EXPECT_LE(retry, 60);
+  // Only failures are limited: a valid token from the same address (another
+  // client behind the same gateway) is served; public routes answer too.
+  EXPECT_EQ(client().Get("/v1/whoami", token("admin")).status, 200);
   EXPECT_EQ(client().Get("/healthz").status, 200);
 
-  ASSERT_TRUE(api_->state().audit->Flush().ok());
-  ontology::AuditFilter filter;
-  filter.action = "auth.fail";
-  int unauthenticated = 0, exhausted = 0;
-  ASSERT_TRUE(store_
-                  ->QueryAudit(filter,
-                               [&](const ontology::AuditRecord& row) {
-                                 EXPECT_EQ(row.actor, "127.0.0.1");
-                                 EXPECT_EQ(row.entity_id, "GET /v1/whoami");
-                                 unauthenticated += row.outcome == "unauthenticated";
-                                 exhausted += row.outcome == "resource_exhausted";
-                                 return true;
-                               })
-                  .ok());
-  EXPECT_EQ(unauthenticated, 20);
-  EXPECT_EQ(exhausted, 2);
+  // The window's failures are one audit row, written when it ends (here: at
+  // shutdown).
+  StopServer();
+  std::vector<ontology::AuditRecord> rows = AuditRows("auth.fail");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].actor, "127.0.0.1");
+  EXPECT_EQ(rows[0].outcome, "resource_exhausted");
+  json details = json::parse(rows[0].details_json);
+  EXPECT_EQ(details["count"], 21);
+  EXPECT_EQ(details["routes"], json({{"GET /v1/whoami", 21}}));
+  EXPECT_EQ(details["reasons"]["rejected"], 20);
+  EXPECT_EQ(details["reasons"]["limited"], 1);
 }
 
 TEST_F(RoleMatrixTest, FailedAuthenticationIsInTheAudit) {
   EXPECT_EQ(client().Get("/v1/robots").status, 401);
   EXPECT_EQ(client().Request("GET", "/v1/audit", "", {"Authorization: Bearer " + expired_}).status,
             401);
-  ASSERT_TRUE(api_->state().audit->Flush().ok());
+  StartServer();  // a restart ends the address's window and writes its row
   HttpResult r = client().Get("/v1/audit?action=auth.fail", token("auditor"));
   ASSERT_EQ(r.status, 200) << r.body;
   json rows = r.json()["rows"];
-  ASSERT_EQ(rows.size(), 2u) << rows.dump();
-  EXPECT_EQ(rows[0]["entity_id"], "GET /v1/robots");
+  ASSERT_EQ(rows.size(), 1u) << rows.dump();
+  EXPECT_EQ(rows[0]["actor"], "127.0.0.1");
   EXPECT_EQ(rows[0]["role"], "anonymous");
-  EXPECT_EQ(rows[1]["entity_id"], "GET /v1/audit");
-  EXPECT_EQ(rows[1]["outcome"], "unauthenticated");
+  EXPECT_EQ(rows[0]["outcome"], "unauthenticated");
+  EXPECT_EQ(rows[0]["details"]["count"], 2);
+  EXPECT_EQ(rows[0]["details"]["routes"], json({{"GET /v1/audit", 1}, {"GET /v1/robots", 1}}));
+  EXPECT_EQ(rows[0]["details"]["reasons"]["missing"], 1);
+  EXPECT_EQ(rows[0]["details"]["reasons"]["rejected"], 1);
   // The audit never holds a token's text.
   EXPECT_EQ(r.body.find(expired_), std::string::npos);
 }

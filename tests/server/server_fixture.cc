@@ -105,6 +105,20 @@ size_t ServerTest::Received(const std::string& method, const std::string& path) 
   return it == received_.end() ? 0 : it->second;
 }
 
+std::vector<ontology::AuditRecord> ServerTest::AuditRows(const std::string& action) {
+  ontology::AuditFilter filter;
+  filter.action = action;
+  std::vector<ontology::AuditRecord> rows;
+  EXPECT_TRUE(store_
+                  ->QueryAudit(filter,
+                               [&](const ontology::AuditRecord& r) {
+                                 rows.push_back(r);
+                                 return true;
+                               })
+                  .ok());
+  return rows;
+}
+
 HttpResult ServerTest::AssessAt(float x, float y, const std::string& session) {
   return client_->Post("/v1/assess", {{"robot", "r1"}, {"session", session}, {"embedding", {x, y}}},
                        token("robot"));

@@ -41,6 +41,8 @@ class ServerTest : public ::testing::Test {
   //! How many requests `method path` (path without the query) have reached
   //! the API so far, so a test can act once one is being served.
   size_t Received(const std::string& method, const std::string& path) const;
+  //! The audit rows whose action is `action`, oldest first, read from the store.
+  std::vector<ontology::AuditRecord> AuditRows(const std::string& action);
 
   std::filesystem::path dir_;
   std::unique_ptr<WordVectors> vectors_;
