@@ -19,6 +19,7 @@
 #include "embeddings/reference_builder.h"
 #include "embeddings/reference_set.h"
 #include "embeddings/word_vectors.h"
+#include "ontology/skill.h"
 #include "ontology/sqlite_store.h"
 #include "reasoning/competence_service.h"
 #include "reasoning/reference_adapter.h"
@@ -142,6 +143,10 @@ void Run(const AssessArgs& args) {
           ? OrFail(ReadEmbedding(input), args.input)
           : OrFail(embedder->Embed(OrFail(ReadImageFile(input), args.input)), args.input);
   auto store = OrFail(ontology::SqliteStore::OpenDataDir(args.data), "--data " + args.data);
+  // The skill's name by the one rule (ontology/skill.h), and a skill that exists.
+  const std::string skill =
+      args.skill.empty() ? "" : OrFail(ontology::SkillName(args.skill), "--skill");
+  if (!skill.empty()) (void)OrFail(store->GetSkill(skill), "--skill");
   ReferenceSet refs = OpenReferences(args, *embedder);
   ServiceOptions options;
   options.method = method;
@@ -154,7 +159,7 @@ void Run(const AssessArgs& args) {
   auto service = OrFail(CompetenceService::Create(*store, std::move(options)), "");
   Frame frame;
   frame.robot = args.robot;
-  frame.skill = args.skill;
+  frame.skill = skill;
   frame.embedding = std::move(embedding);
   Print(OrFail(service->Assess(frame, ontology::LocalOperator()), args.input), args.json);
 }

@@ -5,12 +5,22 @@
 namespace kenning::ontology {
 namespace {
 
+// A spreadsheet may read a cell that starts with = + - @, a tab or a CR as a
+// formula; such a cell gets quotes and a leading apostrophe, as OWASP's
+// CSV-injection guidance says. The NDJSON export keeps the exact text.
+bool ReadAsFormula(std::string_view field) {
+  return !field.empty() &&
+         std::string_view("=+-@\t\r").find(field.front()) != std::string_view::npos;
+}
+
 void AppendCsvField(std::string* out, std::string_view field) {
-  if (field.find_first_of(",\"\r\n") == std::string_view::npos) {
+  const bool formula = ReadAsFormula(field);
+  if (!formula && field.find_first_of(",\"\r\n") == std::string_view::npos) {
     out->append(field);
     return;
   }
   out->push_back('"');
+  if (formula) out->push_back('\'');
   for (char c : field) {
     if (c == '"') out->push_back('"');
     out->push_back(c);

@@ -23,7 +23,9 @@ nlohmann::json AuditJson(const AuditRecord& row);
 //! AuditJson(row) on one line, "\n"-terminated.
 std::string AuditNdjsonLine(const AuditRecord& row);
 //! RFC 4180: the header line, then one line per row (fields quoted when they
-//! hold a comma, quote or line break; quotes doubled; CRLF line ends).
+//! hold a comma, quote or line break; quotes doubled; CRLF line ends). A
+//! field starting with = + - @, tab or CR is quoted with an apostrophe put
+//! before it, so a spreadsheet shows it as text instead of running it.
 std::string AuditCsvHeader();
 std::string AuditCsvLine(const AuditRecord& row);
 

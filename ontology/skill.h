@@ -1,8 +1,12 @@
 #ifndef KENNING_ONTOLOGY_SKILL_H_
 #define KENNING_ONTOLOGY_SKILL_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
+
+#include "base/status_or.h"
 
 namespace kenning::ontology {
 
@@ -10,9 +14,22 @@ namespace kenning::ontology {
 //! memory and prompts that name no skill belong to it.
 inline constexpr char kDefaultSkill[] = "default";
 
+//! The longest skill name, in bytes (folded).
+inline constexpr size_t kMaxSkillNameBytes = 128;
+
+//! The one rule for skill names, applied wherever a name comes in (the API's
+//! skills, frames, statements and filters, knowledge import, the command
+//! line): names are case-insensitive and are stored and compared folded, as
+//! NormalizeName folds them (lower case, trimmed, inner white space one
+//! space), so "Person  Detection" and "person detection" are one skill.
+//! Returns `text` folded; InvalidArgument, naming what is wrong, when the
+//! folded name is empty, longer than kMaxSkillNameBytes or holds a control
+//! character.
+StatusOr<std::string> SkillName(std::string_view text);
+
 //! A task the robot's AI performs ("person detection"). Competence is always
 //! about a skill; the name is unique (case-insensitive) and is the key other
-//! records use to refer to the skill.
+//! records use to refer to the skill, always folded (SkillName).
 struct Skill {
   int64_t id = 0;
   std::string name;

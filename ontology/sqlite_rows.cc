@@ -18,7 +18,7 @@ StatusOr<CompetenceStatement> StatementFromRow(const SqliteStatement& row) {
   if (!polarity.ok()) return DataLossError("statement " + std::to_string(s.id) + " is corrupt");
   s.polarity = *polarity;
   s.concept_text = row.Text(2);
-  s.skill = row.Text(3);
+  s.skill = NormalizeName(row.Text(3));  // folded, as SkillFromRow
   s.weight = row.OptionalDouble(4);
   s.note = row.Text(5);
   s.source_text = row.Text(6);
@@ -31,8 +31,10 @@ StatusOr<CompetenceStatement> StatementFromRow(const SqliteStatement& row) {
   return s;
 }
 
+// Names are stored folded; a row from before that rule is folded as read, so
+// it names the same skill as the memory and prompts that always were.
 Skill SkillFromRow(const SqliteStatement& row) {
-  return {row.Int(0), row.Text(1), row.Text(2), row.Text(3), row.Text(4)};
+  return {row.Int(0), NormalizeName(row.Text(1)), row.Text(2), row.Text(3), row.Text(4)};
 }
 
 }  // namespace
@@ -58,7 +60,8 @@ StatusOr<Skill> LoadSkill(SqliteConnection& db, std::string_view name) {
   KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
   if (!row) {
     return NotFoundError("no skill named '" + std::string(name) +
-                         "'; create it first or use the default skill");
+                         "'; an expert creates it with POST /v1/skills, or name none for the "
+                         "default skill");
   }
   return SkillFromRow(stmt);
 }

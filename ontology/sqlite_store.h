@@ -50,6 +50,7 @@ class SqliteStore final : public Store {
   StatusOr<Skill> CreateSkill(const std::string& name, const std::string& description,
                               const Actor& actor) override;
   StatusOr<std::vector<Skill>> ListSkills() override;
+  StatusOr<Skill> GetSkill(const std::string& name) override;
 
   StatusOr<Concept> CreateConcept(const ConceptDraft& draft, const Actor& actor) override;
   StatusOr<Concept> UpdateConcept(int64_t id, const ConceptDraft& draft,
@@ -87,6 +88,7 @@ class SqliteStore final : public Store {
   StatusOr<FeedbackPrompt> CreatePrompt(const PromptDraft& draft, const Actor& actor) override;
   StatusOr<FeedbackPrompt> GetPrompt(int64_t id) override;
   StatusOr<std::vector<FeedbackPrompt>> ListPrompts(const PromptFilter& filter) override;
+  StatusOr<int64_t> CountPrompts(PromptStatus status) override;
   using Store::AnswerPrompt;
   StatusOr<AnsweredPrompt> AnswerPrompt(int64_t id, const PromptAnswer& answer,
                                         const PropagateAnswer& propagate,

@@ -40,6 +40,25 @@ Status WriteAliases(SqliteConnection& db, int64_t id, const std::vector<std::str
   return Status::Ok();
 }
 
+// `k` with every skill name folded as SkillName folds it (an imported file
+// may come from an older kenning, or be written by hand).
+StatusOr<Knowledge> FoldSkillNames(Knowledge k) {
+  auto fold = [](std::string* name, const char* what, int64_t id) -> Status {
+    auto folded = SkillName(*name);
+    if (!folded.ok()) {
+      return InvalidArgumentError(std::string(what) + " " + std::to_string(id) + ": " +
+                                  folded.status().message());
+    }
+    *name = *std::move(folded);
+    return Status::Ok();
+  };
+  for (Skill& s : k.skills) KENNING_RETURN_IF_ERROR(fold(&s.name, "skill", s.id));
+  for (CompetenceStatement& s : k.statements) {
+    KENNING_RETURN_IF_ERROR(fold(&s.skill, "the skill of statement", s.id));
+  }
+  return k;
+}
+
 StatusOr<int64_t> CountRows(SqliteConnection& db, std::string_view table) {
   return db.QueryInt("SELECT count(*) FROM " + std::string(table));
 }
@@ -49,9 +68,8 @@ StatusOr<int64_t> CountRows(SqliteConnection& db, std::string_view table) {
 StatusOr<Skill> SqliteStore::CreateSkill(const std::string& name, const std::string& description,
                                          const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
-  Skill skill{0, Trimmed(name), description, actor.name, Now()};
-  if (skill.name.empty())
-    return InvalidArgumentError("a skill needs a name, e.g. 'person detection'");
+  KENNING_ASSIGN_OR_RETURN(std::string folded, SkillName(name));
+  Skill skill{0, std::move(folded), description, actor.name, Now()};
   KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
     if (LoadSkill(db, skill.name).ok()) {
       return ConflictError("a skill named '" + skill.name + "' already exists");
@@ -67,6 +85,11 @@ StatusOr<Skill> SqliteStore::CreateSkill(const std::string& name, const std::str
 
 StatusOr<std::vector<Skill>> SqliteStore::ListSkills() {
   return ReadValue([](SqliteConnection& db) { return LoadSkills(db); });
+}
+
+StatusOr<Skill> SqliteStore::GetSkill(const std::string& name) {
+  const std::string folded = NormalizeName(name);
+  return ReadValue([&](SqliteConnection& db) { return LoadSkill(db, folded); });
 }
 
 StatusOr<Concept> SqliteStore::CreateConcept(const ConceptDraft& raw, const Actor& actor) {
@@ -258,8 +281,9 @@ StatusOr<Knowledge> SqliteStore::ExportKnowledge() {
   return k;
 }
 
-Status SqliteStore::ImportKnowledge(const Knowledge& k, ImportMode mode, const Actor& actor) {
+Status SqliteStore::ImportKnowledge(const Knowledge& given, ImportMode mode, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  KENNING_ASSIGN_OR_RETURN(const Knowledge k, FoldSkillNames(given));
   auto graph = KnowledgeGraph::Build(k.concepts, k.relations);
   if (!graph.ok())
     return InvalidArgumentError("the knowledge to import " + graph.status().message());

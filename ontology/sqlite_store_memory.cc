@@ -305,6 +305,17 @@ StatusOr<std::vector<FeedbackPrompt>> SqliteStore::ListPrompts(const PromptFilte
   return out;
 }
 
+StatusOr<int64_t> SqliteStore::CountPrompts(PromptStatus status) {
+  return ReadValue([status](SqliteConnection& db) -> StatusOr<int64_t> {
+    KENNING_ASSIGN_OR_RETURN(auto stmt,
+                             db.Prepare("SELECT count(*) FROM feedback_prompts WHERE status = ?"));
+    stmt.BindAll(PromptStatusName(status));
+    KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
+    if (!row) return InternalError("count(*) returned no row");
+    return stmt.Int(0);
+  });
+}
+
 StatusOr<AnsweredPrompt> SqliteStore::AnswerPrompt(int64_t id, const PromptAnswer& answer,
                                                    const PropagateAnswer& propagate,
                                                    const Actor& actor) {

@@ -14,6 +14,7 @@ Status CheckDraft(const StatementDraft& draft) {
   if (draft.weight && !(*draft.weight >= 0.0 && *draft.weight <= 1.0)) {
     return InvalidArgumentError("statement weight must be in [0, 1]");
   }
+  if (!NormalizeName(draft.skill).empty()) return SkillName(draft.skill).status();
   return Status::Ok();
 }
 

@@ -80,10 +80,15 @@ class Store {
  public:
   virtual ~Store() = default;
 
-  // Skills. Names are unique (case-insensitive); kDefaultSkill always exists.
+  // Skills. Names follow ontology/skill.h's SkillName (case-insensitive,
+  // stored folded); kDefaultSkill always exists.
+  //! The skill named `name` folded; InvalidArgument for a name SkillName
+  //! refuses, Conflict when it exists.
   virtual StatusOr<Skill> CreateSkill(const std::string& name, const std::string& description,
                                       const Actor& actor) = 0;
   virtual StatusOr<std::vector<Skill>> ListSkills() = 0;
+  //! The skill named `name` (folded first); NotFound when there is none.
+  virtual StatusOr<Skill> GetSkill(const std::string& name) = 0;
 
   // Concepts and relations (rules: ontology/knowledge_graph.h).
   virtual StatusOr<Concept> CreateConcept(const ConceptDraft& draft, const Actor& actor) = 0;
@@ -145,6 +150,8 @@ class Store {
   virtual StatusOr<FeedbackPrompt> GetPrompt(int64_t id) = 0;
   //! Newest first.
   virtual StatusOr<std::vector<FeedbackPrompt>> ListPrompts(const PromptFilter& filter) = 0;
+  //! How many prompts have `status`, counted in the store (no rows loaded).
+  virtual StatusOr<int64_t> CountPrompts(PromptStatus status) = 0;
   //! Records a human's answer as ONE transaction: the prompt's answer and
   //! status, the human experience of its frame, the experiences `propagate`
   //! makes of the prompt's observations (which are removed), and one audit row

@@ -3,6 +3,7 @@
 
 #include "ontology/clock.h"
 #include "ontology/json_mapping.h"
+#include "ontology/skill.h"
 #include "server/api.h"
 #include "server/assessment_json.h"
 #include "server/frame_decoder.h"
@@ -23,10 +24,34 @@ void CheckRobot(const Frame& frame, const RequestContext& ctx, const std::string
   }
 }
 
-// Assesses one frame and tells everyone who follows: the audit batch, the
-// robot's timeline, the event stream (and the inbox when it asked).
-json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
-  CheckRobot(frame, ctx, "robot");
+// A frame is assessed for a skill that exists: one an expert created, or
+// kDefaultSkill when it names none (every store has it).
+void CheckSkill(const Frame& frame, ApiState& state, const std::string& field) {
+  const std::string name = frame.skill.empty() ? ontology::kDefaultSkill : frame.skill;
+  if (state.deps.service->snapshot()->skills.contains(name)) return;  // the model knows it
+  auto skill = state.deps.store->GetSkill(name);
+  if (skill.ok()) return;
+  if (skill.status().code() != StatusCode::kNotFound) Check(skill.status(), field);
+  throw Problem(404, "not-found",
+                "no skill named '" + name + "'; an expert creates it with POST /v1/skills " +
+                    ontology::DumpJson({{"name", name}}) +
+                    ", or send no 'skill' to assess for the default skill",
+                field);
+}
+
+// Both checks, for every frame of a request before any image is decoded.
+FrameAdmission Admission(const RequestContext& ctx, ApiState& state) {
+  return [&ctx, &state](const Frame& frame, const std::string& at) {
+    CheckRobot(frame, ctx, at + "robot");
+    CheckSkill(frame, state, at + "skill");
+  };
+}
+
+// Assesses one frame and tells everyone who follows: the audit batch (the
+// row's ticket into `audit`), the robot's timeline, the event stream (and the
+// inbox when it asked).
+json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state,
+               std::vector<AuditBatcher::Ticket>* audit) {
   std::optional<FifoGate::Pass> pass;  // held for the assessment only
   if (state.assess_gate) pass.emplace(*state.assess_gate);
   auto a = state.deps.service->Assess(frame, ctx.actor);
@@ -41,6 +66,7 @@ json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
   entry.action = "assess";
   entry.entity = "robot";
   entry.entity_id = frame.robot;
+  entry.time = time;  // the response's, however late the row is written
   entry.details_json = ontology::DumpJson({{"id", a->id},
                                            {"skill", a->skill},
                                            {"session", a->session},
@@ -48,7 +74,7 @@ json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
                                            {"verdict", j["competence"]["verdict"]},
                                            {"action", j["action"]},
                                            {"prompt", a->prompt ? json(a->prompt->id) : json()}});
-  state.audit->Add(std::move(entry));
+  audit->push_back(state.audit->Add(std::move(entry)));
 
   TimelinePoint point = ToPoint(*a, time);
   json point_json = ToJson(point);
@@ -76,17 +102,21 @@ std::vector<Route> AssessRoutes(ApiState& state) {
   return {
       {"POST", "/v1/assess", kRobot,
        [&state](RequestContext& ctx) {
-         std::vector<Frame> frames = DecodeFrames(ctx.http, ctx, state, false);
-         return JsonResponse(AssessOne(frames.front(), ctx, state));
+         std::vector<Frame> frames =
+             DecodeFrames(ctx.http, ctx, state, false, Admission(ctx, state));
+         std::vector<AuditBatcher::Ticket> audit;
+         json j = AssessOne(frames.front(), ctx, state, &audit);
+         Check(state.audit->WaitWritten(audit));  // answered once it is on record
+         return JsonResponse(j);
        }},
       {"POST", "/v1/assess/batch", kRobot,
        [&state](RequestContext& ctx) {
-         std::vector<Frame> frames = DecodeFrames(ctx.http, ctx, state, true);
+         std::vector<Frame> frames =
+             DecodeFrames(ctx.http, ctx, state, true, Admission(ctx, state));
          // Every frame is checked before any is assessed: a refused batch
          // records nothing, so the robot can fix it and send it again whole.
          for (size_t i = 0; i < frames.size(); ++i) {
            const std::string at = "frames[" + std::to_string(i) + "]";
-           CheckRobot(frames[i], ctx, at + ".robot");
            const Status checked = state.deps.service->CheckFrame(frames[i]);
            if (!checked.ok()) {
              throw Problem(400, "invalid-input",
@@ -96,7 +126,9 @@ std::vector<Route> AssessRoutes(ApiState& state) {
            }
          }
          json out = json::array();
-         for (const Frame& f : frames) out.push_back(AssessOne(f, ctx, state));
+         std::vector<AuditBatcher::Ticket> audit;
+         for (const Frame& f : frames) out.push_back(AssessOne(f, ctx, state, &audit));
+         Check(state.audit->WaitWritten(audit));  // one group commit for the batch
          return JsonResponse({{"assessments", out}});
        }},
   };

@@ -1,12 +1,16 @@
 #include "server/frame_decoder.h"
 
 #include <cmath>
+#include <optional>
 #include <span>
+#include <string_view>
 
 #include "base/base64.h"
 #include "embeddings/image_decoder.h"
 #include "embeddings/thumbnail.h"
+#include "ontology/concept.h"
 #include "ontology/json_mapping.h"
+#include "ontology/skill.h"
 #include "server/embedding_json.h"
 #include "server/json_body.h"
 #include "server/problem.h"
@@ -38,7 +42,28 @@ std::string Identifier(const std::optional<std::string>& value, const char* fiel
   return *value;
 }
 
-void EmbedImage(const std::string& bytes, ApiState& state, Frame* frame) {
+// The skill by ontology::SkillName's rule; "" (the default skill) when the
+// field is absent or blank.
+std::string SkillField(const std::optional<std::string>& value) {
+  const std::string text = Identifier(value, "skill", false);
+  if (ontology::NormalizeName(text).empty()) return "";
+  auto name = ontology::SkillName(text);
+  if (!name.ok()) {
+    throw Problem(400, "invalid-input", "field 'skill': " + name.status().message(), "skill");
+  }
+  return *std::move(name);
+}
+
+// A frame as read from the request, its image (if any) not decoded yet.
+struct PendingFrame {
+  Frame frame;
+  std::optional<std::string_view> image;  // a view into the request or its parsed body
+  bool base64 = false;                    // `image` is base64 text (JSON bodies)
+};
+
+// Decoding and embedding are the costliest work a request asks for, so they
+// take a slot of the assessment gate, as an assessment does.
+void EmbedImage(std::string_view bytes, ApiState& state, Frame* frame) {
   const ApiLimits& limits = state.deps.limits;
   // The input is judged before the server's ability to embed it, so a bad
   // image answers 400/413 on every server, with or without an embedder.
@@ -49,6 +74,8 @@ void EmbedImage(const std::string& bytes, ApiState& state, Frame* frame) {
                       std::to_string(limits.max_image_bytes),
                   "image");
   }
+  std::optional<FifoGate::Pass> pass;
+  if (state.assess_gate) pass.emplace(*state.assess_gate);
   ImageDecodeOptions options;
   options.max_pixels = static_cast<uint64_t>(limits.max_image_pixels);
   auto image = DecodeImage(
@@ -100,15 +127,17 @@ Vector Embedding(const json& j, const ApiLimits& limits) {
 
 // One frame from a JSON object; robot/skill/session fall back to `outer`.
 // `embedding`, when given, was already taken out of the body (SplitEmbedding).
-Frame FrameFromJson(const json& j, const json& outer, ApiState& state,
-                    Vector* embedding = nullptr) {
+// The image, if any, stays a view into `j`.
+PendingFrame FrameFromJson(const json& j, const json& outer, const ApiLimits& limits,
+                           Vector* embedding = nullptr) {
   auto field = [&](const char* name) {
     auto v = OptionalString(j, name);
     return v ? v : OptionalString(outer, name);
   };
-  Frame f;
+  PendingFrame p;
+  Frame& f = p.frame;
   f.robot = Identifier(field("robot"), "robot", true);
-  f.skill = Identifier(field("skill"), "skill", false);
+  f.skill = SkillField(field("skill"));
   f.session = Identifier(field("session"), "session", false);
   const bool has_embedding =
       embedding != nullptr || (j.contains("embedding") && !j["embedding"].is_null());
@@ -121,66 +150,78 @@ Frame FrameFromJson(const json& j, const json& outer, ApiState& state,
   if (embedding != nullptr) {
     f.embedding = std::move(*embedding);
   } else if (has_embedding) {
-    f.embedding = Embedding(j["embedding"], state.deps.limits);
+    f.embedding = Embedding(j["embedding"], limits);
   } else {
-    auto text = OptionalString(j, "image");
-    auto bytes = Base64Decode(*text);
-    Check(bytes.status(), "image");
-    EmbedImage(*bytes, state, &f);
+    const json& image = j.at("image");
+    if (!image.is_string()) (void)OptionalString(j, "image");  // throws: must be a string
+    p.image = image.get_ref<const std::string&>();
+    p.base64 = true;
   }
   if (j.contains("context")) {
     if (!j["context"].is_object()) {
       throw Problem(400, "invalid-input", "field 'context' must be an object", "context");
     }
     f.context_json = ontology::DumpJson(j["context"]);
+    if (f.context_json.size() > kMaxContextBytes) {
+      throw Problem(400, "invalid-input",
+                    "field 'context' has " + std::to_string(f.context_json.size()) +
+                        " bytes of JSON; the limit is " + std::to_string(kMaxContextBytes) +
+                        " (it is stored with every prompt: send identifiers, not data)",
+                    "context");
+    }
   }
-  return f;
+  return p;
 }
 
-Frame FrameFromQuery(const HttpRequest& request) {
-  Frame f;
-  f.robot = Identifier(request.Query("robot"), "robot", true);
-  f.skill = Identifier(request.Query("skill"), "skill", false);
-  f.session = Identifier(request.Query("session"), "session", false);
-  return f;
+PendingFrame FrameFromFields(const std::optional<std::string>& robot,
+                             const std::optional<std::string>& skill,
+                             const std::optional<std::string>& session, std::string_view image) {
+  PendingFrame p;
+  p.frame.robot = Identifier(robot, "robot", true);
+  p.frame.skill = SkillField(skill);
+  p.frame.session = Identifier(session, "session", false);
+  p.image = image;
+  return p;
 }
 
-}  // namespace
-
-std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
-                                ApiState& state, bool batch) {
-  (void)ctx;
+// The frames of the request with their images not decoded; `body` keeps the
+// parsed JSON body the images are views into.
+std::vector<PendingFrame> ReadFrames(const HttpRequest& request, const ApiLimits& limits,
+                                     bool batch, json* body) {
   const std::string type = request.Header("Content-Type");
-  std::vector<Frame> frames;
+  std::vector<PendingFrame> frames;
   if (type.rfind("application/json", 0) == 0) {
     if (!batch) {
-      if (auto split = SplitEmbedding(request.body, state.deps.limits.max_embedding_dim)) {
+      if (auto split = SplitEmbedding(request.body, limits.max_embedding_dim)) {
         frames.push_back(
-            FrameFromJson(ParseJsonObject(split->rest), json::object(), state, &split->embedding));
+            FrameFromJson(ParseJsonObject(split->rest), json::object(), limits, &split->embedding));
         return frames;
       }
     }
-    json body = ParseJsonObject(request);
+    *body = ParseJsonObject(request);
     if (!batch) {
-      frames.push_back(FrameFromJson(body, json::object(), state));
+      frames.push_back(FrameFromJson(*body, json::object(), limits));
       return frames;
     }
-    if (!body.contains("frames") || !body["frames"].is_array() || body["frames"].empty()) {
+    static const json kNone;
+    // A reference into *body: the frames' images are views into it.
+    const json& list = body->contains("frames") ? (*body)["frames"] : kNone;
+    if (!list.is_array() || list.empty()) {
       throw Problem(400, "invalid-input", "field 'frames' must be a non-empty array of frames",
                     "frames");
     }
-    if (body["frames"].size() > state.deps.limits.max_batch_frames) {
-      throw Problem(413, "too-large",
-                    "a batch holds at most " + std::to_string(state.deps.limits.max_batch_frames) +
-                        " frames; split it",
-                    "frames");
+    if (list.size() > limits.max_batch_frames) {
+      throw Problem(
+          413, "too-large",
+          "a batch holds at most " + std::to_string(limits.max_batch_frames) + " frames; split it",
+          "frames");
     }
-    for (const json& f : body["frames"]) {
+    for (const json& f : list) {
       if (!f.is_object()) {
         throw Problem(400, "invalid-input", "every element of 'frames' must be an object",
                       "frames");
       }
-      frames.push_back(FrameFromJson(f, body, state));
+      frames.push_back(FrameFromJson(f, *body, limits));
     }
     return frames;
   }
@@ -188,7 +229,6 @@ std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext
     throw Problem(415, "unsupported-media-type", "a batch must be sent as application/json");
   }
   if (type.rfind("multipart/form-data", 0) == 0) {
-    Frame f;
     std::optional<std::string> robot, skill, session;
     const FormPart* image = nullptr;
     for (const FormPart& p : request.form) {
@@ -197,23 +237,49 @@ std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext
       if (p.name == "skill") skill = p.content;
       if (p.name == "session") session = p.content;
     }
-    f.robot = Identifier(robot ? robot : request.Query("robot"), "robot", true);
-    f.skill = Identifier(skill ? skill : request.Query("skill"), "skill", false);
-    f.session = Identifier(session ? session : request.Query("session"), "session", false);
+    PendingFrame f = FrameFromFields(robot ? robot : request.Query("robot"),
+                                     skill ? skill : request.Query("skill"),
+                                     session ? session : request.Query("session"), "");
     if (!image) throw Problem(400, "invalid-input", "the form has no 'image' file part", "image");
-    EmbedImage(image->content, state, &f);
+    f.image = image->content;
     frames.push_back(std::move(f));
     return frames;
   }
   if (type.rfind("image/jpeg", 0) == 0 || type.rfind("image/png", 0) == 0) {
-    Frame f = FrameFromQuery(request);
-    EmbedImage(request.body, state, &f);
-    frames.push_back(std::move(f));
+    frames.push_back(FrameFromFields(request.Query("robot"), request.Query("skill"),
+                                     request.Query("session"), request.body));
     return frames;
   }
   throw Problem(415, "unsupported-media-type",
                 "send application/json, multipart/form-data, image/jpeg or image/png (got '" +
                     (type.empty() ? std::string("no content type") : type) + "')");
+}
+
+}  // namespace
+
+std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
+                                ApiState& state, bool batch, const FrameAdmission& admit) {
+  (void)ctx;
+  json body;
+  std::vector<PendingFrame> pending = ReadFrames(request, state.deps.limits, batch, &body);
+  if (admit) {
+    for (size_t i = 0; i < pending.size(); ++i) {
+      admit(pending[i].frame, batch ? "frames[" + std::to_string(i) + "]." : "");
+    }
+  }
+  std::vector<Frame> frames;
+  frames.reserve(pending.size());
+  for (PendingFrame& p : pending) {
+    if (p.image && p.base64) {
+      auto bytes = Base64Decode(*p.image);
+      Check(bytes.status(), "image");
+      EmbedImage(*bytes, state, &p.frame);
+    } else if (p.image) {
+      EmbedImage(*p.image, state, &p.frame);
+    }
+    frames.push_back(std::move(p.frame));
+  }
+  return frames;
 }
 
 }  // namespace kenning::server

@@ -1,6 +1,9 @@
 #ifndef KENNING_SERVER_FRAME_DECODER_H_
 #define KENNING_SERVER_FRAME_DECODER_H_
 
+#include <cstddef>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -10,15 +13,28 @@
 
 namespace kenning::server {
 
+//! The longest `context` a frame may carry, in bytes of compact JSON: it is
+//! stored with every prompt the frame raises and shown to the human.
+inline constexpr size_t kMaxContextBytes = 4096;
+
+//! Refuses a frame by throwing a Problem. Called for every frame of a request
+//! once its fields (robot, skill, session, context) are read and before any
+//! image of the request is decoded; `at` is the prefix of the frame's fields
+//! in a problem ("" or "frames[2].").
+using FrameAdmission = std::function<void(const Frame& frame, const std::string& at)>;
+
 //! The frames of an assess request, in order, decoded from any of the
 //! accepted forms: a JSON body (`embedding` or base64 `image`; for a batch,
 //! `frames`), multipart/form-data with an `image` file part, or a raw
-//! image/jpeg or image/png body with the fields as query parameters. Images
-//! are size-checked, decoded, embedded and thumbnailed here. Throws a
-//! Problem naming the field (400, 413, 415, 503 without an embedder).
+//! image/jpeg or image/png body with the fields as query parameters. A
+//! frame's `skill` is folded (ontology::SkillName); "" when it names none.
+//! Every frame is read and passed to `admit` first; then images are
+//! size-checked, decoded, embedded and thumbnailed, each inside the
+//! assessment gate (state.assess_gate) like an assessment. Throws a Problem
+//! naming the field (400, 413, 415, 503 without an embedder).
 //! `batch`: the body must hold `frames` (at most limits.max_batch_frames).
 std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
-                                ApiState& state, bool batch);
+                                ApiState& state, bool batch, const FrameAdmission& admit = {});
 
 }  // namespace kenning::server
 

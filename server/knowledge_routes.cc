@@ -3,6 +3,7 @@
 #include "server/knowledge_routes.h"
 
 #include "ontology/json_mapping.h"
+#include "ontology/skill.h"
 #include "server/json_body.h"
 #include "server/knowledge_body.h"
 #include "server/knowledge_json.h"
@@ -63,22 +64,19 @@ HttpResponse DeleteRelation(RequestContext& ctx, ApiState& state) {
 }
 
 // POST /v1/skills is idempotent: an existing name answers 200 with that skill.
+// Names follow ontology::SkillName (case-insensitive, stored folded).
 HttpResponse CreateSkill(RequestContext& ctx, ApiState& state) {
   json body = ParseJsonObject(ctx.http);
-  const std::string name = RequiredString(body, "name");
-  if (name.size() > kMaxName || ontology::NormalizeName(name).empty()) {
-    throw Problem(400, "invalid-input", "field 'name' must be 1 to 200 bytes", "name");
+  auto name = ontology::SkillName(RequiredString(body, "name"));
+  if (!name.ok()) {
+    throw Problem(400, "invalid-input", "field 'name': " + name.status().message(), "name");
   }
   const std::string description = OptionalString(body, "description").value_or("");
-  auto created = state.deps.store->CreateSkill(name, description, ctx.actor);
+  auto created = state.deps.store->CreateSkill(*name, description, ctx.actor);
   if (created.status().code() == StatusCode::kConflict) {
-    auto skills = state.deps.store->ListSkills();
-    Check(skills.status());
-    for (const ontology::Skill& s : *skills) {
-      if (ontology::NormalizeName(s.name) == ontology::NormalizeName(name)) {
-        return JsonResponse(ontology::ToJson(s));
-      }
-    }
+    auto existing = state.deps.store->GetSkill(*name);
+    Check(existing.status());
+    return JsonResponse(ontology::ToJson(*existing));
   }
   Check(created.status(), "name");
   state.events.Publish(

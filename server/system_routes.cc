@@ -71,10 +71,7 @@ json Info(ApiState& state) {
   for (const auto& [name, skill] : snap->skills)
     memory += static_cast<int64_t>(skill.memory->size());
   auto statements = state.deps.store->ListStatements({});
-  ontology::PromptFilter pending;
-  pending.status = ontology::PromptStatus::kPending;
-  pending.limit = 100000;
-  auto prompts = state.deps.store->ListPrompts(pending);
+  auto prompts_open = state.deps.store->CountPrompts(ontology::PromptStatus::kPending);
   static std::mutex mu;
   static std::map<const VisualSpace*, json> histograms;  // one per calibrated space
   json histogram;
@@ -110,7 +107,7 @@ json Info(ApiState& state) {
           {"counts",
            {{"memory", memory},
             {"statements", statements.ok() ? json(statements->size()) : json(nullptr)},
-            {"prompts_open", prompts.ok() ? json(prompts->size()) : json(nullptr)},
+            {"prompts_open", prompts_open.ok() ? json(*prompts_open) : json(nullptr)},
             {"robots", state.robots.Robots().size()}}},
           {"skipped_statements", snap->skipped_statements},
           {"started_at", state.started_at}};

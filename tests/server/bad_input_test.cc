@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "base/base64.h"
+#include "server/frame_decoder.h"
 #include "server/json_body.h"
 #include "tests/server/server_fixture.h"
 
@@ -186,6 +187,30 @@ TEST_F(BadInputTest, BatchSizeAtTheLimitPassesAndOnePastIsRefused) {
   ExpectProblem(client().Post("/v1/assess/batch",
                               {{"robot", "r1"}, {"frames", {frame, frame, frame}}}, token("robot")),
                 413, "too-large", "frames", "3 frames over a limit of 2");
+}
+
+TEST_F(BadInputTest, ContextAtTheLimitPassesAndOnePastIsRefused) {
+  EXPECT_EQ(server::kMaxContextBytes, 4096u);
+  // {"x":"aaa..."} is 8 bytes of JSON around the string.
+  auto frame = [](size_t bytes) {
+    return json{{"robot", "r1"},
+                {"embedding", {0.3, 0.2}},
+                {"context", {{"x", std::string(bytes - 8, 'a')}}}};
+  };
+  EXPECT_EQ(AssessJson(frame(4096)).status, 200);
+  ExpectProblem(AssessJson(frame(4097)), 400, "invalid-input", "context", "4097 bytes of context");
+  ExpectUp();
+}
+
+TEST_F(BadInputTest, SkillNames) {
+  ExpectProblem(AssessJson({{"robot", "r1"}, {"skill", "NoSuchSkill"}, {"embedding", {0.3, 0.2}}}),
+                404, "not-found", "skill", "a capitalised skill nobody created");
+  ExpectProblem(
+      AssessJson({{"robot", "r1"}, {"skill", std::string(129, 'S')}, {"embedding", {0.3, 0.2}}}),
+      400, "invalid-input", "skill", "a skill name of 129 bytes");
+  ExpectProblem(client().Post("/v1/skills", {{"name", "  "}}, token("expert")), 400,
+                "invalid-input", "name", "a blank skill name");
+  ExpectUp();
 }
 
 TEST_F(BadInputTest, NonFiniteNumbers) {
