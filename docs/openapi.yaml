@@ -61,6 +61,7 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthenticated"}
         "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
         "413": {$ref: "#/components/responses/TooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "429": {$ref: "#/components/responses/TooManyRequests"}
@@ -100,6 +101,7 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthenticated"}
         "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
         "413": {$ref: "#/components/responses/TooLarge"}
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
   /v1/prompts:
@@ -1060,7 +1062,10 @@ components:
       description: exactly one of `embedding` and `image`; robot/skill/session may come from the batch.
       properties:
         robot: {type: string, maxLength: 128}
-        skill: {type: string, maxLength: 128}
+        skill:
+          type: string
+          maxLength: 128
+          description: an existing skill (404 otherwise), case-insensitive; absent - the default skill
         session: {type: string, maxLength: 128}
         embedding:
           type: array
@@ -1068,7 +1073,7 @@ components:
           items: {type: number}
           description: the embedder's dimension; finite numbers
         image: {type: string, contentEncoding: base64, description: JPEG or PNG}
-        context: {type: object}
+        context: {type: object, description: at most 4096 bytes of JSON; stored with the prompt}
     Evidence:
       type: object
       properties:
