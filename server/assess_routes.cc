@@ -47,11 +47,9 @@ FrameAdmission Admission(const RequestContext& ctx, ApiState& state) {
   };
 }
 
-// Assesses one frame and tells everyone who follows: the audit batch (the
-// row's ticket into `audit`), the robot's timeline, the event stream (and the
-// inbox when it asked).
-json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state,
-               std::vector<AuditBatcher::Ticket>* audit) {
+// Assesses one frame and tells everyone who follows: the audit batch, the
+// robot's timeline, the event stream (and the inbox when it asked).
+json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
   std::optional<FifoGate::Pass> pass;  // held for the assessment only
   if (state.assess_gate) pass.emplace(*state.assess_gate);
   auto a = state.deps.service->Assess(frame, ctx.actor);
@@ -66,7 +64,6 @@ json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state,
   entry.action = "assess";
   entry.entity = "robot";
   entry.entity_id = frame.robot;
-  entry.time = time;  // the response's, however late the row is written
   entry.details_json = ontology::DumpJson({{"id", a->id},
                                            {"skill", a->skill},
                                            {"session", a->session},
@@ -74,7 +71,7 @@ json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state,
                                            {"verdict", j["competence"]["verdict"]},
                                            {"action", j["action"]},
                                            {"prompt", a->prompt ? json(a->prompt->id) : json()}});
-  audit->push_back(state.audit->Add(std::move(entry)));
+  state.audit->Add(std::move(entry));
 
   TimelinePoint point = ToPoint(*a, time);
   json point_json = ToJson(point);
@@ -104,10 +101,7 @@ std::vector<Route> AssessRoutes(ApiState& state) {
        [&state](RequestContext& ctx) {
          std::vector<Frame> frames =
              DecodeFrames(ctx.http, ctx, state, false, Admission(ctx, state));
-         std::vector<AuditBatcher::Ticket> audit;
-         json j = AssessOne(frames.front(), ctx, state, &audit);
-         Check(state.audit->WaitWritten(audit));  // answered once it is on record
-         return JsonResponse(j);
+         return JsonResponse(AssessOne(frames.front(), ctx, state));
        }},
       {"POST", "/v1/assess/batch", kRobot,
        [&state](RequestContext& ctx) {
@@ -126,9 +120,7 @@ std::vector<Route> AssessRoutes(ApiState& state) {
            }
          }
          json out = json::array();
-         std::vector<AuditBatcher::Ticket> audit;
-         for (const Frame& f : frames) out.push_back(AssessOne(f, ctx, state, &audit));
-         Check(state.audit->WaitWritten(audit));  // one group commit for the batch
+         for (const Frame& f : frames) out.push_back(AssessOne(f, ctx, state));
          return JsonResponse({{"assessments", out}});
        }},
   };
