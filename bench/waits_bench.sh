@@ -19,7 +19,10 @@ while (($#)); do
   esac
 done
 bench_need wrk curl python3
-bench_start_kenning "${serve_flags[@]}"
+# The paper's method: each robot's random frame is then unknown and raises
+# a prompt of its own (the default method's environment overlap may take a
+# random frame for the taught one's environment).
+bench_start_kenning --method paper "${serve_flags[@]}"
 admin="$(bench_token admin bench-admin)"
 bench_teach_frame
 export KENNING_TOKEN="$bench_robot" KENNING_DIM=1280

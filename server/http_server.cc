@@ -10,10 +10,25 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/elastic_pool.h"
 #include "httplib.h"
 
 namespace kenning::server {
 namespace {
+
+// The library's task queue on an ElasticPool: a connection thread is
+// started when every thread is busy and let go after 30 s idle, so the bound
+// can be high (a fleet's long-polls) while an idle server keeps few threads.
+class PoolQueue : public httplib::TaskQueue {
+ public:
+  explicit PoolQueue(size_t max_threads)
+      : pool_({.min_threads = std::min<size_t>(8, max_threads), .max_threads = max_threads}) {}
+  void enqueue(std::function<void()> fn) override { pool_.Enqueue(std::move(fn)); }
+  void shutdown() override { pool_.Shutdown(); }
+
+ private:
+  ElasticPool pool_;
+};
 
 // Adapts the library's sink to kenning's StreamSink.
 class SinkAdapter : public StreamSink {
@@ -209,7 +224,7 @@ HttpServer::HttpServer(HttpLimits limits, HttpHandler handler) : impl_(std::make
   s.set_keep_alive_max_count(limits.keep_alive_max_requests);
   s.set_tcp_nodelay(true);
   const size_t threads = limits.threads;
-  s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  s.new_task_queue = [threads] { return new PoolQueue(threads); };
   Impl* impl = impl_.get();
   s.set_socket_options([impl](socket_t fd) {
     int yes = 1;

@@ -19,7 +19,9 @@ struct HttpLimits {
   int write_timeout_s = 5;
   int keep_alive_timeout_s = 5;
   size_t keep_alive_max_requests = 10000;  //!< per connection, then it is closed
-  size_t threads = 64;                     //!< connection threads (one per open connection)
+  //! Most connection threads (one per open connection, started as needed
+  //! and let go after 30 s idle); past it new connections wait.
+  size_t threads = 4096;
   int listen_backlog = 1024;
   size_t max_headers = 100;  //!< header fields per request; more get 431
   //! Addresses of reverse proxies (nginx, docs/deploy/) whose X-Forwarded-For
