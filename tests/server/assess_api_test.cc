@@ -1,6 +1,10 @@
 // The paper's scenario over HTTP in the toy world (tests/server/server_fixture.h).
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <thread>
+
 #include "tests/server/server_fixture.h"
 
 namespace kenning::testing {
@@ -73,16 +77,26 @@ TEST_F(ServerTest, ExpertStatementAboutNatureSendsForestFramesToAssistance) {
   EXPECT_LT(office["expert"]["p_incompetent"].get<double>(), 0.3);
 }
 
+// The expert answers while the robot's long-poll waits (the server watches
+// the prompt for it), and the poll returns the answer.
 TEST_F(ServerTest, RobotWaitsForTheAnswerWithALongPoll) {
   const int64_t prompt = AssessAt(0.2f, 0.2f).json()["prompt"]["id"];
-  std::thread expert([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    client().Post("/v1/prompts/" + std::to_string(prompt) + "/answer", {{"competent", true}},
-                  token("expert"));
+  const std::string path = "/v1/prompts/" + std::to_string(prompt);
+  std::atomic<bool> returned{false};
+  HttpResult waited;
+  std::thread robot([&] {
+    waited = client().Get(path + "?wait=60", token("robot"));
+    returned = true;
   });
-  HttpResult waited =
-      client().Get("/v1/prompts/" + std::to_string(prompt) + "?wait=10", token("robot"));
-  expert.join();
+  const server::PromptWatch& watch = api_->state().prompt_watch;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (watch.waiters() == 0 && !returned && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::yield();
+  }
+  EXPECT_EQ(watch.waiters(), 1u) << "the long-poll is not waiting";
+  EXPECT_FALSE(returned.load()) << "the poll returned before the answer: " << waited.body;
+  EXPECT_EQ(client().Post(path + "/answer", {{"competent", true}}, token("expert")).status, 200);
+  robot.join();
   ASSERT_EQ(waited.status, 200) << waited.body;
   EXPECT_EQ(waited.json()["status"], "answered");
   EXPECT_EQ(waited.json()["answer"]["competent"], true);
