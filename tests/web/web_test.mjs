@@ -127,9 +127,8 @@ const tokens = {
   r2: token('robot', 'r2'),
 };
 let xssRobotToken = null;
-try { xssRobotToken = token('robot', XSS_ROBOT); } catch (e) {
-  console.log(`# a robot named ${XSS_ROBOT} was refused (${e.message.trim()}); robot-id XSS uses the API only`);
-}
+let xssRobotRefusal = '';
+try { xssRobotToken = token('robot', XSS_ROBOT); } catch (e) { xssRobotRefusal = e.message.trim(); }
 
 console.log(`# kenning ${args.join(' ')}`);
 const server = spawn(kenning, args, {stdio: ['ignore', 'pipe', 'pipe']});
@@ -218,6 +217,51 @@ async function openPage(tok, viewport = {width: 1280, height: 800}) {
 async function view(page, id) {
   await page.click(`#nav-${id}`);
   await page.waitForSelector(`#view-${id}`, {timeout: 10000});
+}
+
+// Waits until view `id` of `page` shows what the API holds now (every
+// statement, concept, robot, map point or pending prompt), so a check of the
+// view runs on its content, never on a view still loading. Read with the
+// expert token: every role is shown the same data.
+async function viewReady(page, id) {
+  const get = async (p) => {
+    const r = await api('GET', p, tokens.expert);
+    assert(r.status === 200, `GET ${p}: HTTP ${r.status} ${r.text}`);
+    return r.json;
+  };
+  const conditions = {
+    statements: async () => [(await get('/v1/statements')).statements.map((x) => x.text), (texts) => {
+      const shown = new Set([...document.querySelectorAll('#statement-list td.text')]
+          .map((td) => td.textContent));
+      return texts.every((t) => shown.has(t));
+    }],
+    graph: async () => [(await get('/v1/concepts')).concepts.map((c) => c.name), (names) => {
+      const shown = new Set([...document.querySelectorAll('#concept-list tbody td:first-child')]
+          .map((td) => td.textContent));
+      return names.every((n) => shown.has(n)) &&
+        document.querySelector('#graph-drawing svg, #graph-drawing .empty') !== null;
+    }],
+    robots: async () => [(await get('/v1/robots')).robots.map((r) => r.robot), (robots) => {
+      const shown = new Set([...document.querySelectorAll('#robot-list button[name=pick-robot]')]
+          .map((b) => b.textContent));
+      // With a robot, the first one's timeline is loaded too.
+      return robots.every((r) => shown.has(r)) &&
+        (robots.length === 0 || document.querySelector('#timeline-table thead') !== null);
+    }],
+    map: async () => {
+      const m = await get('/v1/map');
+      return [[m.references.length, m.frames.length], ([refs, frames]) => (refs + frames === 0 ?
+        document.querySelector('#map-drawing .empty') !== null :
+        document.querySelectorAll('#map-drawing circle.ref').length === refs &&
+          document.querySelectorAll('#map-drawing circle.frame').length === frames)];
+    },
+    inbox: async () => [(await get('/v1/prompts?status=pending&limit=100')).prompts.map((p) => p.id),
+      (ids) => ids.every((id) => document.querySelector(`#prompt-list li[data-prompt-id="${id}"]`)) &&
+        document.querySelectorAll('#prompt-list li.card').length === ids.length],
+  };
+  assert(conditions[id], `no condition for view ${id}`);
+  const [arg, condition] = await conditions[id]();
+  await page.waitForFunction(condition, arg, {timeout: 10000});
 }
 
 async function shot(page, name) {
@@ -354,7 +398,11 @@ try {
         assert(await page.$('#relation-form .status.error'), `no error for the cycle: ${second}`);
         assert(/cycle/i.test(second), `the refusal names no cycle: ${second}`);
         await page.selectOption('#graph-center', {label: 'hayfield'});
-        await page.waitForSelector('#graph-drawing svg g.node.center', {timeout: 10000});
+        // The drawing around hayfield, not the one before it still on the page.
+        await page.waitForFunction(() => {
+          const center = document.querySelector('#graph-drawing svg g.node.center title');
+          return center !== null && center.textContent === 'hayfield';
+        }, null, {timeout: 10000});
         const labels = await page.$$eval('#graph-drawing .node-label', (t) => t.map((x) => x.textContent));
         assert(labels.includes('paddock'), `drawing labels: ${labels.join(', ')}`);
         await shot(page, 'graph');
@@ -384,56 +432,75 @@ try {
     '{{constructor.constructor(\'alert("tpl")\')()}}',
   ];
   await check('XSS payloads in statements, comments, concepts and robot ids run no script', async () => {
-    // Through the API: concepts, a comment on an answered prompt, statements.
+    // Every payload must be stored and shown, or there is nothing to test.
+    assert(xssRobotToken, `a robot named ${XSS_ROBOT} was refused: ${xssRobotRefusal}`);
+    // Through the API: concepts, statements, a robot id and its prompt.
     for (const [i, p] of PAYLOADS.entries()) {
-      await api('POST', '/v1/concepts', tokens.expert, {name: `x${i} ${p}`});
-      await api('POST', '/v1/statements', tokens.expert, {text: `not competent in ${p}`});
+      const c = await api('POST', '/v1/concepts', tokens.expert, {name: `x${i} ${p}`});
+      assert(c.status === 201, `concept x${i} ${p}: HTTP ${c.status} ${c.text}`);
+      const s = await api('POST', '/v1/statements', tokens.expert, {text: `not competent in ${p}`});
+      assert(s.status === 201, `statement about ${p}: HTTP ${s.status} ${s.text}`);
     }
-    let xssPrompt = null;
-    if (xssRobotToken) {
-      const a = await assess(xssRobotToken, XSS_ROBOT, image('store', 4), 'drive-x');
-      if (a.prompt) xssPrompt = a.prompt.id;
-    }
+    const a = await assess(xssRobotToken, XSS_ROBOT, image('store', 4), 'drive-x');
+    assert(a.prompt, `the first frame of robot ${XSS_ROBOT} raised no prompt (${a.action})`);
+    const xssPrompt = a.prompt.id;
     // Through the page: statements typed into the editor, a comment typed
     // into the inbox, a concept name typed into the form.
     await view(page, 'statements');
     if (await page.isVisible('#statement-form button[name=cancel]')) {
       await page.click('#statement-form button[name=cancel]');
     }
+    const typed = [];  // ids; "competent in", unlike the API's, so none is a duplicate
     for (const p of PAYLOADS) {
       await page.evaluate(() => { document.querySelector('#statement-form .status').hidden = true; });
-      await page.fill('#statement-text', `not competent in ${p}`);
+      await page.fill('#statement-text', `competent in ${p}`);
       await page.click('#statement-form button[name=save]');
       await page.waitForSelector('#statement-form .status:not([hidden])', {timeout: 10000});
+      const saved = await page.textContent('#statement-form .status.ok');
+      const id = /Added statement (\d+)/.exec(saved || '');
+      assert(id, `the page did not save "competent in ${p}": ${await page.textContent('#statement-form .status')}`);
+      typed.push(Number(id[1]));
     }
     await shot(page, 'xss-statements');
     await view(page, 'graph');
     await page.fill('#concept-form input[name=name]', PAYLOADS[0]);
     await page.click('#concept-form button[type=submit]');
     await page.waitForSelector('#concept-form .status:not([hidden])', {timeout: 10000});
-    if (xssPrompt) {
-      await view(page, 'inbox');
-      const card = `li[data-prompt-id="${xssPrompt}"]`;
-      await page.waitForSelector(card, {timeout: 10000});
-      const robotText = await page.textContent(`${card} h3 .robot`);
-      assert(robotText === XSS_ROBOT, `robot id rendered as ${robotText}`);
-      await shot(page, 'xss-inbox');
-      await page.fill(`${card} textarea[name=comment]`, PAYLOADS.join(' '));
-      await page.click(`${card} button[name=not-competent]`);
-      await page.waitForSelector(card, {state: 'detached', timeout: 10000});
+    assert(await page.$('#concept-form .status.ok'),
+        `the page did not add the concept ${PAYLOADS[0]}: ${await page.textContent('#concept-form .status')}`);
+    await view(page, 'inbox');
+    const card = `li[data-prompt-id="${xssPrompt}"]`;
+    await page.waitForSelector(card, {timeout: 10000});
+    const robotText = await page.textContent(`${card} h3 .robot`);
+    assert(robotText === XSS_ROBOT, `robot id rendered as ${robotText}`);
+    await assertNoInjection(page, 'inbox card');
+    await shot(page, 'xss-inbox');
+    await page.fill(`${card} textarea[name=comment]`, PAYLOADS.join(' '));
+    await page.click(`${card} button[name=not-competent]`);
+    await page.waitForSelector(card, {state: 'detached', timeout: 10000});
+    // Stored as sent: the statements typed into the page, the concept, the
+    // answer's comment.
+    const statements = (await api('GET', '/v1/statements', tokens.expert)).json.statements;
+    for (const [i, id] of typed.entries()) {
+      const s = statements.find((x) => x.id === id);
+      assert(s && s.text === `competent in ${PAYLOADS[i]}`, `statement ${id}: ${JSON.stringify(s)}`);
     }
+    const concepts = (await api('GET', '/v1/concepts', tokens.expert)).json.concepts;
+    assert(concepts.some((c) => c.name === PAYLOADS[0]), `no concept named ${PAYLOADS[0]}`);
+    const answered = await api('GET', `/v1/prompts/${xssPrompt}`, tokens.expert);
+    assert(answered.json && answered.json.answer && answered.json.answer.comment === PAYLOADS.join(' '),
+        `prompt ${xssPrompt}: ${answered.text}`);
+    // Each view once it shows them.
     for (const v of ['robots', 'map', 'graph', 'statements', 'inbox']) {
       await view(page, v);
-      await sleep(700);
+      await viewReady(page, v);
       await assertNoInjection(page, v);
     }
-    if (xssPrompt) {
-      await page.click(`#nav-robots`);
-      const sel = `#robot-list button[name=pick-robot]`;
-      await page.waitForSelector(sel, {timeout: 10000});
-      const names = await page.$$eval(sel, (b) => b.map((x) => x.textContent));
-      assert(names.includes(XSS_ROBOT), `robot list: ${names.join(' | ')}`);
-    }
+    await page.click(`#nav-robots`);
+    const sel = `#robot-list button[name=pick-robot]`;
+    await page.waitForSelector(sel, {timeout: 10000});
+    const names = await page.$$eval(sel, (b) => b.map((x) => x.textContent));
+    assert(names.includes(XSS_ROBOT), `robot list: ${names.join(' | ')}`);
     assert(incidents.length === 0, `incidents: ${incidents.join('; ')}`);
   });
 
@@ -441,7 +508,7 @@ try {
     const tablet = await openPage(tokens.expert, {width: 820, height: 1180});
     for (const v of ['inbox', 'statements', 'robots']) {
       await view(tablet, v);
-      await sleep(400);
+      await viewReady(tablet, v);
       const overflow = await tablet.evaluate(() =>
         document.documentElement.scrollWidth - document.documentElement.clientWidth);
       assert(overflow <= 4, `${v} overflows horizontally by ${overflow}px at 820 px`);
@@ -478,7 +545,7 @@ try {
           'button[name=delete-concept]', 'button[name=delete-relation]'];
         for (const v of ['inbox', 'statements', 'graph', 'robots']) {
           await view(ap, v);
-          await sleep(700);
+          await viewReady(ap, v);
           for (const sel of editControls) {
             assert(!(await ap.$(sel)), `auditor sees ${sel} in ${v}`);
           }
