@@ -38,9 +38,9 @@ class WaitsTest : public ServerTest {
                         bearer + "\r\n\r\n"));
     return s;
   }
-  // Waits (up to 20 s) until the server holds `n` waits; false otherwise.
-  bool HoldsWaits(size_t n) {
-    const auto deadline = Clock::now() + std::chrono::seconds(20);
+  // Waits (up to `seconds`) until the server holds `n` waits; false otherwise.
+  bool HoldsWaits(size_t n, int seconds = 20) {
+    const auto deadline = Clock::now() + std::chrono::seconds(seconds);
     while (api_->state().waits->active() != n && Clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
@@ -61,7 +61,8 @@ TEST_F(WaitsTest, ALongPollEndsWhenItsClientLeaves) {
   ASSERT_TRUE(HoldsWaits(1));
   EXPECT_EQ(api_->state().prompt_watch.waiters(), 1u);
   poll->Close();
-  EXPECT_TRUE(HoldsWaits(0)) << "the wait outlived its client";
+  // Within 10 s: far more than the one-second check, far less than the wait.
+  EXPECT_TRUE(HoldsWaits(0, 10)) << "the wait outlived its client";
   EXPECT_EQ(api_->state().prompt_watch.waiters(), 0u);
 }
 
@@ -70,7 +71,8 @@ TEST_F(WaitsTest, AnEventStreamEndsWhenItsClientLeaves) {
   ASSERT_TRUE(HoldsWaits(1));
   EXPECT_NE(stream->ReadResponse(200).find("text/event-stream"), std::string::npos);
   stream->Close();
-  EXPECT_TRUE(HoldsWaits(0)) << "the stream outlived its client";
+  // Within 10 s: before the 15 s keep-alive comment would notice by failing.
+  EXPECT_TRUE(HoldsWaits(0, 10)) << "the stream outlived its client";
 }
 
 // The answer reaches a held long-poll, which answers it as JSON.
