@@ -34,6 +34,7 @@ paths:
         - {name: robot, in: query, schema: {type: string}, description: raw image bodies only}
         - {name: skill, in: query, schema: {type: string}, description: raw image bodies only}
         - {name: session, in: query, schema: {type: string}, description: raw image bodies only}
+        - {name: audit, in: query, schema: {type: string, enum: [queued, written], default: queued}, description: "written: answer once the audit row is committed (a group commit); queued: at once, the row written within 200 ms"}
       requestBody:
         required: true
         content:
@@ -71,6 +72,8 @@ paths:
       tags: [assess]
       summary: Assess the frames of one session in order.
       x-roles: [robot]
+      parameters:
+        - {name: audit, in: query, schema: {type: string, enum: [queued, written], default: queued}, description: "written: answer once the audit row is committed (a group commit); queued: at once, the row written within 200 ms"}
       requestBody:
         required: true
         content:
@@ -1103,6 +1106,7 @@ components:
         skill: {type: string}
         session: {type: string}
         time: {type: string, format: date-time}
+        audit: {type: string, enum: [queued, written], description: "what became of the audit row when the answer was sent (see ?audit)"}
         known:
           type: object
           properties:

@@ -27,6 +27,10 @@ struct AuditEntry {
   std::string entity_id;            //!< the id as text ("" when none)
   std::string outcome = "ok";       //!< "ok", "conflict", a status code name, ...
   std::string details_json = "{}";  //!< a JSON object; edits carry before/after
+  //! When the event happened, as FormatUtcMillis writes it; empty: when the
+  //! row is written. Rows appended later than their event (AuditBatcher)
+  //! carry their event's time, so times may run behind seq order there.
+  std::string time;
 };
 
 //! One stored, hash-chained row of the audit trail.

@@ -113,7 +113,7 @@ StatusOr<int64_t> SqliteStore::AppendAuditIn(SqliteConnection& db, const AuditEn
     row.seq = head.Int(0) + 1;
     row.prev_hash = head.Text(1);
   }
-  row.time = Now();
+  row.time = entry.time.empty() ? Now() : entry.time;
   row.actor = entry.actor;
   row.role = entry.role;
   row.action = entry.action;

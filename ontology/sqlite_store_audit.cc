@@ -3,6 +3,7 @@
 #include <variant>
 
 #include "ontology/audit_chain.h"
+#include "ontology/clock.h"
 #include "ontology/json_mapping.h"
 #include "ontology/sqlite_store.h"
 
@@ -43,6 +44,14 @@ StatusOr<std::vector<int64_t>> SqliteStore::AppendAudits(const std::vector<Audit
     auto details = ParseJson(entry.details_json, "the audit details");
     if (!details.ok() || !details->is_object()) {
       return InvalidArgumentError("audit details must be a JSON object");
+    }
+    if (!entry.time.empty()) {
+      auto parsed = ParseUtcMillis(entry.time);
+      if (!parsed.ok() || FormatUtcMillis(*parsed) != entry.time) {
+        return InvalidArgumentError("audit time '" + entry.time +
+                                    "' is not UTC ISO-8601 with milliseconds, e.g. "
+                                    "2024-06-01T12:00:00.000Z");
+      }
     }
   }
   std::vector<int64_t> seqs;

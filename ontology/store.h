@@ -200,8 +200,9 @@ class Store {
   //! Appends a row for an event the store does not record by itself, such as
   //! an assessment: action "assess", entity "robot", details {"inputs": a
   //! summary (no raw embeddings), "outputs", "method", "versions"}. Returns
-  //! its seq. InvalidArgument when actor or action is empty or details is not
-  //! a JSON object.
+  //! its seq. The row's time is `entry.time` (the event's) when set, else
+  //! now. InvalidArgument when actor or action is empty, details is not a
+  //! JSON object, or the time is not FormatUtcMillis's form.
   virtual StatusOr<int64_t> AppendAudit(const AuditEntry& entry) = 0;
   //! Appends several rows in one transaction (one fsync): for callers that
   //! queue assessments and commit them in groups. All or nothing.

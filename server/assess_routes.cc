@@ -47,9 +47,31 @@ FrameAdmission Admission(const RequestContext& ctx, ApiState& state) {
   };
 }
 
-// Assesses one frame and tells everyone who follows: the audit batch, the
-// robot's timeline, the event stream (and the inbox when it asked).
-json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
+// What the client asked of the assessments' audit rows: "queued" (the
+// default: answered at once, the rows written with the batcher's next group,
+// within its interval) or "written" (answered once they are committed: a
+// group commit, server/audit_batcher.h). Read before anything is assessed.
+bool WaitForAudit(const RequestContext& ctx) {
+  const std::string mode = ctx.http.Query("audit").value_or("queued");
+  if (mode == "queued") return false;
+  if (mode == "written") return true;
+  throw Problem(400, "invalid-input",
+                "query 'audit' is '" + mode + "'; use 'queued' (the default) or 'written'",
+                "audit");
+}
+
+// Waits for the rows when asked to; what the response says of them.
+std::string Recorded(ApiState& state, const std::vector<AuditBatcher::Ticket>& audit, bool wait) {
+  if (!wait) return "queued";
+  Check(state.audit->WaitWritten(audit));
+  return "written";
+}
+
+// Assesses one frame and tells everyone who follows: the audit batch (the
+// row's ticket into `audit`), the robot's timeline, the event stream (and the
+// inbox when it asked).
+json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state,
+               std::vector<AuditBatcher::Ticket>* audit) {
   std::optional<FifoGate::Pass> pass;  // held for the assessment only
   if (state.assess_gate) pass.emplace(*state.assess_gate);
   auto a = state.deps.service->Assess(frame, ctx.actor);
@@ -64,6 +86,7 @@ json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
   entry.action = "assess";
   entry.entity = "robot";
   entry.entity_id = frame.robot;
+  entry.time = time;  // the response's, however late the row is written
   entry.details_json = ontology::DumpJson({{"id", a->id},
                                            {"skill", a->skill},
                                            {"session", a->session},
@@ -71,7 +94,7 @@ json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state) {
                                            {"verdict", j["competence"]["verdict"]},
                                            {"action", j["action"]},
                                            {"prompt", a->prompt ? json(a->prompt->id) : json()}});
-  state.audit->Add(std::move(entry));
+  audit->push_back(state.audit->Add(std::move(entry)));
 
   TimelinePoint point = ToPoint(*a, time);
   json point_json = ToJson(point);
@@ -99,12 +122,17 @@ std::vector<Route> AssessRoutes(ApiState& state) {
   return {
       {"POST", "/v1/assess", kRobot,
        [&state](RequestContext& ctx) {
+         const bool wait = WaitForAudit(ctx);
          std::vector<Frame> frames =
              DecodeFrames(ctx.http, ctx, state, false, Admission(ctx, state));
-         return JsonResponse(AssessOne(frames.front(), ctx, state));
+         std::vector<AuditBatcher::Ticket> audit;
+         json j = AssessOne(frames.front(), ctx, state, &audit);
+         j["audit"] = Recorded(state, audit, wait);
+         return JsonResponse(j);
        }},
       {"POST", "/v1/assess/batch", kRobot,
        [&state](RequestContext& ctx) {
+         const bool wait = WaitForAudit(ctx);
          std::vector<Frame> frames =
              DecodeFrames(ctx.http, ctx, state, true, Admission(ctx, state));
          // Every frame is checked before any is assessed: a refused batch
@@ -120,7 +148,10 @@ std::vector<Route> AssessRoutes(ApiState& state) {
            }
          }
          json out = json::array();
-         for (const Frame& f : frames) out.push_back(AssessOne(f, ctx, state));
+         std::vector<AuditBatcher::Ticket> audit;
+         for (const Frame& f : frames) out.push_back(AssessOne(f, ctx, state, &audit));
+         const std::string recorded = Recorded(state, audit, wait);  // one group commit
+         for (json& a : out) a["audit"] = recorded;
          return JsonResponse({{"assessments", out}});
        }},
   };

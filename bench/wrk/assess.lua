@@ -1,13 +1,14 @@
 -- wrk script: POST /v1/assess with a fixed 1280-d embedding (one robot).
 -- Environment: KENNING_TOKEN (a robot token named "wrk-robot"), KENNING_DIM,
--- KENNING_REQUESTS (optional: each wrk thread stops after this many answers).
+-- KENNING_REQUESTS (optional: each wrk thread stops after this many answers),
+-- KENNING_AUDIT (queued, the default, or written: see docs/security.md).
 local token = os.getenv("KENNING_TOKEN")
 local dim = tonumber(os.getenv("KENNING_DIM") or "1280")
 math.randomseed(7)
 local values = {}
 for i = 1, dim do values[i] = string.format("%.4f", math.random()) end
 wrk.method = "POST"
-wrk.path = "/v1/assess"
+wrk.path = "/v1/assess?audit=" .. (os.getenv("KENNING_AUDIT") or "queued")
 wrk.headers["Content-Type"] = "application/json"
 wrk.headers["Authorization"] = "Bearer " .. token
 wrk.body = '{"robot":"wrk-robot","session":"bench","embedding":[' .. table.concat(values, ",") .. ']}'

@@ -98,11 +98,19 @@ void DiskFullTest::WritesAreRefusedThenResume(int code, const std::string& says)
   ExpectDiskProblem(client().Post("/v1/tokens", new_token, token("admin")), says);
   EXPECT_GT(FailingVfs::failures(), 0);
 
-  // Assessment needs no write for a known place; its audit row waits.
+  // Assessment needs no write for a known place; its audit row waits, and
+  // the response says so. One that asks to be answered once its row is
+  // written is refused, and its row is kept for the retry too.
   HttpResult known = AssessAt(0.25f, 0.2f);
   ASSERT_EQ(known.status, 200) << known.body;
   EXPECT_GT(known.json()["known"]["p"].get<double>(), 0.5);
   EXPECT_EQ(known.json()["action"], "continue");
+  EXPECT_EQ(known.json()["audit"], "queued");
+  HttpResult recorded = client().Post(
+      "/v1/assess?audit=written", {{"robot", "r1"}, {"embedding", {0.25f, 0.2f}}}, token("robot"));
+  ExpectDiskProblem(recorded, says);
+  EXPECT_NE(recorded.json()["detail"].get<std::string>().find("audit row"), std::string::npos);
+  EXPECT_EQ(api_->state().audit->pending(), 2u);
   EXPECT_FALSE(api_->state().audit->Flush().ok());
   const std::string metrics = client().Get("/metrics", token("auditor")).body;
   EXPECT_GE(MetricValue(metrics, "kenning_audit_flush_failures_total"), 1) << metrics;
@@ -139,7 +147,7 @@ void DiskFullTest::WritesAreRefusedThenResume(int code, const std::string& says)
                   ->QueryAudit({.action = "assess"},
                                [&](const ontology::AuditRecord&) { return ++assess_rows, true; })
                   .ok());
-  EXPECT_EQ(assess_rows, assessments_before + 1);
+  EXPECT_EQ(assess_rows, assessments_before + 2);
   ExpectAuditVerifies();
 }
 
