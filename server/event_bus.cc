@@ -1,5 +1,7 @@
 #include "server/event_bus.h"
 
+#include <map>
+
 namespace kenning::server {
 
 uint64_t EventBus::Publish(std::string type, std::string data_json, std::string robot) {
@@ -41,6 +43,18 @@ void EventBus::Close() {
 bool EventBus::closed() const {
   std::lock_guard<std::mutex> lock(mu_);
   return closed_;
+}
+
+std::vector<Event> LatestAssessments(std::vector<Event> events) {
+  std::map<std::string, uint64_t> latest;  // robot -> seq of its last assessment
+  for (const Event& e : events) {
+    if (e.type == "assessment") latest[e.robot] = e.seq;
+  }
+  std::vector<Event> out;
+  for (Event& e : events) {
+    if (e.type != "assessment" || latest[e.robot] == e.seq) out.push_back(std::move(e));
+  }
+  return out;
 }
 
 }  // namespace kenning::server

@@ -46,6 +46,13 @@ class EventBus {
   bool closed_ = false;
 };
 
+//! `events` (in order) without the "assessment" events that a later one of
+//! the same robot supersedes: an event stream sends a robot's latest
+//! assessment of each interval, so a robot at 10 frames/s loses none and a
+//! load generator's thousands a second cost each stream 20 a second (the
+//! robot's timeline keeps them all).
+std::vector<Event> LatestAssessments(std::vector<Event> events);
+
 }  // namespace kenning::server
 
 #endif  // KENNING_SERVER_EVENT_BUS_H_

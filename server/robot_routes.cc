@@ -99,8 +99,7 @@ json RobotJson(const RobotSummary& r) {
 }
 
 // How often an event stream wakes at most: the events of one interval go
-// out together, so a stream costs the same at 10 or 10,000 assessments a
-// second, and a departed client is noticed within a second.
+// out together, and a departed client is noticed within a second.
 constexpr auto kStreamTick = std::chrono::milliseconds(50);
 constexpr auto kStreamIdleCheck = std::chrono::seconds(1);
 constexpr int kKeepAliveTicks = 15;  // a comment after 15 idle checks
@@ -132,9 +131,9 @@ HttpResponse Events(RequestContext& ctx, ApiState& state) {
         continue;
       }
       idle = 0;
+      after = events.back().seq;
       std::string text;
-      for (const Event& e : events) {
-        after = e.seq;
+      for (const Event& e : LatestAssessments(std::move(events))) {
         if (!robot.empty() && e.robot != robot) continue;
         text += "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + e.data_json +
                 "\n\n";
