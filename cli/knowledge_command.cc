@@ -68,22 +68,28 @@ void RunImport(const KnowledgeOptions& o) {
 }
 
 void RunSeed(const KnowledgeOptions& o) {
-  std::optional<std::filesystem::path> places;
-  if (!o.places365.empty()) places = o.places365;
+  ontology::DefaultGraphSources sources;
+  if (!o.places365.empty()) sources.places365 = o.places365;
   if (o.shared_places365) {
-    places = FindSharedData("places365");
-    if (!places) {
+    sources.places365 = FindSharedData("places365");
+    if (!sources.places365) {
       Fail(NotFoundError("no places365 folder under " + SharedDataPath().string() +
                          "; set KENNING_SHARED or pass --places365 DIR"));
     }
   }
   auto store = SqliteStore::OpenDataDir(o.data);
   if (!store.ok()) Fail(store.status());
-  auto result = ontology::SeedDefaultGraph(**store, places, ontology::LocalOperator());
+  // The reference environments the store serves are placed under the broad
+  // concepts; without a reference set, the broad concepts alone.
+  if (auto refs = (*store)->LoadReferenceSet(); refs.ok()) {
+    for (const auto& e : refs->environments) sources.environments.push_back(e.name);
+  }
+  auto result = ontology::SeedDefaultGraph(**store, sources, ontology::SeedActor());
   if (!result.ok()) Fail(result.status());
-  std::printf("added %lld concepts and %lld relations\n",
-              static_cast<long long>(result->concepts_added),
-              static_cast<long long>(result->relations_added));
+  std::printf(
+      "added %lld concepts, %lld aliases and %lld relations (%lld left out)\n",
+      static_cast<long long>(result->concepts_added), static_cast<long long>(result->aliases_added),
+      static_cast<long long>(result->relations_added), static_cast<long long>(result->left_out));
 }
 
 void RunState(const KnowledgeOptions& o) {
@@ -128,10 +134,13 @@ static CommandRegistration reg(80, [](CLI::App& root) {
   imp->callback([o] { RunImport(*o); });
 
   auto* seed = knowledge->add_subcommand(
-      "seed", "Add the default graph (indoor, outdoor natural/man-made) and Places365 labels");
+      "seed",
+      "Add the default graph (broad concepts such as nature, indoor, water; the reference "
+      "environments under them; Places365 labels), authored by 'kenning'");
   add_data(seed);
   seed->add_option("--places365", o->places365, "Folder with the Places365 label files");
-  seed->add_flag("--shared-places365", o->shared_places365, "Use ../shared/places365");
+  seed->add_flag("--shared-places365", o->shared_places365,
+                 "Use places365/ under the shared data folder (KENNING_SHARED)");
   seed->callback([o] { RunSeed(*o); });
 
   auto* state = knowledge->add_subcommand("state", "Add a competence statement written in English");

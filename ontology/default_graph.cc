@@ -1,11 +1,96 @@
 #include "ontology/default_graph.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
+#include "ontology/json_mapping.h"
+
 namespace kenning::ontology {
 namespace {
+
+// A broad concept: what experts write about ("nature"), with the SUN
+// attributes that name it too when labels_sunattribute.txt lists them.
+struct Broad {
+  const char* name;
+  const char* phrase;
+  std::vector<const char*> aliases;
+  std::vector<const char*> sun_aliases;
+  std::vector<const char*> parents;
+};
+
+const std::vector<Broad>& BroadConcepts() {
+  static const std::vector<Broad> kBroad = {
+      {"indoor", "indoor", {"indoors", "inside", "interior"}, {}, {}},
+      {"outdoor", "outdoor", {"outdoors", "outside"}, {}, {}},
+      {"nature", "nature", {"natural", "outdoor natural", "wilderness"}, {}, {"outdoor"}},
+      {"man-made",
+       "man-made",
+       {"outdoor man-made", "artificial", "built environment"},
+       {},
+       {"outdoor"}},
+      {"urban", "city", {"city", "town", "urban area"}, {}, {"man-made"}},
+      {"water",
+       "water",
+       {"waterside", "waterfront", "sea"},
+       {"running water", "still water", "surf"},
+       {}},
+      {"vegetation",
+       "vegetation",
+       {"greenery", "plants"},
+       {"trees", "foliage", "shrubbery", "leaves", "grass"},
+       {"nature"}},
+      {"home", "home", {"household", "domestic", "residence", "apartment"}, {}, {"indoor"}},
+      {"room", "room", {"indoor room"}, {}, {"indoor"}},
+      {"workplace", "workplace", {"work", "place of work", "work place", "workspace"}, {}, {}},
+      {"traffic", "traffic", {"road", "transport", "transportation", "vehicles"}, {}, {"man-made"}},
+      {"building", "building", {"architecture", "high-rise"}, {}, {"man-made"}},
+  };
+  return kBroad;
+}
+
+// The scene15 environments: the broad concepts that cover each, and other
+// names experts use for it.
+struct Placement {
+  const char* environment;
+  std::vector<const char*> parents;
+  std::vector<const char*> aliases;
+};
+
+const std::vector<Placement>& Scene15Placements() {
+  static const std::vector<Placement> kPlacements = {
+      {"bedroom", {"home", "room"}, {}},
+      {"coast", {"nature", "water"}, {"beach", "shore", "seaside", "seashore"}},
+      {"forest", {"nature", "vegetation"}, {"woods", "woodland"}},
+      {"highway", {"man-made", "traffic"}, {"motorway", "freeway"}},
+      {"industrial", {"man-made", "workplace"}, {"industrial area", "factory", "industry"}},
+      {"insidecity",
+       {"urban", "building"},
+       {"inside city", "downtown", "city centre", "city center"}},
+      {"kitchen", {"home", "room"}, {}},
+      {"livingroom", {"home", "room"}, {"living room", "lounge", "sitting room"}},
+      {"mountain", {"nature"}, {"mountainside"}},
+      {"office", {"room", "workplace"}, {}},
+      {"opencountry", {"nature", "vegetation"}, {"open country", "countryside", "field"}},
+      {"store", {"indoor", "workplace"}, {"shop", "general store"}},
+      {"street", {"urban", "traffic"}, {}},
+      {"suburb", {"urban"}, {"residential area", "neighbourhood", "neighborhood"}},
+      {"tallbuilding", {"urban", "building"}, {"tall building", "skyscraper"}},
+  };
+  return kPlacements;
+}
+
+// Lower-case letters and digits only: "living_room" and "livingroom" match.
+std::string Squashed(std::string_view text) {
+  std::string out;
+  for (char c : NormalizeName(text)) {
+    if (std::isalnum(static_cast<unsigned char>(c))) out += c;
+  }
+  return out;
+}
 
 // "/b/basketball_court/indoor" -> words {"basketball court", "indoor"}.
 std::vector<std::string> LabelParts(const std::string& label) {
@@ -42,6 +127,10 @@ StatusOr<std::vector<std::pair<std::string, int>>> ReadLabelFile(
   return out;
 }
 
+std::vector<std::string> Strings(const std::vector<const char*>& in) {
+  return {in.begin(), in.end()};
+}
+
 }  // namespace
 
 StatusOr<std::vector<Places365Category>> ReadPlaces365(const std::filesystem::path& folder) {
@@ -72,33 +161,115 @@ StatusOr<std::vector<Places365Category>> ReadPlaces365(const std::filesystem::pa
   return out;
 }
 
-StatusOr<std::vector<ConceptDraft>> DefaultConcepts(
-    const std::optional<std::filesystem::path>& places365, std::vector<NamedRelation>* relations) {
-  std::vector<ConceptDraft> concepts = {
-      {"indoor", "indoor", {"inside", "interior"}, ConceptKind::kEnvironment},
-      {"outdoor", "outdoor", {"outside"}, ConceptKind::kEnvironment},
-      {"outdoor natural", "nature", {"nature", "natural"}, ConceptKind::kEnvironment},
-      {"outdoor man-made", "urban", {"man-made", "urban"}, ConceptKind::kEnvironment},
-  };
-  relations->push_back({"outdoor natural", "outdoor", RelationType::kIsA, std::nullopt});
-  relations->push_back({"outdoor man-made", "outdoor", RelationType::kIsA, std::nullopt});
-  if (places365) {
-    KENNING_ASSIGN_OR_RETURN(auto categories, ReadPlaces365(*places365));
-    for (const Places365Category& c : categories) {
-      concepts.push_back({c.name, c.phrase, {}, ConceptKind::kEnvironment});
-      relations->push_back(
-          {c.name, c.indoor ? "indoor" : "outdoor", RelationType::kIsA, std::nullopt});
-    }
+StatusOr<std::vector<std::string>> ReadSunAttributes(const std::filesystem::path& folder) {
+  const std::filesystem::path path = folder / "labels_sunattribute.txt";
+  std::ifstream in(path);
+  if (!in) return NotFoundError("cannot open '" + path.string() + "'");
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) {
+    std::string name = NormalizeName(line);
+    if (!name.empty()) out.push_back(std::move(name));
   }
-  return concepts;
+  return out;
 }
 
-StatusOr<MergeResult> SeedDefaultGraph(Store& store,
-                                       const std::optional<std::filesystem::path>& places365,
+StatusOr<DefaultGraph> BuildDefaultGraph(const DefaultGraphSources& sources) {
+  std::vector<Places365Category> places;
+  std::set<std::string> attributes;
+  if (sources.places365) {
+    KENNING_ASSIGN_OR_RETURN(places, ReadPlaces365(*sources.places365));
+    auto sun = ReadSunAttributes(*sources.places365);
+    if (sun.ok()) attributes.insert(sun->begin(), sun->end());
+  }
+  DefaultGraph g;
+  std::set<std::string> broad_names;  // names and aliases of the broad concepts
+  for (const Broad& b : BroadConcepts()) {
+    ConceptDraft c{b.name, b.phrase, Strings(b.aliases), ConceptKind::kEnvironment};
+    for (const char* a : b.sun_aliases) {
+      if (attributes.count(a)) c.aliases.push_back(a);
+    }
+    broad_names.insert(NormalizeName(c.name));
+    for (const std::string& a : c.aliases) broad_names.insert(NormalizeName(a));
+    g.concepts.push_back(std::move(c));
+    for (const char* parent : b.parents) g.relations.push_back({b.name, parent});
+  }
+  std::unordered_map<std::string, const Places365Category*> place_by_key;
+  for (const Places365Category& c : places) place_by_key.emplace(Squashed(c.phrase), &c);
+  for (const std::string& env : sources.environments) {
+    const Placement* placed = nullptr;
+    for (const Placement& p : Scene15Placements()) {
+      if (Squashed(p.environment) == Squashed(env)) placed = &p;
+    }
+    // The environment's own concept exists once its reference set is saved;
+    // listing it here adds it otherwise, and merges its aliases either way.
+    ConceptDraft own{env, "", {}, ConceptKind::kReference};
+    if (placed != nullptr) {
+      own.aliases = Strings(placed->aliases);
+      for (const char* parent : placed->parents) g.relations.push_back({env, parent});
+    }
+    g.concepts.push_back(std::move(own));
+    if (auto it = place_by_key.find(Squashed(env)); placed == nullptr && it != place_by_key.end()) {
+      g.relations.push_back({env, it->second->indoor ? "indoor" : "outdoor"});
+    }
+  }
+  for (const Places365Category& c : places) {
+    // "house" or "ocean" as a Places365 category is a scene of one kind, not
+    // the broad concept of the same name.
+    if (broad_names.count(NormalizeName(c.name))) continue;
+    g.concepts.push_back({c.name, c.phrase, {}, ConceptKind::kEnvironment});
+    g.relations.push_back({c.name, c.indoor ? "indoor" : "outdoor"});
+  }
+  return g;
+}
+
+StatusOr<MergeResult> SeedDefaultGraph(Store& store, const DefaultGraphSources& sources,
                                        const Actor& actor) {
-  std::vector<NamedRelation> relations;
-  KENNING_ASSIGN_OR_RETURN(auto concepts, DefaultConcepts(places365, &relations));
-  return store.MergeGraph(concepts, relations, actor);
+  KENNING_ASSIGN_OR_RETURN(DefaultGraph g, BuildDefaultGraph(sources));
+  return store.MergeGraph(g.concepts, g.relations, actor);
+}
+
+Actor SeedActor() { return {"kenning", "admin"}; }
+
+StatusOr<std::optional<MergeResult>> SeedDefaultGraphOnce(Store& store,
+                                                          const DefaultGraphSources& sources) {
+  AuditFilter seeded;
+  seeded.action = kSeedAction;
+  seeded.limit = 1;
+  bool found = false;
+  KENNING_RETURN_IF_ERROR(store.QueryAudit(seeded, [&](const AuditRecord&) {
+    found = true;
+    return false;
+  }));
+  if (found) return std::optional<MergeResult>();
+  AuditEntry entry;
+  entry.actor = SeedActor().name;
+  entry.role = SeedActor().role;
+  entry.action = kSeedAction;
+  entry.entity = "knowledge";
+  // A graph someone has begun to shape (or imported) is theirs: adding
+  // kenning's edges would change what their statements mean. Decided once.
+  KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, store.LoadGraph());
+  const bool shaped =
+      !graph.relations().empty() ||
+      std::any_of(graph.concepts().begin(), graph.concepts().end(),
+                  [](const Concept& c) { return c.kind != ConceptKind::kReference; });
+  if (shaped) {
+    entry.details_json =
+        DumpJson({{"seeded", false}, {"reason", "the store already holds concepts or relations"}});
+    KENNING_RETURN_IF_ERROR(store.AppendAudit(entry).status());
+    return std::optional<MergeResult>();
+  }
+  KENNING_ASSIGN_OR_RETURN(MergeResult added, SeedDefaultGraph(store, sources, SeedActor()));
+  entry.details_json =
+      DumpJson({{"seeded", true},
+                {"concepts_added", added.concepts_added},
+                {"relations_added", added.relations_added},
+                {"aliases_added", added.aliases_added},
+                {"left_out", added.left_out},
+                {"environments", sources.environments},
+                {"places365", sources.places365 ? sources.places365->string() : ""}});
+  KENNING_RETURN_IF_ERROR(store.AppendAudit(entry).status());
+  return std::optional<MergeResult>(added);
 }
 
 }  // namespace kenning::ontology

@@ -25,17 +25,56 @@ struct Places365Category {
 //! category missing from the IO file.
 StatusOr<std::vector<Places365Category>> ReadPlaces365(const std::filesystem::path& folder);
 
-//! The default graph: "indoor", "outdoor", "outdoor natural" (aliases
-//! "nature", "natural") is_a outdoor, "outdoor man-made" (aliases "man-made",
-//! "urban") is_a outdoor; with a Places365 folder also every category, is_a
-//! indoor or outdoor by its IO label.
-StatusOr<std::vector<ConceptDraft>> DefaultConcepts(
-    const std::optional<std::filesystem::path>& places365, std::vector<NamedRelation>* relations);
+//! Reads labels_sunattribute.txt (one SUN scene attribute a line, "still
+//! water") from `folder`; NotFound when the file is absent.
+StatusOr<std::vector<std::string>> ReadSunAttributes(const std::filesystem::path& folder);
 
-//! Adds the default graph to the store (idempotent: what exists is kept).
-StatusOr<MergeResult> SeedDefaultGraph(Store& store,
-                                       const std::optional<std::filesystem::path>& places365,
+//! What the default graph is built from; every part is optional.
+struct DefaultGraphSources {
+  //! A folder with categories_places365.txt and IO_places365.txt (and
+  //! optionally labels_sunattribute.txt), read in place.
+  std::optional<std::filesystem::path> places365;
+  //! The reference environments' names ("forest", "livingroom"): each is
+  //! placed under the broad concepts that cover it.
+  std::vector<std::string> environments;
+};
+
+//! The default knowledge graph as concepts and named relations:
+//! - broad concepts with aliases: indoor, outdoor, nature, man-made, urban,
+//!   water, vegetation, home, room, workplace, traffic, building;
+//! - aliases of the scene15 environments ("living room", "downtown", "beach");
+//! - each environment given in `sources` is_a the broad concepts that cover
+//!   it (scene15 names by a built-in table; any name matching a Places365
+//!   category by its indoor/outdoor label);
+//! - with Places365, every category as a concept, is_a indoor or outdoor,
+//!   and the SUN attributes that name a broad concept as its aliases.
+//! Without any file it is the built-in part alone. DataLoss for a malformed
+//! Places365 file.
+struct DefaultGraph {
+  std::vector<ConceptDraft> concepts;
+  std::vector<NamedRelation> relations;
+};
+StatusOr<DefaultGraph> BuildDefaultGraph(const DefaultGraphSources& sources);
+
+//! Merges the default graph into the store (MergeGraph: what exists is kept,
+//! aliases taken and edges that would close a cycle are left out).
+StatusOr<MergeResult> SeedDefaultGraph(Store& store, const DefaultGraphSources& sources,
                                        const Actor& actor);
+
+//! The author of the seeded graph, and the audit action that marks a store
+//! as seeded.
+Actor SeedActor();  //!< {"kenning", "admin"}
+inline constexpr const char* kSeedAction = "knowledge.seed";
+
+//! Seeds the default graph once per store: when no audit row kSeedAction
+//! exists, merges it as SeedActor() and appends that row (with the counts
+//! and sources). Returns what was added, or nullopt when the store was
+//! seeded before (what experts deleted since is therefore not seeded again)
+//! or when its graph already holds relations or concepts other than the
+//! reference environments (someone else's graph; the row records that it
+//! was left alone, and `kenning knowledge seed` still merges on demand).
+StatusOr<std::optional<MergeResult>> SeedDefaultGraphOnce(Store& store,
+                                                          const DefaultGraphSources& sources);
 
 }  // namespace kenning::ontology
 

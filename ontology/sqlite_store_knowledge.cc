@@ -1,5 +1,6 @@
 // SqliteStore: skills, concepts, relations, and knowledge import/export.
 
+#include <algorithm>
 #include <unordered_set>
 
 #include "ontology/json_mapping.h"
@@ -199,13 +200,49 @@ StatusOr<MergeResult> SqliteStore::MergeGraph(const std::vector<ConceptDraft>& c
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   MergeResult result;
   KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+    result = {};
     KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
     std::string now = Now();
     nlohmann::json added_concepts = nlohmann::json::array();
+    nlohmann::json added_aliases = nlohmann::json::array();
     nlohmann::json added_relations = nlohmann::json::array();
+    nlohmann::json left_out = nlohmann::json::array();
+    // An alias another concept holds stays with it.
+    auto free_aliases = [&](const ConceptDraft& draft, const Concept* self) {
+      std::vector<std::string> out;
+      for (const std::string& alias : draft.aliases) {
+        const Concept* holder = graph.Find(alias);
+        const bool repeated = std::any_of(out.begin(), out.end(), [&](const std::string& a) {
+          return NormalizeName(a) == NormalizeName(alias);
+        });
+        if (holder == nullptr && !repeated && NormalizeName(alias) != NormalizeName(draft.name)) {
+          out.push_back(alias);
+        } else if (holder != nullptr && holder != self) {
+          left_out.push_back("alias '" + alias + "' of '" + draft.name + "' is held by '" +
+                             holder->name + "'");
+        }
+      }
+      return out;
+    };
+    // Concepts that exist gain the aliases they lack first, then the graph
+    // is read again so that new concepts see them.
+    for (const ConceptDraft& raw : concepts) {
+      ConceptDraft draft = CleanDraft(raw);
+      const Concept* existing = graph.Find(draft.name);
+      if (existing == nullptr) continue;
+      std::vector<std::string> extra = free_aliases(draft, existing);
+      if (extra.empty()) continue;
+      std::vector<std::string> aliases = existing->aliases;
+      aliases.insert(aliases.end(), extra.begin(), extra.end());
+      KENNING_RETURN_IF_ERROR(WriteAliases(db, existing->id, aliases));
+      added_aliases.push_back({{"id", existing->id}, {"name", existing->name}, {"aliases", extra}});
+      result.aliases_added += static_cast<int64_t>(extra.size());
+      KENNING_ASSIGN_OR_RETURN(graph, LoadGraphFrom(db));
+    }
     for (const ConceptDraft& raw : concepts) {
       ConceptDraft draft = CleanDraft(raw);
       if (graph.Find(draft.name) != nullptr) continue;
+      draft.aliases = free_aliases(draft, nullptr);
       KENNING_RETURN_IF_ERROR(graph.CheckConcept(draft));
       Concept c{0, draft.name, draft.phrase, draft.aliases, draft.kind, actor.name, now};
       KENNING_ASSIGN_OR_RETURN(c.id, InsertConcept(db, c));
@@ -222,6 +259,11 @@ StatusOr<MergeResult> SqliteStore::MergeGraph(const std::vector<ConceptDraft>& c
       RelationDraft draft{from->id, to->id, named.type, named.weight};
       Status check = graph.CheckRelation(draft);
       if (check.code() == StatusCode::kConflict) continue;  // already present
+      if (check.code() == StatusCode::kInvalidArgument && from != to) {
+        left_out.push_back(check.message());  // a cycle with edges already there
+        continue;
+      }
+      if (from == to) continue;  // two names of one concept
       KENNING_RETURN_IF_ERROR(check);
       Relation r{0, draft.from, draft.to, draft.type, draft.weight, actor.name, now};
       KENNING_ASSIGN_OR_RETURN(r.id, InsertRelation(db, r));
@@ -231,10 +273,16 @@ StatusOr<MergeResult> SqliteStore::MergeGraph(const std::vector<ConceptDraft>& c
                                  {"to", to->name}});
       KENNING_RETURN_IF_ERROR(graph.AddRelation(std::move(r)));
     }
-    result = {static_cast<int64_t>(added_concepts.size()),
-              static_cast<int64_t>(added_relations.size())};
-    if (result.concepts_added == 0 && result.relations_added == 0) return Status::Ok();
-    nlohmann::json details = {{"concepts", added_concepts}, {"relations", added_relations}};
+    result.concepts_added = static_cast<int64_t>(added_concepts.size());
+    result.relations_added = static_cast<int64_t>(added_relations.size());
+    result.left_out = static_cast<int64_t>(left_out.size());
+    if (result.concepts_added == 0 && result.relations_added == 0 && result.aliases_added == 0) {
+      return Status::Ok();
+    }
+    nlohmann::json details = {{"concepts", added_concepts},
+                              {"aliases", added_aliases},
+                              {"relations", added_relations},
+                              {"left_out", left_out}};
     return AppendAuditIn(db, ChangeEntry(actor, "graph.merge", "knowledge", "", DumpJson(details)))
         .status();
   }));

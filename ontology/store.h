@@ -55,6 +55,8 @@ struct NamedRelation {
 struct MergeResult {
   int64_t concepts_added = 0;
   int64_t relations_added = 0;
+  int64_t aliases_added = 0;  //!< to concepts that existed
+  int64_t left_out = 0;       //!< aliases held by others, edges that would close a cycle
 };
 
 enum class ImportMode {
@@ -99,9 +101,12 @@ class Store {
   virtual StatusOr<Relation> AddRelation(const RelationDraft& draft, const Actor& actor) = 0;
   virtual Status DeleteRelation(int64_t id, const Actor& actor) = 0;
   //! Adds, in one transaction with one audit row, the concepts whose name is
-  //! not taken yet and the relations not present yet (for seeding and bulk
-  //! edits). A relation naming an unknown concept is NotFound, an alias taken
-  //! by another concept Conflict, a cycle InvalidArgument; nothing is added then.
+  //! not taken yet, the aliases a concept of that name lacks, and the
+  //! relations not present yet (for seeding and bulk edits). What the graph
+  //! already says otherwise wins: an alias another concept holds and an edge
+  //! that would close an is_a cycle are left out (counted, and listed in the
+  //! audit row). A relation naming an unknown concept is NotFound; nothing
+  //! is added then.
   virtual StatusOr<MergeResult> MergeGraph(const std::vector<ConceptDraft>& concepts,
                                            const std::vector<NamedRelation>& relations,
                                            const Actor& actor) = 0;

@@ -8,6 +8,7 @@
 #include "embeddings/reference_builder.h"
 #include "embeddings/reference_set.h"
 #include "embeddings/word_vectors.h"
+#include "ontology/default_graph.h"
 #include "ontology/sqlite_store.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/semantic_space.h"
@@ -187,6 +188,19 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
     auto saved = p.store->SaveReferenceSet(
         ToStored(*refs, EmbedderId(*p.embedder), p.semantic->version()), ontology::LocalOperator());
     if (!saved.ok()) return saved.status().WithContext("saving the reference set");
+  }
+  // The default knowledge graph, once per store (ontology/default_graph.h).
+  ontology::DefaultGraphSources seed_sources;
+  seed_sources.places365 = FindSharedData("places365");
+  for (const ReferenceEnvironment& e : refs->environments)
+    seed_sources.environments.push_back(e.name);
+  auto seeded = ontology::SeedDefaultGraphOnce(*p.store, seed_sources);
+  if (!seeded.ok()) return seeded.status().WithContext("seeding the default knowledge graph");
+  if (*seeded && o.log) {
+    std::fprintf(o.log,
+                 "kenning: seeded the default knowledge graph (%lld concepts, %lld relations)\n",
+                 static_cast<long long>((*seeded)->concepts_added),
+                 static_cast<long long>((*seeded)->relations_added));
   }
   ServiceOptions so;
   so.method = *method;

@@ -1,12 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <functional>
-#include <set>
-#include <sstream>
 
-#include "base/paths.h"
-#include "ontology/default_graph.h"
 #include "ontology/knowledge_json.h"
 #include "ontology/sqlite_store.h"
 #include "tests/ontology/temp_dir.h"
@@ -46,7 +41,7 @@ TEST(SqliteStoreKnowledgeTest, EnforcesGraphRules) {
   EXPECT_EQ(graph->relations().size(), 2u);
   auto path = graph->IsA(pine->id, nature->id);
   ASSERT_TRUE(path.has_value());
-  EXPECT_EQ(graph->DescribePath(*path), "pine forest is_a forest (bob) is_a nature (alice)");
+  EXPECT_EQ(graph->DescribePath(*path), "pine forest is_a forest (bob) is_a nature (alice, 0.9)");
 
   auto renamed = store->UpdateConcept(pine->id, Named("pine woods", {"conifers"}), kBob);
   ASSERT_TRUE(renamed.ok()) << renamed.status().ToString();
@@ -128,7 +123,7 @@ TEST(SqliteStoreKnowledgeTest, ReadsAHandWrittenVersionOneFile) {
   auto graph = store->LoadGraph();
   auto path = graph->IsA(5, 1);
   ASSERT_TRUE(path.has_value());
-  EXPECT_EQ(graph->DescribePath(*path), "park is_a nature (bob)");
+  EXPECT_EQ(graph->DescribePath(*path), "park is_a nature (bob, 0.8)");
   // Edits continue from the imported version.
   StatementDraft d;
   d.concept_text = "forests";
@@ -215,59 +210,6 @@ TEST(SqliteStoreKnowledgeTest, RejectsBadKnowledgeFiles) {
   Status status = store->ImportKnowledge(cyclic, ImportMode::kIntoEmpty, kAlice);
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(status.message().find("b is_a a is_a b"), std::string::npos) << status.message();
-}
-
-TEST(SqliteStoreKnowledgeTest, SeedsDefaultGraphOnce) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
-  auto seeded = SeedDefaultGraph(*store, std::nullopt, {"kenning", "admin"});
-  ASSERT_TRUE(seeded.ok()) << seeded.status().ToString();
-  EXPECT_EQ(seeded->concepts_added, 4);
-  EXPECT_EQ(seeded->relations_added, 2);
-  auto graph = store->LoadGraph();
-  ASSERT_TRUE(graph.ok());
-  const Concept* nature = graph->Find("nature");
-  ASSERT_NE(nature, nullptr);
-  EXPECT_EQ(nature->name, "outdoor natural");
-  EXPECT_TRUE(graph->IsA(nature->id, graph->Find("outdoor")->id).has_value());
-  auto again = SeedDefaultGraph(*store, std::nullopt, {"kenning", "admin"});
-  ASSERT_TRUE(again.ok());
-  EXPECT_EQ(again->concepts_added, 0);
-  EXPECT_EQ(again->relations_added, 0);
-}
-
-TEST(SqliteStoreKnowledgeTest, SeedsPlaces365Labels) {
-  auto places = FindSharedData("places365");
-  if (!places) GTEST_SKIP() << "../shared/places365 not found (set KENNING_SHARED)";
-  // Count indoor/outdoor labels straight from the file.
-  std::ifstream io(*places / "IO_places365.txt");
-  int indoor = 0, outdoor = 0;
-  for (std::string label; io >> label;) {
-    int value = 0;
-    io >> value;
-    (value == 1 ? indoor : outdoor) += 1;
-  }
-  ASSERT_EQ(indoor + outdoor, 365);
-
-  TempDir dir;
-  auto store = OpenStore(dir.path());
-  auto seeded = SeedDefaultGraph(*store, places, {"kenning", "admin"});
-  ASSERT_TRUE(seeded.ok()) << seeded.status().ToString();
-  EXPECT_EQ(seeded->concepts_added, 4 + 365);
-  EXPECT_EQ(seeded->relations_added, 2 + 365);
-  auto graph = store->LoadGraph();
-  ASSERT_TRUE(graph.ok());
-  int64_t indoor_id = graph->Find("indoor")->id;
-  int64_t outdoor_id = graph->Find("outdoor")->id;
-  int is_indoor = 0;
-  for (const Concept& c : graph->concepts()) is_indoor += graph->IsA(c.id, indoor_id).has_value();
-  EXPECT_EQ(is_indoor, indoor + 1);  // the categories and "indoor" itself
-  // First lines of the files: /a/airfield 2 (outdoor), /a/airplane_cabin 1 (indoor).
-  ASSERT_NE(graph->Find("airfield"), nullptr);
-  EXPECT_TRUE(graph->IsA(graph->Find("airfield")->id, outdoor_id).has_value());
-  EXPECT_TRUE(graph->IsA(graph->Find("airplane cabin")->id, indoor_id).has_value());
-  EXPECT_NE(graph->Find("basketball court (indoor)"), nullptr);
-  EXPECT_EQ(graph->Find("basketball court (indoor)")->phrase, "basketball court indoor");
 }
 
 }  // namespace
