@@ -1,7 +1,10 @@
 #include "ontology/knowledge_graph.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <deque>
+#include <set>
+#include <tuple>
 #include <unordered_set>
 
 namespace kenning::ontology {
@@ -138,6 +141,9 @@ const Concept* KnowledgeGraph::Resolve(std::string_view text) const {
   if (key.size() > 2 && key.ends_with('s')) {
     if (const Concept* c = Find(key.substr(0, key.size() - 1))) return c;
   }
+  if (key.size() > 3 && key.ends_with("es")) {  // "beaches", "churches"
+    if (const Concept* c = Find(key.substr(0, key.size() - 2))) return c;
+  }
   return nullptr;
 }
 
@@ -177,11 +183,65 @@ std::vector<Relation> KnowledgeGraph::RelatedTo(int64_t id) const {
   return out;
 }
 
+double EdgeWeight(const Relation& r) {
+  if (r.weight) return *r.weight;
+  return r.type == RelationType::kIsA ? 1.0 : kRelatedToWeight;
+}
+
+std::optional<WeightedPath> KnowledgeGraph::BestPath(int64_t from, int64_t to) const {
+  if (Get(from) == nullptr || Get(to) == nullptr) return std::nullopt;
+  if (from == to) return WeightedPath{1.0, {}};
+  // The edges leaving each concept as they may be walked.
+  std::unordered_map<int64_t, std::vector<Relation>> out;
+  for (const Relation& r : relations_) {
+    if (EdgeWeight(r) <= 0) continue;
+    out[r.from].push_back(r);
+    if (r.type == RelationType::kRelatedTo) {
+      Relation back = r;
+      std::swap(back.from, back.to);
+      out[r.to].push_back(back);
+    }
+  }
+  // Dijkstra on the product of weights (all in (0, 1]): the heaviest label
+  // settles first and can only get lighter by going on.
+  std::unordered_map<int64_t, WeightedPath> best = {{from, {1.0, {}}}};
+  using Key = std::tuple<double, size_t, int64_t>;  // (-weight, edges, concept)
+  std::set<Key> frontier = {{-1.0, 0, from}};
+  std::unordered_set<int64_t> settled;
+  while (!frontier.empty()) {
+    const int64_t current = std::get<2>(*frontier.begin());
+    frontier.erase(frontier.begin());
+    if (!settled.insert(current).second) continue;
+    if (current == to) return best[current];
+    const WeightedPath here = best[current];
+    for (const Relation& r : out[current]) {
+      if (settled.count(r.to)) continue;
+      const double w = here.weight * EdgeWeight(r);
+      auto it = best.find(r.to);
+      const bool better = it == best.end() || w > it->second.weight ||
+                          (w == it->second.weight && here.path.size() + 1 < it->second.path.size());
+      if (!better) continue;
+      if (it != best.end()) frontier.erase({-it->second.weight, it->second.path.size(), r.to});
+      WeightedPath next{w, here.path};
+      next.path.push_back(r);
+      frontier.insert({-w, next.path.size(), r.to});
+      best[r.to] = std::move(next);
+    }
+  }
+  return std::nullopt;
+}
+
 std::string KnowledgeGraph::DescribePath(const std::vector<Relation>& path) const {
   if (path.empty()) return "";
   std::string out = NameOf(path.front().from);
   for (const Relation& r : path) {
-    out += " " + std::string(RelationTypeName(r.type)) + " " + NameOf(r.to) + " (" + r.author + ")";
+    out += " " + std::string(RelationTypeName(r.type)) + " " + NameOf(r.to) + " (" + r.author;
+    if (const double w = EdgeWeight(r); w != 1.0) {
+      char text[32];
+      std::snprintf(text, sizeof(text), ", %.3g", w);
+      out += text;
+    }
+    out += ")";
   }
   return out;
 }

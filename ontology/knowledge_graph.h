@@ -21,6 +21,22 @@ struct Ancestor {
   std::vector<Relation> path;
 };
 
+//! The weight an edge carries along a path: its own weight when stated, else
+//! 1 for is_a (a kind of) and kRelatedToWeight for related_to (associated
+//! with, a weaker statement).
+constexpr double kRelatedToWeight = 0.5;
+double EdgeWeight(const Relation& r);
+
+//! How strongly one concept falls under another: the best path and its
+//! weight, the product of its edges' EdgeWeight. `path` is in the order it is
+//! walked (path.front().from is the start, path.back().to the end); a
+//! related_to edge walked backwards appears with from and to swapped (it is
+//! symmetric; its id is the stored one).
+struct WeightedPath {
+  double weight = 0;
+  std::vector<Relation> path;
+};
+
 //! The in-memory graph of concepts and relations, with the rules every change
 //! must keep: unique names and aliases, relations between known concepts, no
 //! duplicate edges, no self-loops, no is_a cycles. A value type: copy it to
@@ -58,7 +74,8 @@ class KnowledgeGraph {
   const Concept* Find(std::string_view name) const;
   //! Like Find, and then tolerant of how experts write: drops a trailing
   //! "environment(s)", "area(s)", "scene(s)", "place(s)" and tries the singular
-  //! of the last word ("lab rooms" -> "lab room"). nullptr when nothing matches.
+  //! of the last word ("lab rooms" -> "lab room", "beaches" -> "beach").
+  //! nullptr when nothing matches.
   const Concept* Resolve(std::string_view text) const;
 
   //! All is_a ancestors of `id`, nearest first (breadth-first; each with one
@@ -70,7 +87,18 @@ class KnowledgeGraph {
   //! related_to edges touching `id`, in either direction.
   std::vector<Relation> RelatedTo(int64_t id) const;
 
-  //! "park is_a nature (alice) is_a outdoor (kenning)": a path for explanations.
+  //! The heaviest path from `from` to `to` that walks is_a edges upwards
+  //! (child to parent) and related_to edges either way, or nullopt when none
+  //! has a positive weight. Weight 1 and an empty path when from == to. The
+  //! best path, not the shortest: "forest is_a nature (0.3)" loses to
+  //! "forest is_a woods (0.9) is_a nature (0.9)", 0.81. Edge weights are at
+  //! most 1, so a longer path never weighs more than its prefix (Dijkstra
+  //! over products). Ties: the path with fewer edges, then lower edge ids.
+  std::optional<WeightedPath> BestPath(int64_t from, int64_t to) const;
+
+  //! "park is_a nature (alice) is_a outdoor (kenning)": a path for
+  //! explanations; an edge whose weight is not 1 shows it ("park related_to
+  //! nature (alice, 0.5)").
   std::string DescribePath(const std::vector<Relation>& path) const;
 
  private:

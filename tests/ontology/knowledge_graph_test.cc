@@ -54,6 +54,68 @@ TEST(KnowledgeGraphTest, IsAFollowsTransitivePaths) {
   EXPECT_FALSE(graph.IsA(4, 1).has_value());
 }
 
+// forest(1) is_a nature(3) directly with weight 0.3 (stored first, so a
+// breadth-first search finds it first) and through woods(2) with 0.9 × 0.9;
+// park(4) related_to nature without a weight; camping(5) related_to forest
+// with 0.8 (walked backwards from forest).
+KnowledgeGraph WeightedGraph() {
+  auto graph = KnowledgeGraph::Build(
+      {MakeConcept(1, "forest"), MakeConcept(2, "woods"), MakeConcept(3, "nature"),
+       MakeConcept(4, "park"), MakeConcept(5, "camping")},
+      {{10, 1, 3, RelationType::kIsA, 0.3, "alice", ""},
+       {11, 1, 2, RelationType::kIsA, 0.9, "bob", ""},
+       {12, 2, 3, RelationType::kIsA, 0.9, "bob", ""},
+       {13, 4, 3, RelationType::kRelatedTo, std::nullopt, "carol", ""},
+       {14, 5, 1, RelationType::kRelatedTo, 0.8, "dave", ""}});
+  EXPECT_TRUE(graph.ok()) << graph.status().ToString();
+  return *graph;
+}
+
+TEST(KnowledgeGraphTest, BestPathIsTheHeaviestNotTheFirstFound) {
+  KnowledgeGraph graph = WeightedGraph();
+  ASSERT_EQ(graph.IsA(1, 3)->size(), 1u);  // the shortest path: 0.3
+  auto best = graph.BestPath(1, 3);
+  ASSERT_TRUE(best.has_value());
+  EXPECT_DOUBLE_EQ(best->weight, 0.9 * 0.9);  // 0.81 > 0.3
+  ASSERT_EQ(best->path.size(), 2u);
+  EXPECT_EQ(best->path[0].id, 11);
+  EXPECT_EQ(best->path[1].id, 12);
+  EXPECT_EQ(graph.DescribePath(best->path), "forest is_a woods (bob, 0.9) is_a nature (bob, 0.9)");
+}
+
+TEST(KnowledgeGraphTest, RelatedToIsAWeakerSymmetricEdge) {
+  KnowledgeGraph graph = WeightedGraph();
+  auto park = graph.BestPath(4, 3);  // no weight given: kRelatedToWeight
+  ASSERT_TRUE(park.has_value());
+  EXPECT_DOUBLE_EQ(park->weight, 0.5);
+  EXPECT_EQ(graph.DescribePath(park->path), "park related_to nature (carol, 0.5)");
+  auto back = graph.BestPath(3, 4);  // either way
+  ASSERT_TRUE(back.has_value());
+  EXPECT_DOUBLE_EQ(back->weight, 0.5);
+  EXPECT_EQ(graph.DescribePath(back->path), "nature related_to park (carol, 0.5)");
+  // Walked backwards, the edge keeps its id and is shown in walking order.
+  auto camping = graph.BestPath(1, 5);
+  ASSERT_TRUE(camping.has_value());
+  EXPECT_DOUBLE_EQ(camping->weight, 0.8);
+  EXPECT_EQ(camping->path[0].id, 14);
+  EXPECT_EQ(camping->path[0].from, 1);
+  EXPECT_EQ(camping->path[0].to, 5);
+  // Weights multiply along a path: forest is_a woods is_a nature related_to
+  // park, 0.9 × 0.9 × 0.5.
+  EXPECT_DOUBLE_EQ(graph.BestPath(1, 4)->weight, 0.9 * 0.9 * 0.5);
+  // is_a is never walked downwards: nature is not a kind of forest.
+  EXPECT_FALSE(graph.BestPath(3, 2).has_value());
+  EXPECT_DOUBLE_EQ(graph.BestPath(2, 2)->weight, 1.0);
+  EXPECT_TRUE(graph.BestPath(2, 2)->path.empty());
+}
+
+TEST(KnowledgeGraphTest, ZeroWeightEdgesLeadNowhere) {
+  auto graph = KnowledgeGraph::Build({MakeConcept(1, "a"), MakeConcept(2, "b")},
+                                     {{10, 1, 2, RelationType::kIsA, 0.0, "alice", ""}});
+  ASSERT_TRUE(graph.ok());
+  EXPECT_FALSE(graph->BestPath(1, 2).has_value());
+}
+
 TEST(KnowledgeGraphTest, RejectsCycleNamingThePath) {
   KnowledgeGraph graph = SmallGraph();
   Status status = graph.CheckRelation({1, 3, RelationType::kIsA, std::nullopt});
