@@ -40,7 +40,11 @@ StatusOr<ExpertModel> ExpertModel::Build(const Matrix& environment_vectors,
     }
   }
   m.statements_ = std::move(statements);
-  for (const auto& s : m.statements_) m.semantic_.push_back(m.RelatednessFor(s));
+  for (const auto& s : m.statements_) {
+    m.semantic_.push_back(m.RelatednessFor(s));
+    m.sets_.push_back(!s.graph.empty() ||
+                      (Calibrates(method) && s.concept_vector.squaredNorm() > 0));
+  }
   return m;
 }
 
@@ -60,8 +64,38 @@ std::vector<double> ExpertModel::SemanticRelatedness(const Vector& c) const {
   return s;
 }
 
+std::vector<double> StandardisedSimilarity(const std::vector<double>& s) {
+  std::vector<double> z(s.size(), 0.0);
+  if (s.empty()) return z;
+  double mean = 0, square = 0;
+  for (double x : s) mean += x;
+  mean /= static_cast<double>(s.size());
+  for (double x : s) square += (x - mean) * (x - mean);
+  const double sd = std::sqrt(square / static_cast<double>(s.size()));
+  if (!(sd > 0)) return z;
+  for (size_t e = 0; e < s.size(); ++e) z[e] = (s[e] - mean) / sd;
+  return z;
+}
+
+bool Calibrates(const MethodConfig& method) {
+  return method.word_calibration.enabled && method.fit_share_width;
+}
+
+double CalibratedWordWeight(const WordCalibration& c, double z, double s) {
+  return 1.0 / (1.0 + std::exp(-(c.z_slope * z + c.cosine_slope * s + c.intercept)));
+}
+
 std::vector<double> ExpertModel::RelatednessFor(const ExpertStatement& st) const {
   std::vector<double> s = SemanticRelatedness(st.concept_vector);
+  if (st.graph.empty() && Calibrates(method_) && st.concept_vector.squaredNorm() > 0) {
+    // Calibrated: the probability that each environment falls under the
+    // concept, from how similar their names are and how much it stands out.
+    const std::vector<double> z = StandardisedSimilarity(s);
+    for (size_t e = 0; e < s.size(); ++e) {
+      s[e] = CalibratedWordWeight(method_.word_calibration, z[e], s[e]);
+    }
+    return s;
+  }
   // The graph's statement about an environment replaces the word similarity
   // (see CompetenceService::Compile: once it places any environment under the
   // concept, it speaks for every environment).
@@ -90,12 +124,41 @@ bool Better(const ExpertEvidence& a, const ExpertEvidence& b) { return a.p > b.p
 
 }  // namespace
 
-ExpertEvidence ExpertModel::Evidence(size_t k, size_t arg, const std::vector<double>& v) const {
+bool ExpertModel::Sums(size_t k, const std::vector<double>& membership) const {
+  return sets_[k] && membership.size() == env_names_.size();
+}
+
+ExpertEvidence ExpertModel::Evidence(size_t k, size_t arg, const std::vector<double>& v,
+                                     const std::vector<double>& membership) const {
   const ExpertStatement& st = statements_[k];
-  ExpertEvidence ev = MakeEvidence(st, env_names_[arg], v[arg], semantic_[k][arg]);
-  if (auto it = st.graph.find(arg); it != st.graph.end() && it->second.first >= ev.semantic) {
-    ev.path = it->second.second;
+  const std::vector<double>& w = semantic_[k];
+  if (!Sums(k, membership)) {
+    ExpertEvidence ev = MakeEvidence(st, env_names_[arg], v[arg], w[arg]);
+    if (auto it = st.graph.find(arg); it != st.graph.end() && it->second.first >= ev.semantic) {
+      ev.path = it->second.second;
+    }
+    return ev;
   }
+  // A set of environments: p = Σ m_e w_e = (Σ_{w_e>0} m_e) × (p / Σ_{w_e>0} m_e).
+  double p = 0, inside = 0;
+  size_t top = 0;
+  for (size_t e = 0; e < env_names_.size(); ++e) {
+    p += membership[e] * w[e];
+    if (w[e] > 0) inside += membership[e];
+    if (membership[e] * w[e] > membership[top] * w[top]) top = e;
+  }
+  p = std::min(p, 1.0);
+  ExpertEvidence ev = MakeEvidence(st, env_names_[top], inside, inside > 0 ? p / inside : 0.0);
+  ev.p = p;
+  ev.rule = "sum";
+  if (auto it = st.graph.find(top); it != st.graph.end()) ev.path = it->second.second;
+  std::vector<size_t> order;
+  for (size_t e = 0; e < env_names_.size(); ++e) {
+    if (membership[e] * w[e] > 1e-3) order.push_back(e);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return membership[a] * w[a] > membership[b] * w[b]; });
+  for (size_t e : order) ev.terms.push_back({env_names_[e], membership[e], w[e]});
   return ev;
 }
 
@@ -123,10 +186,11 @@ ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternativ
       }
     }
     double p = v[arg] * semantic_[k][arg];
-    // A concept the knowledge graph defines is a crisp set of environments,
-    // and the membership share is a distribution over environments, so the
-    // frame's probability of being in the set is the sum over its members.
-    if (!statements_[k].graph.empty() && membership.size() == env_names_.size()) {
+    // A concept the knowledge graph defines is a set of environments (with
+    // weights), and the membership share is a distribution over
+    // environments, so the frame's probability of being in the set is the
+    // sum over its members; calibrated word weights are read the same way.
+    if (Sums(k, membership)) {
       p = 0;
       for (size_t e = 0; e < env_names_.size(); ++e) p += membership[e] * semantic_[k][e];
       p = std::min(p, 1.0);
@@ -149,8 +213,7 @@ ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternativ
   auto polarity = [&](const Best& b) { return statements_[b.statement].competent; };
   auto winner = std::find_if(best.begin(), best.end(),
                              [&](const Best& b) { return polarity(b) == r.competent; });
-  r.explanation = Evidence(winner->statement, winner->environment, v);
-  r.explanation.p = winner->p;
+  r.explanation = Evidence(winner->statement, winner->environment, v, membership);
   r.applies = r.explanation.p >= method_.expert_threshold;
   best.erase(winner);
   // The other polarity's best first, so a conflict is always visible.
@@ -158,8 +221,7 @@ ExpertResult ExpertModel::Assess(const std::vector<double>& v, size_t alternativ
                             [&](const Best& b) { return polarity(b) != r.competent; });
   if (other != best.end()) std::rotate(best.begin(), other, other + 1);
   for (size_t i = 0; i < best.size() && i < alternatives; ++i) {
-    r.alternatives.push_back(Evidence(best[i].statement, best[i].environment, v));
-    r.alternatives.back().p = best[i].p;
+    r.alternatives.push_back(Evidence(best[i].statement, best[i].environment, v, membership));
   }
   return r;
 }

@@ -26,17 +26,43 @@ struct ExpertStatement {
   std::map<size_t, std::pair<double, std::string>> graph;
 };
 
-//! One (statement, environment) candidate of an explanation.
+//! One environment's part of a statement scored as a sum (see ExpertEvidence).
+struct ExpertTerm {
+  std::string environment;
+  double visual = 0;    //!< the frame's membership share of the environment
+  double semantic = 0;  //!< the environment's weight under the concept
+};
+
+//! One statement's candidate explanation. Always p = visual × semantic:
+//! - rule "max" (the paper; concepts without a set): the environment e that
+//!   maximises v_e(G) · s_e(c), visual = v_e(G), semantic = s_e(c);
+//! - rule "sum" (a concept the graph defines as a set of environments, or
+//!   word similarity calibrated into weights): p = Σ_e m_e · w_e over the
+//!   `terms`; visual = Σ m_e over the environments with w_e > 0 (the frame's
+//!   probability of being in one of them), semantic = p / visual (their
+//!   weight, averaged as the frame is in them: 1 for plain is_a edges);
+//!   environment and path are those of the largest term.
 struct ExpertEvidence {
   int64_t statement_id = 0;
   std::string statement;
   bool competent = false;
   std::string environment;
-  double visual = 0;    //!< v_e(G)
-  double semantic = 0;  //!< s_e(c)
-  double p = 0;         //!< visual × semantic
-  std::string path;     //!< knowledge-graph path when the graph supplied s_e(c)
+  double visual = 0;
+  double semantic = 0;
+  double p = 0;                   //!< visual × semantic, the statement's probability
+  std::string path;               //!< knowledge-graph path when the graph supplied the weight
+  std::string rule = "max";       //!< "max" or "sum"
+  std::vector<ExpertTerm> terms;  //!< rule "sum": the terms above 0.001, largest first
 };
+
+//! Word-similarity calibration (MethodConfig::word_calibration): the
+//! standardised similarities z_e = (s_e − mean) / sd over the environments
+//! (0 when they are all equal), and q_e for one environment.
+std::vector<double> StandardisedSimilarity(const std::vector<double>& s);
+//! Whether `method` calibrates word similarity: enabled, and a membership
+//! share to sum the weights over (MethodConfig::fit_share_width).
+bool Calibrates(const MethodConfig& method);
+double CalibratedWordWeight(const WordCalibration& c, double z, double s);
 
 //! CA-expert's answer for one frame.
 struct ExpertResult {
@@ -71,7 +97,8 @@ class ExpertModel {
   //! `membership` (may be empty): the frame's distribution over environments
   //! for statements whose concept the graph defines; they score the sum of
   //! membership over the concept's environments (a probability), the others
-  //! the paper's max of v × semantic.
+  //! the paper's max of v × semantic. Statements calibrated from word
+  //! similarity (MethodConfig::word_calibration) are sums too.
   ExpertResult Assess(const std::vector<double>& v, size_t alternatives = 3,
                       const std::vector<double>& membership = {}) const;
 
@@ -80,11 +107,17 @@ class ExpertModel {
   std::vector<ExpertEvidence> Preview(const ExpertStatement& statement) const;
 
   size_t statement_count() const { return statements_.size(); }
+  const MethodConfig& method() const { return method_; }
+  const std::vector<std::string>& environment_names() const { return env_names_; }
   double semantic_scale() const { return scale_; }
 
  private:
   std::vector<double> RelatednessFor(const ExpertStatement& s) const;
-  ExpertEvidence Evidence(size_t statement, size_t environment, const std::vector<double>& v) const;
+  // The statement's evidence at `environment` (rule "max") or over the
+  // membership (rule "sum", when membership is given and the statement sums).
+  ExpertEvidence Evidence(size_t statement, size_t environment, const std::vector<double>& v,
+                          const std::vector<double>& membership) const;
+  bool Sums(size_t statement, const std::vector<double>& membership) const;
 
   MethodConfig method_;
   Matrix env_vectors_;  // E × D
@@ -92,6 +125,7 @@ class ExpertModel {
   double scale_ = 1;  // mean pairwise distance of env_vectors_ rows
   std::vector<ExpertStatement> statements_;
   std::vector<std::vector<double>> semantic_;  // statement × E
+  std::vector<bool> sets_;                     // statement scores as a set (graph or calibrated)
 };
 
 }  // namespace kenning

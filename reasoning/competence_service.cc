@@ -18,13 +18,6 @@ namespace {
 using service_internal::Key;
 using service_internal::ToVector;
 
-std::string StatementText(const ontology::CompetenceStatement& s) {
-  if (!s.source_text.empty()) return s.source_text;
-  return std::string(s.polarity == ontology::Polarity::kCompetent ? "competent in "
-                                                                  : "not competent in ") +
-         s.concept_text;
-}
-
 ExperienceSource FromStore(ontology::ExperienceSource s) {
   switch (s) {
     case ontology::ExperienceSource::kHuman: return ExperienceSource::kHuman;
@@ -201,55 +194,6 @@ CompetenceService::IndexCounts CompetenceService::index_counts() const {
   return index_counts_;
 }
 
-StatusOr<ExpertStatement> CompetenceService::Compile(const ontology::KnowledgeGraph& graph,
-                                                     const ontology::CompetenceStatement& s,
-                                                     const VisualSpace& visual) const {
-  const MethodConfig& method = options_.method;
-  const ontology::Concept* concept_node = graph.Resolve(s.concept_text);
-  std::string phrase = s.concept_text;
-  if (concept_node != nullptr) {
-    phrase = concept_node->phrase.empty() ? concept_node->name : concept_node->phrase;
-  }
-  ExpertStatement out;
-  out.id = s.id;
-  out.competent = s.polarity == ontology::Polarity::kCompetent;
-  out.text = StatementText(s);
-  out.concept_name = s.concept_text;
-  auto p = options_.semantic->Embed(phrase);
-  if (p.ok()) {
-    out.concept_vector = SemanticSpace::For(*p, method);
-  } else if (concept_node == nullptr) {
-    return p.status().WithContext("statement " + std::to_string(s.id) + " '" + out.text + "'");
-  } else {
-    out.concept_vector = Vector::Zero(static_cast<Eigen::Index>(options_.semantic->dim()));
-  }
-  if (concept_node == nullptr) return out;
-  for (size_t e = 0; e < visual.environment_count(); ++e) {
-    const ontology::Concept* env = graph.Resolve(visual.name(e));
-    if (env == nullptr) continue;
-    auto path = graph.IsA(env->id, concept_node->id);
-    if (!path.has_value()) continue;
-    double weight = 1;
-    for (const auto& edge : *path) weight *= edge.weight.value_or(1.0);
-    std::string described =
-        path->empty() ? env->name + " is " + concept_node->name : graph.DescribePath(*path);
-    out.graph[e] = {weight, described};
-  }
-  // Once the graph places some reference environments under the concept, it
-  // is the expert's definition of it: the others are not under it, whatever
-  // the word vectors say (wink puts "living room" nearer "nature" than
-  // "mountain"). A concept the graph places nothing under keeps the words.
-  if (!out.graph.empty()) {
-    for (size_t e = 0; e < visual.environment_count(); ++e) {
-      if (!out.graph.count(e)) {
-        out.graph[e] = {0.0, visual.name(e) + " is not under " + concept_node->name +
-                                 " in the knowledge graph"};
-      }
-    }
-  }
-  return out;
-}
-
 StatusOr<std::map<std::string, SkillModel>> CompetenceService::BuildExperts(
     const ontology::KnowledgeGraph& graph,
     const std::vector<ontology::CompetenceStatement>& statements, const VisualSpace& visual,
@@ -351,25 +295,6 @@ Status CompetenceService::ReloadKnowledge() {
                                         &next->versions.knowledge, &next->skipped_statements));
   Publish(std::move(next));
   return Status::Ok();
-}
-
-StatusOr<std::vector<ExpertEvidence>> CompetenceService::Preview(const std::string& concept_text,
-                                                                 bool competent,
-                                                                 const std::string& text,
-                                                                 const std::string& skill) const {
-  std::shared_ptr<const ModelSnapshot> snap = snapshot();
-  KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
-  ontology::CompetenceStatement draft;
-  draft.polarity = competent ? ontology::Polarity::kCompetent : ontology::Polarity::kNotCompetent;
-  draft.concept_text = concept_text;
-  draft.source_text = text;
-  draft.skill = skill;
-  KENNING_ASSIGN_OR_RETURN(ExpertStatement st, Compile(graph, draft, *snap->visual));
-  const bool cosine = options_.method.semantic == SemanticRelatedness::kCosine;
-  KENNING_ASSIGN_OR_RETURN(ExpertModel base,
-                           ExpertModel::Build(cosine ? env_words_unit_ : env_words_raw_,
-                                              snap->visual->names(), {}, options_.method));
-  return base.Preview(st);
 }
 
 }  // namespace kenning

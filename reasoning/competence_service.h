@@ -19,6 +19,7 @@
 #include "reasoning/model_snapshot.h"
 #include "reasoning/propagation.h"
 #include "reasoning/semantic_space.h"
+#include "reasoning/statement_preview.h"
 
 namespace kenning {
 
@@ -136,11 +137,12 @@ class CompetenceService {
   //! Rebuilds every skill's statements from the store (after an edit).
   Status ReloadKnowledge();
 
-  //! What a statement not yet saved would do: every reference environment
-  //! ranked by visual (= 1) × semantic relatedness, with graph paths.
-  StatusOr<std::vector<ExpertEvidence>> Preview(const std::string& concept_text, bool competent,
-                                                const std::string& text,
-                                                const std::string& skill) const;
+  //! What a statement not yet saved would do (reasoning/competence_preview.cc):
+  //! every reference environment ranked by visual (= 1) × semantic
+  //! relatedness, with graph paths, and how many of its reference images the
+  //! statement alone would act on at the method's threshold.
+  StatusOr<StatementPreview> Preview(const std::string& concept_text, bool competent,
+                                     const std::string& text, const std::string& skill) const;
 
   //! Sessions whose last endpoint is kept (at most ServiceOptions::max_sessions).
   size_t session_count() const;

@@ -28,6 +28,10 @@ MethodConfig DefaultMethod() {
   m.known_threshold = 0.5;
   m.competence_k = 1;
   m.expert_threshold = 0.3;
+  // Fitted by `kenning eval-statements --dataset scene15` on its 14
+  // validation concepts × the 15 scene15 environments (wink 100-d); see
+  // docs/evaluation-expert.md.
+  m.word_calibration = {true, 0.928, -0.064, -1.768};
   return m;
 }
 

@@ -75,6 +75,24 @@ struct ReferenceScanConfig {
   int rescore = 64;
 };
 
+//! How CA-expert scores a statement whose concept the knowledge graph does
+//! not define, from word similarity alone (reasoning/ca_expert.h). Enabled,
+//! each environment e gets q_e = σ(z_slope · z_e + cosine_slope · s_e +
+//! intercept), the probability that e falls under the concept: s_e is the
+//! cosine of the concept and the environment's name, z_e the same standardised
+//! over the environments (how much e stands out among them). The statement
+//! then scores Σ_e membership_e · q_e, like a concept the graph defines with
+//! weights q_e. The slopes are fitted by `kenning eval-statements` on
+//! validation concepts and the reference images, never on the test images.
+//! Disabled, or without fit_share_width (no membership to sum over): the
+//! paper's max over e of v_e · s_e.
+struct WordCalibration {
+  bool enabled = false;
+  double z_slope = 0;
+  double cosine_slope = 0;
+  double intercept = 0;
+};
+
 //! A complete assessment method. Every answer names it.
 struct MethodConfig {
   std::string name;
@@ -99,6 +117,7 @@ struct MethodConfig {
   double known_threshold = 0.5;        //!< P(known) at or above: the environment is known
   int competence_k = 1;                //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;       //!< P(statement) at or above: the statement applies
+  WordCalibration word_calibration;    //!< statements the knowledge graph does not define
   MemoryIndexConfig memory_index;      //!< how the memory is searched (not the answer's meaning)
   ReferenceScanConfig reference_scan;  //!< how the reference images are scanned (likewise)
 };

@@ -51,24 +51,41 @@ json Summary(const ontology::StatementDraft& d) {
 HttpResponse Preview(RequestContext& ctx, ApiState& state) {
   ontology::StatementDraft d = StatementBody(ParseJsonObject(ctx.http));
   json statement = Summary(d);
-  auto ranked = state.deps.service->Preview(statement["concept"].get<std::string>(),
-                                            d.polarity == ontology::Polarity::kCompetent,
-                                            d.source_text, statement["skill"].get<std::string>());
+  auto preview = state.deps.service->Preview(statement["concept"].get<std::string>(),
+                                             d.polarity == ontology::Polarity::kCompetent,
+                                             d.source_text, statement["skill"].get<std::string>());
   const char* field = d.source_text.empty() ? "concept" : "text";
   // A concept no word vector and no relation knows is the caller's to fix.
-  if (ranked.status().code() == StatusCode::kNotFound) {
-    throw Problem(400, "invalid-input", ranked.status().message(), field);
+  if (preview.status().code() == StatusCode::kNotFound) {
+    throw Problem(400, "invalid-input", preview.status().message(), field);
   }
-  Check(ranked.status(), field);
+  Check(preview.status(), field);
   json environments = json::array();
-  for (const ExpertEvidence& e : *ranked) {
+  for (const EnvironmentPreview& p : preview->environments) {
+    const ExpertEvidence& e = p.evidence;
     environments.push_back({{"environment", e.environment},
                             {"visual", e.visual},
                             {"semantic", e.semantic},
                             {"p", e.p},
-                            {"path", e.path}});
+                            {"path", e.path},
+                            {"images", p.images},
+                            {"acted_on", p.acted_on}});
   }
-  return JsonResponse({{"statement", statement}, {"environments", environments}});
+  json warnings = json::array();
+  if (preview->acted_on == 0) {
+    warnings.push_back("at the threshold " + std::to_string(preview->threshold).substr(0, 4) +
+                       " this statement would send none of the " + std::to_string(preview->images) +
+                       " reference images to " + preview->action +
+                       "; relate the concept to the environments it means in the knowledge "
+                       "graph (is_a), or word it as they are named");
+  }
+  return JsonResponse({{"statement", statement},
+                       {"threshold", preview->threshold},
+                       {"action", preview->action},
+                       {"acted_on", preview->acted_on},
+                       {"images", preview->images},
+                       {"warnings", warnings},
+                       {"environments", environments}});
 }
 
 }  // namespace

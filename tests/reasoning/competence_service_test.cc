@@ -209,16 +209,24 @@ TEST_F(CompetenceServiceTest, ExpertStatementExplainsWithForestAndNature) {
   EXPECT_EQ(forest.decision.source, "expert");
   EXPECT_EQ(forest.expert.explanation.environment, "forest");
   EXPECT_EQ(forest.expert.explanation.statement, "not competent in nature");
-  // cos(nature, forest) = 0.9 / sqrt(0.82).
-  EXPECT_NEAR(forest.expert.explanation.semantic, 0.9 / std::sqrt(0.82), 1e-5);
-  EXPECT_GT(forest.expert.explanation.visual, 0.99);
+  // cos(nature, forest) = 0.9 / sqrt(0.82), calibrated over the three
+  // environments to the weight 0.372489 (tests/server/knowledge_api_test.cc
+  // works it out); the frame is all forest, so that is p.
+  const ExpertEvidence& e = forest.expert.explanation;
+  EXPECT_EQ(e.rule, "sum");
+  ASSERT_FALSE(e.terms.empty());
+  EXPECT_EQ(e.terms[0].environment, "forest");
+  EXPECT_NEAR(e.terms[0].semantic, 0.372489, 1e-5);
+  EXPECT_GT(e.terms[0].visual, 0.99);
+  EXPECT_NEAR(e.p, 0.372489, 2e-3);
+  EXPECT_NEAR(e.visual * e.semantic, e.p, 1e-12);
 
   // The office has nothing to do with nature: nobody knows, ask.
   EXPECT_EQ(At(0.2, 0.2).decision.action, Action::kAskHuman);
 
   auto preview = service_->Preview("woods", false, "not competent in woods", "");
   ASSERT_TRUE(preview.ok()) << preview.status().ToString();
-  EXPECT_EQ(preview->front().environment, "forest");
+  EXPECT_EQ(preview->environments.front().evidence.environment, "forest");
 }
 
 TEST_F(CompetenceServiceTest, RejectsBadFrames) {
@@ -244,15 +252,16 @@ TEST_F(CompetenceServiceTest, SkillsKeepSeparateMemories) {
 
 // Once the graph places an environment under a concept, the graph defines the
 // concept: kitchen's word similarity to "nature" (cos = 0.06 / (1 · sqrt(0.82))
-// ≈ 0.066) no longer counts, forest gets 1 through the path.
+// ≈ 0.066, calibrated to the weight 0.086313) no longer counts, forest gets 1
+// through the path.
 TEST_F(CompetenceServiceTest, GraphMembershipDefinesTheConcept) {
   auto before = service_->Preview("nature", false, "not competent in nature", "");
   ASSERT_TRUE(before.ok()) << before.status().ToString();
   double kitchen_before = -1;
-  for (const auto& e : *before) {
-    if (e.environment == "kitchen") kitchen_before = e.semantic;
+  for (const auto& p : before->environments) {
+    if (p.evidence.environment == "kitchen") kitchen_before = p.evidence.semantic;
   }
-  EXPECT_NEAR(kitchen_before, 0.06 / std::sqrt(0.82), 1e-5);
+  EXPECT_NEAR(kitchen_before, 0.086313, 1e-5);
 
   auto merged =
       store_->MergeGraph({{"nature", "", {}, ontology::ConceptKind::kEnvironment},
@@ -261,7 +270,8 @@ TEST_F(CompetenceServiceTest, GraphMembershipDefinesTheConcept) {
   ASSERT_TRUE(merged.ok()) << merged.status().ToString();
   auto after = service_->Preview("nature", false, "not competent in nature", "");
   ASSERT_TRUE(after.ok()) << after.status().ToString();
-  for (const auto& e : *after) {
+  for (const auto& p : after->environments) {
+    const ExpertEvidence& e = p.evidence;
     if (e.environment == "forest") {
       EXPECT_EQ(e.semantic, 1.0);
       EXPECT_NE(e.path.find("forest is_a nature"), std::string::npos) << e.path;

@@ -71,7 +71,9 @@ TEST_F(ServerTest, ExpertStatementAboutNatureSendsForestFramesToAssistance) {
   nlohmann::json forest = AssessAt(6.2f, 0.2f).json();
   EXPECT_EQ(forest["action"], "request_assistance") << forest.dump();
   EXPECT_EQ(forest["expert"]["explanation"]["environment"], "forest");
-  EXPECT_GT(forest["expert"]["p_incompetent"].get<double>(), 0.5);
+  // Entirely forest; the words give forest the calibrated weight 0.3725
+  // (tests/server/knowledge_api_test.cc works it out), above the threshold.
+  EXPECT_NEAR(forest["expert"]["p_incompetent"].get<double>(), 0.3725, 2e-3);
   // An office view is far from the forest: the statement does not apply.
   nlohmann::json office = AssessAt(0.2f, 0.2f).json();
   EXPECT_LT(office["expert"]["p_incompetent"].get<double>(), 0.3);

@@ -187,18 +187,32 @@ TEST_F(ServerTest, PreviewOfNatureRanksTheForestFirst) {
   ASSERT_EQ(envs.size(), 3u);
   // Cosine with nature (0.9, 0, 0.1), |nature| = sqrt(0.82): forest (1, 0, 0)
   // 0.9 / 0.9055 = 0.9939; kitchen (0, 0.8, 0.6) 0.06 / 0.9055 = 0.0663;
-  // office (0, 1, 0) 0. A preview takes visual = 1, so p = semantic.
+  // office (0, 1, 0) 0. Standardised over the three (mean 0.3534, sd
+  // 0.4537): z = 1.4117, -0.6328, -0.7789; the default method's calibration
+  // q = σ(0.928 z − 0.064 s − 1.768) = 0.3725, 0.0863, 0.0765. A preview
+  // takes a frame entirely in the environment, so p = semantic.
   EXPECT_EQ(envs[0]["environment"], "forest");
-  EXPECT_NEAR(envs[0]["p"].get<double>(), 0.9939, 1e-3);
+  EXPECT_NEAR(envs[0]["p"].get<double>(), 0.3725, 1e-3);
   EXPECT_EQ(envs[1]["environment"], "kitchen");
-  EXPECT_NEAR(envs[1]["p"].get<double>(), 0.0663, 1e-3);
+  EXPECT_NEAR(envs[1]["p"].get<double>(), 0.0863, 1e-3);
   EXPECT_EQ(envs[2]["environment"], "office");
-  EXPECT_NEAR(envs[2]["p"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(envs[2]["p"].get<double>(), 0.0765, 1e-3);
   for (const json& e : envs) {
     EXPECT_EQ(e["visual"], 1.0);
     EXPECT_EQ(e["p"], e["semantic"]);
     EXPECT_EQ(e["path"], "");
+    EXPECT_EQ(e["images"], 4);
   }
+  // The 4 forest images, each seen against the other 11 (its 3 neighbours
+  // at 0.5, the other clusters 6 away), are all forest: p ≈ 0.3725 ≥ 0.3.
+  EXPECT_EQ(envs[0]["acted_on"], 4);
+  EXPECT_EQ(envs[1]["acted_on"], 0);
+  EXPECT_EQ(envs[2]["acted_on"], 0);
+  EXPECT_EQ(j["acted_on"], 4);
+  EXPECT_EQ(j["images"], 12);
+  EXPECT_EQ(j["action"], "request_assistance");
+  EXPECT_NEAR(j["threshold"].get<double>(), 0.3, 1e-12);
+  EXPECT_TRUE(j["warnings"].empty());
   // Nothing was saved.
   EXPECT_EQ(client().Get("/v1/statements", token("expert")).json()["statements"].size(), 0u);
   // The structured form previews the same.
@@ -212,6 +226,43 @@ TEST_F(ServerTest, PreviewOfNatureRanksTheForestFirst) {
                                      token("expert"));
   EXPECT_EQ(unknown.status, 400) << unknown.body;
   EXPECT_EQ(unknown.json()["field"], "text");
+}
+
+// "lab" (0.1, 0.9, 0.2) is near office (cosine 0.97) and kitchen (0.91)
+// alike, so neither stands out: q = 0.2499, 0.2231, 0.0438 (as above), all
+// below the threshold 0.3, and no reference image would be acted on.
+TEST_F(ServerTest, PreviewWarnsWhenAStatementWouldActOnNothing) {
+  HttpResult r =
+      client().Post("/v1/statements/preview", {{"text", "not competent in lab"}}, token("expert"));
+  ASSERT_EQ(r.status, 200) << r.body;
+  json j = r.json();
+  EXPECT_EQ(j["acted_on"], 0);
+  for (const json& e : j["environments"]) EXPECT_EQ(e["acted_on"], 0) << e.dump();
+  ASSERT_EQ(j["warnings"].size(), 1u);
+  const std::string warning = j["warnings"][0];
+  EXPECT_NE(warning.find("none of the 12 reference images"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("request_assistance"), std::string::npos) << warning;
+  // Once the graph places the kitchen under "lab", its images are acted on.
+  ASSERT_EQ(client().Post("/v1/concepts", {{"name", "lab"}}, token("expert")).status, 201);
+  ASSERT_EQ(client().Post("/v1/concepts", {{"name", "kitchen"}}, token("expert")).status, 201);
+  json concepts = client().Get("/v1/concepts", token("expert")).json()["concepts"];
+  int64_t kitchen = 0;
+  for (const json& c : concepts) {
+    if (c["name"] == "kitchen") kitchen = c["id"];
+  }
+  ASSERT_EQ(client()
+                .Post("/v1/concepts/" + std::to_string(kitchen) + "/relations",
+                      {{"type", "is_a"}, {"to", "lab"}}, token("expert"))
+                .status,
+            201);
+  json after =
+      client()
+          .Post("/v1/statements/preview", {{"text", "not competent in lab"}}, token("expert"))
+          .json();
+  EXPECT_EQ(after["acted_on"], 4);
+  EXPECT_TRUE(after["warnings"].empty());
+  EXPECT_EQ(after["environments"][0]["environment"], "kitchen");
+  EXPECT_EQ(after["environments"][0]["acted_on"], 4);
 }
 
 TEST_F(ServerTest, PostedStatementSendsForestFramesToAssistance) {
