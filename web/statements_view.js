@@ -98,17 +98,24 @@ export default {
         const res = await api.post('/v1/statements/preview', body());
         const envs = res.environments || [];
         const s = res.statement || {};
+        const warnings = (res.warnings || []).map((w) =>
+          el('p', {class: 'warning', role: 'alert', id: 'preview-warning'}, w));
+        const acts = el('p', {id: 'preview-acts'},
+            `At the threshold ${fmtP(res.threshold)} this statement alone would send ` +
+            `${res.acted_on ?? 0} of ${res.images ?? 0} reference images to ${res.action || ''}.`);
         replace(preview,
             el('h4', {}, `Preview: ${s.polarity || ''} in ${s.concept || ''}`),
+            acts, ...warnings,
             el('table', {class: 'list', id: 'preview-table'},
                 el('thead', {}, el('tr', {}, ['#', 'Environment', 'Visual', '×', 'Semantic', '=',
-                  'p', 'Path'].map((h) => el('th', {scope: 'col'}, h)))),
+                  'p', 'Acted on', 'Path'].map((h) => el('th', {scope: 'col'}, h)))),
                 el('tbody', {}, envs.map((e, i) => el('tr', {dataset: {environment: e.environment}},
                     el('td', {}, i + 1), el('td', {class: 'env'}, e.environment),
                     el('td', {class: 'num'}, fmtP(e.visual)), el('td', {}, '×'),
                     el('td', {class: 'num'}, fmtP(e.semantic)), el('td', {}, '='),
                     el('td', {class: 'num'}, el('meter', {min: 0, max: 1, value: e.p || 0,
                       'aria-label': `p for ${e.environment}`}), ' ', fmtP(e.p)),
+                    el('td', {class: 'num acted'}, `${e.acted_on ?? 0} / ${e.images ?? 0}`),
                     el('td', {}, e.path || ''))))));
       } catch (err) {
         replace(preview);

@@ -255,18 +255,16 @@ try {
   let statementId = null;
   await check('"not competent in nature": live parse, preview ranks natural environments first, save',
       async () => {
-        // The expert's taxonomy first (what the graph page edits): the word
-        // vectors alone put "living room" near "nature" (cosine 0.48, above
-        // mountain's 0.44), the graph says which scenes are natural.
-        const nature = await api('POST', '/v1/concepts', tokens.expert, {name: 'nature'});
-        assert(nature.status === 201, `nature concept: ${nature.status}`);
-        const concepts = (await api('GET', '/v1/concepts', tokens.expert)).json.concepts;
+        // The default graph seeded on first start says which scenes are
+        // natural (the word vectors alone put "living room" near "nature").
+        const graph = (await api('GET', '/v1/concepts', tokens.expert)).json;
+        const nature = graph.concepts.find((x) => x.name === 'nature');
+        assert(nature, 'the default graph has no "nature" concept');
         for (const env of NATURAL) {
-          const c = concepts.find((x) => x.name === env);
+          const c = graph.concepts.find((x) => x.name === env);
           assert(c, `no concept for the reference environment ${env}`);
-          const r = await api('POST', `/v1/concepts/${c.id}/relations`, tokens.expert,
-              {type: 'is_a', to: 'nature'});
-          assert(r.status === 201, `${env} is_a nature: ${r.status} ${r.text || ''}`);
+          assert(graph.relations.some((r) => r.from === c.id && r.to === nature.id &&
+              r.type === 'is_a'), `${env} is not is_a nature in the default graph`);
         }
         await view(page, 'statements');
         await page.fill('#statement-text', 'not competent in nature');
@@ -276,6 +274,10 @@ try {
         const top = await page.$$eval('#preview-table tbody tr td.env',
             (cells) => cells.slice(0, 3).map((c) => c.textContent));
         assert(top.length === 3 && top.every((e) => NATURAL.has(e)), `top 3: ${top.join(', ')}`);
+        const acts = await page.textContent('#preview-acts');
+        assert(/send [1-9]\d* of \d+ reference images to request_assistance/.test(acts),
+            `preview summary: ${acts}`);
+        assert(!(await page.$('#preview-warning')), 'a warning for a statement that acts');
         await shot(page, 'statements-preview');
         await page.click('#statement-form button[name=save]');
         await page.waitForSelector('#statement-list td.text', {timeout: 10000});
