@@ -340,6 +340,13 @@ paths:
                 type: object
                 properties:
                   statement: {$ref: "#/components/schemas/ParsedStatement"}
+                  threshold: {type: number, description: the method's expert threshold}
+                  action: {type: string, enum: [request_assistance, continue]}
+                  acted_on:
+                    type: integer
+                    description: reference images (each against the others) the statement alone would send to `action`
+                  images: {type: integer}
+                  warnings: {type: array, items: {type: string}}
                   environments:
                     type: array
                     items:
@@ -350,6 +357,8 @@ paths:
                         semantic: {type: number}
                         p: {type: number}
                         path: {type: string}
+                        images: {type: integer}
+                        acted_on: {type: integer}
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthenticated"}
         "403": {$ref: "#/components/responses/Forbidden"}
@@ -1083,8 +1092,18 @@ components:
         environment: {type: string}
         visual: {type: number}
         semantic: {type: number}
-        p: {type: number}
+        p: {type: number, description: always visual × semantic}
         path: {type: string}
+        rule: {type: string, enum: [max, sum]}
+        terms:
+          type: array
+          description: rule sum, each environment's part (visual × semantic of the terms sum to p)
+          items:
+            type: object
+            properties:
+              environment: {type: string}
+              visual: {type: number}
+              semantic: {type: number}
     Versions:
       type: object
       properties:

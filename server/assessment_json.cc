@@ -5,6 +5,11 @@ namespace kenning::server {
 using nlohmann::json;
 
 json ToJson(const ExpertEvidence& e) {
+  json terms = json::array();
+  for (const ExpertTerm& t : e.terms) {
+    terms.push_back(
+        {{"environment", t.environment}, {"visual", t.visual}, {"semantic", t.semantic}});
+  }
   return {{"statement_id", e.statement_id},
           {"statement", e.statement},
           {"competent", e.competent},
@@ -12,7 +17,9 @@ json ToJson(const ExpertEvidence& e) {
           {"visual", e.visual},
           {"semantic", e.semantic},
           {"p", e.p},
-          {"path", e.path}};
+          {"path", e.path},
+          {"rule", e.rule},
+          {"terms", terms}};
 }
 
 json ToJson(const Assessment& a, const std::string& time) {

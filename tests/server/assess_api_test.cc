@@ -74,6 +74,14 @@ TEST_F(ServerTest, ExpertStatementAboutNatureSendsForestFramesToAssistance) {
   // Entirely forest; the words give forest the calibrated weight 0.3725
   // (tests/server/knowledge_api_test.cc works it out), above the threshold.
   EXPECT_NEAR(forest["expert"]["p_incompetent"].get<double>(), 0.3725, 2e-3);
+  // The explanation adds up: visual × semantic = p, the terms sum to p.
+  const nlohmann::json& e = forest["expert"]["explanation"];
+  EXPECT_EQ(e["rule"], "sum");
+  EXPECT_NEAR(e["visual"].get<double>() * e["semantic"].get<double>(), e["p"].get<double>(), 1e-9);
+  double sum = 0;
+  for (const auto& t : e["terms"]) sum += t["visual"].get<double>() * t["semantic"].get<double>();
+  EXPECT_NEAR(sum, e["p"].get<double>(), 1e-3);  // terms below 0.001 are left out
+  EXPECT_EQ(e["terms"][0]["environment"], "forest");
   // An office view is far from the forest: the statement does not apply.
   nlohmann::json office = AssessAt(0.2f, 0.2f).json();
   EXPECT_LT(office["expert"]["p_incompetent"].get<double>(), 0.3);
