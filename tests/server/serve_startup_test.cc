@@ -105,6 +105,52 @@ TEST_F(ServeStartupTest, GoodFilesServe) {
   EXPECT_EQ(serve.Terminate(), 0) << serve.Log();
 }
 
+// The first start seeds the default knowledge graph (author kenning) and
+// marks the store; a seeded edge an expert deletes stays deleted across a
+// restart.
+TEST_F(ServeStartupTest, AFreshStoreIsSeededOnceWithTheDefaultGraph) {
+  auto direct_edge = [](const ontology::KnowledgeGraph& g, int64_t from, int64_t to) {
+    for (const ontology::Relation& r : g.relations()) {
+      if (r.from == from && r.to == to && r.type == ontology::RelationType::kIsA) return r.id;
+    }
+    return int64_t{0};
+  };
+  {
+    ServeProcess serve;
+    ASSERT_TRUE(serve.Start(Args(Good(), data_), dir_.path() / "serve.log")) << serve.Log();
+    EXPECT_NE(serve.Log().find("seeded the default knowledge graph"), std::string::npos)
+        << serve.Log();
+    EXPECT_EQ(serve.Terminate(), 0) << serve.Log();
+  }
+  int64_t forest = 0, nature = 0;
+  {
+    auto store = ontology::SqliteStore::OpenDataDir(data_);
+    ASSERT_TRUE(store.ok()) << store.status().ToString();
+    auto graph = (*store)->LoadGraph();
+    ASSERT_TRUE(graph.ok());
+    ASSERT_NE(graph->Find("nature"), nullptr);
+    ASSERT_NE(graph->Find("forest"), nullptr);  // the reference environment
+    forest = graph->Find("forest")->id;
+    nature = graph->Find("nature")->id;
+    EXPECT_EQ(graph->Find("nature")->created_by, "kenning");
+    const int64_t edge = direct_edge(*graph, forest, nature);
+    ASSERT_NE(edge, 0);
+    ASSERT_TRUE((*store)->DeleteRelation(edge, {"alice", "expert"}).ok());
+  }
+  {
+    ServeProcess serve;
+    ASSERT_TRUE(serve.Start(Args(Good(), data_), dir_.path() / "serve2.log")) << serve.Log();
+    EXPECT_EQ(serve.Log().find("seeded the default knowledge graph"), std::string::npos)
+        << serve.Log();
+    EXPECT_EQ(serve.Terminate(), 0) << serve.Log();
+  }
+  auto store = ontology::SqliteStore::OpenDataDir(data_);
+  ASSERT_TRUE(store.ok());
+  auto graph = (*store)->LoadGraph();
+  ASSERT_TRUE(graph.ok());
+  EXPECT_EQ(direct_edge(*graph, forest, nature), 0);
+}
+
 TEST_F(ServeStartupTest, MissingOrDamagedVectorFile) {
   Flags f = Good();
   f.vectors = (dir_.path() / "none.kvec").string();
