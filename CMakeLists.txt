@@ -31,7 +31,8 @@ if(KENNING_BUILD_FUZZ)
                         "-DCMAKE_CXX_COMPILER=clang++")
   endif()
   set(ENABLE_SANITIZERS ON)
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_compile_options(-fsanitize=fuzzer-no-link
+    -fsanitize-coverage-ignorelist=${CMAKE_SOURCE_DIR}/tests/fuzz/coverage_ignorelist.txt)
 endif()
 
 if(ENABLE_SANITIZERS)

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <limits>
@@ -110,8 +111,16 @@ class MemorySink : public VectorFileWriter::Sink {
   std::vector<uint8_t> bytes_;
 };
 
+// The creation time: now, or SOURCE_DATE_EPOCH (seconds since the epoch, the
+// reproducible-builds convention) when set, so one source converts to the
+// same bytes every time.
 std::string NowUtc() {
   std::time_t now = std::time(nullptr);
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch != nullptr && *epoch != '\0') {
+    char* end = nullptr;
+    const long long seconds = std::strtoll(epoch, &end, 10);
+    if (*end == '\0' && seconds >= 0) now = static_cast<std::time_t>(seconds);
+  }
   std::tm tm{};
   gmtime_r(&now, &tm);
   char buffer[32];

@@ -21,7 +21,9 @@ struct VectorFileMetadata {
   std::string source_format;  //!< VectorFormatName(), e.g. "word2vec-bin"
   std::string source_sha256;  //!< hex SHA-256 of the source file's bytes
   uint64_t source_bytes = 0;
-  std::string created;     //!< ISO 8601 UTC; Finish() fills it when empty
+  //! ISO 8601 UTC; when empty, Finish() fills in now, or SOURCE_DATE_EPOCH
+  //! (seconds) when that is set, for reproducible files.
+  std::string created;
   std::string extra_json;  //!< optional JSON object of format-specific facts
 };
 

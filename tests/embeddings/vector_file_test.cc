@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 
@@ -213,6 +214,23 @@ TEST(VectorFileTest, WriterRejectsInvalidWordsAndRows) {
   ASSERT_TRUE(w->AddWord("b").ok());
   Status s = w->Finish({});
   EXPECT_NE(s.message().find("(the first is 'b')"), std::string::npos) << s.message();
+}
+
+// SOURCE_DATE_EPOCH (seconds) replaces the clock: 1767225600 s after the
+// epoch is 2026-01-01T00:00:00Z, and one source converts to the same bytes.
+TEST(VectorFileTest, SourceDateEpochMakesTheFileReproducible) {
+  ScratchDir dir;
+  ASSERT_EQ(::setenv("SOURCE_DATE_EPOCH", "1767225600", 1), 0);
+  std::filesystem::path first = ImportFixture(dir);
+  std::filesystem::path second = dir.path() / "again.kvec";
+  StatusOr<VectorImportResult> again =
+      ImportVectorFile(FixturePath("small.glove.txt"), second, VectorFormat::kAuto, nullptr);
+  ::unsetenv("SOURCE_DATE_EPOCH");
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  StatusOr<WordVectors> v = WordVectors::Open(first);
+  ASSERT_TRUE(v.ok()) << v.status().ToString();
+  EXPECT_EQ(v->info().created, "2026-01-01T00:00:00Z");
+  EXPECT_EQ(ReadFile(first), ReadFile(second));
 }
 
 }  // namespace

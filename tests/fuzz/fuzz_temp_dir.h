@@ -1,8 +1,10 @@
 #ifndef KENNING_TESTS_FUZZ_FUZZ_TEMP_DIR_H_
 #define KENNING_TESTS_FUZZ_FUZZ_TEMP_DIR_H_
 
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -16,17 +18,24 @@ namespace kenning::fuzz {
 
 //! A directory private to this process under $TMPDIR (else /tmp), removed
 //! when the process exits normally, for code under test that reads files.
+//! Named kenning-fuzz-N with the lowest N not taken (mkdir is atomic, so two
+//! processes never share one): in the empty TMPDIR scripts/fuzz gives each
+//! target, the name, and every message that quotes a path, is the same in
+//! every run.
 inline const std::filesystem::path& TempDir() {
   struct Dir {
     std::filesystem::path path;
     Dir() {
       const char* tmp = std::getenv("TMPDIR");
-      std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/kenning-fuzz-XXXXXX";
-      if (mkdtemp(pattern.data()) == nullptr) {
-        std::perror("fuzz: mkdtemp");
-        std::abort();
+      const std::string base = std::string(tmp && *tmp ? tmp : "/tmp") + "/kenning-fuzz-";
+      for (int n = 0;; ++n) {
+        path = base + std::to_string(n);
+        if (mkdir(path.c_str(), 0700) == 0) break;
+        if (errno != EEXIST) {
+          std::perror(("fuzz: mkdir " + path.string()).c_str());
+          std::abort();
+        }
       }
-      path = pattern;
     }
     ~Dir() {
       std::error_code ec;

@@ -4,11 +4,13 @@
 // empty knowledge base). What the store accepts must survive the documented
 // round trip: export, import the exported file, export again, same text.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "ontology/knowledge_json.h"
 #include "ontology/sqlite_store.h"
@@ -20,7 +22,14 @@ namespace {
 
 ontology::SqliteStore& Store() {
   static ontology::SqliteStore* store = [] {
-    auto opened = ontology::SqliteStore::OpenDataDir(TempDir() / "data");
+    // A clock that counts from a fixed instant, 1 ms a reading: the stored
+    // times (and the code that formats them) are the same in every run.
+    ontology::SqliteStoreOptions options;
+    options.clock = [] {
+      static std::atomic<int64_t> now{1'767'225'600'000};  // 2026-01-01T00:00:00Z
+      return now++;
+    };
+    auto opened = ontology::SqliteStore::OpenDataDir(TempDir() / "data", std::move(options));
     Require(opened.ok(), "the store opens");
     return opened->release();
   }();
