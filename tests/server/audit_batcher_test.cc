@@ -55,15 +55,6 @@ class AuditBatcherTest : public ::testing::Test {
   std::vector<std::string> StoredRows() {
     return Stored(*store_, &ontology::AuditRecord::entity_id);
   }
-  //! Polls `done` for up to 10 s.
-  static bool Eventually(const std::function<bool()>& done) {
-    for (auto end = std::chrono::steady_clock::now() + 10s; std::chrono::steady_clock::now() < end;
-         std::this_thread::sleep_for(5ms)) {
-      if (done()) return true;
-    }
-    return done();
-  }
-
   ontology::TempDir dir_;
   std::unique_ptr<ontology::SqliteStore> store_;
 };
@@ -92,14 +83,22 @@ TEST_F(AuditBatcherTest, RefusedGroupIsRetriedInOrderOnTheNextFlush) {
   EXPECT_NE(metrics.find("kenning_audit_rows_written_total 3\n"), std::string::npos) << metrics;
 }
 
+// The flusher's own retries, one every interval while the disk refuses:
+// each wait returns with the error of one more refused write, and the first
+// wait after the disk is freed with every row written, once and in order.
 TEST_F(AuditBatcherTest, TimedFlushKeepsRetryingUntilTheDiskIsFreed) {
   AuditBatcher batcher(*store_, 10ms);
   FailingVfs::FailAfter(0, SQLITE_IOERR);
-  for (int n = 1; n <= 5; ++n) batcher.Add(Row(n));
-  ASSERT_TRUE(Eventually([&] { return batcher.failed_flushes() >= 3; }));
+  std::vector<AuditBatcher::Ticket> tickets;
+  for (int n = 1; n <= 5; ++n) tickets.push_back(batcher.Add(Row(n)));
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    EXPECT_EQ(batcher.WaitWritten(tickets).code(), StatusCode::kUnavailable) << attempt;
+  }
+  EXPECT_GE(batcher.failed_flushes(), 3u);
   EXPECT_EQ(batcher.written(), 0u);
   FailingVfs::Heal();
-  ASSERT_TRUE(Eventually([&] { return batcher.written() == 5; }));
+  ASSERT_TRUE(batcher.WaitWritten(tickets).ok());
+  EXPECT_EQ(batcher.written(), 5u);
   EXPECT_EQ(StoredRows(), (std::vector<std::string>{"1", "2", "3", "4", "5"}));
 }
 
