@@ -77,9 +77,13 @@ struct AnswerOutcome {
 //! robot's session. Durable state lives in the Store; the snapshot is derived
 //! from it at Create and after each change.
 //!
-//! Thread-safety: Assess may run on any number of threads at once and never
-//! waits for writers (it reads the snapshot published last). Answer and
-//! ReloadKnowledge serialise among themselves and publish a new snapshot.
+//! Thread-safety: Assess may run on any number of threads at once and reads
+//! the snapshot published last. It waits for no writer, except that a frame
+//! raising or joining a prompt is a store write and queues for the store's
+//! writer like any other; an answer's transaction takes only the session
+//! endpoints' lock, and only to look endpoints up. Answer and ReloadKnowledge
+//! serialise among themselves and publish a new snapshot once their change
+//! is committed.
 //!
 //! A skill's memory beyond MemoryIndexConfig::approximate_above experiences
 //! is indexed (HNSW graphs, minutes at 10^6) on one background thread, never
