@@ -77,6 +77,9 @@ std::vector<double> StandardisedSimilarity(const std::vector<double>& s) {
   return z;
 }
 
+// The cosine above which two phrase vectors are taken for the same words.
+constexpr double kSameWord = 1.0 - 1e-6;
+
 bool Calibrates(const MethodConfig& method) {
   return method.word_calibration.enabled && method.fit_share_width;
 }
@@ -90,9 +93,12 @@ std::vector<double> ExpertModel::RelatednessFor(const ExpertStatement& st) const
   if (st.graph.empty() && Calibrates(method_) && st.concept_vector.squaredNorm() > 0) {
     // Calibrated: the probability that each environment falls under the
     // concept, from how similar their names are and how much it stands out.
+    // A concept whose vector is an environment's own (the statement names
+    // it: "not competent in forest") is that environment, whatever the
+    // others' names: with few environments it could not stand out enough.
     const std::vector<double> z = StandardisedSimilarity(s);
     for (size_t e = 0; e < s.size(); ++e) {
-      s[e] = CalibratedWordWeight(method_.word_calibration, z[e], s[e]);
+      s[e] = s[e] >= kSameWord ? 1.0 : CalibratedWordWeight(method_.word_calibration, z[e], s[e]);
     }
     return s;
   }
