@@ -20,7 +20,7 @@ AuthFailures::Window* AuthFailures::Find(const std::string& client, int64_t now_
     return &w;
   }
   if (!overflow_ && create) {
-    overflow_.emplace();
+    overflow_ = Window{};
     overflow_->start_ms = now_ms;
   }
   return overflow_ ? &*overflow_ : nullptr;
