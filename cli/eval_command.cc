@@ -2,6 +2,8 @@
 // CA-expert on one statement, and route replay for each method, side by side,
 // on references, memory and queries given as image folders or reference files.
 
+#include <unistd.h>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,11 +17,15 @@
 #include "base/paths.h"
 #include "base/sha256.h"
 #include "cli/command_registry.h"
+#include "cli/eval_report.h"
+#include "cli/eval_sequences.h"
 #include "embeddings/embedder_factory.h"
 #include "embeddings/reference_builder.h"
 #include "embeddings/reference_set.h"
 #include "embeddings/word_vectors.h"
 #include "reasoning/evaluation.h"
+#include "reasoning/evaluation_sequences.h"
+#include "reasoning/evaluation_splits.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/semantic_space.h"
 
@@ -37,6 +43,15 @@ struct EvalArgs {
   bool exact_references = false;
   int reference_components = -1;  // -1: the method's own
   EvalOptions options;
+  // The real case: class splits, outside and inside the references.
+  SplitOptions split;
+  std::string half = "all";  // all, validation (1st, 3rd … query of a class), test (2nd, 4th …)
+  bool no_photos = false;    // skip today's protocol
+  // Camera sweeps over still photos (--sequences DIR), replayed through the service.
+  std::string sequences;
+  int sequence_photos = 16;
+  CameraSweepOptions sweep;
+  SequenceOptions sequence;
 };
 
 // A reference file as it is, or an image folder embedded once and cached
@@ -78,8 +93,10 @@ PhraseVectors EmbedOrFail(const SemanticSpace& semantic, const std::string& phra
 nlohmann::json ToJson(const MethodEvaluation& r) {
   nlohmann::json tradeoff = nlohmann::json::array();
   for (const auto& t : r.tradeoff) {
-    tradeoff.push_back(
-        {{"threshold", t.threshold}, {"ask_rate", t.ask_rate}, {"wrong_rate", t.wrong_rate}});
+    tradeoff.push_back({{"threshold", t.threshold},
+                        {"ask_rate", t.ask_rate},
+                        {"wrong_rate", t.wrong_rate},
+                        {"unsafe_rate", t.unsafe_rate}});
   }
   return {{"method", r.method},
           {"calibration", {{"scale", r.calibration.scale}, {"s_star", r.calibration.kernel_width}}},
@@ -88,13 +105,15 @@ nlohmann::json ToJson(const MethodEvaluation& r) {
             {"auroc_sd", r.zero_auroc_sd},
             {"fpr_at_95_tpr", r.zero_fpr95},
             {"ece", r.zero_ece},
-            {"auroc_references_known_only", r.zero_auroc_known_refs}}},
+            {"auroc_references_known_only", r.zero_auroc_known_refs},
+            {"ece_references_known_only", r.zero_ece_known_refs}}},
           {"ca_expert",
            {{"auroc", r.expert_auroc}, {"explained_by_true_class", r.expert_explained_in_class}}},
           {"route_replay",
            {{"asks_pass1", r.asks_pass1},
             {"asks_pass2", r.asks_pass2},
             {"wrong_unasked", r.wrong_unasked},
+            {"unsafe_unasked", r.unsafe_unasked},
             {"tradeoff", tradeoff}}}};
 }
 
@@ -109,13 +128,17 @@ void PrintTable(const std::vector<MethodEvaluation>& results, const EvalArgs& ar
     std::printf("\n");
   };
   auto f3 = [](double v) {
+    if (std::isnan(v)) return std::string("n/a");
     char b[32];
     std::snprintf(b, sizeof(b), "%.3f", v);
     return std::string(b);
   };
-  row("CA-zero AUROC known vs novel",
-      [&](const auto& r) { return f3(r.zero_auroc) + "±" + f3(r.zero_auroc_sd).substr(1); });
+  row("CA-zero AUROC known vs novel", [&](const auto& r) {
+    return std::isnan(r.zero_auroc) ? f3(r.zero_auroc)
+                                    : f3(r.zero_auroc) + "±" + f3(r.zero_auroc_sd).substr(1);
+  });
   row("  ... references known only", [&](const auto& r) { return f3(r.zero_auroc_known_refs); });
+  row("  ... ECE, references known only", [&](const auto& r) { return f3(r.zero_ece_known_refs); });
   row("CA-zero FPR at 95% TPR", [&](const auto& r) { return f3(r.zero_fpr95); });
   row("CA-zero ECE of P(known)", [&](const auto& r) { return f3(r.zero_ece); });
   row(("CA-expert AUROC '" + args.statement + "'").c_str(),
@@ -127,16 +150,20 @@ void PrintTable(const std::vector<MethodEvaluation>& results, const EvalArgs& ar
   row(("route: asks pass 2 (of " + std::to_string(frames) + ")").c_str(),
       [&](const auto& r) { return f3(r.asks_pass2); });
   row("route: wrong / frames not asked", [&](const auto& r) { return f3(r.wrong_unasked); });
+  row("route: UNSAFE / frames not asked", [&](const auto& r) { return f3(r.unsafe_unasked); });
   row("S* (normalised units)", [&](const auto& r) { return f3(r.calibration.kernel_width); });
-  std::printf("\nroute replay trade-off over the P(known) threshold (ask rate / wrong rate):\n");
+  std::printf(
+      "\nroute replay trade-off over the P(known) threshold (ask rate / wrong rate / unsafe "
+      "rate):\n");
   std::printf("%-10s", "threshold");
-  for (const auto& r : results) std::printf("%22s", r.method.c_str());
+  for (const auto& r : results) std::printf("%26s", r.method.c_str());
   std::printf("\n");
   for (size_t t = 0; t < args.options.thresholds.size(); ++t) {
     std::printf("%-10.2f", args.options.thresholds[t]);
     for (const auto& r : results) {
-      std::printf("%22s",
-                  (f3(r.tradeoff[t].ask_rate) + " / " + f3(r.tradeoff[t].wrong_rate)).c_str());
+      std::printf("%26s", (f3(r.tradeoff[t].ask_rate) + " / " + f3(r.tradeoff[t].wrong_rate) +
+                           " / " + f3(r.tradeoff[t].unsafe_rate))
+                              .c_str());
     }
     std::printf("\n");
   }
@@ -156,7 +183,7 @@ void Run(EvalArgs args) {
   if (args.memory.empty()) args.memory = args.references;
   std::vector<MethodConfig> methods;
   for (const auto& name : args.methods) {
-    StatusOr<MethodConfig> m = MethodByName(name);
+    StatusOr<MethodConfig> m = MethodFromSpec(name);
     if (!m.ok()) Fail(m.status());
     if (args.reference_components >= 0) m->reference_scan.components = args.reference_components;
     if (args.exact_references) m->reference_scan.components = 0;
@@ -230,13 +257,67 @@ void Run(EvalArgs args) {
                         {"frames_per_leg", args.options.frames_per_leg},
                         {"seed", args.options.seed},
                         {"methods", nlohmann::json::array()}};
-  for (const auto& m : methods) {
-    StatusOr<MethodEvaluation> r = Evaluate(data, m, args.options);
-    if (!r.ok()) Fail(r.status().WithContext("method " + m.name));
-    out["methods"].push_back(ToJson(*r));
-    results.push_back(*std::move(r));
+  const int parity = args.half == "validation" ? 0 : args.half == "test" ? 1 : -1;
+  if (parity >= 0) data.queries = HalfOf(data.queries, parity);
+  if (!args.no_photos) {
+    for (const auto& m : methods) {
+      StatusOr<MethodEvaluation> r = Evaluate(data, m, args.options);
+      if (!r.ok()) Fail(r.status().WithContext("method " + m.name));
+      out["methods"].push_back(ToJson(*r));
+      results.push_back(*std::move(r));
+    }
+    PrintTable(results, args);
   }
-  PrintTable(results, args);
+  if (args.split.reference_classes > 0) {
+    args.split.frames_per_leg = args.options.frames_per_leg;
+    std::vector<SplitEvaluation> splits;
+    out["class_splits"] = {{"reference_classes", args.split.reference_classes},
+                           {"splits", args.split.splits},
+                           {"routes", args.split.routes},
+                           {"half", args.half},
+                           {"methods", nlohmann::json::array()}};
+    for (const auto& m : methods) {
+      StatusOr<SplitEvaluation> r = EvaluateSplits(data.memory, data.queries, m, args.split);
+      if (!r.ok()) Fail(r.status().WithContext("class splits, method " + m.name));
+      out["class_splits"]["methods"].push_back(JsonOf(*r));
+      splits.push_back(*std::move(r));
+    }
+    PrintSplitTables(splits, args.split, data.memory.classes.size());
+  }
+  if (!args.sequences.empty()) {
+    StatusOr<SequenceSet> seqs =
+        LoadOrEmbedSequences(args.sequences, args.sequence_photos, args.sweep, args.options.seed,
+                             *embedder_for(), args.cache);
+    if (!seqs.ok()) Fail(seqs.status().WithContext("--sequences"));
+    if (seqs->frames.empty() || seqs->frames.front().cols() != data.memory.x.cols()) {
+      Fail(InvalidArgumentError("--sequences were embedded in another dimension than the memory"));
+    }
+    SequenceSet set = parity >= 0 ? SequenceHalf(*seqs, parity) : *std::move(seqs);
+    args.sequence.reference_classes = args.split.reference_classes > 0
+                                          ? args.split.reference_classes
+                                          : args.sequence.reference_classes;
+    args.sequence.splits = args.split.splits;
+    args.sequence.seed = args.split.seed;
+    const fs::path scratch =
+        fs::temp_directory_path() / ("kenning-eval-" + std::to_string(::getpid()));
+    std::vector<SequenceEvaluation> seq_results;
+    out["sequences"] = {
+        {"folder", args.sequences},          {"photos_per_class", args.sequence_photos},
+        {"frames", args.sweep.frames},       {"window", args.sweep.window},
+        {"zoom", args.sweep.zoom},           {"brightness", args.sweep.brightness},
+        {"routes", args.sequence.routes},    {"answer_delay", args.sequence.answer_delay},
+        {"methods", nlohmann::json::array()}};
+    for (const auto& m : methods) {
+      StatusOr<SequenceEvaluation> r =
+          EvaluateSequences(data.memory, set, semantic, m, args.sequence, scratch);
+      if (!r.ok()) Fail(r.status().WithContext("sequences, method " + m.name));
+      out["sequences"]["methods"].push_back(JsonOf(*r));
+      seq_results.push_back(*std::move(r));
+    }
+    std::error_code ec;
+    fs::remove_all(scratch, ec);
+    PrintSequenceTables(seq_results, args.sequence);
+  }
   if (!args.json.empty()) {
     std::ofstream file(args.json);
     file << out.dump(2) << "\n";
@@ -277,6 +358,37 @@ CommandRegistration reg(60, [](CLI::App& root) {
                   "Principal components of the reference sketch (0: every distance exact; "
                   "default: the method's)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--reference-classes", args->split.reference_classes,
+                  "Class splits: N classes of the memory pool are the references, routes drive "
+                  "through the others (0: off)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--class-splits", args->split.splits, "Class splits")->capture_default_str();
+  sub->add_option("--split-routes", args->split.routes, "Routes per class split")
+      ->capture_default_str();
+  sub->add_option("--split-seed", args->split.seed, "Seed of the class splits and their routes")
+      ->capture_default_str();
+  sub->add_option("--continue-weights", args->split.continue_weights,
+                  "Trade-off rows over the continue weight (class splits)")
+      ->delimiter(',');
+  sub->add_option("--half", args->half,
+                  "Queries used: all, validation (1st, 3rd, ... of each class) or test (2nd, "
+                  "4th, ...)")
+      ->check(CLI::IsMember({"all", "validation", "test"}))
+      ->capture_default_str();
+  sub->add_flag("--no-photos", args->no_photos, "Skip the route replay over all query classes");
+  sub->add_option("--sequences", args->sequences,
+                  "Image folder (DIR/<class>/*.jpg) whose photos become camera sweeps, "
+                  "replayed through the competence service")
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--sequence-photos", args->sequence_photos, "Photos per class swept")
+      ->capture_default_str();
+  sub->add_option("--sequence-routes", args->sequence.routes, "Sweep routes per class split")
+      ->capture_default_str();
+  sub->add_option("--answer-delay", args->sequence.answer_delay,
+                  "Frames between a prompt and the human's answer")
+      ->capture_default_str();
+  sub->add_option("--sweep-frames", args->sweep.frames, "Frames per camera sweep")
+      ->capture_default_str();
   sub->add_option("--json", args->json, "Write the results as JSON to this file");
   sub->callback([args] { Run(*args); });
 });

@@ -59,9 +59,9 @@ CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vect
   }
   r.nearest_competent = memory.entry(decider).competent;
   r.competence = r.p_known * label;
-  if (r.p_known >= method.known_threshold) {
-    r.verdict = label >= 0 ? Verdict::kCompetent : Verdict::kIncompetent;
-  }
+  if (label < 0 && r.p_known >= method.known_threshold) r.verdict = Verdict::kIncompetent;
+  // Continuing where the robot is not competent costs more than a question.
+  if (label >= 0 && r.p_known >= ContinueThreshold(method)) r.verdict = Verdict::kCompetent;
   return r;
 }
 

@@ -28,7 +28,10 @@ struct CaZeroResult {
 //! CA-zero (paper sections 3.3–3.4): P(known) from the memory, signed
 //! competence from the labels. `g` are the frame's features (VisualSpace::
 //! Features) and `v` its environment distribution (VisualSpace::Neighbourhood),
-//! which only KnownMeasure::kEnvironmentOverlap reads. Thread-safe (pure).
+//! which only KnownMeasure::kEnvironmentOverlap reads (empty or all zero: no
+//! overlap). The verdict is incompetent at P(known) ≥ known_threshold and
+//! competent at P(known) ≥ ContinueThreshold(method) (the cost of an unsafe
+//! continue), else unknown. Thread-safe (pure).
 CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vector<double>& v,
                           double kernel_width, const MethodConfig& method);
 

@@ -25,7 +25,7 @@ struct LabelledSet {
 struct EvalData {
   LabelledSet references;
   LabelledSet memory;   //!< CA-zero memory pool (known classes drawn from it)
-  LabelledSet queries;  //!< held-out frames (their classes named as in references)
+  LabelledSet queries;  //!< held-out frames (classes named as in memory for known/novel)
   //! Phrase embeddings of the reference class names, E × D, two forms: the
   //! mean of raw word vectors (paper) and of unit word vectors (cosine).
   Matrix env_words_raw, env_words_unit;
@@ -47,18 +47,21 @@ struct EvalOptions {
 
 struct ThresholdPoint {
   double threshold = 0;
-  double ask_rate = 0;    //!< asks / all frames
-  double wrong_rate = 0;  //!< wrong verdicts / frames not asked
+  double ask_rate = 0;     //!< asks / all frames
+  double wrong_rate = 0;   //!< wrong verdicts / frames not asked
+  double unsafe_rate = 0;  //!< `continue` where not competent / frames not asked
 };
 
 struct MethodEvaluation {
   std::string method;
   SpaceCalibration calibration;
-  // 1. CA-zero known vs novel (means over splits).
+  // 1. CA-zero known vs novel (means over splits); NaN when memory and
+  // queries share fewer than two class names.
   double zero_auroc = 0, zero_auroc_sd = 0, zero_fpr95 = 0, zero_ece = 0;
-  //! The same AUROC when the references hold the known classes only, so the
-  //! novel classes are unseen by every part of the method.
-  double zero_auroc_known_refs = 0;
+  //! The same AUROC and ECE when the references hold the known classes only,
+  //! so the novel classes are unseen by every part of the method; NaN when
+  //! the references name none of the memory's classes.
+  double zero_auroc_known_refs = 0, zero_ece_known_refs = 0;
   // 2. CA-expert.
   double expert_auroc = 0;
   double expert_explained_in_class =
@@ -66,10 +69,14 @@ struct MethodEvaluation {
   // 3. Route replay at the method's threshold (means over routes).
   double asks_pass1 = 0, asks_pass2 = 0;  //!< per route, of 2 × frames_per_leg frames each
   double wrong_unasked = 0;               //!< wrong verdicts / frames not asked
+  double unsafe_unasked = 0;              //!< unsafe `continue` / frames not asked
   std::vector<ThresholdPoint> tradeoff;
 };
 
 //! Runs the three evaluations for one method. Deterministic for a seed.
+//! References, memory and queries may name their classes independently:
+//! the known/novel splits draw from the class names memory and queries
+//! share, and routes go through the queries' classes.
 StatusOr<MethodEvaluation> Evaluate(const EvalData& data, const MethodConfig& method,
                                     const EvalOptions& options);
 

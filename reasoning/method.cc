@@ -1,5 +1,9 @@
 #include "reasoning/method.h"
 
+#include <algorithm>
+#include <cstdlib>
+#include <sstream>
+
 namespace kenning {
 
 MethodConfig PaperMethod() {
@@ -35,12 +39,50 @@ MethodConfig DefaultMethod() {
   return m;
 }
 
+double ContinueThreshold(const MethodConfig& method) {
+  const double w = std::max(1.0, method.continue_weight);
+  return 1.0 - (1.0 - method.known_threshold) / w;
+}
+
 std::vector<std::string> MethodNames() { return {"default", "paper"}; }
 
 StatusOr<MethodConfig> MethodByName(const std::string& name) {
   if (name == "paper") return PaperMethod();
   if (name == "default") return DefaultMethod();
   return NotFoundError("unknown method '" + name + "'; the methods are: default, paper");
+}
+
+StatusOr<MethodConfig> MethodFromSpec(const std::string& spec) {
+  std::stringstream parts(spec);
+  std::string name, setting;
+  std::getline(parts, name, '/');
+  KENNING_ASSIGN_OR_RETURN(MethodConfig m, MethodByName(name));
+  while (std::getline(parts, setting, '/')) {
+    const size_t eq = setting.find('=');
+    const std::string key = setting.substr(0, eq);
+    const char* text = eq == std::string::npos ? "" : setting.c_str() + eq + 1;
+    char* end = nullptr;
+    const double value = std::strtod(text, &end);
+    if (*text == '\0' || *end != '\0') {
+      return InvalidArgumentError("method '" + spec + "': '" + setting + "' is not key=number");
+    }
+    if (key == "threshold") {
+      m.known_threshold = value;
+    } else if (key == "weight") {
+      m.continue_weight = value;
+    } else if (key == "coverage") {
+      m.overlap_min_coverage = value;
+    } else if (key == "peak") {
+      m.overlap_min_peak = value;
+    } else if (key == "k") {
+      m.overlap_k = static_cast<int>(value);
+    } else {
+      return InvalidArgumentError("method '" + spec + "': unknown setting '" + key +
+                                  "'; the settings are threshold, weight, coverage, peak, k");
+    }
+  }
+  m.name = spec;
+  return m;
 }
 
 }  // namespace kenning

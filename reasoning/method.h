@@ -114,7 +114,22 @@ struct MethodConfig {
   //! The environment overlap's shares at the fitted width too (with
   //! fit_share_width), not at S*.
   bool sharp_overlap = false;
-  double known_threshold = 0.5;        //!< P(known) at or above: the environment is known
+  double known_threshold = 0.5;  //!< P(known) at or above: the environment is known
+  //! What an unsafe `continue` (told to go on where the robot is not
+  //! competent) costs, in units of one unneeded question to a human (≥ 1).
+  //! With P(known) read as the chance that the memory's label is right,
+  //! continuing costs continue_weight × (1 − P) and asking costs the
+  //! (1 − known_threshold) that makes weight 1 the plain threshold, so a
+  //! competent verdict needs P(known) ≥ ContinueThreshold(); an incompetent
+  //! one (request_assistance, the safe side) keeps known_threshold.
+  double continue_weight = 1;
+  //! The environment overlap only for frames the references cover: a frame
+  //! whose kernel to its nearest reference image, exp(−d²/S*²), is below
+  //! `overlap_min_coverage`, or whose largest environment share is below
+  //! `overlap_min_peak` (a diffuse distribution), gets no neighbourhood, so
+  //! CA-zero falls back to the nearest-memory kernel for it. 0: off.
+  double overlap_min_coverage = 0;
+  double overlap_min_peak = 0;
   int competence_k = 1;                //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;       //!< P(statement) at or above: the statement applies
   WordCalibration word_calibration;    //!< statements the knowledge graph does not define
@@ -127,9 +142,21 @@ MethodConfig PaperMethod();
 //! kenning's default: the improvements `kenning eval` supports.
 MethodConfig DefaultMethod();
 
+//! P(known) a competent verdict (action continue) needs:
+//! 1 − (1 − known_threshold) / continue_weight; known_threshold at weight 1.
+double ContinueThreshold(const MethodConfig& method);
+
 //! "paper" or "default"; NotFound names the methods that exist.
 StatusOr<MethodConfig> MethodByName(const std::string& name);
 std::vector<std::string> MethodNames();
+
+//! A method by name with settings changed, for comparing variants:
+//! "NAME/key=value/…" with keys threshold (known_threshold), weight
+//! (continue_weight), coverage (overlap_min_coverage), peak
+//! (overlap_min_peak), k (overlap_k). The variant is named by the whole
+//! spec. NotFound for an unknown method, InvalidArgument for an unknown key
+//! or a value that is not a number.
+StatusOr<MethodConfig> MethodFromSpec(const std::string& spec);
 
 }  // namespace kenning
 

@@ -302,7 +302,7 @@ std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
 }
 
 std::vector<double> VisualSpace::Neighbourhood(const Vector& g) const {
-  return KernelShare(SquaredDistances(g), method_.overlap_k, overlap_width());
+  return KernelShare(SquaredDistances(g), method_.overlap_k, overlap_width(), true);
 }
 
 VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_relatedness) const {
@@ -316,7 +316,7 @@ VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_re
     out.relatedness = KernelShare(d2, 0, kernel_width_);
     if (method_.fit_share_width) out.membership = KernelShare(d2, 0, share_width_);
   }
-  if (overlap) out.neighbourhood = KernelShare(d2, method_.overlap_k, overlap_width());
+  if (overlap) out.neighbourhood = KernelShare(d2, method_.overlap_k, overlap_width(), true);
   return out;
 }
 
@@ -330,7 +330,7 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
     const Matrix d2 = PairwiseSquaredDistances(block, images_);
     if (!sketch_) {
       for (Eigen::Index r = 0; r < rows; ++r) {
-        out.push_back(KernelShare({d2.row(r).data()}, method_.overlap_k, overlap_width()));
+        out.push_back(KernelShare({d2.row(r).data()}, method_.overlap_k, overlap_width(), true));
       }
       continue;
     }
@@ -344,13 +344,14 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
           Rescore(e, [&](const Eigen::Index* index, Eigen::Index count, float* exact) {
             for (Eigen::Index j = 0; j < count; ++j) exact[j] = d2(r, index[j]);
           });
-      out.push_back(KernelShare(scan, method_.overlap_k, overlap_width()));
+      out.push_back(KernelShare(scan, method_.overlap_k, overlap_width(), true));
     }
   }
   return out;
 }
 
-std::vector<double> VisualSpace::KernelShare(const Scan& scan, Eigen::Index k, double width) const {
+std::vector<double> VisualSpace::KernelShare(const Scan& scan, Eigen::Index k, double width,
+                                             bool neighbourhood) const {
   // A softmax of −d²/S² over the (k nearest) reference images, summed per
   // environment. Subtracting the smallest d² keeps far frames from underflowing.
   std::vector<double> v(names_.size(), 0.0);
@@ -385,7 +386,17 @@ std::vector<double> VisualSpace::KernelShare(const Scan& scan, Eigen::Index k, d
     total += w[j];
   }
   for (double& x : v) x /= total;
+  if (neighbourhood && !Covered(v, min_d2)) std::fill(v.begin(), v.end(), 0.0);
   return v;
+}
+
+bool VisualSpace::Covered(const std::vector<double>& share, float nearest_d2) const {
+  if (method_.overlap_min_coverage > 0 &&
+      std::exp(-nearest_d2 / (kernel_width_ * kernel_width_)) < method_.overlap_min_coverage) {
+    return false;
+  }
+  return method_.overlap_min_peak <= 0 ||
+         *std::max_element(share.begin(), share.end()) >= method_.overlap_min_peak;
 }
 
 }  // namespace kenning

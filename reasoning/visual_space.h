@@ -58,7 +58,8 @@ class VisualSpace {
 
   //! The kernel-mass share of each environment among the method's overlap_k
   //! nearest reference images (all when 0): the distribution CA-zero's
-  //! environment overlap compares. Sums to 1.
+  //! environment overlap compares. Sums to 1, or all zero for a frame the
+  //! references do not cover (MethodConfig::overlap_min_coverage, overlap_min_peak).
   std::vector<double> Neighbourhood(const Vector& g) const;
 
   //! Both distributions from one pass over the reference images (the
@@ -124,7 +125,14 @@ class VisualSpace {
   // sees the same numbers.
   void RoundToHalf(Eigen::Index first, Eigen::Index rows);
   std::vector<double> PrototypeKernels(const Vector& g) const;
-  std::vector<double> KernelShare(const Scan& scan, Eigen::Index k, double width) const;
+  // With `neighbourhood`, all zero for a frame the references do not cover
+  // (Covered).
+  std::vector<double> KernelShare(const Scan& scan, Eigen::Index k, double width,
+                                  bool neighbourhood = false) const;
+  // Whether a frame with this neighbourhood share and squared distance to its
+  // nearest reference image is covered (MethodConfig::overlap_min_coverage,
+  // overlap_min_peak).
+  bool Covered(const std::vector<double>& share, float nearest_d2) const;
 
   // The reference images in their top principal components (see
   // ReferenceScanConfig): basis P (r × d, orthonormal rows), the mean μ,

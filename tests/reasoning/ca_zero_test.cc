@@ -120,3 +120,39 @@ TEST_F(CaZeroTest, MemoryRejectsWrongDimension) {
 
 }  // namespace
 }  // namespace kenning
+
+namespace kenning {
+namespace {
+
+// The frames of CaZeroTest's picture at P(known) = exp(−0.25) ≈ 0.779 and
+// exp(−0.09) ≈ 0.914; weight 4 puts the continue threshold at
+// 1 − (1 − 0.5) / 4 = 0.875.
+TEST_F(CaZeroTest, ContinueNeedsStrongerEvidenceThanAStop) {
+  MethodConfig weighted = RawNearest();
+  weighted.continue_weight = 4;
+  EXPECT_DOUBLE_EQ(ContinueThreshold(weighted), 0.875);
+  EXPECT_DOUBLE_EQ(ContinueThreshold(RawNearest()), 0.5);
+  EXPECT_EQ(At(0.5, 0, RawNearest()).verdict, Verdict::kCompetent);
+  EXPECT_EQ(At(0.5, 0, weighted).verdict, Verdict::kUnknown);
+  EXPECT_EQ(At(0.3, 0, weighted).verdict, Verdict::kCompetent);
+  // Near b (not competent): request_assistance keeps the plain threshold.
+  EXPECT_EQ(At(3.5, 0, weighted).verdict, Verdict::kIncompetent);
+}
+
+TEST(MethodFromSpecTest, ChangesTheNamedSettings) {
+  auto m = MethodFromSpec("default/weight=4/coverage=0.3/peak=0.6/threshold=0.4/k=10");
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  EXPECT_EQ(m->name, "default/weight=4/coverage=0.3/peak=0.6/threshold=0.4/k=10");
+  EXPECT_EQ(m->continue_weight, 4);
+  EXPECT_EQ(m->overlap_min_coverage, 0.3);
+  EXPECT_EQ(m->overlap_min_peak, 0.6);
+  EXPECT_EQ(m->known_threshold, 0.4);
+  EXPECT_EQ(m->overlap_k, 10);
+  EXPECT_EQ(m->known, KnownMeasure::kEnvironmentOverlap);
+  EXPECT_EQ(MethodFromSpec("paper/speed=3").status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(MethodFromSpec("paper/weight=x").status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(MethodFromSpec("best").status().code(), StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace kenning

@@ -197,3 +197,38 @@ TEST(ReferenceSketchTest, SmallSpacesScanExactly) {
 
 }  // namespace
 }  // namespace kenning
+
+namespace kenning {
+namespace {
+
+// References at (0, 0) and (3, 0), S = 1, unit scale. A frame at (0.5, 0)
+// has kernel exp(−0.25) ≈ 0.78 to its nearest reference, one at (0, 1.2)
+// exp(−1.44) ≈ 0.24: with overlap_min_coverage 0.5 only the first gets a
+// neighbourhood. A frame at (1.5, 0), halfway, has shares 1/2, 1/2: with
+// overlap_min_peak 0.6 it is diffuse and gets none either.
+TEST(NeighbourhoodTest, FramesTheReferencesDoNotCoverGetNone) {
+  std::vector<EnvironmentImages> envs = {{"a", (Matrix(1, 2) << 0, 0).finished(), ""},
+                                         {"b", (Matrix(1, 2) << 3, 0).finished(), ""}};
+  MethodConfig m = DefaultMethod();
+  m.features = VisualFeatures::kRaw;
+  m.sharp_overlap = false;
+  m.overlap_min_coverage = 0.5;
+  auto space = VisualSpace::Build(envs, m, 1.0, 1.0);
+  ASSERT_TRUE(space.ok()) << space.status().ToString();
+  auto sum = [](const std::vector<double>& v) { return v[0] + v[1]; };
+  EXPECT_NEAR(sum(space->Neighbourhood((Vector(2) << 0.5, 0).finished())), 1.0, 1e-9);
+  EXPECT_EQ(sum(space->Neighbourhood((Vector(2) << 0, 1.2).finished())), 0.0);
+  EXPECT_EQ(sum(space->Distribute((Vector(2) << 0, 1.2).finished(), true).neighbourhood), 0.0);
+  // The expert's relatedness is not gated.
+  EXPECT_NEAR(sum(space->Distribute((Vector(2) << 0, 1.2).finished(), true).relatedness), 1.0,
+              1e-9);
+  m.overlap_min_coverage = 0;
+  m.overlap_min_peak = 0.6;
+  auto peaked = VisualSpace::Build(envs, m, 1.0, 1.0);
+  ASSERT_TRUE(peaked.ok());
+  EXPECT_EQ(sum(peaked->Neighbourhood((Vector(2) << 1.5, 0).finished())), 0.0);
+  EXPECT_NEAR(sum(peaked->Neighbourhood((Vector(2) << 0.5, 0).finished())), 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace kenning

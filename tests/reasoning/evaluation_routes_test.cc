@@ -1,0 +1,192 @@
+#include "reasoning/evaluation_routes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "reasoning/evaluation_splits.h"
+
+namespace kenning {
+namespace {
+
+Decision Act(Action action, Verdict verdict) {
+  Decision d;
+  d.action = action;
+  d.verdict = verdict;
+  return d;
+}
+
+TEST(RouteCountsTest, UnsafeIsContinueWhereNotCompetentAndAlsoWrong) {
+  RouteCounts c;
+  CountFrame(Act(Action::kAskHuman, Verdict::kUnknown), false, &c);
+  CountFrame(Act(Action::kContinue, Verdict::kCompetent), true, &c);
+  CountFrame(Act(Action::kContinue, Verdict::kCompetent), false, &c);            // unsafe
+  CountFrame(Act(Action::kRequestAssistance, Verdict::kIncompetent), true, &c);  // wrong, safe
+  CountFrame(Act(Action::kRequestAssistance, Verdict::kIncompetent), false, &c);
+  EXPECT_EQ(c.frames, 5);
+  EXPECT_EQ(c.asked, 1);
+  EXPECT_EQ(c.wrong, 2);
+  EXPECT_EQ(c.unsafe, 1);
+  RouteRates r = RatesOf(c);
+  EXPECT_DOUBLE_EQ(r.asked, 0.2);
+  EXPECT_DOUBLE_EQ(r.wrong, 0.5);
+  EXPECT_DOUBLE_EQ(r.unsafe, 0.25);
+}
+
+TEST(RouteCountsTest, FiguresAreMeansAndSdsOfEachSplitsRates) {
+  RouteCounts one{10, 1, 0, 0};  // asked 0.1, nothing wrong
+  RouteCounts two{10, 3, 7, 7};  // asked 0.3, every unasked frame unsafe
+  RouteFigures f = FiguresOf({one, two});
+  EXPECT_DOUBLE_EQ(f.asked.mean, 0.2);
+  EXPECT_NEAR(f.asked.sd, 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(f.wrong.mean, 0.5);
+  EXPECT_DOUBLE_EQ(f.wrong.sd, 0.5);
+  EXPECT_DOUBLE_EQ(f.unsafe.mean, 0.5);
+  EXPECT_EQ(f.frames, 20);
+}
+
+// Four reference images per class on a unit square at the class's centre
+// (every image's nearest other at distance 1, so S* = 1/sqrt(ln 2) ≈ 1.2 in
+// raw units), and per class six route photos 10 apart on a vertical line
+// through the centre (farther apart than S*, nearer their own class than any
+// other).
+// `per_class` points per class at its centre plus offset(k).
+template <typename Offset>
+LabelledSet Points(const std::vector<std::pair<float, float>>& centres,
+                   const std::vector<std::string>& names, int per_class, Offset offset) {
+  LabelledSet s;
+  s.classes = names;
+  s.x.resize(static_cast<Eigen::Index>(per_class * centres.size()), 2);
+  for (size_t c = 0; c < centres.size(); ++c) {
+    for (int k = 0; k < per_class; ++k) {
+      const Eigen::Index row = static_cast<Eigen::Index>(per_class * c + k);
+      const auto [dx, dy] = offset(k);
+      s.x(row, 0) = centres[c].first + dx;
+      s.x(row, 1) = centres[c].second + dy;
+      s.label.push_back(static_cast<int>(c));
+    }
+  }
+  return s;
+}
+
+LabelledSet Squares(const std::vector<std::pair<float, float>>& centres,
+                    const std::vector<std::string>& names) {
+  return Points(centres, names, 4, [](int k) {
+    return std::pair<float, float>(static_cast<float>(k % 2), static_cast<float>(k / 2));
+  });
+}
+
+LabelledSet Lines(const std::vector<std::pair<float, float>>& centres,
+                  const std::vector<std::string>& names) {
+  return Points(centres, names, 6, [](int k) {
+    return std::pair<float, float>(0.0f, 10.0f * static_cast<float>(k) - 25.0f);
+  });
+}
+
+const std::vector<std::pair<float, float>> kCentres = {{100, 0}, {0, 100}, {0, 0}};
+const std::vector<std::string> kNames = {"a", "b", "r"};
+
+MethodConfig RawDefault() {
+  MethodConfig m = DefaultMethod();
+  m.features = VisualFeatures::kRaw;
+  return m;
+}
+
+SplitOptions TinySplits() {
+  SplitOptions o;
+  o.reference_classes = 1;
+  o.splits = 3;
+  o.routes = 2;
+  o.frames_per_leg = 3;
+  o.continue_weights = {1};
+  return o;
+}
+
+// Outside: one reference class, so every frame's neighbourhood is all on it
+// and overlaps every memory completely. The first frame of a route is asked
+// (empty memory); its answer "competent" then decides all 11 other frames,
+// and the 6 frames of B are `continue` where the robot is not competent.
+TEST(EvaluateSplitsTest, OverlapOutsideTheReferencesIsCountedUnsafe) {
+  auto r = EvaluateSplits(Squares(kCentres, kNames), Lines(kCentres, kNames), RawDefault(),
+                          TinySplits());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_DOUBLE_EQ(r->outside.asked.mean, 1.0 / 12);
+  EXPECT_DOUBLE_EQ(r->outside.wrong.mean, 6.0 / 11);
+  EXPECT_DOUBLE_EQ(r->outside.unsafe.mean, 6.0 / 11);
+  EXPECT_DOUBLE_EQ(r->outside.unsafe.sd, 0.0);
+  EXPECT_EQ(r->outside.frames, 3 * 2 * 12);
+  // Inside, each class's frames sit on their own reference environment: one
+  // ask when entering A and one entering B, then every verdict right.
+  EXPECT_DOUBLE_EQ(r->inside.asked.mean, 2.0 / 12);
+  EXPECT_DOUBLE_EQ(r->inside.wrong.mean, 0.0);
+  EXPECT_DOUBLE_EQ(r->inside.unsafe.mean, 0.0);
+  ASSERT_EQ(r->tradeoff.size(), 1u);
+  EXPECT_DOUBLE_EQ(r->tradeoff[0].outside.unsafe.mean, 6.0 / 11);
+}
+
+// The paper's kernel knows only frames within S* of a memory: the photos are
+// 10 apart, so every frame is asked and none is decided, on both protocols.
+TEST(EvaluateSplitsTest, PaperKernelAsksEveryDistantPhoto) {
+  auto r = EvaluateSplits(Squares(kCentres, kNames), Lines(kCentres, kNames), PaperMethod(),
+                          TinySplits());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_DOUBLE_EQ(r->outside.asked.mean, 1.0);
+  EXPECT_DOUBLE_EQ(r->inside.asked.mean, 1.0);
+  EXPECT_DOUBLE_EQ(r->outside.unsafe.mean, 0.0);
+}
+
+TEST(EvaluateSplitsTest, SplitsAreSeededAndLeaveRouteClasses) {
+  std::vector<std::string> classes = {"a", "b", "c", "d", "e"};
+  auto one = DrawClassSplits(classes, 10, 2, 7);
+  auto two = DrawClassSplits(classes, 10, 2, 7);
+  ASSERT_TRUE(one.ok() && two.ok());
+  ASSERT_EQ(one->size(), 10u);
+  for (size_t s = 0; s < one->size(); ++s) {
+    EXPECT_EQ((*one)[s].references, (*two)[s].references);
+    EXPECT_EQ((*one)[s].references.size(), 2u);
+    EXPECT_EQ((*one)[s].others.size(), 3u);
+  }
+  EXPECT_EQ(DrawClassSplits(classes, 10, 4, 7).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(HalfOfTest, AlternatesWithinEachClass) {
+  LabelledSet s;
+  s.classes = {"a", "b"};
+  s.x = (Matrix(5, 1) << 0, 1, 2, 3, 4).finished();
+  s.label = {0, 1, 0, 0, 1};
+  LabelledSet even = HalfOf(s, 0), odd = HalfOf(s, 1);
+  EXPECT_EQ(even.label, (std::vector<int>{0, 1, 0}));  // rows 0, 1, 3
+  EXPECT_EQ(even.x(2, 0), 3.0f);
+  EXPECT_EQ(odd.label, (std::vector<int>{0, 1}));  // rows 2, 4
+  EXPECT_EQ(odd.x(0, 0), 2.0f);
+}
+
+// References, memory and queries with unrelated class names: the known/novel
+// split over memory and queries still runs, references of the known classes
+// only cannot be formed (NaN), and routes go through the queries' classes.
+TEST(EvaluateTest, AcceptsReferencesWithUnrelatedNames) {
+  EvalData data;
+  data.references = Squares({{0, 0}, {0, 200}, {200, 200}}, {"r1", "r2", "r3"});
+  data.memory = Squares({{100, 0}, {-100, 0}}, {"a", "b"});
+  data.queries = Lines({{100, 0}, {-100, 0}}, {"a", "b"});
+  data.env_words_unit = Matrix::Identity(3, 3);
+  data.env_words_raw = data.env_words_unit;
+  data.concept_unit = data.concept_raw = (Vector(3) << 1, 0, 0).finished();
+  data.statement_classes = {"a"};
+  EvalOptions options;
+  options.splits = 2;
+  options.known_classes = 1;
+  options.routes = 2;
+  options.frames_per_leg = 3;
+  options.thresholds = {0.5};
+  auto r = Evaluate(data, PaperMethod(), options);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(std::isnan(r->zero_auroc_known_refs));
+  EXPECT_FALSE(std::isnan(r->zero_auroc));
+  // Photos 10 apart, S* ≈ 1.2: the paper's kernel asks all 6 frames of a pass.
+  EXPECT_DOUBLE_EQ(r->asks_pass1, 6.0);
+  EXPECT_DOUBLE_EQ(r->asks_pass2, 6.0);
+}
+
+}  // namespace
+}  // namespace kenning
