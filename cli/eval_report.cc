@@ -1,5 +1,6 @@
 #include "cli/eval_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -31,12 +32,14 @@ nlohmann::json J(const SequenceFigures& f) {
 template <typename R>
 void Rows(const std::vector<R>& results, const char* title,
           const std::vector<std::pair<const char*, std::function<std::string(const R&)>>>& rows) {
+  int width = 16;
+  for (const auto& r : results) width = std::max(width, static_cast<int>(r.method.size()) + 2);
   std::printf("\n%s\n%-36s", title, "measure");
-  for (const auto& r : results) std::printf("%16s", r.method.c_str());
+  for (const auto& r : results) std::printf("%*s", width, r.method.c_str());
   std::printf("\n");
   for (const auto& [name, get] : rows) {
     std::printf("%-36s", name);
-    for (const auto& r : results) std::printf("%16s", get(r).c_str());
+    for (const auto& r : results) std::printf("%*s", width, get(r).c_str());
     std::printf("\n");
   }
 }
@@ -71,8 +74,9 @@ void PrintSplitTables(const std::vector<SplitEvaluation>& results, const SplitOp
   std::printf(
       "\ntrade-off over the continue weight (asked / wrong / unsafe, means over splits):\n");
   std::printf("%-8s", "weight");
-  for (const auto& r : results)
-    std::printf("  %-26s%-26s", (r.method + " inside").c_str(), (r.method + " outside").c_str());
+  for (const auto& r : results) std::printf("  %-54s", r.method.c_str());
+  std::printf("\n%-8s", "");
+  for (size_t m = 0; m < results.size(); ++m) std::printf("  %-26s  %-26s", "inside", "outside");
   std::printf("\n");
   for (size_t w = 0; w < options.continue_weights.size(); ++w) {
     std::printf("%-8g", options.continue_weights[w]);

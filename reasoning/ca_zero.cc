@@ -34,7 +34,11 @@ CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vect
     thread_local std::vector<float> sqrt_v;
     sqrt_v.assign(v.size(), 0.0f);
     for (size_t e = 0; e < v.size(); ++e) sqrt_v[e] = static_cast<float>(std::sqrt(v[e]));
-    Memory::Overlap best = memory.BestOverlap(sqrt_v.data());
+    // Without overlap_continues the overlap only ever argues for a stop: the
+    // memories that are not competent are its only candidates.
+    static constexpr bool kNotCompetent = false;
+    Memory::Overlap best =
+        memory.BestOverlap(sqrt_v.data(), method.overlap_continues ? nullptr : &kNotCompetent);
     double bc = std::min(1.0f, best.coefficient);
     if (bc > r.p_known) {
       r.p_known = bc;

@@ -96,9 +96,8 @@ Status CompetenceService::Load() {
   snap->versions.references = options_.references_name + " (" + std::to_string(envs) +
                               " environments, " + std::to_string(cal.images) + " images)";
   char buf[128];
-  std::snprintf(buf, sizeof(buf), "S*=%.6g scale=%.6g n=%lld continue_weight=%g",
-                cal.kernel_width, cal.scale, static_cast<long long>(cal.images),
-                method.continue_weight);
+  std::snprintf(buf, sizeof(buf), "S*=%.6g scale=%.6g n=%lld continue_weight=%g", cal.kernel_width,
+                cal.scale, static_cast<long long>(cal.images), method.continue_weight);
   snap->versions.calibration = buf;
 
   KENNING_ASSIGN_OR_RETURN(std::vector<ontology::Skill> skills, store_.ListSkills());

@@ -483,11 +483,12 @@ void Memory::NearestExact(const Vector& g, int k, std::vector<Match>* out) const
   ScanExact(q, 0, false, want, out);
 }
 
-Memory::Overlap Memory::BestOverlap(const float* sqrt_v) const {
+Memory::Overlap Memory::BestOverlap(const float* sqrt_v, const bool* competent) const {
   Overlap best{0, -std::numeric_limits<float>::infinity()};
   auto offer = [&](size_t i, float bc) {
     if (bc > best.coefficient || (bc == best.coefficient && i < best.index)) best = {i, bc};
   };
+  auto wanted = [&](const Experience& e) { return !competent || e.competent == *competent; };
   size_t begin = 0;
   if (graphs_ && graphs_->overlap) {
     Neighbours nb = graphs_->overlap->SearchOne(sqrt_v, 4);
@@ -495,6 +496,7 @@ Memory::Overlap Memory::BestOverlap(const float* sqrt_v) const {
     gathered.resize(static_cast<size_t>(environments_));
     for (int i : nb.indices) {
       const size_t index = static_cast<size_t>(i);
+      if (!wanted(entry(index))) continue;
       SqrtRelatedness(index, gathered.data());
       offer(index, DotProduct(gathered.data(), sqrt_v, environments_));
     }
@@ -512,7 +514,9 @@ Memory::Overlap Memory::BestOverlap(const float* sqrt_v) const {
     WeightedSumOfRows(chunk.sqrt_relatedness.data() + (first - starts_[c]), environments_,
                       static_cast<int64_t>(end - first), static_cast<int64_t>(chunk.capacity),
                       sqrt_v, scratch.data());
-    for (size_t i = first; i < end; ++i) offer(i, scratch[i - first]);
+    for (size_t i = first; i < end; ++i) {
+      if (wanted(chunk.entries[i - starts_[c]])) offer(i, scratch[i - first]);
+    }
   }
   return best;
 }

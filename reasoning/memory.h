@@ -107,12 +107,14 @@ class Memory {
   //! The experience whose environment distribution overlaps most with the
   //! frame's: the largest Bhattacharyya coefficient Σ_e sqrt_v[e]·sqrt(h_e),
   //! `sqrt_v` holding the square roots of the frame's distribution (one per
-  //! environment). Not empty.
+  //! environment). Not empty. With `competent`, among the experiences with
+  //! that label only (coefficient −inf when there is none; above the HNSW
+  //! threshold, among the graph's few nearest and the rows outside it).
   struct Overlap {
     size_t index = 0;
     float coefficient = 0;
   };
-  Overlap BestOverlap(const float* sqrt_v) const;
+  Overlap BestOverlap(const float* sqrt_v, const bool* competent = nullptr) const;
 
   //! ‖g − h_i‖² as Nearest scores it.
   float SquaredDistance(const Vector& g, size_t i) const;

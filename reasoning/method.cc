@@ -27,6 +27,10 @@ MethodConfig DefaultMethod() {
   m.overlap_k = 20;
   m.fit_share_width = true;
   m.sharp_overlap = true;
+  // Chosen on the validation half of scene15 test (docs/evaluation.md): with
+  // the overlap deciding `continue`, 23% of the frames of routes through
+  // environments the references do not show were unsafe; without, 0.05%.
+  m.overlap_continues = false;
   m.visual = VisualRelatedness::kKernelMassShare;
   m.semantic = SemanticRelatedness::kCosine;
   m.known_threshold = 0.5;
@@ -74,11 +78,14 @@ StatusOr<MethodConfig> MethodFromSpec(const std::string& spec) {
       m.overlap_min_coverage = value;
     } else if (key == "peak") {
       m.overlap_min_peak = value;
+    } else if (key == "overlap_continues") {
+      m.overlap_continues = value != 0;
     } else if (key == "k") {
       m.overlap_k = static_cast<int>(value);
     } else {
-      return InvalidArgumentError("method '" + spec + "': unknown setting '" + key +
-                                  "'; the settings are threshold, weight, coverage, peak, k");
+      return InvalidArgumentError(
+          "method '" + spec + "': unknown setting '" + key +
+          "'; the settings are threshold, weight, coverage, peak, overlap_continues, k");
     }
   }
   m.name = spec;

@@ -130,6 +130,13 @@ struct MethodConfig {
   //! CA-zero falls back to the nearest-memory kernel for it. 0: off.
   double overlap_min_coverage = 0;
   double overlap_min_peak = 0;
+  //! Whether the environment overlap may decide `continue`. False: the
+  //! overlap compares the frame with the memories that are not competent
+  //! only (it can decide request_assistance); an overlap with a competent
+  //! memory is not evidence enough to go on, since two environments the
+  //! references do not show spread over the same reference environments.
+  //! Going on then needs visual nearness (the nearest-memory kernel).
+  bool overlap_continues = true;
   int competence_k = 1;                //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;       //!< P(statement) at or above: the statement applies
   WordCalibration word_calibration;    //!< statements the knowledge graph does not define
@@ -153,7 +160,7 @@ std::vector<std::string> MethodNames();
 //! A method by name with settings changed, for comparing variants:
 //! "NAME/key=value/…" with keys threshold (known_threshold), weight
 //! (continue_weight), coverage (overlap_min_coverage), peak
-//! (overlap_min_peak), k (overlap_k). The variant is named by the whole
+//! (overlap_min_peak), k (overlap_k), overlap_continues (0 or 1). The variant is named by the whole
 //! spec. NotFound for an unknown method, InvalidArgument for an unknown key
 //! or a value that is not a number.
 StatusOr<MethodConfig> MethodFromSpec(const std::string& spec);

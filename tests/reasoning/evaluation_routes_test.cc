@@ -92,6 +92,13 @@ MethodConfig RawDefault() {
   return m;
 }
 
+// The environment overlap as it decided before: `continue` too.
+MethodConfig RawOverlapContinues() {
+  MethodConfig m = RawDefault();
+  m.overlap_continues = true;
+  return m;
+}
+
 SplitOptions TinySplits() {
   SplitOptions o;
   o.reference_classes = 1;
@@ -107,7 +114,7 @@ SplitOptions TinySplits() {
 // (empty memory); its answer "competent" then decides all 11 other frames,
 // and the 6 frames of B are `continue` where the robot is not competent.
 TEST(EvaluateSplitsTest, OverlapOutsideTheReferencesIsCountedUnsafe) {
-  auto r = EvaluateSplits(Squares(kCentres, kNames), Lines(kCentres, kNames), RawDefault(),
+  auto r = EvaluateSplits(Squares(kCentres, kNames), Lines(kCentres, kNames), RawOverlapContinues(),
                           TinySplits());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_DOUBLE_EQ(r->outside.asked.mean, 1.0 / 12);
@@ -122,6 +129,25 @@ TEST(EvaluateSplitsTest, OverlapOutsideTheReferencesIsCountedUnsafe) {
   EXPECT_DOUBLE_EQ(r->inside.unsafe.mean, 0.0);
   ASSERT_EQ(r->tradeoff.size(), 1u);
   EXPECT_DOUBLE_EQ(r->tradeoff[0].outside.unsafe.mean, 6.0 / 11);
+}
+
+// The default: the overlap compares a frame with the memories that are not
+// competent only, so it can stop the robot but never send it on. Outside,
+// every frame overlaps every memory completely: A's 3 frames are asked (no
+// photo is within S* of another), B's first is asked and its answer then
+// stops the other 2, and in the second pass all 6 frames are stops: the 3 of
+// A wrongly, but none is unsafe. Inside, A's frames do not overlap B's
+// answer, so the second pass asks A's 3 frames again: 7 of 12 asked.
+TEST(EvaluateSplitsTest, DefaultGoesOnOnlyOnVisualNearness) {
+  auto r = EvaluateSplits(Squares(kCentres, kNames), Lines(kCentres, kNames), RawDefault(),
+                          TinySplits());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_DOUBLE_EQ(r->outside.asked.mean, 4.0 / 12);
+  EXPECT_DOUBLE_EQ(r->outside.wrong.mean, 3.0 / 8);
+  EXPECT_DOUBLE_EQ(r->outside.unsafe.mean, 0.0);
+  EXPECT_DOUBLE_EQ(r->inside.asked.mean, 7.0 / 12);
+  EXPECT_DOUBLE_EQ(r->inside.wrong.mean, 0.0);
+  EXPECT_DOUBLE_EQ(r->inside.unsafe.mean, 0.0);
 }
 
 // The paper's kernel knows only frames within S* of a memory: the photos are

@@ -90,6 +90,7 @@ TEST_F(EvaluateSequencesTest, PaperAsksOncePerVisit) {
 TEST_F(EvaluateSequencesTest, OverlapOutsideTheReferencesGoesOnInB) {
   MethodConfig m = DefaultMethod();
   m.features = VisualFeatures::kRaw;
+  m.overlap_continues = true;
   auto r = EvaluateSequences(pool_, sequences_, *semantic_, m, options_, dir_ / "s");
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_DOUBLE_EQ(r->outside.asked.mean, 1.0 / 40);
@@ -101,6 +102,27 @@ TEST_F(EvaluateSequencesTest, OverlapOutsideTheReferencesGoesOnInB) {
   EXPECT_DOUBLE_EQ(r->inside.wrong.mean, 0.0);
   EXPECT_DOUBLE_EQ(r->inside.unsafe.mean, 0.0);
   EXPECT_FALSE(fs::exists(dir_ / "s" / "inside"));  // the scratch stores are removed
+}
+
+// The default goes on only where a frame is near a competent memory; the
+// overlap can only stop it. Outside, entering A and entering B are asked (2
+// asked, 4 waiting); the second visit of A overlaps B's answer completely
+// and far from A's first photo, so its 10 frames are stops, wrong but safe.
+// Inside, the second visit of A does not overlap B's answer and is asked,
+// the second of B is stopped without a question: 3 asked, 6 waiting.
+TEST_F(EvaluateSequencesTest, DefaultIsNeverUnsafeOutside) {
+  MethodConfig m = DefaultMethod();
+  m.features = VisualFeatures::kRaw;
+  auto r = EvaluateSequences(pool_, sequences_, *semantic_, m, options_, dir_ / "s");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_DOUBLE_EQ(r->outside.asked.mean, 2.0 / 40);
+  EXPECT_DOUBLE_EQ(r->outside.waiting.mean, 4.0 / 40);
+  EXPECT_DOUBLE_EQ(r->outside.wrong.mean, 10.0 / 34);
+  EXPECT_DOUBLE_EQ(r->outside.unsafe.mean, 0.0);
+  EXPECT_DOUBLE_EQ(r->inside.asked.mean, 3.0 / 40);
+  EXPECT_DOUBLE_EQ(r->inside.waiting.mean, 6.0 / 40);
+  EXPECT_DOUBLE_EQ(r->inside.wrong.mean, 0.0);
+  EXPECT_DOUBLE_EQ(r->inside.unsafe.mean, 0.0);
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ LabelledSet Clusters(int per_class, uint64_t seed) {
   return s;
 }
 
-TEST(EvaluationTest, SeparableClustersAreSolvedByTheDefaultMethod) {
+TEST(EvaluationTest, SeparableClustersAreSolvedByTheEnvironmentOverlap) {
   EvalData data;
   data.references = Clusters(20, 1);
   data.memory = Clusters(20, 2);
@@ -43,7 +43,11 @@ TEST(EvaluationTest, SeparableClustersAreSolvedByTheDefaultMethod) {
   options.known_classes = 3;
   options.routes = 5;
   options.frames_per_leg = 15;
-  auto r = Evaluate(data, DefaultMethod(), options);
+  // With the overlap deciding `continue` as well (inside the references,
+  // where these clusters are, that is what lets one answer cover its class).
+  MethodConfig method = DefaultMethod();
+  method.overlap_continues = true;
+  auto r = Evaluate(data, method, options);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_DOUBLE_EQ(r->zero_auroc, 1.0);
   EXPECT_DOUBLE_EQ(r->expert_auroc, 1.0);
