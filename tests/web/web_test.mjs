@@ -278,6 +278,9 @@ try {
     assert(who.includes('alice') && who.includes('expert'), `who: ${who}`);
   });
 
+  // The default method lets an answer "not competent" cover its environment
+  // (the environment overlap stops the robot there), while going on needs a
+  // frame near a competent one: the page's answer stops the next kitchen photo.
   await check('an unknown frame raises a prompt live; the answer makes the next similar frame known',
       async () => {
         await view(page, 'inbox');
@@ -288,11 +291,11 @@ try {
         await page.waitForSelector(card, {timeout: 10000});
         await page.waitForSelector(`${card} .thumb img[src^="blob:"]`, {timeout: 10000});
         await shot(page, 'inbox');
-        await page.fill(`${card} textarea[name=comment]`, 'a kitchen: fine');
-        await page.click(`${card} button[name=competent]`);
+        await page.fill(`${card} textarea[name=comment]`, 'a kitchen: not for this detector');
+        await page.click(`${card} button[name=not-competent]`);
         await page.waitForSelector(card, {state: 'detached', timeout: 10000});
         const b = await assess(tokens.r1, 'r1', image('kitchen', 1));
-        assert(b.action === 'continue' && b.known.p >= b.known.threshold,
+        assert(b.action === 'request_assistance' && b.known.p >= b.known.threshold,
             `next kitchen frame: action ${b.action}, P(known) ${b.known.p} (threshold ${b.known.threshold})`);
       });
 
