@@ -48,7 +48,9 @@ TEST_F(ServerTest, AnAssessmentAskedToBeWrittenIsAnsweredOnlyOnceItsRowIsStored)
   HttpResult batch = client().Post("/v1/assess/batch?audit=written", body, token("robot"));
   ASSERT_EQ(batch.status, 200) << batch.body;
   const std::map<std::string, std::string> rows = AssessRows(*store_);
-  for (const json& a : batch.json()["assessments"]) {
+  const json answer = batch.json();  // the loop below reads into it
+  ASSERT_EQ(answer["assessments"].size(), 2u);
+  for (const json& a : answer["assessments"]) {
     EXPECT_TRUE(rows.contains(a["id"].get<std::string>())) << a["id"];
     EXPECT_EQ(a["audit"], "written");
   }
