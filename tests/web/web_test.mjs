@@ -15,6 +15,8 @@ import os from 'node:os';
 import path from 'node:path';
 import {fileURLToPath} from 'node:url';
 
+import {assert, assertNoInjection, view, viewReady as viewReadyWith} from './page_checks.mjs';
+
 const SKIP = 77;
 const here = path.dirname(fileURLToPath(import.meta.url));
 const source = process.env.KENNING_SOURCE_DIR || path.resolve(here, '../..');
@@ -61,9 +63,6 @@ async function check(name, fn) {
     failures.push(name);
     console.log(`not ok - ${name}\n  ${String(e && e.stack || e).split('\n').slice(0, 6).join('\n  ')}`);
   }
-}
-function assert(cond, message) {
-  if (!cond) throw new Error(message);
 }
 
 function run(args) {
@@ -214,54 +213,13 @@ async function openPage(tok, viewport = {width: 1280, height: 800}) {
   return page;
 }
 
-async function view(page, id) {
-  await page.click(`#nav-${id}`);
-  await page.waitForSelector(`#view-${id}`, {timeout: 10000});
-}
-
-// Waits until view `id` of `page` shows what the API holds now (every
-// statement, concept, robot, map point or pending prompt), so a check of the
-// view runs on its content, never on a view still loading. Read with the
-// expert token: every role is shown the same data.
+// viewReady (tests/web/page_checks.mjs) with the expert token.
 async function viewReady(page, id) {
-  const get = async (p) => {
+  return viewReadyWith(page, id, async (p) => {
     const r = await api('GET', p, tokens.expert);
     assert(r.status === 200, `GET ${p}: HTTP ${r.status} ${r.text}`);
     return r.json;
-  };
-  const conditions = {
-    statements: async () => [(await get('/v1/statements')).statements.map((x) => x.text), (texts) => {
-      const shown = new Set([...document.querySelectorAll('#statement-list td.text')]
-          .map((td) => td.textContent));
-      return texts.every((t) => shown.has(t));
-    }],
-    graph: async () => [(await get('/v1/concepts')).concepts.map((c) => c.name), (names) => {
-      const shown = new Set([...document.querySelectorAll('#concept-list tbody td:first-child')]
-          .map((td) => td.textContent));
-      return names.every((n) => shown.has(n)) &&
-        document.querySelector('#graph-drawing svg, #graph-drawing .empty') !== null;
-    }],
-    robots: async () => [(await get('/v1/robots')).robots.map((r) => r.robot), (robots) => {
-      const shown = new Set([...document.querySelectorAll('#robot-list button[name=pick-robot]')]
-          .map((b) => b.textContent));
-      // With a robot, the first one's timeline is loaded too.
-      return robots.every((r) => shown.has(r)) &&
-        (robots.length === 0 || document.querySelector('#timeline-table thead') !== null);
-    }],
-    map: async () => {
-      const m = await get('/v1/map');
-      return [[m.references.length, m.frames.length], ([refs, frames]) => (refs + frames === 0 ?
-        document.querySelector('#map-drawing .empty') !== null :
-        document.querySelectorAll('#map-drawing circle.ref').length === refs &&
-          document.querySelectorAll('#map-drawing circle.frame').length === frames)];
-    },
-    inbox: async () => [(await get('/v1/prompts?status=pending&limit=100')).prompts.map((p) => p.id),
-      (ids) => ids.every((id) => document.querySelector(`#prompt-list li[data-prompt-id="${id}"]`)) &&
-        document.querySelectorAll('#prompt-list li.card').length === ids.length],
-  };
-  assert(conditions[id], `no condition for view ${id}`);
-  const [arg, condition] = await conditions[id]();
-  await page.waitForFunction(condition, arg, {timeout: 10000});
+  });
 }
 
 async function shot(page, name) {
@@ -578,21 +536,6 @@ try {
 } catch (e) {
   failed++;
   console.log(`not ok - the test run stopped: ${e.stack || e}`);
-}
-
-async function assertNoInjection(page, where) {
-  const found = await page.evaluate(() => {
-    const bad = [];
-    const scripts = [...document.scripts].filter((s) => !/\/app\.js$/.test(s.src));
-    if (scripts.length) bad.push(`${scripts.length} script elements`);
-    for (const sel of ['img[src="x"]', 'iframe', 'svg[onload]', 'a[href^="javascript:" i]',
-      '[onerror]', '[onload]', '[onclick]']) {
-      const n = document.querySelectorAll(sel).length;
-      if (n) bad.push(`${n} × ${sel}`);
-    }
-    return bad;
-  });
-  assert(found.length === 0, `${where}: injected markup: ${found.join(', ')}`);
 }
 
 console.log(`# screenshots in ${artifacts}`);
