@@ -1,7 +1,6 @@
 // Answers with several prompts open in one robot session: each prompt labels
 // the frames that joined it and no others, whatever the order of the answers.
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <cmath>
 #include <filesystem>
@@ -11,6 +10,7 @@
 
 #include "ontology/sqlite_store.h"
 #include "reasoning/competence_service.h"
+#include "tests/ontology/temp_dir.h"
 
 namespace kenning {
 namespace {
@@ -26,9 +26,6 @@ namespace fs = std::filesystem;
 class AnswerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "kenning-answer-XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
     std::ofstream words(dir_ / "words.txt");
     words << "office 0 1 0\nkitchen 0 0.8 0.6\nforest 1 0 0\n";
     words.close();
@@ -55,7 +52,6 @@ class AnswerTest : public ::testing::Test {
   void TearDown() override {
     service_.reset();
     store_.reset();
-    fs::remove_all(dir_);
   }
   static Matrix Cluster(float x, float y) {
     return (Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
@@ -123,7 +119,8 @@ class AnswerTest : public ::testing::Test {
     EXPECT_EQ(service_->snapshot()->Skill("default").memory->size(), 6u);
   }
 
-  fs::path dir_;
+  ontology::TempDir tmp_;  // removed after every member below
+  fs::path dir_ = tmp_.path();
   std::unique_ptr<WordVectors> vectors_;
   std::unique_ptr<SemanticSpace> semantic_;
   std::unique_ptr<ontology::SqliteStore> store_;

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <memory>
 
+#include "tests/ontology/temp_dir.h"
+
 namespace kenning {
 namespace {
 
@@ -18,11 +20,6 @@ namespace fs = std::filesystem;
 class EvaluateSequencesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("kenning-eval-seq-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     std::ofstream words(dir_ / "words.txt");
     words << "office 0 1 0\nkitchen 0 0.8 0.6\nforest 1 0 0\n";
     words.close();
@@ -55,9 +52,8 @@ class EvaluateSequencesTest : public ::testing::Test {
     options_.visits = 4;
     options_.answer_delay = 2;
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path dir_;
+  ontology::TempDir tmp_;  // a fresh folder per test (mkdtemp), removed after it
+  fs::path dir_ = tmp_.path();
   std::unique_ptr<WordVectors> vectors_;
   std::unique_ptr<SemanticSpace> semantic_;
   LabelledSet pool_;
