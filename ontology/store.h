@@ -204,7 +204,8 @@ class Store {
   // Audit trail.
   //! Appends a row for an event the store does not record by itself, such as
   //! an assessment: action "assess", entity "robot", details {"inputs": a
-  //! summary (no raw embeddings), "outputs", "method", "versions"}. Returns
+  //! summary (no raw embeddings), "outputs", "method", "versions"} as
+  //! reasoning/assessment_record.h defines them. Returns
   //! its seq. The row's time is `entry.time` (the event's) when set, else
   //! now. InvalidArgument when actor or action is empty, details is not a
   //! JSON object, or the time is not FormatUtcMillis's form.

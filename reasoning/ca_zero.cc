@@ -62,6 +62,7 @@ CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vect
     label = num / den;
   }
   r.nearest_competent = memory.entry(decider).competent;
+  r.label = label;
   r.competence = r.p_known * label;
   if (label < 0 && r.p_known >= method.known_threshold) r.verdict = Verdict::kIncompetent;
   // Continuing where the robot is not competent costs more than a question.

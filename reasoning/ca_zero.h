@@ -20,7 +20,10 @@ struct CaZeroResult {
   int64_t nearest_id = 0;    //!< the memory experience that decided
   double distance = 0;       //!< ‖G − h‖ to it, normalised units
   bool nearest_competent = false;
-  double competence = 0;  //!< signed, in [−1, 1]: p_known × label (±1)
+  //! The memory's label in [−1, 1]: ±1 for the deciding experience, the
+  //! kernel-weighted vote of the k nearest with competence_k > 1.
+  double label = 0;
+  double competence = 0;  //!< signed, in [−1, 1]: p_known × label
   Verdict verdict = Verdict::kUnknown;
   std::string source;  //!< "memory" (nearest kernel), "environment" (overlap), "none"
 };

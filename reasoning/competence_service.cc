@@ -10,6 +10,7 @@
 #include "base/sha256.h"
 #include "embeddings/embedder_validation.h"
 #include "ontology/skill.h"
+#include "reasoning/assessment_record.h"
 #include "reasoning/competence_service_internal.h"
 
 namespace kenning {
@@ -241,6 +242,8 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   a.session = frame.session;
   a.versions = snap->versions;
   a.known_threshold = snap->method.known_threshold;
+  a.continue_threshold = ContinueThreshold(snap->method);
+  a.expert_threshold = snap->method.expert_threshold;
   a.id = "a" + id_prefix_ + "-" + std::to_string(++assessments_);
 
   Vector g = visual.Features(frame.embedding);
@@ -263,22 +266,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   }
   if (!write_status.ok()) return write_status.WithContext("recording the prompt failed");
   if (options_.audit_assessments) {
-    ontology::AuditEntry entry;
-    entry.actor = actor.name;
-    entry.role = actor.role;
-    entry.action = "assess";
-    entry.entity = "robot";
-    entry.entity_id = a.robot;
-    char details[512];
-    std::snprintf(details, sizeof(details),
-                  "{\"assessment\":\"%s\",\"p_known\":%.6g,\"competence\":%.6g,"
-                  "\"action\":\"%s\",\"source\":\"%s\",\"prompt\":%lld,\"method\":\"%s\"}",
-                  a.id.c_str(), a.known.p_known, a.decision.competence,
-                  ActionName(a.decision.action), a.decision.source.c_str(),
-                  a.prompt ? static_cast<long long>(a.prompt->id) : -1LL,
-                  snap->method.name.c_str());
-    entry.details_json = details;
-    auto appended = store_.AppendAudit(entry);
+    auto appended = store_.AppendAudit(AssessmentAuditEntry(frame, a, actor));
     if (!appended.ok()) return appended.status().WithContext("recording the assessment failed");
   }
   return a;

@@ -60,7 +60,9 @@ struct Assessment {
   std::string id;
   std::string robot, skill, session;
   CaZeroResult known;
-  double known_threshold = 0;
+  double known_threshold = 0;     //!< the method's, for an incompetent verdict
+  double continue_threshold = 0;  //!< P(known) a competent verdict needed
+  double expert_threshold = 0;    //!< P(statement) at which a statement applies
   ExpertResult expert;
   Decision decision;
   std::optional<PromptRef> prompt;

@@ -4,6 +4,7 @@
 #include "ontology/clock.h"
 #include "ontology/json_mapping.h"
 #include "ontology/skill.h"
+#include "reasoning/assessment_record.h"
 #include "server/api.h"
 #include "server/assessment_json.h"
 #include "server/frame_decoder.h"
@@ -80,21 +81,8 @@ json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state,
   const std::string time = ontology::FormatUtcMillis(ontology::NowUnixMillis());
   json j = ToJson(*a, time);
 
-  ontology::AuditEntry entry;
-  entry.actor = ctx.actor.name;
-  entry.role = ctx.actor.role;
-  entry.action = "assess";
-  entry.entity = "robot";
-  entry.entity_id = frame.robot;
-  entry.time = time;  // the response's, however late the row is written
-  entry.details_json = ontology::DumpJson({{"id", a->id},
-                                           {"skill", a->skill},
-                                           {"session", a->session},
-                                           {"p_known", a->known.p_known},
-                                           {"verdict", j["competence"]["verdict"]},
-                                           {"action", j["action"]},
-                                           {"prompt", a->prompt ? json(a->prompt->id) : json()}});
-  audit->push_back(state.audit->Add(std::move(entry)));
+  // the response's time, however late the row is written
+  audit->push_back(state.audit->Add(AssessmentAuditEntry(frame, *a, ctx.actor, time)));
 
   TimelinePoint point = ToPoint(*a, time);
   json point_json = ToJson(point);

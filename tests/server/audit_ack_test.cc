@@ -20,7 +20,7 @@ std::map<std::string, std::string> AssessRows(ontology::Store& store) {
   EXPECT_TRUE(store
                   .QueryAudit({.action = "assess"},
                               [&](const ontology::AuditRecord& r) {
-                                rows[json::parse(r.details_json)["id"]] = r.time;
+                                rows[json::parse(r.details_json)["outputs"]["assessment"]] = r.time;
                                 return true;
                               })
                   .ok());

@@ -103,8 +103,10 @@ TEST_F(AuditApiTest, AssessmentRowsAppearOnceFlushed) {
   json rows = client().Get("/v1/audit?action=assess&entity_id=r1", token("auditor")).json()["rows"];
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0]["actor"], "r1");
-  EXPECT_EQ(rows[0]["details"]["action"], "ask_human");
-  EXPECT_FALSE(rows[0]["details"].contains("embedding"));
+  EXPECT_EQ(rows[0]["details"]["outputs"]["action"], "ask_human");
+  // A summary of the frame, never the frame itself.
+  EXPECT_FALSE(rows[0]["details"]["inputs"]["embedding"].contains("values"));
+  EXPECT_EQ(rows[0]["details"]["inputs"]["embedding"]["dims"], 2);
 }
 
 TEST_F(AuditApiTest, BadQueryParametersNameTheField) {

@@ -1,0 +1,35 @@
+#ifndef KENNING_REASONING_ASSESSMENT_RECORD_H_
+#define KENNING_REASONING_ASSESSMENT_RECORD_H_
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ontology/audit_record.h"
+#include "reasoning/competence_service.h"
+
+namespace kenning {
+
+//! The details of an assessment's audit row, the one definition every writer
+//! uses (the API's batcher, `kenning assess --record`):
+//!   {"inputs":   {robot, skill, session, embedding: {dims, sha256}},
+//!    "outputs":  {assessment, known: {p, threshold, continue_threshold,
+//!                 source, label, nearest, verdict}, expert: {threshold,
+//!                 p_incompetent, p_competent, applies, competent,
+//!                 explanation}, verdict, competence, source, action, prompt},
+//!    "method":   the method's name,
+//!    "versions": {method, vectors, embedder, references, calibration, knowledge}}.
+//! Enough to rebuild the verdict and action by the rule of reasoning/decision.h
+//! without the service (docs/api.md, "An assessment's audit row"); no raw
+//! embedding, only its digest (SHA-256 of the floats as sent, little-endian).
+nlohmann::json AssessmentRecord(const Frame& frame, const Assessment& a);
+
+//! The whole audit entry: action "assess", entity "robot", the robot's id,
+//! `time` (empty: when the row is written) and AssessmentRecord as details.
+ontology::AuditEntry AssessmentAuditEntry(const Frame& frame, const Assessment& a,
+                                          const ontology::Actor& actor,
+                                          const std::string& time = "");
+
+}  // namespace kenning
+
+#endif  // KENNING_REASONING_ASSESSMENT_RECORD_H_
