@@ -13,6 +13,7 @@
 
 #include "base/paths.h"
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "embeddings/embedder_factory.h"
 #include "embeddings/image_decoder.h"
 #include "embeddings/npy_reader.h"
@@ -164,10 +165,9 @@ void Run(const AssessArgs& args) {
   Print(OrFail(service->Assess(frame, ontology::LocalOperator()), args.input), args.json);
 }
 
-CommandRegistration reg(58, [](CLI::App& root) {
+CommandRegistration reg(Command("assess").order, [](CLI::App& root) {
   auto args = std::make_shared<AssessArgs>();
-  CLI::App* sub = root.add_subcommand(
-      "assess", "Assess one image or embedding (.npy, JSON array) against the store");
+  CLI::App* sub = AddCommand(root, "assess");
   sub->add_option("input", args->input, "Image file, .npy (one row) or .json embedding")
       ->required();
   sub->add_option("--data", args->data, "Folder of the store")->capture_default_str();

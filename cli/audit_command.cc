@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "ontology/audit_export.h"
 #include "ontology/clock.h"
 #include "ontology/sqlite_store.h"
@@ -74,9 +75,9 @@ void RunExport(const AuditOptions& o) {
   if (write_failed) Fail(InternalError("writing the export failed (disk full or pipe closed?)"));
 }
 
-static CommandRegistration reg(90, [](CLI::App& root) {
+static CommandRegistration reg(Command("audit").order, [](CLI::App& root) {
   auto o = std::make_shared<AuditOptions>();
-  auto* audit = root.add_subcommand("audit", "Verify and export the audit trail");
+  auto* audit = AddCommand(root, "audit");
   audit->require_subcommand(1);
 
   auto* verify = audit->add_subcommand("verify", "Walk the hash chain; exit 4 if it is broken");

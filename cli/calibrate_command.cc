@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "embeddings/calibration.h"
 #include "embeddings/reference_set.h"
 
@@ -42,10 +43,9 @@ void RunCalibrate(const CalibrateOptions& o) {
       (o.json ? CalibrationReportJson(*report) + "\n" : CalibrationReportText(*report)).c_str());
 }
 
-static CommandRegistration reg(40, [](CLI::App& root) {
+static CommandRegistration reg(Command("calibrate").order, [](CLI::App& root) {
   auto o = std::make_shared<CalibrateOptions>();
-  auto* sub = root.add_subcommand(
-      "calibrate", "Solve the kernel width S* of a reference set: mean exp(-d(E)^2/S*^2) = 0.5");
+  auto* sub = AddCommand(root, "calibrate");
   sub->add_option("references", o->file, "Reference file (kenning references build)")->required();
   sub->add_flag("--json", o->json, "Print the report as JSON");
   sub->add_flag("--l2", o->l2, "L2-normalise every embedding first");

@@ -13,6 +13,7 @@
 
 #include "base/paths.h"
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "cli/demo_route.h"
 #include "cli/demo_svg.h"
 #include "cli/http_client.h"
@@ -145,13 +146,12 @@ void Run(DemoArgs& a) {
   }
 }
 
-const CommandRegistration kDemo(15, [](CLI::App& root) {
+const CommandRegistration kDemo(Command("demo").order, [](CLI::App& root) {
   auto args = std::make_shared<DemoArgs>();
   server::HostOptions& h = args->host;
   h.web_dir = KENNING_WEB_DIR;
   h.openapi_path = KENNING_OPENAPI_PATH;
-  CLI::App* cmd =
-      root.add_subcommand("demo", "Replay a robot drive against kenning, playing the human expert");
+  CLI::App* cmd = AddCommand(root, "demo");
   cmd->add_option("--url", args->url, "A running kenning")->capture_default_str();
   cmd->add_option("--token", args->token, "Robot token (with --url)")->envname("KENNING_TOKEN");
   cmd->add_option("--expert-token", args->expert_token,

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "embeddings/embedder_factory.h"
 #include "embeddings/image_decoder.h"
 #include "embeddings/npy_reader.h"
@@ -61,9 +62,9 @@ void RunEmbed(const EmbedOptions& o) {
                 (*embedder)->dim());
 }
 
-static CommandRegistration reg(35, [](CLI::App& root) {
+static CommandRegistration reg(Command("embed").order, [](CLI::App& root) {
   auto o = std::make_shared<EmbedOptions>();
-  auto* sub = root.add_subcommand("embed", "Embed image files (JPEG/PNG) with a visual embedder");
+  auto* sub = AddCommand(root, "embed");
   sub->add_option("images", o->images, "Image files")->required();
   sub->add_option("--embedder", o->embedder, "mobilenetv2, gist or an embedder .json config");
   sub->add_option("--model", o->model, "ONNX model path for mobilenetv2 (default: shared data)");

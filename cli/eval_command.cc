@@ -17,6 +17,7 @@
 #include "base/paths.h"
 #include "base/sha256.h"
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "cli/eval_report.h"
 #include "cli/eval_sequences.h"
 #include "embeddings/embedder_factory.h"
@@ -326,10 +327,9 @@ void Run(EvalArgs args) {
   }
 }
 
-CommandRegistration reg(60, [](CLI::App& root) {
+CommandRegistration reg(Command("eval").order, [](CLI::App& root) {
   auto args = std::make_shared<EvalArgs>();
-  CLI::App* sub = root.add_subcommand(
-      "eval", "Measure CA-zero, CA-expert and route replay for each method, side by side");
+  CLI::App* sub = AddCommand(root, "eval");
   sub->add_option("--dataset", args->dataset,
                   "Image folder with train/ (references, memory) and test/ (queries)");
   sub->add_option("--references", args->references, "Reference image folder or .refs file");

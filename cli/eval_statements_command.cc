@@ -19,6 +19,7 @@
 #include "base/paths.h"
 #include "base/sha256.h"
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "embeddings/embedder_factory.h"
 #include "embeddings/reference_builder.h"
 #include "embeddings/reference_set.h"
@@ -246,13 +247,10 @@ void Run(const Args& args) {
   }
 }
 
-CommandRegistration reg(61, [](CLI::App& root) {
+CommandRegistration reg(Command("eval-statements").order, [](CLI::App& root) {
   auto args = std::make_shared<Args>();
   if (auto places = FindSharedData("places365")) args->places365 = places->string();
-  CLI::App* sub = root.add_subcommand(
-      "eval-statements",
-      "Measure what competence statements do on a fresh store, with and without the default "
-      "knowledge graph, and fit the word-similarity calibration");
+  CLI::App* sub = AddCommand(root, "eval-statements");
   sub->add_option("--dataset", args->dataset,
                   "Image folder with train/ (references, validation) and test/ (the table)")
       ->required();

@@ -8,6 +8,7 @@
 
 #include "base/paths.h"
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "ontology/default_graph.h"
 #include "ontology/knowledge_json.h"
 #include "ontology/sqlite_store.h"
@@ -111,10 +112,9 @@ void RunState(const KnowledgeOptions& o) {
               static_cast<long long>(statement->version));
 }
 
-static CommandRegistration reg(80, [](CLI::App& root) {
+static CommandRegistration reg(Command("knowledge").order, [](CLI::App& root) {
   auto o = std::make_shared<KnowledgeOptions>();
-  auto* knowledge =
-      root.add_subcommand("knowledge", "Export, import and seed concepts, relations, statements");
+  auto* knowledge = AddCommand(root, "knowledge");
   knowledge->require_subcommand(1);
   auto add_data = [&](CLI::App* sub) {
     sub->add_option("--data", o->data, "Data folder holding kenning.db")->required();

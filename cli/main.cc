@@ -6,8 +6,10 @@
 #include <string>
 
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 
 int main(int argc, char** argv) {
+  if (int status = kenning::cli::HandOverFullCommand(argc, argv); status >= 0) return status;
   CLI::App app{"kenning: competence self-assessment for robots", "kenning"};
   app.set_version_flag("--version", std::string("kenning ") + KENNING_VERSION);
   app.require_subcommand(1);

@@ -11,6 +11,7 @@
 
 #include "base/paths.h"
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "embeddings/embedder_factory.h"
 #include "embeddings/reference_accuracy.h"
 #include "embeddings/reference_builder.h"
@@ -149,9 +150,9 @@ void AddPlacesOptions(CLI::App* sub, ReferencesOptions& o) {
   sub->add_option("--dataset", o.dataset, "Data set name recorded in the file");
 }
 
-static CommandRegistration reg(30, [](CLI::App& root) {
+static CommandRegistration reg(Command("references").order, [](CLI::App& root) {
   auto o = std::make_shared<ReferencesOptions>();
-  auto* refs = root.add_subcommand("references", "Build, import and inspect reference sets");
+  auto* refs = AddCommand(root, "references");
   refs->require_subcommand(1);
 
   auto* build =

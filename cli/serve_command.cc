@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "server/host.h"
 
 namespace kenning::cli {
@@ -90,12 +91,12 @@ void Run(ServeArgs& args) {
   std::fprintf(stderr, "kenning: stopped\n");
 }
 
-const CommandRegistration kServe(10, [](CLI::App& root) {
+const CommandRegistration kServe(Command("serve").order, [](CLI::App& root) {
   auto args = std::make_shared<ServeArgs>();
   server::HostOptions& o = args->host;
   o.web_dir = KENNING_WEB_DIR;
   o.openapi_path = KENNING_OPENAPI_PATH;
-  CLI::App* cmd = root.add_subcommand("serve", "Serve the REST API and the expert page");
+  CLI::App* cmd = AddCommand(root, "serve");
   cmd->set_config("--config", "",
                   "A TOML/INI file with any of these options (e.g. listen = \"...\")");
   cmd->add_option("--listen", args->listen, "HOST:PORT to listen on")

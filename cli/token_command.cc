@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "ontology/clock.h"
 #include "ontology/sqlite_store.h"
 
@@ -64,9 +65,9 @@ void RunRevoke(const TokenOptions& o) {
   std::printf("revoked token %lld\n", static_cast<long long>(o.id));
 }
 
-static CommandRegistration reg(85, [](CLI::App& root) {
+static CommandRegistration reg(Command("token").order, [](CLI::App& root) {
   auto o = std::make_shared<TokenOptions>();
-  auto* token = root.add_subcommand("token", "Create, list and revoke API tokens");
+  auto* token = AddCommand(root, "token");
   token->require_subcommand(1);
   auto add_data = [&](CLI::App* sub) {
     sub->add_option("--data", o->data, "Data folder holding kenning.db")->required();

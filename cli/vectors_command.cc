@@ -8,6 +8,7 @@
 
 #include "base/progress.h"
 #include "cli/command_registry.h"
+#include "cli/command_table.h"
 #include "embeddings/phrase_embedder.h"
 #include "embeddings/vector_file_import.h"
 #include "embeddings/word_vectors.h"
@@ -86,9 +87,9 @@ void RunNeighbors(const VectorsOptions& o) {
   }
 }
 
-CommandRegistration reg(40, [](CLI::App& root) {
+CommandRegistration reg(Command("vectors").order, [](CLI::App& root) {
   auto options = std::make_shared<VectorsOptions>();
-  CLI::App* vectors = root.add_subcommand("vectors", "word vectors: import, info, neighbors");
+  CLI::App* vectors = AddCommand(root, "vectors");
   vectors->require_subcommand(1);
 
   CLI::App* import = vectors->add_subcommand(

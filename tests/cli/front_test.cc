@@ -1,0 +1,114 @@
+// `kenning` runs the light commands itself and hands the others, whole, to
+// kenning-full beside it (cli/front/hand_over.cc): the user sees one command.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "tests/kenning_binary.h"
+#include "tests/ontology/temp_dir.h"
+
+namespace kenning {
+namespace {
+
+namespace fs = std::filesystem;
+
+using testing::KenningResult;
+using testing::RunKenning;
+
+// The subcommand names of a `--help` listing (the lines after "Subcommands:").
+std::set<std::string> Listed(const std::string& help) {
+  std::set<std::string> names;
+  std::istringstream in(help);
+  std::string line;
+  bool in_list = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      in_list = true;
+      continue;
+    }
+    if (!in_list || line.size() < 3 || line[0] != ' ') continue;
+    std::istringstream words(line);
+    std::string name;
+    words >> name;
+    names.insert(name);
+  }
+  return names;
+}
+
+class FrontTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(testing::KenningBinary())) GTEST_SKIP() << "build kenning first";
+  }
+  fs::path Full() const { return testing::KenningBinary().parent_path() / "kenning-full"; }
+};
+
+TEST_F(FrontTest, HelpListsEveryCommandThatKenningFullRuns) {
+  KenningResult front = RunKenning("--help");
+  ASSERT_EQ(front.exit_code, 0);
+  std::FILE* pipe = popen((Full().string() + " --help").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string full;
+  char buffer[4096];
+  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) full.append(buffer, n);
+  ASSERT_EQ(pclose(pipe), 0);
+  const std::set<std::string> listed = Listed(front.out);
+  EXPECT_EQ(listed, Listed(full));
+  for (const char* name : {"serve", "eval", "token", "audit", "vectors", "knowledge", "assess"}) {
+    EXPECT_TRUE(listed.contains(name)) << name << " missing from:\n" << front.out;
+  }
+}
+
+// A full command's own options and help come from kenning-full: kenning
+// passes every argument through unparsed.
+TEST_F(FrontTest, AFullCommandGetsItsOwnHelpAndErrors) {
+  KenningResult help = RunKenning("serve --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--data"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("Usage: kenning serve"), std::string::npos) << help.out;
+  KenningResult wrong = RunKenning("eval --no-such-option", true);
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_NE(wrong.out.find("--no-such-option"), std::string::npos) << wrong.out;
+  EXPECT_NE(wrong.out.find("kenning eval --help"), std::string::npos) << wrong.out;
+}
+
+// The light commands run in kenning itself, and a store they write is the
+// one the full commands read: a token made by `kenning token create` is
+// listed, and the audit chain it extended verifies, through either binary.
+TEST_F(FrontTest, LightCommandsShareTheStoreWithTheFullOnes) {
+  ontology::TempDir dir;
+  const std::string data = (dir.path() / "data").string();
+  KenningResult made = RunKenning("token create --data " + data + " --name r7 --role robot");
+  ASSERT_EQ(made.exit_code, 0);
+  EXPECT_EQ(made.out.rfind("kn_", 0), 0u) << made.out;
+  KenningResult listed = RunKenning("token list --data " + data);
+  EXPECT_NE(listed.out.find("r7"), std::string::npos) << listed.out;
+  EXPECT_EQ(RunKenning("audit verify --data " + data).exit_code, 0);
+  EXPECT_EQ(std::system((Full().string() + " audit verify --data " + data + " >/dev/null").c_str()),
+            0);
+}
+
+// Without kenning-full beside it, a full command says what is missing and
+// how to get it, and the light commands still work.
+TEST_F(FrontTest, AMissingKenningFullIsNamedWithTheFix) {
+  ontology::TempDir dir;
+  const fs::path alone = dir.path() / "kenning";
+  fs::copy_file(testing::KenningBinary(), alone);
+  std::FILE* pipe = popen((alone.string() + " serve --data x 2>&1").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[4096];
+  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+  const int status = pclose(pipe);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(out.find((dir.path() / "kenning-full").string()), std::string::npos) << out;
+  EXPECT_NE(out.find("scripts/setup"), std::string::npos) << out;
+  EXPECT_EQ(std::system((alone.string() + " --help >/dev/null").c_str()), 0);
+}
+
+}  // namespace
+}  // namespace kenning
