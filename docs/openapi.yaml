@@ -196,6 +196,37 @@ paths:
         "403": {$ref: "#/components/responses/Forbidden"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/Conflict"}
+  /v1/prompts/{id}/retract:
+    post:
+      tags: [prompts]
+      summary: Take an answer back; its experiences leave the memory and the prompt is pending again.
+      x-roles: [expert]
+      parameters:
+        - $ref: "#/components/parameters/Id"
+      requestBody:
+        required: false
+        content:
+          application/json:
+            schema:
+              type: object
+              properties:
+                reason: {type: string, maxLength: 4000}
+      responses:
+        "200":
+          description: The prompt, pending again; how many experiences left the memory and how many propagated frames joined the prompt again.
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  prompt: {$ref: "#/components/schemas/Prompt"}
+                  retracted: {type: integer}
+                  rejoined: {type: integer}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthenticated"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
   /v1/statements:
     get:
       tags: [knowledge]

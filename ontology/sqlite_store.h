@@ -93,6 +93,8 @@ class SqliteStore final : public Store {
   StatusOr<AnsweredPrompt> AnswerPrompt(int64_t id, const PromptAnswer& answer,
                                         const PropagateAnswer& propagate,
                                         const Actor& actor) override;
+  StatusOr<RetractedAnswer> RetractAnswer(int64_t id, const std::string& reason,
+                                          const Actor& actor) override;
 
   StatusOr<NewToken> CreateToken(const std::string& name, Role role, const std::string& expires_at,
                                  const Actor& actor) override;

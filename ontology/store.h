@@ -44,6 +44,14 @@ struct AnsweredPrompt {
   std::vector<int64_t> propagated;    //!< experience ids, in the order `propagate` gave
 };
 
+//! What RetractAnswer took back.
+struct RetractedAnswer {
+  FeedbackPrompt before;              //!< the prompt as it was answered
+  FeedbackPrompt prompt;              //!< pending again, without an answer
+  std::vector<int64_t> retracted;     //!< experience ids out of the memory, the human one first
+  std::vector<int64_t> observations;  //!< propagated frames that joined the prompt again
+};
+
 //! A relation between concepts given by name or alias rather than by id.
 struct NamedRelation {
   std::string from;
@@ -181,6 +189,17 @@ class Store {
     KENNING_ASSIGN_OR_RETURN(AnsweredPrompt answered, AnswerPrompt(id, answer, nullptr, actor));
     return std::move(answered.prompt);
   }
+
+  //! Takes an answer back as ONE transaction: every active experience the
+  //! answer added (its human experience and those propagated from it, by
+  //! prompt id) is retracted; the propagated frames join the prompt again as
+  //! observations, so the next answer labels them once more; the prompt is
+  //! pending again without answer, comment or experience; one audit row
+  //! "prompt.retract" holds the answer before, the reason, and what was
+  //! retracted. NotFound for an unknown id, FailedPrecondition when the
+  //! prompt is pending (nothing to take back). All or nothing.
+  virtual StatusOr<RetractedAnswer> RetractAnswer(int64_t id, const std::string& reason,
+                                                  const Actor& actor) = 0;
 
   // API tokens.
   //! `expires_at` empty: never. The plaintext is returned here only.

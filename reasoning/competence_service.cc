@@ -103,17 +103,7 @@ Status CompetenceService::Load() {
 
   KENNING_ASSIGN_OR_RETURN(std::vector<ontology::Skill> skills, store_.ListSkills());
   for (const auto& skill : skills) {
-    KENNING_ASSIGN_OR_RETURN(auto stored, store_.ListExperiences(skill.name));
-    std::vector<Experience> items;
-    for (const auto& h : stored) {
-      // Vectors of another embedder are not comparable with this space.
-      if (h.embedder != options_.embedder ||
-          static_cast<int>(h.embedding.size()) != snap->visual->dim()) {
-        continue;
-      }
-      items.push_back({h.id, h.competent, FromStore(h.source), ToVector(h.embedding)});
-    }
-    KENNING_ASSIGN_OR_RETURN(Memory memory, Memory::Build(*snap->visual, items));
+    KENNING_ASSIGN_OR_RETURN(Memory memory, MemoryFromStore(*snap->visual, skill.name));
     snap->skills[skill.name].memory = std::make_shared<const Memory>(std::move(memory));
   }
 
@@ -137,6 +127,20 @@ Status CompetenceService::Load() {
   Publish(snap);
   for (const auto& [name, model] : snap->skills) ScheduleIndexing(*snap, name);
   return Status::Ok();
+}
+
+StatusOr<Memory> CompetenceService::MemoryFromStore(const VisualSpace& visual,
+                                                    const std::string& skill) const {
+  KENNING_ASSIGN_OR_RETURN(auto stored, store_.ListExperiences(skill));
+  std::vector<Experience> items;
+  for (const auto& h : stored) {
+    // Vectors of another embedder are not comparable with this space.
+    if (h.embedder != options_.embedder || static_cast<int>(h.embedding.size()) != visual.dim()) {
+      continue;
+    }
+    items.push_back({h.id, h.competent, FromStore(h.source), ToVector(h.embedding)});
+  }
+  return Memory::Build(visual, items);
 }
 
 void CompetenceService::ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill) {

@@ -74,6 +74,13 @@ struct AnswerOutcome {
   int64_t propagated = 0;  //!< observations labelled from this answer
 };
 
+struct RetractOutcome {
+  ontology::FeedbackPrompt prompt;  //!< pending again
+  bool competent = false;           //!< the answer taken back
+  int64_t retracted = 0;            //!< experiences out of the memory
+  int64_t rejoined = 0;             //!< propagated frames that joined the prompt again
+};
+
 //! kenning's assessment engine: CA-zero and CA-expert over an immutable
 //! snapshot, feedback prompts, learning from answers, and propagation along a
 //! robot's session. Durable state lives in the Store; the snapshot is derived
@@ -139,6 +146,16 @@ class CompetenceService {
   //! answered).
   StatusOr<AnswerOutcome> Answer(int64_t prompt_id, bool competent, const std::string& comment,
                                  const ontology::Actor& actor);
+
+  //! Takes an answer back (Store::RetractAnswer, one transaction): the
+  //! experiences it added leave the memory in the snapshot published next,
+  //! the prompt is open again (new frames join it, the frames propagated
+  //! from the answer rejoin it) and the prompt's session forgets its
+  //! endpoint, which the answer may have set. A new Answer then labels them
+  //! all. NotFound; FailedPrecondition when the prompt is pending.
+  //! Serialised with Answer and ReloadKnowledge.
+  StatusOr<RetractOutcome> Retract(int64_t prompt_id, const std::string& reason,
+                                   const ontology::Actor& actor);
 
   //! Rebuilds every skill's statements from the store (after an edit).
   Status ReloadKnowledge();
@@ -207,6 +224,8 @@ class CompetenceService {
   // Sets the session's last endpoint and drops the least recently updated
   // sessions beyond max_sessions (endpoint_mu_ held).
   void RememberEndpoint(const std::string& key, Endpoint endpoint);
+  // The skill's active experiences in the store, as a memory in `visual`.
+  StatusOr<Memory> MemoryFromStore(const VisualSpace& visual, const std::string& skill) const;
   // Queues the skill for the indexer when its memory in `snap` needs graphs
   // (starting the thread on first use).
   void ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill);

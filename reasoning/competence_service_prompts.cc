@@ -184,6 +184,38 @@ StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool compet
   return out;
 }
 
+StatusOr<RetractOutcome> CompetenceService::Retract(int64_t prompt_id, const std::string& reason,
+                                                    const ontology::Actor& actor) {
+  std::lock_guard<std::mutex> write_lock(write_mu_);
+  KENNING_ASSIGN_OR_RETURN(ontology::RetractedAnswer r,
+                           store_.RetractAnswer(prompt_id, reason, actor));
+  RetractOutcome out;
+  out.prompt = r.prompt;
+  out.competent = r.before.answer.value_or(false);
+  out.retracted = static_cast<int64_t>(r.retracted.size());
+  out.rejoined = static_cast<int64_t>(r.observations.size());
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  const VisualSpace& visual = *snap->visual;
+  const std::string skill = r.prompt.skill.empty() ? ontology::kDefaultSkill : r.prompt.skill;
+  // Memory keeps no raw vectors: the skill's memory is rebuilt from the
+  // store, which no longer counts the retracted experiences.
+  KENNING_ASSIGN_OR_RETURN(Memory memory, MemoryFromStore(visual, skill));
+  auto next = std::make_shared<ModelSnapshot>(*snap);
+  next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
+  Publish(next);
+  ScheduleIndexing(*next, skill);
+  {
+    std::lock_guard<std::mutex> lock(endpoint_mu_);
+    sessions_.erase(Key(skill, Key(r.prompt.robot, r.prompt.session)));
+  }
+  if (static_cast<int>(r.prompt.embedding.size()) == visual.dim()) {
+    Vector g = visual.Features(ToVector(r.prompt.embedding));
+    Reopen(Key(skill, r.prompt.robot),
+           MakeOpenPrompt(visual, r.prompt.id, r.prompt.session, g, visual.Neighbourhood(g)));
+  }
+  return out;
+}
+
 void CompetenceService::RememberEndpoint(const std::string& key, Endpoint endpoint) {
   SessionState& state = sessions_[key];
   state.last = std::move(endpoint);

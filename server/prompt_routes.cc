@@ -1,4 +1,5 @@
-// Feedback prompts: list, read (and wait for the answer), the frame, answer.
+// Feedback prompts: list, read (and wait for the answer), the frame, answer,
+// retract an answer.
 #include <chrono>
 
 #include "ontology/clock.h"
@@ -116,6 +117,26 @@ std::vector<Route> PromptRoutes(ApiState& state) {
          state.ForgetPrompt(p.id);
          state.events.Publish("prompt.answered", ontology::DumpJson(j), p.robot);
          state.prompt_watch.Notify(p.id);
+         return JsonResponse(j);
+       }},
+      {"POST", "/v1/prompts/{id}/retract", kExpert,
+       [&state](RequestContext& ctx) {
+         const int64_t id = ctx.Id("id", "prompt");
+         json body = ctx.http.body.empty() ? json::object() : ParseJsonObject(ctx.http);
+         const std::string reason = OptionalString(body, "reason").value_or("");
+         if (reason.size() > 4000) {
+           throw Problem(400, "invalid-input", "field 'reason' is longer than 4000 bytes",
+                         "reason");
+         }
+         auto outcome = state.deps.service->Retract(id, reason, ctx.actor);
+         Check(outcome.status());
+         const ontology::FeedbackPrompt& p = outcome->prompt;
+         state.robots.AddRetraction(p.robot, p.id, outcome->competent,
+                                    ontology::FormatUtcMillis(ontology::NowUnixMillis()));
+         json j = {{"prompt", PromptJson(p, state.PromptAssessment(p.id))},
+                   {"retracted", outcome->retracted},
+                   {"rejoined", outcome->rejoined}};
+         state.events.Publish("prompt.retracted", ontology::DumpJson(j), p.robot);
          return JsonResponse(j);
        }},
   };

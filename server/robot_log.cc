@@ -18,11 +18,21 @@ void RobotLog::AddAssessment(const std::string& robot, TimelinePoint point, cons
 
 void RobotLog::AddAnswer(const std::string& robot, int64_t prompt_id, bool competent,
                          std::string time) {
+  AddHumanPoint(robot, "answer", prompt_id, competent, std::move(time));
+}
+
+void RobotLog::AddRetraction(const std::string& robot, int64_t prompt_id, bool competent,
+                             std::string time) {
+  AddHumanPoint(robot, "retract", prompt_id, competent, std::move(time));
+}
+
+void RobotLog::AddHumanPoint(const std::string& robot, const char* kind, int64_t prompt_id,
+                             bool competent, std::string time) {
   std::lock_guard<std::mutex> lock(mu_);
   Robot& r = robots_[robot];
   TimelinePoint p;
   p.seq = r.next_seq++;
-  p.kind = "answer";
+  p.kind = kind;
   p.time = std::move(time);
   p.prompt_id = prompt_id;
   p.answer = competent;

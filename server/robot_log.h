@@ -18,7 +18,7 @@ namespace kenning::server {
 struct TimelinePoint {
   int64_t seq = 0;  //!< per robot, 1, 2, ...
   std::string time;
-  std::string kind;  //!< "assessment" or "answer"
+  std::string kind;  //!< "assessment", "answer" or "retract" (an answer taken back)
   std::string assessment_id;
   std::string skill, session;
   double p_known = 0;
@@ -26,7 +26,7 @@ struct TimelinePoint {
   std::string verdict, action, source;
   std::optional<int64_t> prompt_id;
   bool prompt_created = false;  //!< this frame raised the prompt (an ask)
-  std::optional<bool> answer;   //!< for kind "answer": competent?
+  std::optional<bool> answer;   //!< for kind "answer": competent? "retract": the answer taken back
 };
 
 struct RobotSummary {
@@ -56,6 +56,8 @@ class RobotLog {
                      std::string frame_jpeg);
   //! Marks an answer on the timeline of the robot that raised the prompt.
   void AddAnswer(const std::string& robot, int64_t prompt_id, bool competent, std::string time);
+  //! The answer `competent` to the prompt was taken back.
+  void AddRetraction(const std::string& robot, int64_t prompt_id, bool competent, std::string time);
 
   std::vector<RobotSummary> Robots() const;
   //! Points with seq > after, oldest first, at most `limit`; NotFound-like
@@ -67,6 +69,8 @@ class RobotLog {
   std::vector<RecentFrame> Recent() const;
 
  private:
+  void AddHumanPoint(const std::string& robot, const char* kind, int64_t prompt_id, bool competent,
+                     std::string time);
   struct Robot {
     std::deque<TimelinePoint> points;
     int64_t next_seq = 1;

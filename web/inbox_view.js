@@ -1,5 +1,6 @@
 // Feedback inbox: pending prompts, live from the event stream, each with
-// the robot's frame, what kenning thought, and the two answers.
+// the robot's frame, what kenning thought, and the two answers; below them
+// the latest answers, each of which can be retracted.
 import * as api from './api.js';
 import {el, field, fmtP, fmtTime, replace} from './dom.js';
 import {canWrite, on, showError, showOk, statusBox} from './ui.js';
@@ -48,9 +49,52 @@ export default {
     const list = el('ul', {class: 'cards', id: 'prompt-list', 'aria-live': 'polite'});
     const empty = el('p', {class: 'empty', id: 'inbox-empty'}, 'No prompts are waiting.');
     const cards = new Map();
+    const answeredList = el('ul', {class: 'answered', id: 'answered-list'});
+    const answered = new Map();
     root.append(el('p', {class: 'lead'}, 'Frames of environments the robots do not know. ' +
       'Your answer goes into their memory; the robot\'s next similar frame is then known.'),
-    status, empty, list);
+    status, empty, list,
+    el('h3', {}, 'Latest answers'),
+    el('p', {class: 'hint'}, 'A wrong answer can be retracted: what it taught leaves the memory ' +
+      'and the prompt waits for a new answer.'),
+    answeredList);
+
+    function removeAnswered(id) {
+      const item = answered.get(id);
+      if (!item) return;
+      item.remove();
+      answered.delete(id);
+    }
+
+    function addAnswered(prompt) {
+      if (!prompt || prompt.status !== 'answered' || !prompt.answer || answered.has(prompt.id)) {
+        return;
+      }
+      const a = prompt.answer;
+      const retract = canWrite() ? el('button', {type: 'button', name: 'retract'}, 'Retract') : null;
+      const item = el('li', {dataset: {answeredId: prompt.id}},
+          `Prompt ${prompt.id} · ${prompt.robot} · ${a.competent ? 'competent' : 'not competent'}` +
+          ` · ${a.by} · ${fmtTime(a.at)} `, retract);
+      if (retract) {
+        retract.addEventListener('click', async () => {
+          retract.disabled = true;
+          try {
+            const res = await api.post(`/v1/prompts/${prompt.id}/retract`,
+                {reason: 'retracted on the page'});
+            showOk(status, `Answer to prompt ${prompt.id} retracted; ${res.retracted} memory ` +
+              'entries removed. The prompt waits for a new answer.');
+            removeAnswered(prompt.id);
+            add(res.prompt);
+          } catch (err) {
+            showError(status, err);
+            retract.disabled = false;
+          }
+        });
+      }
+      answered.set(prompt.id, item);
+      answeredList.prepend(item);
+      while (answered.size > 20) removeAnswered(answered.keys().next().value);
+    }
 
     function refreshEmpty() { empty.hidden = cards.size > 0; }
 
@@ -137,6 +181,8 @@ export default {
         const res = await api.get('/v1/prompts?status=pending&limit=100');
         const prompts = (res.prompts || []).slice().sort((a, b) => a.id - b.id);
         for (const p of prompts) add(p);
+        const done = await api.get('/v1/prompts?status=answered&limit=20');
+        for (const p of (done.prompts || []).slice().sort((a, b) => a.id - b.id)) addAnswered(p);
       } catch (err) {
         showError(status, err);
       }
@@ -145,7 +191,14 @@ export default {
 
     const offs = [
       on('prompt.raised', (p) => add(p)),
-      on('prompt.answered', (d) => removeCard(d && d.prompt ? d.prompt.id : undefined)),
+      on('prompt.answered', (d) => {
+        removeCard(d && d.prompt ? d.prompt.id : undefined);
+        addAnswered(d && d.prompt);
+      }),
+      on('prompt.retracted', (d) => {
+        removeAnswered(d && d.prompt ? d.prompt.id : undefined);
+        add(d && d.prompt);
+      }),
     ];
     load();
     return () => {

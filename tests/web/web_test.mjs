@@ -257,6 +257,34 @@ try {
             `next kitchen frame: action ${b.action}, P(known) ${b.known.p} (threshold ${b.known.threshold})`);
       });
 
+  await check('a wrong answer is retracted from the page; the frame is asked again', async () => {
+    const a = await assess(tokens.r1, 'r1', image('bedroom', 0));
+    assert(a.action === 'ask_human' && a.prompt, `first bedroom frame: ${a.action}`);
+    const answered = await api('POST', `/v1/prompts/${a.prompt.id}/answer`, tokens.expert,
+        {competent: true, comment: 'by mistake'});
+    assert(answered.status === 200, `answer: ${answered.status} ${answered.text}`);
+    const wrong = await assess(tokens.r1, 'r1', image('bedroom', 0));
+    assert(wrong.action === 'continue', `after the wrong answer: ${wrong.action}`);
+    await view(page, 'inbox');
+    const item = `#answered-list li[data-answered-id="${a.prompt.id}"]`;
+    await page.waitForSelector(item, {timeout: 10000});
+    await page.click(`${item} button[name=retract]`);
+    await page.waitForSelector(item, {state: 'detached', timeout: 10000});
+    // The prompt waits again, as a card with its two answers.
+    await page.waitForSelector(`#prompt-list li[data-prompt-id="${a.prompt.id}"]`,
+        {timeout: 10000});
+    const again = await assess(tokens.r1, 'r1', image('bedroom', 0));
+    assert(again.action === 'ask_human' && again.prompt && again.prompt.id === a.prompt.id,
+        `after the retraction: ${again.action}, prompt ${again.prompt && again.prompt.id}`);
+    const rows = (await api('GET', '/v1/audit?action=prompt.retract', tokens.auditor)).json.rows;
+    assert(rows.length === 1 && rows[0].details.before.competent === true,
+        `retraction audit rows: ${JSON.stringify(rows)}`);
+    // Answered again (not competent), it leaves the inbox as before.
+    await page.click(`#prompt-list li[data-prompt-id="${a.prompt.id}"] button[name=not-competent]`);
+    await page.waitForSelector(`#prompt-list li[data-prompt-id="${a.prompt.id}"]`,
+        {state: 'detached', timeout: 10000});
+  });
+
   let statementId = null;
   await check('"not competent in nature": live parse, preview ranks natural environments first, save',
       async () => {
