@@ -213,7 +213,7 @@ class CompetenceService {
   // The experiences an answer to `p` makes of its observations (see Answer),
   // with `answer` the prompt's frame and label. Takes endpoint_mu_.
   std::vector<ontology::ExperienceDraft> PropagationDrafts(
-      const VisualSpace& visual, double kernel_width, double known_threshold,
+      const VisualSpace& visual, double kernel_width, double known_threshold, double merge_distance,
       const ontology::FeedbackPrompt& p, const Endpoint& answer,
       const std::vector<ontology::Observation>& observations) const;
   // Puts a prompt back among the open ones (an answer that failed).

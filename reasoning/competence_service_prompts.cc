@@ -1,6 +1,7 @@
 // CompetenceService: feedback prompts — raising and joining them, answering
 // them, and propagating an answer to the frames that joined its prompt.
 #include <algorithm>
+#include <deque>
 #include <map>
 #include <utility>
 #include <vector>
@@ -73,8 +74,15 @@ std::optional<PromptRef> CompetenceService::AttachOrRaise(const Frame& frame, co
   return PromptRef{prompt->id, true};
 }
 
+namespace {
+// How many of the frames kept from one answer a new frame is compared with
+// (MethodConfig::merge_fraction): a camera's frames are near their
+// predecessors, and the window bounds the cost of a long, varied wait.
+constexpr size_t kMergeWindow = 32;
+}  // namespace
+
 std::vector<ontology::ExperienceDraft> CompetenceService::PropagationDrafts(
-    const VisualSpace& visual, double kernel_width, double known_threshold,
+    const VisualSpace& visual, double kernel_width, double known_threshold, double merge_distance,
     const ontology::FeedbackPrompt& p, const Endpoint& answer,
     const std::vector<ontology::Observation>& observations) const {
   // Each session's frames lie between its previous endpoint and the answer.
@@ -95,8 +103,20 @@ std::vector<ontology::ExperienceDraft> CompetenceService::PropagationDrafts(
       g.push_back(visual.Features(ToVector(o->embedding)));
     const std::vector<std::optional<bool>> labels =
         Propagate(g, previous, answer, kernel_width, known_threshold);
+    // Frames that add nothing (MethodConfig::merge_fraction) are not stored.
+    const double merge2 = merge_distance * merge_distance;
+    std::deque<const Vector*> kept;  // the answered frame and the last frames kept
+    if (answer.g.size() > 0) kept.push_back(&answer.g);
     for (size_t i = 0; i < frames.size(); ++i) {
       if (!labels[i].has_value()) continue;
+      if (merge2 > 0) {
+        const bool near = std::any_of(kept.begin(), kept.end(), [&](const Vector* k) {
+          return (*k - g[i]).squaredNorm() < merge2;
+        });
+        if (near) continue;
+        kept.push_back(&g[i]);
+        if (kept.size() > kMergeWindow) kept.pop_front();
+      }
       ontology::ExperienceDraft d;
       d.skill = p.skill;
       d.embedding = frames[i]->embedding;
@@ -148,7 +168,8 @@ StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool compet
       -> StatusOr<std::vector<ontology::ExperienceDraft>> {
     if (!usable) return std::vector<ontology::ExperienceDraft>();
     drafts = PropagationDrafts(visual, snap->calibration.kernel_width, snap->method.known_threshold,
-                               p, answer, observations);
+                               snap->method.merge_fraction * snap->calibration.kernel_width, p,
+                               answer, observations);
     return drafts;
   };
   auto answered = store_.AnswerPrompt(prompt_id, {competent, comment}, propagate, actor);

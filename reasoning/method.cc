@@ -24,6 +24,7 @@ MethodConfig DefaultMethod() {
   m.name = "default";
   m.features = VisualFeatures::kL2Normalised;
   m.known = KnownMeasure::kEnvironmentOverlap;
+  m.merge_fraction = 0.1;
   m.overlap_k = 20;
   m.fit_share_width = true;
   m.sharp_overlap = true;
@@ -82,10 +83,15 @@ StatusOr<MethodConfig> MethodFromSpec(const std::string& spec) {
       m.overlap_continues = value != 0;
     } else if (key == "k") {
       m.overlap_k = static_cast<int>(value);
+    } else if (key == "merge") {
+      if (value < 0) {
+        return InvalidArgumentError("method '" + spec + "': merge must be 0 or more");
+      }
+      m.merge_fraction = value;
     } else {
       return InvalidArgumentError(
           "method '" + spec + "': unknown setting '" + key +
-          "'; the settings are threshold, weight, coverage, peak, overlap_continues, k");
+          "'; the settings are threshold, weight, coverage, peak, overlap_continues, k, merge");
     }
   }
   m.name = spec;

@@ -137,6 +137,13 @@ struct MethodConfig {
   //! references do not show spread over the same reference environments.
   //! Going on then needs visual nearness (the nearest-memory kernel).
   bool overlap_continues = true;
+  //! Propagated frames that add nothing: a frame an answer labels is not
+  //! stored when it lies nearer than merge_fraction × the kernel width to
+  //! the answered frame or to one of the last 32 frames kept from the same
+  //! answer (its kernel to that one is then ≥ exp(−merge_fraction²): 0.99
+  //! at 0.1). A robot that waits 60 s at 10 frames/s for an answer adds one
+  //! row, not 600. 0: every frame is stored (the paper).
+  double merge_fraction = 0;
   int competence_k = 1;                //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;       //!< P(statement) at or above: the statement applies
   WordCalibration word_calibration;    //!< statements the knowledge graph does not define
@@ -160,7 +167,8 @@ std::vector<std::string> MethodNames();
 //! A method by name with settings changed, for comparing variants:
 //! "NAME/key=value/…" with keys threshold (known_threshold), weight
 //! (continue_weight), coverage (overlap_min_coverage), peak
-//! (overlap_min_peak), k (overlap_k), overlap_continues (0 or 1). The variant is named by the whole
+//! (overlap_min_peak), k (overlap_k), overlap_continues (0 or 1), merge
+//! (merge_fraction). The variant is named by the whole
 //! spec. NotFound for an unknown method, InvalidArgument for an unknown key
 //! or a value that is not a number.
 StatusOr<MethodConfig> MethodFromSpec(const std::string& spec);

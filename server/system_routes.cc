@@ -142,6 +142,25 @@ void AddServiceMetrics(ApiState& state) {
                            [index] { return static_cast<double>(index().failed); });
 }
 
+// Memory rows of every skill in the current snapshot, one labelled gauge.
+std::string MemoryRowsMetrics(const ApiState& state) {
+  auto snap = state.deps.service ? state.deps.service->snapshot() : nullptr;
+  if (!snap) return "";
+  std::string out =
+      "# HELP kenning_memory_rows Experiences in a skill's memory (the snapshot in force).\n"
+      "# TYPE kenning_memory_rows gauge\n";
+  for (const auto& [skill, model] : snap->skills) {
+    std::string label;
+    for (char c : skill) {
+      if (c == '\\' || c == '"') label += '\\';
+      label += c;
+    }
+    out += "kenning_memory_rows{skill=\"" + label + "\"} " + std::to_string(model.memory->size()) +
+           "\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Route> SystemRoutes(ApiState& state) {
@@ -160,8 +179,9 @@ std::vector<Route> SystemRoutes(ApiState& state) {
        }},
       {"GET", "/metrics", kAuditor,
        [&state](RequestContext&) {
-         return HttpResponse::Text(200, "text/plain; version=0.0.4",
-                                   state.metrics.Render() + state.audit->RenderMetrics());
+         return HttpResponse::Text(
+             200, "text/plain; version=0.0.4",
+             state.metrics.Render() + MemoryRowsMetrics(state) + state.audit->RenderMetrics());
        }},
       {"GET", "/v1/openapi.yaml", kPublic,
        [&state](RequestContext&) {

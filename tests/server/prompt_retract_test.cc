@@ -22,8 +22,10 @@ TEST_F(RetractTest, AWrongAnswerTakenBackLeavesTheMemoryAndThePromptIsAskedAgain
   const json first = AssessAt(0.2f, 6.2f, "drive").json();
   ASSERT_EQ(first["action"], "ask_human") << first.dump();
   const int64_t prompt = first["prompt"]["id"];
-  // Two more frames of the same view join the open prompt.
-  for (float y : {6.25f, 6.3f}) {
+  // Two more frames of the view join the open prompt, 0.1 and 0.2 from the
+  // first: farther apart than the merge distance 0.06 (0.1 × S* 0.117 ×
+  // scale 5.13 in the toy world), so the answer stores both.
+  for (float y : {6.3f, 6.4f}) {
     const json joined = AssessAt(0.2f, y, "drive").json();
     ASSERT_EQ(joined["prompt"]["id"], prompt) << joined.dump();
     EXPECT_FALSE(joined["prompt"]["created"].get<bool>());
