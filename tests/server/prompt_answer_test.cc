@@ -136,15 +136,16 @@ TEST_F(PromptAnswerTest, AFaultAnywhereInAnAnswerLeavesAllOrNothing) {
       EXPECT_EQ(Count(waiting), std::to_string(frames));
       EXPECT_EQ(AnswerRows(a), 0);
       if (refused == 1) {
-        // The prompt is still open: a frame near it still joins it.
-        EXPECT_EQ(At(0.25f, 0.2f, false), a);
+        // The prompt is still open: a frame near it still joins it (0.1 from
+        // the prompt's frame, more than the merge distance 0.06: it is kept).
+        EXPECT_EQ(At(0.2f, 0.3f, false), a);
         ++frames;
       }
       continue;
     }
     EXPECT_EQ(Experiences(a, ontology::ExperienceSource::kHuman).size(), 1u);
     std::vector<std::string> expected = {"0.3,0.25:competent"};
-    if (frames == 2) expected.push_back("0.25,0.2:competent");
+    if (frames == 2) expected.push_back("0.2,0.3:competent");
     EXPECT_EQ(Propagated(a), expected);
     EXPECT_EQ(Count(waiting), "0");
     EXPECT_EQ(AnswerRows(a), 1);
