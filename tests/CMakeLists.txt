@@ -43,6 +43,15 @@ kenning_test_binary(server kenning_server CURL::libcurl)
 # tests/server/ also runs the built kenning (kill -9, start-up faults).
 add_dependencies(server_tests kenning)
 
+# The Python client library against a real `kenning serve` (tests/clients/).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python_client
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/clients/python_client_test.py)
+  set_tests_properties(python_client PROPERTIES TIMEOUT 300
+      ENVIRONMENT "KENNING_BINARY_DIR=${CMAKE_BINARY_DIR}")
+endif()
+
 # The expert page in a real Chromium against a real `kenning serve`
 # (tests/web/web_test.mjs); exits 77 without chromium, npm packages or ../shared.
 find_program(KENNING_NODE node)
