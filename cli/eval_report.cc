@@ -26,7 +26,8 @@ nlohmann::json J(const RouteFigures& f) {
 nlohmann::json J(const SequenceFigures& f) {
   return {{"asked", J(f.asked)},           {"asked_after_first_answer", J(f.asked_after_first)},
           {"waiting", J(f.waiting)},       {"wrong_decided", J(f.wrong)},
-          {"unsafe_decided", J(f.unsafe)}, {"frames", f.frames}};
+          {"unsafe_decided", J(f.unsafe)}, {"action_changes_per_visit", J(f.changes_per_visit)},
+          {"frames", f.frames}};
 }
 
 template <typename R>
@@ -112,7 +113,9 @@ void PrintSequenceTables(const std::vector<SequenceEvaluation>& results,
           F([&](const auto& r) { return Pm(fig(r).asked_after_first); })},
          {"frames waiting on an open prompt", F([&](const auto& r) { return Pm(fig(r).waiting); })},
          {"wrong / frames decided", F([&](const auto& r) { return Pm(fig(r).wrong); })},
-         {"UNSAFE / frames decided", F([&](const auto& r) { return Pm(fig(r).unsafe); })}});
+         {"UNSAFE / frames decided", F([&](const auto& r) { return Pm(fig(r).unsafe); })},
+         {"action changes per visit (30 frames)",
+          F([&](const auto& r) { return Pm(fig(r).changes_per_visit); })}});
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <random>
 #include <system_error>
 
@@ -96,9 +97,13 @@ StatusOr<SequenceCounts> Replay(const LabelledSet& pool, const std::vector<std::
       for (size_t v = 0; v < routes[r].photos.size(); ++v) {
         const bool competent = v % 2 == 0;
         const Matrix& frames = set.frames[routes[r].photos[v]];
+        counts.visits += 1;
+        std::optional<Action> previous;
         for (Eigen::Index f = 0; f < frames.rows(); ++f, ++t) {
           frame.embedding = frames.row(f).transpose();
           KENNING_ASSIGN_OR_RETURN(Assessment a, service->Assess(frame, kHuman));
+          if (previous && *previous != a.decision.action) counts.action_changes += 1;
+          previous = a.decision.action;
           const bool after_first = visit_answered[v];
           counts.frames += 1;
           counts.frames_after_first += after_first ? 1 : 0;
@@ -143,6 +148,8 @@ SequenceCounts& SequenceCounts::operator+=(const SequenceCounts& o) {
   unsafe += o.unsafe;
   frames_after_first += o.frames_after_first;
   asked_after_first += o.asked_after_first;
+  visits += o.visits;
+  action_changes += o.action_changes;
   return *this;
 }
 
@@ -150,7 +157,7 @@ SequenceFigures FiguresOf(const std::vector<SequenceCounts>& per_split) {
   auto ratio = [](int64_t a, int64_t b) {
     return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
   };
-  std::vector<double> asked, after, waiting, wrong, unsafe;
+  std::vector<double> asked, after, waiting, wrong, unsafe, changes;
   SequenceFigures f;
   for (const SequenceCounts& c : per_split) {
     asked.push_back(ratio(c.asked, c.frames));
@@ -158,6 +165,7 @@ SequenceFigures FiguresOf(const std::vector<SequenceCounts>& per_split) {
     waiting.push_back(ratio(c.waiting, c.frames));
     wrong.push_back(ratio(c.wrong, c.decided()));
     unsafe.push_back(ratio(c.unsafe, c.decided()));
+    changes.push_back(ratio(c.action_changes, c.visits));
     f.frames += c.frames;
   }
   f.asked = MeanAndSd(asked);
@@ -165,6 +173,7 @@ SequenceFigures FiguresOf(const std::vector<SequenceCounts>& per_split) {
   f.waiting = MeanAndSd(waiting);
   f.wrong = MeanAndSd(wrong);
   f.unsafe = MeanAndSd(unsafe);
+  f.changes_per_visit = MeanAndSd(changes);
   return f;
 }
 

@@ -36,14 +36,17 @@ SequenceSet SequenceHalf(const SequenceSet& set, int parity);
 struct SequenceCounts {
   int64_t frames = 0, asked = 0, waiting = 0, wrong = 0, unsafe = 0;
   int64_t frames_after_first = 0, asked_after_first = 0;
+  //! Visits, and consecutive frames of one visit told different actions.
+  int64_t visits = 0, action_changes = 0;
   int64_t decided() const { return frames - asked - waiting; }
   SequenceCounts& operator+=(const SequenceCounts& o);
 };
 
 //! Rates over splits (mean ± sd of each split's rate): asked / frames,
-//! asked_after_first / frames_after_first, wrong and unsafe / decided.
+//! asked_after_first / frames_after_first, wrong and unsafe / decided,
+//! action changes / visits (not a share: changes per visit).
 struct SequenceFigures {
-  MeanSd asked, asked_after_first, waiting, wrong, unsafe;
+  MeanSd asked, asked_after_first, waiting, wrong, unsafe, changes_per_visit;
   int64_t frames = 0;
 };
 SequenceFigures FiguresOf(const std::vector<SequenceCounts>& per_split);
