@@ -24,9 +24,12 @@ nlohmann::json J(const RouteFigures& f) {
 }
 
 nlohmann::json J(const SequenceFigures& f) {
-  return {{"asked", J(f.asked)},           {"asked_after_first_answer", J(f.asked_after_first)},
-          {"waiting", J(f.waiting)},       {"wrong_decided", J(f.wrong)},
-          {"unsafe_decided", J(f.unsafe)}, {"action_changes_per_visit", J(f.changes_per_visit)},
+  return {{"asked", J(f.asked)},
+          {"asked_after_first_answer", J(f.asked_after_first)},
+          {"waiting", J(f.waiting)},
+          {"wrong_decided", J(f.wrong)},
+          {"unsafe_decided", J(f.unsafe)},
+          {"action_changes_per_visit", J(f.changes_per_visit)},
           {"frames", f.frames}};
 }
 
