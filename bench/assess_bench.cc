@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/clustered_environments.h"
 #include "embeddings/npy_reader.h"
 #include "reasoning/ca_expert.h"
 #include "reasoning/ca_zero.h"
@@ -61,28 +62,14 @@ struct Fixture {
   Matrix references, memory_raw, env_words, concepts;
 };
 
-Vector Around(const Vector& centre, std::mt19937& rng, float spread) {
-  std::normal_distribution<float> noise(0, spread);
-  Vector v = centre;
-  for (int j = 0; j < v.size(); ++j) v[j] += noise(rng);
-  return v;
-}
+using bench::Around;
 
 Fixture Build(const MethodConfig& method, int memory_size, int statements) {
   std::mt19937 rng(7);
   std::normal_distribution<float> normal;
   std::vector<Vector> centres;
-  std::vector<EnvironmentImages> envs;
-  for (int e = 0; e < kEnvironments; ++e) {
-    Vector c(kDim);
-    for (int j = 0; j < kDim; ++j) c[j] = std::abs(normal(rng));
-    centres.push_back(c);
-    EnvironmentImages env;
-    env.name = "env" + std::to_string(e);
-    env.embeddings.resize(kPerEnvironment, kDim);
-    for (int i = 0; i < kPerEnvironment; ++i) env.embeddings.row(i) = Around(c, rng, 0.5f);
-    envs.push_back(std::move(env));
-  }
+  std::vector<EnvironmentImages> envs = bench::ClusteredEnvironments(
+      kEnvironments, kPerEnvironment, kDim, 0.5f, rng, normal, &centres);
   Fixture f;
   f.method = method;
   f.calibration = *CalibrateSpace(envs, method);

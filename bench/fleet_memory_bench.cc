@@ -30,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench/clustered_environments.h"
 #include "embeddings/word_vectors.h"
 #include "ontology/sqlite_store.h"
 #include "reasoning/competence_service.h"
@@ -54,12 +55,7 @@ struct Result {
   std::vector<int> probe_actions;
 };
 
-Vector Around(const Vector& centre, std::mt19937& rng, float spread) {
-  std::normal_distribution<float> noise(0, spread);
-  Vector v = centre;
-  for (int j = 0; j < v.size(); ++j) v[j] += noise(rng);
-  return v;
-}
+using bench::Around;
 
 [[noreturn]] void Die(const Status& s) {
   std::fprintf(stderr, "fleet_memory_bench: %s\n", s.ToString().c_str());
@@ -70,17 +66,8 @@ Result Day(double merge, const Options& o, const fs::path& dir) {
   std::mt19937 rng(11);
   std::normal_distribution<float> normal;
   std::vector<Vector> centres;
-  std::vector<EnvironmentImages> envs;
-  for (int e = 0; e < kEnvironments; ++e) {
-    Vector c(kDim);
-    for (int j = 0; j < kDim; ++j) c[j] = std::abs(normal(rng));
-    centres.push_back(c);
-    EnvironmentImages env;
-    env.name = "env" + std::to_string(e);
-    env.embeddings.resize(kPerEnvironment, kDim);
-    for (int i = 0; i < kPerEnvironment; ++i) env.embeddings.row(i) = Around(c, rng, kSpread);
-    envs.push_back(std::move(env));
-  }
+  std::vector<EnvironmentImages> envs = bench::ClusteredEnvironments(
+      kEnvironments, kPerEnvironment, kDim, kSpread, rng, normal, &centres);
   fs::remove_all(dir);
   fs::create_directories(dir);
   {

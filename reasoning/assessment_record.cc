@@ -73,13 +73,12 @@ json AssessmentRecord(const Frame& frame, const Assessment& a) {
             {"action", ActionName(a.decision.action)},
             {"prompt", prompt}}},
           {"method", a.versions.method},
-          {"versions",
-           {{"method", a.versions.method},
-            {"vectors", a.versions.vectors},
-            {"embedder", a.versions.embedder},
-            {"references", a.versions.references},
-            {"calibration", a.versions.calibration},
-            {"knowledge", a.versions.knowledge}}}};
+          {"versions", VersionsJson(a.versions)}};
+}
+
+json VersionsJson(const Versions& v) {
+  return {{"method", v.method},         {"vectors", v.vectors},         {"embedder", v.embedder},
+          {"references", v.references}, {"calibration", v.calibration}, {"knowledge", v.knowledge}};
 }
 
 ontology::AuditEntry AssessmentAuditEntry(const Frame& frame, const Assessment& a,

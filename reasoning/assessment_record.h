@@ -24,6 +24,10 @@ namespace kenning {
 //! embedding, only its digest (SHA-256 of the floats as sent, little-endian).
 nlohmann::json AssessmentRecord(const Frame& frame, const Assessment& a);
 
+//! {method, vectors, embedder, references, calibration, knowledge}: the
+//! versions as every answer and audit row names them.
+nlohmann::json VersionsJson(const Versions& v);
+
 //! The whole audit entry: action "assess", entity "robot", the robot's id,
 //! `time` (empty: when the row is written) and AssessmentRecord as details.
 ontology::AuditEntry AssessmentAuditEntry(const Frame& frame, const Assessment& a,

@@ -1,5 +1,7 @@
 #include "server/assessment_json.h"
 
+#include "reasoning/assessment_record.h"
+
 namespace kenning::server {
 
 using nlohmann::json;
@@ -50,13 +52,7 @@ json ToJson(const Assessment& a, const std::string& time) {
         {"alternatives", alternatives}}},
       {"action", ActionName(a.decision.action)},
       {"method", a.versions.method},
-      {"versions",
-       {{"method", a.versions.method},
-        {"vectors", a.versions.vectors},
-        {"embedder", a.versions.embedder},
-        {"references", a.versions.references},
-        {"calibration", a.versions.calibration},
-        {"knowledge", a.versions.knowledge}}}};
+      {"versions", VersionsJson(a.versions)}};
   if (a.prompt) {
     j["prompt"] = {{"id", a.prompt->id}, {"status", "pending"}, {"created", a.prompt->created}};
   }
