@@ -105,16 +105,18 @@ std::vector<ontology::ExperienceDraft> CompetenceService::PropagationDrafts(
         Propagate(g, previous, answer, kernel_width, known_threshold);
     // Frames that add nothing (MethodConfig::merge_fraction) are not stored.
     const double merge2 = merge_distance * merge_distance;
-    std::deque<const Vector*> kept;  // the answered frame and the last frames kept
-    if (answer.g.size() > 0) kept.push_back(&answer.g);
+    // The answered frame and the last frames kept, with their labels: a frame
+    // is merged only into one of the same label.
+    std::deque<std::pair<const Vector*, bool>> kept;
+    if (answer.g.size() > 0) kept.emplace_back(&answer.g, answer.competent);
     for (size_t i = 0; i < frames.size(); ++i) {
       if (!labels[i].has_value()) continue;
       if (merge2 > 0) {
-        const bool near = std::any_of(kept.begin(), kept.end(), [&](const Vector* k) {
-          return (*k - g[i]).squaredNorm() < merge2;
+        const bool near = std::any_of(kept.begin(), kept.end(), [&](const auto& k) {
+          return k.second == *labels[i] && (*k.first - g[i]).squaredNorm() < merge2;
         });
         if (near) continue;
-        kept.push_back(&g[i]);
+        kept.emplace_back(&g[i], *labels[i]);
         if (kept.size() > kMergeWindow) kept.pop_front();
       }
       ontology::ExperienceDraft d;

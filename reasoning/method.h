@@ -140,9 +140,10 @@ struct MethodConfig {
   //! Propagated frames that add nothing: a frame an answer labels is not
   //! stored when it lies nearer than merge_fraction × the kernel width to
   //! the answered frame or to one of the last 32 frames kept from the same
-  //! answer (its kernel to that one is then ≥ exp(−merge_fraction²): 0.99
-  //! at 0.1). A robot that waits 60 s at 10 frames/s for an answer adds one
-  //! row, not 600. 0: every frame is stored (the paper).
+  //! answer, of the same label (its kernel to that one is then ≥
+  //! exp(−merge_fraction²): 0.99 at 0.1). A robot that waits 60 s at 10
+  //! frames/s for an answer adds one row, not 600. 0: every frame is stored
+  //! (the paper).
   double merge_fraction = 0;
   int competence_k = 1;                //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;       //!< P(statement) at or above: the statement applies
