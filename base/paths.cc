@@ -1,6 +1,8 @@
 #include "base/paths.h"
 
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <system_error>
 
 namespace kenning {
@@ -17,6 +19,12 @@ std::optional<std::filesystem::path> FindSharedData(const std::filesystem::path&
   std::error_code ec;
   if (std::filesystem::exists(full, ec)) return full;
   return std::nullopt;
+}
+
+std::string ReadFileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 }  // namespace kenning

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 
 namespace kenning {
 
@@ -15,6 +16,10 @@ std::filesystem::path SharedDataPath();
 //! SharedDataPath() / relative when that file or folder exists, else nullopt,
 //! so callers and tests can skip cleanly without the shared data.
 std::optional<std::filesystem::path> FindSharedData(const std::filesystem::path& relative);
+
+//! The bytes of a file; empty when it is missing or cannot be read (callers
+//! that must tell the two apart check the path first).
+std::string ReadFileBytes(const std::filesystem::path& path);
 
 }  // namespace kenning
 

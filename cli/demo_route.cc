@@ -8,15 +8,12 @@
 #include <map>
 #include <thread>
 
+#include "base/paths.h"
+
 namespace kenning::cli {
 namespace {
 
 using nlohmann::json;
-
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 // The problem the server sent (application/problem+json "detail"), else the body.
 std::string ServerError(const HttpResponse& r) {
@@ -157,7 +154,7 @@ StatusOr<std::vector<DemoFrame>> ReplayRoute(const Route& route, const ReplayOpt
         const std::filesystem::path& photo = list[k++ % list.size()];
         const bool png = photo.extension() == ".png" || photo.extension() == ".PNG";
         KENNING_ASSIGN_OR_RETURN(HttpResponse r,
-                                 http.Request("POST", query, ReadFile(photo),
+                                 http.Request("POST", query, ReadFileBytes(photo),
                                               png ? "image/png" : "image/jpeg", o.robot_token));
         if (r.status != 200) return FromHttp("assessing " + photo.string(), r);
         json j = json::parse(r.body, nullptr, false);

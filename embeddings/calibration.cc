@@ -1,7 +1,6 @@
 #include "embeddings/calibration.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -9,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/utc_time.h"
 #include "embeddings/knn.h"
 
 namespace kenning {
@@ -36,15 +36,6 @@ __attribute__((format(printf, 2, 3))) void AppendF(std::string* out, const char*
   std::vsnprintf(line, sizeof line, fmt, args);
   va_end(args);
   *out += line;
-}
-
-std::string NowUtc() {
-  std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 }  // namespace
@@ -160,7 +151,7 @@ StatusOr<CalibrationReport> Calibrate(const Matrix& embeddings, const Calibratio
   r.embedder_name = options.embedder_name;
   r.embedder_version = options.embedder_version;
   r.dataset = options.dataset;
-  r.date_utc = options.date_utc.empty() ? NowUtc() : options.date_utc;
+  r.date_utc = options.date_utc.empty() ? FormatUtcSeconds(std::time(nullptr)) : options.date_utc;
   r.histogram = MakeHistogram(d, options.histogram_bins);
   return r;
 }

@@ -16,6 +16,8 @@
 #include <limits>
 #include <utility>
 
+#include "base/utc_time.h"
+
 namespace kenning {
 
 //! Where the image bytes go: positioned writes, then Commit().
@@ -110,23 +112,6 @@ class MemorySink : public VectorFileWriter::Sink {
  private:
   std::vector<uint8_t> bytes_;
 };
-
-// The creation time: now, or SOURCE_DATE_EPOCH (seconds since the epoch, the
-// reproducible-builds convention) when set, so one source converts to the
-// same bytes every time.
-std::string NowUtc() {
-  std::time_t now = std::time(nullptr);
-  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch != nullptr && *epoch != '\0') {
-    char* end = nullptr;
-    const long long seconds = std::strtoll(epoch, &end, 10);
-    if (*end == '\0' && seconds >= 0) now = static_cast<std::time_t>(seconds);
-  }
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
 
 }  // namespace
 
@@ -313,7 +298,7 @@ Status VectorFileWriter::Finish(VectorFileMetadata metadata) {
   }
   KENNING_RETURN_IF_ERROR(FlushRows());
   KENNING_RETURN_IF_ERROR(WaitForWrite());
-  if (metadata.created.empty()) metadata.created = NowUtc();
+  if (metadata.created.empty()) metadata.created = FormatUtcSeconds(NowOrSourceDateEpoch());
   KENNING_RETURN_IF_ERROR(WriteSections(metadata));
   KENNING_RETURN_IF_ERROR(sink_->Commit());
   finished_ = true;

@@ -2,9 +2,8 @@
 // the page's static files.
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "base/paths.h"
 #include "embeddings/calibration.h"
 #include "server/api.h"
 #include "server/json_body.h"
@@ -15,14 +14,6 @@ namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const char* ContentType(const std::string& ext) {
   if (ext == ".html") return "text/html; charset=utf-8";
@@ -48,7 +39,7 @@ HttpResponse StaticFile(const ApiState& state, const std::string& relative) {
   std::error_code ec;
   if (!type || !fs::is_regular_file(path, ec))
     throw Problem(404, "not-found", "no file " + relative);
-  return HttpResponse::Text(200, type, ReadFile(path));
+  return HttpResponse::Text(200, type, ReadFileBytes(path));
 }
 
 // The histogram of nearest-other-reference distances, with S* (info's
@@ -185,7 +176,7 @@ std::vector<Route> SystemRoutes(ApiState& state) {
        }},
       {"GET", "/v1/openapi.yaml", kPublic,
        [&state](RequestContext&) {
-         std::string text = ReadFile(state.deps.openapi_path);
+         std::string text = ReadFileBytes(state.deps.openapi_path);
          if (text.empty()) throw Problem(404, "not-found", "the OpenAPI document is not installed");
          return HttpResponse::Text(200, "application/yaml", text);
        }},
