@@ -1,12 +1,16 @@
 // The robot's per-frame body: 1280 numbers as "%.4f" (bench/wrk/assess.lua's
 // frame), split by the server's fast path and, for comparison, parsed whole
-// by nlohmann::json.
+// by nlohmann::json. And the other per-request work around an assessment: its
+// audit row (reasoning/assessment_record.h), whole and the embedding's digest
+// alone.
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
 
 #include <random>
 #include <string>
 
+#include "base/sha256.h"
+#include "reasoning/assessment_record.h"
 #include "server/embedding_json.h"
 
 namespace {
@@ -46,5 +50,62 @@ void BM_ParseWholeBody(benchmark::State& state) {
 BENCHMARK(BM_ParseWholeBody);
 
 }  // namespace
+
+// A frame of 1280 numbers decided by a statement of the sum rule with five
+// terms: the largest row an assessment writes.
+std::pair<kenning::Frame, kenning::Assessment> Decided() {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+  kenning::Frame frame;
+  frame.robot = "wrk-robot";
+  frame.session = "bench";
+  frame.embedding = kenning::Vector(1280);
+  for (int i = 0; i < 1280; ++i) frame.embedding[i] = uniform(rng);
+  kenning::Assessment a;
+  a.id = "a1797893192631-17";
+  a.robot = frame.robot;
+  a.skill = "default";
+  a.session = frame.session;
+  a.known = {0.62, true, 12, 0.31, true, 1, 0.62, kenning::Verdict::kCompetent, "memory"};
+  a.known_threshold = a.continue_threshold = 0.5;
+  a.expert_threshold = 0.3;
+  a.expert.has_statements = true;
+  a.expert.p_incompetent = 0.72;
+  a.expert.applies = true;
+  a.expert.explanation = {3,    "not competent in nature",      false, "forest", 0.8, 0.9,
+                          0.72, "forest is_a nature (kenning)", "sum", {}};
+  for (const char* e : {"forest", "coast", "mountain", "opencountry", "highway"}) {
+    a.expert.explanation.terms.push_back({e, 0.15, 0.9});
+  }
+  a.decision = {kenning::Action::kRequestAssistance, kenning::Verdict::kIncompetent, -0.72,
+                "expert"};
+  a.versions = {"default",
+                "wink-100d.kvec@ee21d840774c",
+                "mobilenetv2/onnx:83530ad811bc",
+                "scene15/train (15 environments, 2985 images)",
+                "S*=0.743 scale=0.933 n=2985 continue_weight=1",
+                "1 statements, 400 relations"};
+  return {frame, a};
+}
+
+void BM_AssessmentAuditRow(benchmark::State& state) {
+  const auto [frame, a] = Decided();
+  const kenning::ontology::Actor actor{"wrk-robot", "robot"};
+  for (auto _ : state) {
+    auto entry = kenning::AssessmentAuditEntry(frame, a, actor, "2026-12-21T22:50:00.000Z");
+    benchmark::DoNotOptimize(entry);
+  }
+}
+BENCHMARK(BM_AssessmentAuditRow);
+
+void BM_EmbeddingDigest(benchmark::State& state) {
+  const auto [frame, a] = Decided();
+  for (auto _ : state) {
+    kenning::Sha256 h;
+    h.Update(frame.embedding.data(), sizeof(float) * 1280);
+    benchmark::DoNotOptimize(h.Final());
+  }
+}
+BENCHMARK(BM_EmbeddingDigest);
 
 BENCHMARK_MAIN();

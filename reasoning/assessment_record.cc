@@ -15,70 +15,113 @@ std::string EmbeddingDigest(const Vector& embedding) {
   return HexEncode(h.Final());
 }
 
+// The record is built by assignment, sub-objects moved in: nlohmann's nested
+// initializer lists copy every level again (bench/decode_bench
+// BM_AssessmentAuditRow measures the whole row).
 json KnownPart(const Assessment& a) {
   const CaZeroResult& k = a.known;
-  json nearest = nullptr;
-  if (k.has_nearest) {
-    nearest = {{"id", k.nearest_id},
-               {"distance", k.distance},
-               {"label", k.nearest_competent ? "competent" : "incompetent"}};
-  }
-  return {{"p", k.p_known},
-          {"threshold", a.known_threshold},
-          {"continue_threshold", a.continue_threshold},
-          {"source", k.source},
-          {"label", k.label},
-          {"nearest", nearest},
-          {"verdict", VerdictName(k.verdict)}};
+  json j = json::object();
+  j["p"] = k.p_known;
+  j["threshold"] = a.known_threshold;
+  j["continue_threshold"] = a.continue_threshold;
+  j["source"] = k.source;
+  j["label"] = k.label;
+  j["nearest"] = NearestJson(k);
+  j["verdict"] = VerdictName(k.verdict);
+  return j;
 }
 
 json ExpertPart(const Assessment& a) {
   const ExpertResult& x = a.expert;
-  json explanation = nullptr;
-  if (x.has_statements) {
-    const ExpertEvidence& e = x.explanation;
-    explanation = {{"statement_id", e.statement_id},
-                   {"statement", e.statement},
-                   {"competent", e.competent},
-                   {"environment", e.environment},
-                   {"path", e.path},
-                   {"rule", e.rule},
-                   {"visual", e.visual},
-                   {"semantic", e.semantic},
-                   {"p", e.p}};
-  }
-  return {{"threshold", a.expert_threshold}, {"p_incompetent", x.p_incompetent},
-          {"p_competent", x.p_competent},    {"applies", x.applies},
-          {"competent", x.competent},        {"explanation", explanation}};
+  json j = json::object();
+  j["threshold"] = a.expert_threshold;
+  j["p_incompetent"] = x.p_incompetent;
+  j["p_competent"] = x.p_competent;
+  j["applies"] = x.applies;
+  j["competent"] = x.competent;
+  j["explanation"] = x.has_statements ? EvidenceJson(x.explanation, false) : json(nullptr);
+  return j;
 }
 
 }  // namespace
 
+json NearestJson(const CaZeroResult& k) {
+  if (!k.has_nearest) return nullptr;
+  json j = json::object();
+  j["id"] = k.nearest_id;
+  j["distance"] = k.distance;
+  j["label"] = k.nearest_competent ? "competent" : "incompetent";
+  return j;
+}
+
+json EvidenceJson(const ExpertEvidence& e, bool with_terms) {
+  json j = json::object();
+  j["statement_id"] = e.statement_id;
+  j["statement"] = e.statement;
+  j["competent"] = e.competent;
+  j["environment"] = e.environment;
+  j["visual"] = e.visual;
+  j["semantic"] = e.semantic;
+  j["p"] = e.p;
+  j["path"] = e.path;
+  j["rule"] = e.rule;
+  if (with_terms) {
+    json terms = json::array();
+    for (const ExpertTerm& t : e.terms) {
+      json term = json::object();
+      term["environment"] = t.environment;
+      term["visual"] = t.visual;
+      term["semantic"] = t.semantic;
+      terms.push_back(std::move(term));
+    }
+    j["terms"] = std::move(terms);
+  }
+  return j;
+}
+
 json AssessmentRecord(const Frame& frame, const Assessment& a) {
+  json embedding = json::object();
+  embedding["dims"] = frame.embedding.size();
+  embedding["sha256"] = EmbeddingDigest(frame.embedding);
+  json inputs = json::object();
+  inputs["robot"] = a.robot;
+  inputs["skill"] = a.skill;
+  inputs["session"] = a.session;
+  inputs["embedding"] = std::move(embedding);
+
+  json outputs = json::object();
+  outputs["assessment"] = a.id;
+  outputs["known"] = KnownPart(a);
+  outputs["expert"] = ExpertPart(a);
+  outputs["verdict"] = VerdictName(a.decision.verdict);
+  outputs["competence"] = a.decision.competence;
+  outputs["source"] = a.decision.source;
+  outputs["action"] = ActionName(a.decision.action);
   json prompt = nullptr;
-  if (a.prompt) prompt = {{"id", a.prompt->id}, {"created", a.prompt->created}};
-  return {{"inputs",
-           {{"robot", a.robot},
-            {"skill", a.skill},
-            {"session", a.session},
-            {"embedding",
-             {{"dims", frame.embedding.size()}, {"sha256", EmbeddingDigest(frame.embedding)}}}}},
-          {"outputs",
-           {{"assessment", a.id},
-            {"known", KnownPart(a)},
-            {"expert", ExpertPart(a)},
-            {"verdict", VerdictName(a.decision.verdict)},
-            {"competence", a.decision.competence},
-            {"source", a.decision.source},
-            {"action", ActionName(a.decision.action)},
-            {"prompt", prompt}}},
-          {"method", a.versions.method},
-          {"versions", VersionsJson(a.versions)}};
+  if (a.prompt) {
+    prompt = json::object();
+    prompt["id"] = a.prompt->id;
+    prompt["created"] = a.prompt->created;
+  }
+  outputs["prompt"] = std::move(prompt);
+
+  json record = json::object();
+  record["inputs"] = std::move(inputs);
+  record["outputs"] = std::move(outputs);
+  record["method"] = a.versions.method;
+  record["versions"] = VersionsJson(a.versions);
+  return record;
 }
 
 json VersionsJson(const Versions& v) {
-  return {{"method", v.method},         {"vectors", v.vectors},         {"embedder", v.embedder},
-          {"references", v.references}, {"calibration", v.calibration}, {"knowledge", v.knowledge}};
+  json j = json::object();
+  j["method"] = v.method;
+  j["vectors"] = v.vectors;
+  j["embedder"] = v.embedder;
+  j["references"] = v.references;
+  j["calibration"] = v.calibration;
+  j["knowledge"] = v.knowledge;
+  return j;
 }
 
 ontology::AuditEntry AssessmentAuditEntry(const Frame& frame, const Assessment& a,

@@ -24,6 +24,15 @@ namespace kenning {
 //! embedding, only its digest (SHA-256 of the floats as sent, little-endian).
 nlohmann::json AssessmentRecord(const Frame& frame, const Assessment& a);
 
+//! {id, distance, label} of the memory that decided, null with an empty
+//! memory: as the answer's known.nearest and the row's outputs.known.nearest.
+nlohmann::json NearestJson(const CaZeroResult& k);
+
+//! A statement's explanation {statement_id, statement, competent,
+//! environment, visual, semantic, p, path, rule}, and with `with_terms` the
+//! sum rule's terms (the answer has them, the audit row does not).
+nlohmann::json EvidenceJson(const ExpertEvidence& e, bool with_terms);
+
 //! {method, vectors, embedder, references, calibration, knowledge}: the
 //! versions as every answer and audit row names them.
 nlohmann::json VersionsJson(const Versions& v);

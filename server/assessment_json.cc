@@ -6,53 +6,34 @@ namespace kenning::server {
 
 using nlohmann::json;
 
-json ToJson(const ExpertEvidence& e) {
-  json terms = json::array();
-  for (const ExpertTerm& t : e.terms) {
-    terms.push_back(
-        {{"environment", t.environment}, {"visual", t.visual}, {"semantic", t.semantic}});
-  }
-  return {{"statement_id", e.statement_id},
-          {"statement", e.statement},
-          {"competent", e.competent},
-          {"environment", e.environment},
-          {"visual", e.visual},
-          {"semantic", e.semantic},
-          {"p", e.p},
-          {"path", e.path},
-          {"rule", e.rule},
-          {"terms", terms}};
-}
-
 json ToJson(const Assessment& a, const std::string& time) {
-  json nearest = nullptr;
-  if (a.known.has_nearest) {
-    nearest = {{"id", a.known.nearest_id},
-               {"distance", a.known.distance},
-               {"label", a.known.nearest_competent ? "competent" : "incompetent"}};
-  }
   json alternatives = json::array();
-  for (const ExpertEvidence& e : a.expert.alternatives) alternatives.push_back(ToJson(e));
-  json j = {
-      {"id", a.id},
-      {"robot", a.robot},
-      {"skill", a.skill},
-      {"session", a.session},
-      {"time", time},
-      {"known", {{"p", a.known.p_known}, {"threshold", a.known_threshold}, {"nearest", nearest}}},
-      {"competence",
-       {{"p", a.decision.competence},
-        {"verdict", VerdictName(a.decision.verdict)},
-        {"source", a.decision.source}}},
-      {"expert",
-       {{"p_incompetent", a.expert.p_incompetent},
-        {"p_competent", a.expert.p_competent},
-        {"applies", a.expert.applies},
-        {"explanation", a.expert.has_statements ? ToJson(a.expert.explanation) : json(nullptr)},
-        {"alternatives", alternatives}}},
-      {"action", ActionName(a.decision.action)},
-      {"method", a.versions.method},
-      {"versions", VersionsJson(a.versions)}};
+  for (const ExpertEvidence& e : a.expert.alternatives) {
+    alternatives.push_back(EvidenceJson(e, true));
+  }
+  json j = {{"id", a.id},
+            {"robot", a.robot},
+            {"skill", a.skill},
+            {"session", a.session},
+            {"time", time},
+            {"known",
+             {{"p", a.known.p_known},
+              {"threshold", a.known_threshold},
+              {"nearest", NearestJson(a.known)}}},
+            {"competence",
+             {{"p", a.decision.competence},
+              {"verdict", VerdictName(a.decision.verdict)},
+              {"source", a.decision.source}}},
+            {"expert",
+             {{"p_incompetent", a.expert.p_incompetent},
+              {"p_competent", a.expert.p_competent},
+              {"applies", a.expert.applies},
+              {"explanation",
+               a.expert.has_statements ? EvidenceJson(a.expert.explanation, true) : json(nullptr)},
+              {"alternatives", alternatives}}},
+            {"action", ActionName(a.decision.action)},
+            {"method", a.versions.method},
+            {"versions", VersionsJson(a.versions)}};
   if (a.prompt) {
     j["prompt"] = {{"id", a.prompt->id}, {"status", "pending"}, {"created", a.prompt->created}};
   }

@@ -12,7 +12,6 @@ namespace kenning::server {
 //! The wire form of kenning's answers (docs/api.md); domain types stay
 //! free of JSON.
 nlohmann::json ToJson(const Assessment& a, const std::string& time);
-nlohmann::json ToJson(const ExpertEvidence& e);
 nlohmann::json ToJson(const TimelinePoint& p);
 //! `assessment`: the JSON of the assessment that raised it, or null.
 nlohmann::json PromptJson(const ontology::FeedbackPrompt& p, const nlohmann::json& assessment);
