@@ -11,6 +11,21 @@ std::string Labels(const std::string& method, const std::string& route) {
   return "method=\"" + method + "\",route=\"" + route + "\"";
 }
 
+// A label value as the text format needs it: backslash, quote and newline
+// escaped.
+std::string Escaped(const std::string& value) {
+  std::string out;
+  for (char c : value) {
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    if (c == '\\' || c == '"') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 }  // namespace
 
 void Metrics::Record(const std::string& method, const std::string& route, int status,
@@ -35,12 +50,20 @@ void Metrics::AddCounter(std::string name, std::string help, std::function<doubl
   gauges_.push_back({std::move(name), "counter", std::move(help), std::move(value)});
 }
 
+void Metrics::AddGaugeFamily(std::string name, std::string help, std::string label,
+                             std::function<Samples()> samples) {
+  std::lock_guard<std::mutex> lock(mu_);
+  families_.push_back({std::move(name), std::move(help), std::move(label), std::move(samples)});
+}
+
 std::string Metrics::Render() const {
   std::vector<Gauge> gauges;
+  std::vector<Family> families;
   std::ostringstream out;
   {
     std::lock_guard<std::mutex> lock(mu_);
     gauges = gauges_;
+    families = families_;
     out << "# HELP kenning_http_requests_total HTTP requests by route and status.\n"
            "# TYPE kenning_http_requests_total counter\n";
     for (const auto& [key, n] : requests_) {
@@ -65,6 +88,13 @@ std::string Metrics::Render() const {
   for (const Gauge& g : gauges) {
     out << "# HELP " << g.name << " " << g.help << "\n# TYPE " << g.name << " " << g.type << "\n"
         << g.name << " " << std::setprecision(15) << g.value() << "\n";
+  }
+  for (const Family& f : families) {
+    out << "# HELP " << f.name << " " << f.help << "\n# TYPE " << f.name << " gauge\n";
+    for (const auto& [value, sample] : f.samples()) {
+      out << f.name << "{" << f.label << "=\"" << Escaped(value) << "\"} " << std::setprecision(15)
+          << sample << "\n";
+    }
   }
   return out.str();
 }

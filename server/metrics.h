@@ -25,6 +25,11 @@ class Metrics {
   //! keeps it (prompts open, memory size, reference-scan passes).
   void AddGauge(std::string name, std::string help, std::function<double()> value);
   void AddCounter(std::string name, std::string help, std::function<double()> value);
+  //! A gauge with one label (`label`="value" per sample), its samples read
+  //! at scrape time: memory rows per skill. Label values are escaped.
+  using Samples = std::vector<std::pair<std::string, double>>;
+  void AddGaugeFamily(std::string name, std::string help, std::string label,
+                      std::function<Samples()> samples);
   std::string Render() const;
 
  private:
@@ -37,10 +42,15 @@ class Metrics {
     std::string name, type, help;
     std::function<double()> value;
   };
+  struct Family {
+    std::string name, help, label;
+    std::function<Samples()> samples;
+  };
   mutable std::mutex mu_;
   std::map<std::tuple<std::string, std::string, int>, uint64_t> requests_;
   std::map<std::pair<std::string, std::string>, Histogram> latency_;
   std::vector<Gauge> gauges_;
+  std::vector<Family> families_;
 };
 
 }  // namespace kenning::server

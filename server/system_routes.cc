@@ -131,25 +131,17 @@ void AddServiceMetrics(ApiState& state) {
   state.metrics.AddCounter("kenning_memory_index_failures_total",
                            "HNSW graph builds that failed; the memory keeps an exact tail.",
                            [index] { return static_cast<double>(index().failed); });
-}
-
-// Memory rows of every skill in the current snapshot, one labelled gauge.
-std::string MemoryRowsMetrics(const ApiState& state) {
-  auto snap = state.deps.service ? state.deps.service->snapshot() : nullptr;
-  if (!snap) return "";
-  std::string out =
-      "# HELP kenning_memory_rows Experiences in a skill's memory (the snapshot in force).\n"
-      "# TYPE kenning_memory_rows gauge\n";
-  for (const auto& [skill, model] : snap->skills) {
-    std::string label;
-    for (char c : skill) {
-      if (c == '\\' || c == '"') label += '\\';
-      label += c;
-    }
-    out += "kenning_memory_rows{skill=\"" + label + "\"} " + std::to_string(model.memory->size()) +
-           "\n";
-  }
-  return out;
+  state.metrics.AddGaugeFamily(
+      "kenning_memory_rows", "Experiences in a skill's memory (the snapshot in force).", "skill",
+      [&state] {
+        Metrics::Samples rows;
+        auto snap = state.deps.service ? state.deps.service->snapshot() : nullptr;
+        if (!snap) return rows;
+        for (const auto& [skill, model] : snap->skills) {
+          rows.emplace_back(skill, static_cast<double>(model.memory->size()));
+        }
+        return rows;
+      });
 }
 
 }  // namespace
@@ -170,9 +162,8 @@ std::vector<Route> SystemRoutes(ApiState& state) {
        }},
       {"GET", "/metrics", kAuditor,
        [&state](RequestContext&) {
-         return HttpResponse::Text(
-             200, "text/plain; version=0.0.4",
-             state.metrics.Render() + MemoryRowsMetrics(state) + state.audit->RenderMetrics());
+         return HttpResponse::Text(200, "text/plain; version=0.0.4",
+                                   state.metrics.Render() + state.audit->RenderMetrics());
        }},
       {"GET", "/v1/openapi.yaml", kPublic,
        [&state](RequestContext&) {
