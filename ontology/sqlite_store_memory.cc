@@ -394,43 +394,30 @@ StatusOr<RetractedAnswer> SqliteStore::RetractAnswer(int64_t id, const std::stri
         }
         const std::string now = Now();
         // The answer's experiences, the human one first, then the propagated
-        // frames in the order they were learned.
-        KENNING_ASSIGN_OR_RETURN(
-            auto rows, db.Prepare("SELECT id, source, robot, session, skill, dim, embedder, "
-                                  "embedding, created_at FROM memory_experiences WHERE "
-                                  "prompt_id = ? AND retracted_at IS NULL AND source IN "
-                                  "('human', 'propagated') ORDER BY source = 'propagated', id"));
+        // frames in the order they were learned; those join the prompt again.
+        const std::string answers =
+            " WHERE prompt_id = ?1 AND retracted_at IS NULL AND source IN ('human', 'propagated')";
+        KENNING_ASSIGN_OR_RETURN(auto rows,
+                                 db.Prepare("SELECT id FROM memory_experiences" + answers +
+                                            " ORDER BY source = 'propagated', id"));
         rows.BindAll(id);
-        std::vector<Observation> frames;  // the propagated ones, to join the prompt again
         while (true) {
           KENNING_ASSIGN_OR_RETURN(bool row, rows.Step());
           if (!row) break;
           out.retracted.push_back(rows.Int(0));
-          if (rows.Text(1) != "propagated") continue;
-          Observation o;
-          o.robot = rows.Text(2);
-          o.session = rows.Text(3);
-          o.skill = rows.Text(4);
-          o.embedder = rows.Text(6);
-          KENNING_ASSIGN_OR_RETURN(o.embedding, rows.Floats(7, rows.Int(5)));
-          o.observed_at = rows.Text(8);
-          frames.push_back(std::move(o));
         }
-        for (const Observation& o : frames) {
-          KENNING_ASSIGN_OR_RETURN(
-              auto rejoin, db.Prepare("INSERT INTO observations (robot, session, skill, dim, "
-                                      "embedder, embedding, assessment_id, observed_at, "
-                                      "prompt_id) VALUES (?, ?, ?, ?, ?, ?, '', ?, ?)"));
-          rejoin.BindAll(o.robot, o.session, o.skill, static_cast<int64_t>(o.embedding.size()),
-                         o.embedder, FloatBlob(o.embedding), o.observed_at, id);
-          KENNING_RETURN_IF_ERROR(rejoin.Run());
-          out.observations.push_back(db.LastInsertRowId());
-        }
-        KENNING_ASSIGN_OR_RETURN(auto retract,
-                                 db.Prepare("UPDATE memory_experiences SET retracted_at = ? WHERE "
-                                            "prompt_id = ? AND retracted_at IS NULL AND source IN "
-                                            "('human', 'propagated')"));
-        retract.BindAll(now, id);
+        KENNING_ASSIGN_OR_RETURN(
+            auto rejoin,
+            db.Prepare("INSERT INTO observations (robot, session, skill, dim, embedder, embedding, "
+                       "assessment_id, observed_at, prompt_id) SELECT robot, session, skill, dim, "
+                       "embedder, embedding, '', created_at, prompt_id FROM memory_experiences" +
+                       answers + " AND source = 'propagated' ORDER BY id"));
+        rejoin.BindAll(id);
+        KENNING_RETURN_IF_ERROR(rejoin.Run());
+        out.rejoined = db.Changes();
+        KENNING_ASSIGN_OR_RETURN(
+            auto retract, db.Prepare("UPDATE memory_experiences SET retracted_at = ?2" + answers));
+        retract.BindAll(id, now);
         KENNING_RETURN_IF_ERROR(retract.Run());
         KENNING_ASSIGN_OR_RETURN(
             auto reopen, db.Prepare("UPDATE feedback_prompts SET status = 'pending', answer = "
@@ -453,7 +440,7 @@ StatusOr<RetractedAnswer> SqliteStore::RetractAnswer(int64_t id, const std::stri
               {"experience_id", p.experience_id ? json(*p.experience_id) : json(nullptr)}}},
             {"after", {{"status", "pending"}}},
             {"retracted", out.retracted},
-            {"observations", out.observations.size()}};
+            {"observations", out.rejoined}};
         return AppendAuditIn(db, ChangeEntry(actor, "prompt.retract", "prompt", std::to_string(id),
                                              DumpJson(details)))
             .status();

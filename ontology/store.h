@@ -46,10 +46,10 @@ struct AnsweredPrompt {
 
 //! What RetractAnswer took back.
 struct RetractedAnswer {
-  FeedbackPrompt before;              //!< the prompt as it was answered
-  FeedbackPrompt prompt;              //!< pending again, without an answer
-  std::vector<int64_t> retracted;     //!< experience ids out of the memory, the human one first
-  std::vector<int64_t> observations;  //!< propagated frames that joined the prompt again
+  FeedbackPrompt before;           //!< the prompt as it was answered
+  FeedbackPrompt prompt;           //!< pending again, without an answer
+  std::vector<int64_t> retracted;  //!< experience ids out of the memory, the human one first
+  int64_t rejoined = 0;            //!< propagated frames that joined the prompt again
 };
 
 //! A relation between concepts given by name or alias rather than by id.

@@ -119,10 +119,9 @@ Status CompetenceService::Load() {
   pending.limit = 100000;
   KENNING_ASSIGN_OR_RETURN(auto prompts, store_.ListPrompts(pending));
   for (const auto& p : prompts) {
-    if (static_cast<int>(p.embedding.size()) != snap->visual->dim()) continue;
-    Vector g = snap->visual->Features(ToVector(p.embedding));
-    std::vector<double> n = snap->visual->Neighbourhood(g);
-    open_[Key(p.skill, p.robot)].push_back(MakeOpenPrompt(*snap->visual, p.id, p.session, g, n));
+    if (auto open = StoredOpenPrompt(*snap->visual, p)) {
+      open_[Key(p.skill, p.robot)].push_back(*std::move(open));
+    }
   }
   Publish(snap);
   for (const auto& [name, model] : snap->skills) ScheduleIndexing(*snap, name);

@@ -212,14 +212,19 @@ class CompetenceService {
                           const OpenPrompt& p);
   // The experiences an answer to `p` makes of its observations (see Answer),
   // with `answer` the prompt's frame and label. Takes endpoint_mu_.
+  // `snap` gives the space, the kernel width and the method (threshold and
+  // merge_fraction).
   std::vector<ontology::ExperienceDraft> PropagationDrafts(
-      const VisualSpace& visual, double kernel_width, double known_threshold, double merge_distance,
-      const ontology::FeedbackPrompt& p, const Endpoint& answer,
+      const ModelSnapshot& snap, const ontology::FeedbackPrompt& p, const Endpoint& answer,
       const std::vector<ontology::Observation>& observations) const;
   // Puts a prompt back among the open ones (an answer that failed).
   void Reopen(const std::string& key, OpenPrompt prompt);
   static OpenPrompt MakeOpenPrompt(const VisualSpace& visual, int64_t id, std::string session,
                                    const Vector& g, const std::vector<double>& n);
+  // A stored pending prompt as frames can join it; nullopt when its frame
+  // is not of this space's dimension.
+  static std::optional<OpenPrompt> StoredOpenPrompt(const VisualSpace& visual,
+                                                    const ontology::FeedbackPrompt& p);
   void Publish(std::shared_ptr<const ModelSnapshot> next) { snapshot_.store(std::move(next)); }
   // Sets the session's last endpoint and drops the least recently updated
   // sessions beyond max_sessions (endpoint_mu_ held).

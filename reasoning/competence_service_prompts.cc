@@ -30,6 +30,13 @@ CompetenceService::OpenPrompt CompetenceService::MakeOpenPrompt(const VisualSpac
   return {id, std::move(session), Memory().WithFeatures(visual, {id, false}, g, n)};
 }
 
+std::optional<CompetenceService::OpenPrompt> CompetenceService::StoredOpenPrompt(
+    const VisualSpace& visual, const ontology::FeedbackPrompt& p) {
+  if (static_cast<int>(p.embedding.size()) != visual.dim()) return std::nullopt;
+  Vector g = visual.Features(ToVector(p.embedding));
+  return MakeOpenPrompt(visual, p.id, p.session, g, visual.Neighbourhood(g));
+}
+
 std::optional<PromptRef> CompetenceService::AttachOrRaise(const Frame& frame, const Assessment& a,
                                                           const Vector& g,
                                                           const std::vector<double>& n,
@@ -82,9 +89,13 @@ constexpr size_t kMergeWindow = 32;
 }  // namespace
 
 std::vector<ontology::ExperienceDraft> CompetenceService::PropagationDrafts(
-    const VisualSpace& visual, double kernel_width, double known_threshold, double merge_distance,
-    const ontology::FeedbackPrompt& p, const Endpoint& answer,
+    const ModelSnapshot& snap, const ontology::FeedbackPrompt& p, const Endpoint& answer,
     const std::vector<ontology::Observation>& observations) const {
+  const VisualSpace& visual = *snap.visual;
+  const double kernel_width = snap.calibration.kernel_width;
+  // Frames that add nothing (MethodConfig::merge_fraction) are not stored.
+  const double merge_distance = snap.method.merge_fraction * kernel_width;
+  const double merge2 = merge_distance * merge_distance;
   // Each session's frames lie between its previous endpoint and the answer.
   std::map<std::string, std::vector<const ontology::Observation*>> by_session;
   for (const ontology::Observation& o : observations) {
@@ -102,9 +113,7 @@ std::vector<ontology::ExperienceDraft> CompetenceService::PropagationDrafts(
     for (const ontology::Observation* o : frames)
       g.push_back(visual.Features(ToVector(o->embedding)));
     const std::vector<std::optional<bool>> labels =
-        Propagate(g, previous, answer, kernel_width, known_threshold);
-    // Frames that add nothing (MethodConfig::merge_fraction) are not stored.
-    const double merge2 = merge_distance * merge_distance;
+        Propagate(g, previous, answer, kernel_width, snap.method.known_threshold);
     // The answered frame and the last frames kept, with their labels: a frame
     // is merged only into one of the same label.
     std::deque<std::pair<const Vector*, bool>> kept;
@@ -169,9 +178,7 @@ StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool compet
                        const std::vector<ontology::Observation>& observations)
       -> StatusOr<std::vector<ontology::ExperienceDraft>> {
     if (!usable) return std::vector<ontology::ExperienceDraft>();
-    drafts = PropagationDrafts(visual, snap->calibration.kernel_width, snap->method.known_threshold,
-                               snap->method.merge_fraction * snap->calibration.kernel_width, p,
-                               answer, observations);
+    drafts = PropagationDrafts(*snap, p, answer, observations);
     return drafts;
   };
   auto answered = store_.AnswerPrompt(prompt_id, {competent, comment}, propagate, actor);
@@ -216,7 +223,7 @@ StatusOr<RetractOutcome> CompetenceService::Retract(int64_t prompt_id, const std
   out.prompt = r.prompt;
   out.competent = r.before.answer.value_or(false);
   out.retracted = static_cast<int64_t>(r.retracted.size());
-  out.rejoined = static_cast<int64_t>(r.observations.size());
+  out.rejoined = r.rejoined;
   std::shared_ptr<const ModelSnapshot> snap = snapshot();
   const VisualSpace& visual = *snap->visual;
   const std::string skill = r.prompt.skill.empty() ? ontology::kDefaultSkill : r.prompt.skill;
@@ -231,11 +238,7 @@ StatusOr<RetractOutcome> CompetenceService::Retract(int64_t prompt_id, const std
     std::lock_guard<std::mutex> lock(endpoint_mu_);
     sessions_.erase(Key(skill, Key(r.prompt.robot, r.prompt.session)));
   }
-  if (static_cast<int>(r.prompt.embedding.size()) == visual.dim()) {
-    Vector g = visual.Features(ToVector(r.prompt.embedding));
-    Reopen(Key(skill, r.prompt.robot),
-           MakeOpenPrompt(visual, r.prompt.id, r.prompt.session, g, visual.Neighbourhood(g)));
-  }
+  if (auto open = StoredOpenPrompt(visual, r.prompt)) Reopen(Key(skill, r.prompt.robot), *open);
   return out;
 }
 
