@@ -611,6 +611,52 @@ paths:
         "400": {$ref: "#/components/responses/BadRequest"}
         "401": {$ref: "#/components/responses/Unauthenticated"}
         "403": {$ref: "#/components/responses/Forbidden"}
+  /v1/skills/{name}:
+    get:
+      tags: [knowledge]
+      summary: One skill with its settings and the values in force.
+      x-roles: [expert, auditor]
+      parameters:
+        - {name: name, in: path, required: true, schema: {type: string}}
+      responses:
+        "200":
+          description: The skill.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Skill"}
+        "401": {$ref: "#/components/responses/Unauthenticated"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+  /v1/skills/{name}/settings:
+    patch:
+      tags: [knowledge]
+      summary: Change a skill's settings (the named ones; null gives the method's value back).
+      x-roles: [admin]
+      parameters:
+        - {name: name, in: path, required: true, schema: {type: string}}
+        - $ref: "#/components/parameters/IfMatch"
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              allOf:
+                - $ref: "#/components/schemas/SkillSettings"
+                - type: object
+                  properties:
+                    version: {type: integer, description: the settings version read}
+      responses:
+        "200":
+          description: The skill as changed.
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Skill"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthenticated"}
+        "403": {$ref: "#/components/responses/Forbidden"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/StaleVersion"}
+        "428": {$ref: "#/components/responses/PreconditionRequired"}
   /v1/robots:
     get:
       tags: [robots]
@@ -1147,6 +1193,7 @@ components:
         references: {type: string}
         calibration: {type: string}
         knowledge: {type: string}
+        settings: {type: string, description: "the skill's settings in force, e.g. v2 known_threshold=0.5 ... fallback=request_assistance"}
     Assessment:
       type: object
       required: [id, robot, known, competence, expert, action, method, versions]
@@ -1175,7 +1222,7 @@ components:
           properties:
             p: {type: number, minimum: -1, maximum: 1}
             verdict: {$ref: "#/components/schemas/Verdict"}
-            source: {type: string}
+            source: {type: string, enum: [memory, expert, none, timeout]}
         expert:
           type: object
           properties:
@@ -1192,11 +1239,12 @@ components:
         action: {$ref: "#/components/schemas/Action"}
         prompt:
           type: object
-          description: present only when the action is ask_human
+          description: present when the frame raised or joined a prompt (ask_human, or the fallback of a timed-out one)
           properties:
             id: {type: integer}
             status: {type: string}
             created: {type: boolean, description: false when the frame joined an open prompt}
+            timed_out: {type: boolean, description: the prompt waited past its skill's timeout; the action is the fallback}
         method: {type: string}
         versions: {$ref: "#/components/schemas/Versions"}
     Prompt:
@@ -1224,6 +1272,11 @@ components:
                 comment: {type: string}
                 by: {type: string}
                 at: {type: string}
+        deadline:
+          type: [string, "null"]
+          description: when a pending prompt stops waiting (its skill's prompt_timeout_s); null never
+        timed_out: {type: boolean, description: pending past its deadline; its robot is told the fallback}
+        fallback: {type: [string, "null"], enum: [request_assistance, continue, null]}
     StatementInput:
       type: object
       description: "`text` (parsed), or `polarity` and `concept`"
@@ -1277,8 +1330,39 @@ components:
     Skill:
       type: object
       properties:
+        id: {type: integer}
         name: {type: string}
         description: {type: string}
+        created_by: {type: string}
+        created_at: {type: string}
+        settings: {$ref: "#/components/schemas/SkillSettings"}
+        version: {type: integer, description: the settings version}
+        effective:
+          type: object
+          description: every value in force (the method's where the skill sets none)
+          properties:
+            known_threshold: {type: number}
+            expert_threshold: {type: number}
+            continue_weight: {type: number}
+            prompt_timeout_s: {type: integer}
+            fallback: {type: string, enum: [request_assistance, continue]}
+            summary: {type: string, description: as answers name it in versions.settings}
+    SkillSettings:
+      type: object
+      description: a skill's own settings; null keeps the method's value or the default
+      properties:
+        known_threshold: {type: [number, "null"], exclusiveMinimum: 0, exclusiveMaximum: 1}
+        expert_threshold: {type: [number, "null"], exclusiveMinimum: 0, exclusiveMaximum: 1}
+        continue_weight: {type: [number, "null"], minimum: 1, maximum: 1000}
+        prompt_timeout_s:
+          type: [integer, "null"]
+          minimum: 0
+          maximum: 604800
+          description: seconds a prompt waits before its robot is told the fallback; 0 never (default 300)
+        fallback:
+          type: [string, "null"]
+          enum: [request_assistance, continue, null]
+          description: what a robot is told once its prompt timed out (default request_assistance)
     TimelinePoint:
       type: object
       properties:

@@ -76,7 +76,17 @@ json ToJson(const Skill& s) {
           {"name", s.name},
           {"description", s.description},
           {"created_by", s.created_by},
-          {"created_at", s.created_at}};
+          {"created_at", s.created_at},
+          {"settings", ToJson(s.settings)},
+          {"version", s.version}};
+}
+
+json ToJson(const SkillSettings& s) {
+  return {{"known_threshold", OptionalNumber(s.known_threshold)},
+          {"expert_threshold", OptionalNumber(s.expert_threshold)},
+          {"continue_weight", OptionalNumber(s.continue_weight)},
+          {"prompt_timeout_s", s.prompt_timeout_s ? json(*s.prompt_timeout_s) : json(nullptr)},
+          {"fallback", s.fallback ? json(FallbackActionName(*s.fallback)) : json(nullptr)}};
 }
 
 json ToJson(const Concept& c) {
@@ -122,7 +132,56 @@ Status FromJson(const json& j, Skill* out) {
   r.Get("description", &out->description);
   r.Get("created_by", &out->created_by);
   r.Get("created_at", &out->created_at);
-  return r.status();
+  KENNING_RETURN_IF_ERROR(r.status());
+  // Files from before skills had settings have neither field.
+  if (j.contains("version")) {
+    r.Get("version", &out->version);
+    KENNING_RETURN_IF_ERROR(r.status());
+  }
+  if (j.contains("settings")) {
+    KENNING_RETURN_IF_ERROR(
+        FromJson(j["settings"], &out->settings).WithContext("skill '" + out->name + "'"));
+  }
+  return Status::Ok();
+}
+
+Status FromJson(const json& j, SkillSettings* out) {
+  if (!j.is_object()) return InvalidArgumentError("settings must be a JSON object");
+  SkillSettings s = *out;
+  for (const auto& [key, value] : j.items()) {
+    std::optional<double>* number = key == "known_threshold"    ? &s.known_threshold
+                                    : key == "expert_threshold" ? &s.expert_threshold
+                                    : key == "continue_weight"  ? &s.continue_weight
+                                                                : nullptr;
+    if (number != nullptr) {
+      if (!value.is_null() && !value.is_number()) {
+        return InvalidArgumentError("setting '" + key + "' must be a number or null");
+      }
+      *number = value.is_null() ? std::nullopt : std::optional<double>(value.get<double>());
+    } else if (key == "prompt_timeout_s") {
+      if (!value.is_null() && !value.is_number_integer()) {
+        return InvalidArgumentError("setting 'prompt_timeout_s' must be whole seconds or null");
+      }
+      s.prompt_timeout_s =
+          value.is_null() ? std::nullopt : std::optional<int64_t>(value.get<int64_t>());
+    } else if (key == "fallback") {
+      if (value.is_null()) {
+        s.fallback.reset();
+      } else if (!value.is_string()) {
+        return InvalidArgumentError(
+            "setting 'fallback' must be request_assistance, continue or null");
+      } else {
+        KENNING_ASSIGN_OR_RETURN(s.fallback, ParseFallbackAction(value.get<std::string>()));
+      }
+    } else {
+      return InvalidArgumentError("unknown setting '" + key +
+                                  "'; the settings are known_threshold, expert_threshold, "
+                                  "continue_weight, prompt_timeout_s, fallback");
+    }
+  }
+  KENNING_RETURN_IF_ERROR(ValidateSkillSettings(s));
+  *out = s;
+  return Status::Ok();
 }
 
 Status FromJson(const json& j, Concept* out) {

@@ -15,6 +15,8 @@
 namespace kenning::ontology {
 
 nlohmann::json ToJson(const Skill& skill);
+//! Every setting, null where unset.
+nlohmann::json ToJson(const SkillSettings& settings);
 nlohmann::json ToJson(const Concept& concept_value);
 nlohmann::json ToJson(const Relation& relation);
 nlohmann::json ToJson(const CompetenceStatement& statement);
@@ -22,6 +24,9 @@ nlohmann::json ToJson(const CompetenceStatement& statement);
 //! Each reads the object written by ToJson; InvalidArgument naming the
 //! missing or mistyped field otherwise.
 Status FromJson(const nlohmann::json& j, Skill* out);
+//! An object of settings (any subset; null unsets); InvalidArgument names an
+//! unknown key, a mistyped value or one ValidateSkillSettings refuses.
+Status FromJson(const nlohmann::json& j, SkillSettings* out);
 Status FromJson(const nlohmann::json& j, Concept* out);
 Status FromJson(const nlohmann::json& j, Relation* out);
 Status FromJson(const nlohmann::json& j, CompetenceStatement* out);

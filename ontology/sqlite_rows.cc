@@ -4,6 +4,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "ontology/json_mapping.h"
+
 namespace kenning::ontology {
 namespace {
 
@@ -31,31 +33,37 @@ StatusOr<CompetenceStatement> StatementFromRow(const SqliteStatement& row) {
   return s;
 }
 
+constexpr std::string_view kSkillColumns =
+    "SELECT id, name, description, created_by, created_at, settings, version FROM skills ";
+
 // Names are stored folded; a row from before that rule is folded as read, so
 // it names the same skill as the memory and prompts that always were.
-Skill SkillFromRow(const SqliteStatement& row) {
-  return {row.Int(0), NormalizeName(row.Text(1)), row.Text(2), row.Text(3), row.Text(4)};
+StatusOr<Skill> SkillFromRow(const SqliteStatement& row) {
+  Skill s{row.Int(0), NormalizeName(row.Text(1)), row.Text(2), row.Text(3), row.Text(4)};
+  s.version = row.Int(6);
+  auto settings = ParseJson(row.Text(5), "skill settings");
+  if (!settings.ok() || !FromJson(*settings, &s.settings).ok()) {
+    return DataLossError("the settings of skill '" + s.name + "' are corrupt");
+  }
+  return s;
 }
 
 }  // namespace
 
 StatusOr<std::vector<Skill>> LoadSkills(SqliteConnection& db) {
-  KENNING_ASSIGN_OR_RETURN(
-      auto stmt, db.Prepare("SELECT id, name, description, created_by, created_at FROM skills "
-                            "ORDER BY id"));
+  KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare(std::string(kSkillColumns) + "ORDER BY id"));
   std::vector<Skill> out;
   while (true) {
     KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
     if (!row) break;
-    out.push_back(SkillFromRow(stmt));
+    KENNING_ASSIGN_OR_RETURN(Skill s, SkillFromRow(stmt));
+    out.push_back(std::move(s));
   }
   return out;
 }
 
 StatusOr<Skill> LoadSkill(SqliteConnection& db, std::string_view name) {
-  KENNING_ASSIGN_OR_RETURN(
-      auto stmt, db.Prepare("SELECT id, name, description, created_by, created_at FROM skills "
-                            "WHERE name = ?"));
+  KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare(std::string(kSkillColumns) + "WHERE name = ?"));
   stmt.BindAll(name);
   KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
   if (!row) {
@@ -68,10 +76,17 @@ StatusOr<Skill> LoadSkill(SqliteConnection& db, std::string_view name) {
 
 Status InsertSkill(SqliteConnection& db, const Skill& s) {
   KENNING_ASSIGN_OR_RETURN(
-      auto stmt, db.Prepare("INSERT INTO skills (id, name, description, created_by, created_at) "
-                            "VALUES (?, ?, ?, ?, ?)"));
+      auto stmt, db.Prepare("INSERT INTO skills (id, name, description, created_by, created_at, "
+                            "settings, version) VALUES (?, ?, ?, ?, ?, ?, ?)"));
   stmt.BindAll(s.id == 0 ? std::optional<int64_t>() : std::optional<int64_t>(s.id), s.name,
-               s.description, s.created_by, s.created_at);
+               s.description, s.created_by, s.created_at, DumpJson(ToJson(s.settings)), s.version);
+  return stmt.Run();
+}
+
+Status UpdateSkillRow(SqliteConnection& db, const Skill& s) {
+  KENNING_ASSIGN_OR_RETURN(auto stmt,
+                           db.Prepare("UPDATE skills SET settings = ?, version = ? WHERE id = ?"));
+  stmt.BindAll(DumpJson(ToJson(s.settings)), s.version, s.id);
   return stmt.Run();
 }
 

@@ -39,6 +39,8 @@ StatusOr<std::vector<Skill>> LoadSkills(SqliteConnection& db);
 //! NotFound when no skill has this name (case-insensitive).
 StatusOr<Skill> LoadSkill(SqliteConnection& db, std::string_view name);
 Status InsertSkill(SqliteConnection& db, const Skill& skill);  //!< id 0: assigned
+//! Writes the skill's settings and version (by id).
+Status UpdateSkillRow(SqliteConnection& db, const Skill& skill);
 
 StatusOr<std::vector<Concept>> LoadConcepts(SqliteConnection& db);
 StatusOr<Concept> LoadConcept(SqliteConnection& db, int64_t id);

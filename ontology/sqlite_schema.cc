@@ -196,11 +196,18 @@ ALTER TABLE observations ADD COLUMN prompt_id INTEGER REFERENCES feedback_prompt
 CREATE INDEX observations_prompt ON observations (prompt_id);
 )sql";
 
+// Version 3 -> 4. A skill's own settings (ontology/skill.h SkillSettings) as
+// the JSON object ToJson(SkillSettings) writes, and their version.
+constexpr std::string_view kV4 = R"sql(
+ALTER TABLE skills ADD COLUMN settings TEXT NOT NULL DEFAULT '{}';
+ALTER TABLE skills ADD COLUMN version INTEGER NOT NULL DEFAULT 1;
+)sql";
+
 }  // namespace
 
 const std::vector<std::string_view>& SchemaMigrations() {
-  static const std::vector<std::string_view> kSteps = {kV1, kV2, kV3};
-  static_assert(kSchemaVersion == 3, "add the migration step for the new version");
+  static const std::vector<std::string_view> kSteps = {kV1, kV2, kV3, kV4};
+  static_assert(kSchemaVersion == 4, "add the migration step for the new version");
   return kSteps;
 }
 

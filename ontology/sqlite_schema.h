@@ -16,7 +16,7 @@ namespace kenning::ontology {
 //!      experiences, observations, feedback prompts, reference sets,
 //!      calibration reports.
 //!   3: the prompt each observation joined.
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 //! The SQL that takes a database from version i to i + 1 (index i); never
 //! edit a released step, append a new one.

@@ -51,6 +51,8 @@ class SqliteStore final : public Store {
                               const Actor& actor) override;
   StatusOr<std::vector<Skill>> ListSkills() override;
   StatusOr<Skill> GetSkill(const std::string& name) override;
+  StatusOr<Skill> UpdateSkillSettings(const std::string& name, int64_t expected_version,
+                                      const SkillSettings& settings, const Actor& actor) override;
 
   StatusOr<Concept> CreateConcept(const ConceptDraft& draft, const Actor& actor) override;
   StatusOr<Concept> UpdateConcept(int64_t id, const ConceptDraft& draft,

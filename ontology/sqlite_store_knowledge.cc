@@ -93,6 +93,31 @@ StatusOr<Skill> SqliteStore::GetSkill(const std::string& name) {
   return ReadValue([&](SqliteConnection& db) { return LoadSkill(db, folded); });
 }
 
+StatusOr<Skill> SqliteStore::UpdateSkillSettings(const std::string& name, int64_t expected_version,
+                                                 const SkillSettings& settings,
+                                                 const Actor& actor) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  KENNING_RETURN_IF_ERROR(ValidateSkillSettings(settings));
+  const std::string folded = NormalizeName(name);
+  Skill after;
+  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+    KENNING_ASSIGN_OR_RETURN(Skill before, LoadSkill(db, folded));
+    if (before.version != expected_version) {
+      return ConflictError("skill '" + before.name + "' has settings version " +
+                           std::to_string(before.version) + ", not " +
+                           std::to_string(expected_version) + "; read them again and retry");
+    }
+    after = before;
+    after.settings = settings;
+    after.version = before.version + 1;
+    KENNING_RETURN_IF_ERROR(UpdateSkillRow(db, after));
+    return AppendAuditIn(db, ChangeEntry(actor, "skill.settings", "skill", std::to_string(after.id),
+                                         BeforeAfter(ToJson(before), ToJson(after))))
+        .status();
+  }));
+  return after;
+}
+
 StatusOr<Concept> SqliteStore::CreateConcept(const ConceptDraft& raw, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   ConceptDraft draft = CleanDraft(raw);

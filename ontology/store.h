@@ -99,6 +99,14 @@ class Store {
   virtual StatusOr<std::vector<Skill>> ListSkills() = 0;
   //! The skill named `name` (folded first); NotFound when there is none.
   virtual StatusOr<Skill> GetSkill(const std::string& name) = 0;
+  //! Replaces the skill's settings (the whole SkillSettings; unset fields
+  //! fall back to the method's) and adds 1 to its version, with one audit row
+  //! "skill.settings" holding before and after. InvalidArgument for settings
+  //! ValidateSkillSettings refuses, NotFound for an unknown skill, Conflict
+  //! (naming the current version) when `expected_version` is stale.
+  virtual StatusOr<Skill> UpdateSkillSettings(const std::string& name, int64_t expected_version,
+                                              const SkillSettings& settings,
+                                              const Actor& actor) = 0;
 
   // Concepts and relations (rules: ontology/knowledge_graph.h).
   virtual StatusOr<Concept> CreateConcept(const ConceptDraft& draft, const Actor& actor) = 0;

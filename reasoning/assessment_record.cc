@@ -102,6 +102,7 @@ json AssessmentRecord(const Frame& frame, const Assessment& a) {
     prompt = json::object();
     prompt["id"] = a.prompt->id;
     prompt["created"] = a.prompt->created;
+    prompt["timed_out"] = a.prompt->timed_out;
   }
   outputs["prompt"] = std::move(prompt);
 
@@ -121,6 +122,7 @@ json VersionsJson(const Versions& v) {
   j["references"] = v.references;
   j["calibration"] = v.calibration;
   j["knowledge"] = v.knowledge;
+  j["settings"] = v.settings;
   return j;
 }
 

@@ -18,7 +18,8 @@ namespace kenning {
 //!                 p_incompetent, p_competent, applies, competent,
 //!                 explanation}, verdict, competence, source, action, prompt},
 //!    "method":   the method's name,
-//!    "versions": {method, vectors, embedder, references, calibration, knowledge}}.
+//!    "versions": {method, vectors, embedder, references, calibration, knowledge,
+//!                 settings}}.
 //! Enough to rebuild the verdict and action by the rule of reasoning/decision.h
 //! without the service (docs/api.md, "An assessment's audit row"); no raw
 //! embedding, only its digest (SHA-256 of the floats as sent, little-endian).
@@ -33,7 +34,7 @@ nlohmann::json NearestJson(const CaZeroResult& k);
 //! sum rule's terms (the answer has them, the audit row does not).
 nlohmann::json EvidenceJson(const ExpertEvidence& e, bool with_terms);
 
-//! {method, vectors, embedder, references, calibration, knowledge}: the
+//! {method, vectors, embedder, references, calibration, knowledge, settings}: the
 //! versions as every answer and audit row names them.
 nlohmann::json VersionsJson(const Versions& v);
 

@@ -23,9 +23,12 @@ StatusOr<StatementPreview> CompetenceService::Preview(const std::string& concept
   draft.skill = skill;
   KENNING_ASSIGN_OR_RETURN(ExpertStatement st, Compile(graph, draft, *snap->visual));
   const bool cosine = options_.method.semantic == SemanticRelatedness::kCosine;
-  KENNING_ASSIGN_OR_RETURN(ExpertModel alone,
-                           ExpertModel::Build(cosine ? env_words_unit_ : env_words_raw_,
-                                              snap->visual->names(), {st}, options_.method));
+  // At the skill's expert threshold, as the statement would act once saved.
+  const std::string folded = skill.empty() ? ontology::kDefaultSkill : skill;
+  KENNING_ASSIGN_OR_RETURN(
+      ExpertModel alone,
+      ExpertModel::Build(cosine ? env_words_unit_ : env_words_raw_, snap->visual->names(), {st},
+                         snap->Policy(folded).method));
   return PreviewStatement(alone, st, *ReferenceFrames::For(snap->visual));
 }
 

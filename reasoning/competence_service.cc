@@ -9,6 +9,7 @@
 
 #include "base/sha256.h"
 #include "embeddings/embedder_validation.h"
+#include "ontology/clock.h"
 #include "ontology/skill.h"
 #include "reasoning/assessment_record.h"
 #include "reasoning/competence_service_internal.h"
@@ -101,16 +102,17 @@ Status CompetenceService::Load() {
                 cal.scale, static_cast<long long>(cal.images), method.continue_weight);
   snap->versions.calibration = buf;
 
-  KENNING_ASSIGN_OR_RETURN(std::vector<ontology::Skill> skills, store_.ListSkills());
-  for (const auto& skill : skills) {
-    KENNING_ASSIGN_OR_RETURN(Memory memory, MemoryFromStore(*snap->visual, skill.name));
-    snap->skills[skill.name].memory = std::make_shared<const Memory>(std::move(memory));
+  snap->default_policy = MakeSkillPolicy(method, {}, 0);
+  KENNING_ASSIGN_OR_RETURN(snap->policies, BuildPolicies());
+  for (const auto& [skill, policy] : snap->policies) {
+    KENNING_ASSIGN_OR_RETURN(Memory memory, MemoryFromStore(*snap->visual, skill));
+    snap->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
   }
 
   KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
   KENNING_ASSIGN_OR_RETURN(auto statements, store_.ListStatements({}));
   KENNING_ASSIGN_OR_RETURN(snap->skills,
-                           BuildExperts(graph, statements, *snap->visual, std::move(snap->skills),
+                           BuildExperts(graph, statements, *snap, std::move(snap->skills),
                                         &snap->versions.knowledge, &snap->skipped_statements));
 
   ontology::PromptFilter pending;
@@ -126,6 +128,15 @@ Status CompetenceService::Load() {
   Publish(snap);
   for (const auto& [name, model] : snap->skills) ScheduleIndexing(*snap, name);
   return Status::Ok();
+}
+
+StatusOr<std::map<std::string, SkillPolicy>> CompetenceService::BuildPolicies() const {
+  KENNING_ASSIGN_OR_RETURN(std::vector<ontology::Skill> skills, store_.ListSkills());
+  std::map<std::string, SkillPolicy> policies;
+  for (const auto& skill : skills) {
+    policies[skill.name] = MakeSkillPolicy(options_.method, skill.settings, skill.version);
+  }
+  return policies;
 }
 
 StatusOr<Memory> CompetenceService::MemoryFromStore(const VisualSpace& visual,
@@ -200,9 +211,10 @@ CompetenceService::IndexCounts CompetenceService::index_counts() const {
 
 StatusOr<std::map<std::string, SkillModel>> CompetenceService::BuildExperts(
     const ontology::KnowledgeGraph& graph,
-    const std::vector<ontology::CompetenceStatement>& statements, const VisualSpace& visual,
+    const std::vector<ontology::CompetenceStatement>& statements, const ModelSnapshot& snap,
     std::map<std::string, SkillModel> skills, std::string* digest,
     std::vector<std::string>* skipped) const {
+  const VisualSpace& visual = *snap.visual;
   std::map<std::string, std::vector<ExpertStatement>> by_skill;
   std::string fingerprint;
   skipped->clear();
@@ -220,9 +232,10 @@ StatusOr<std::map<std::string, SkillModel>> CompetenceService::BuildExperts(
   for (auto& [name, model] : skills) model.expert = std::make_shared<const ExpertModel>();
   const bool cosine = options_.method.semantic == SemanticRelatedness::kCosine;
   for (auto& [name, list] : by_skill) {
+    // The skill's expert threshold decides when its statements apply.
     KENNING_ASSIGN_OR_RETURN(
         ExpertModel m, ExpertModel::Build(cosine ? env_words_unit_ : env_words_raw_, visual.names(),
-                                          std::move(list), options_.method));
+                                          std::move(list), snap.Policy(name).method));
     skills[name].expert = std::make_shared<const ExpertModel>(std::move(m));
   }
   *digest = std::to_string(statements.size()) + " statements, " +
@@ -243,10 +256,13 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   a.robot = frame.robot;
   a.skill = frame.skill.empty() ? ontology::kDefaultSkill : frame.skill;
   a.session = frame.session;
+  const SkillPolicy& policy = snap->Policy(a.skill);
+  const MethodConfig& method = policy.method;
   a.versions = snap->versions;
-  a.known_threshold = snap->method.known_threshold;
-  a.continue_threshold = ContinueThreshold(snap->method);
-  a.expert_threshold = snap->method.expert_threshold;
+  a.versions.settings = policy.summary;
+  a.known_threshold = method.known_threshold;
+  a.continue_threshold = ContinueThreshold(method);
+  a.expert_threshold = method.expert_threshold;
   a.id = "a" + id_prefix_ + "-" + std::to_string(++assessments_);
 
   Vector g = visual.Features(frame.embedding);
@@ -254,7 +270,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   const bool has_statements = model.expert->statement_count() > 0;
   VisualSpace::Distributions dist = visual.Distribute(g, has_statements);
   const std::vector<double>& n = dist.neighbourhood;
-  a.known = AssessCaZero(*model.memory, g, n, snap->calibration.kernel_width, snap->method);
+  a.known = AssessCaZero(*model.memory, g, n, snap->calibration.kernel_width, method);
   if (has_statements) a.expert = model.expert->Assess(dist.relatedness, 3, dist.membership);
   a.decision = Decide(a.known, a.expert);
 
@@ -266,6 +282,9 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   Status write_status;
   if (a.decision.action == Action::kAskHuman && options_.raise_prompts) {
     a.prompt = AttachOrRaise(frame, a, g, n, actor, &write_status);
+    if (a.prompt && a.prompt->timed_out) {
+      a.decision = Fallback(policy.fallback == ontology::FallbackAction::kContinue, a.known);
+    }
   }
   if (!write_status.ok()) return write_status.WithContext("recording the prompt failed");
   if (options_.audit_assessments) {
@@ -281,11 +300,21 @@ Status CompetenceService::ReloadKnowledge() {
   KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
   KENNING_ASSIGN_OR_RETURN(auto statements, store_.ListStatements({}));
   auto next = std::make_shared<ModelSnapshot>(*snap);
-  KENNING_ASSIGN_OR_RETURN(next->skills,
-                           BuildExperts(graph, statements, *snap->visual, next->skills,
-                                        &next->versions.knowledge, &next->skipped_statements));
+  KENNING_ASSIGN_OR_RETURN(next->policies, BuildPolicies());
+  KENNING_ASSIGN_OR_RETURN(
+      next->skills, BuildExperts(graph, statements, *next, next->skills, &next->versions.knowledge,
+                                 &next->skipped_statements));
   Publish(std::move(next));
   return Status::Ok();
+}
+
+std::optional<PromptDeadline> CompetenceService::Deadline(const ontology::FeedbackPrompt& p) const {
+  if (p.status != ontology::PromptStatus::kPending) return std::nullopt;
+  const SkillPolicy& policy = snapshot()->Policy(p.skill);
+  if (policy.prompt_timeout_ms <= 0) return std::nullopt;
+  auto created = ontology::ParseUtcMillis(p.created_at);
+  if (!created.ok()) return std::nullopt;
+  return PromptDeadline{*created + policy.prompt_timeout_ms, policy.fallback};
 }
 
 }  // namespace kenning

@@ -54,6 +54,16 @@ struct Frame {
 struct PromptRef {
   int64_t id = 0;
   bool created = false;  //!< false: the frame joined an open prompt nearby
+  //! The prompt it joined has waited past its skill's prompt timeout: the
+  //! frame is decided by the skill's fallback (Decision::source "timeout").
+  bool timed_out = false;
+};
+
+//! When a pending prompt stops waiting (the skill's prompt_timeout_s after
+//! it was raised) and what its robot is told from then on.
+struct PromptDeadline {
+  int64_t at_ms = 0;  //!< Unix milliseconds
+  ontology::FallbackAction fallback = ontology::FallbackAction::kRequestAssistance;
 };
 
 struct Assessment {
@@ -157,8 +167,14 @@ class CompetenceService {
   StatusOr<RetractOutcome> Retract(int64_t prompt_id, const std::string& reason,
                                    const ontology::Actor& actor);
 
-  //! Rebuilds every skill's statements from the store (after an edit).
+  //! Rebuilds every skill's settings and statements from the store (after
+  //! an edit).
   Status ReloadKnowledge();
+
+  //! The deadline of a prompt of skill `p.skill` raised at `p.created_at`
+  //! under the settings in force; nullopt when the skill's prompts never
+  //! time out or the prompt is not pending.
+  std::optional<PromptDeadline> Deadline(const ontology::FeedbackPrompt& p) const;
 
   //! What a statement not yet saved would do (reasoning/competence_preview.cc):
   //! every reference environment ranked by visual (= 1) × semantic
@@ -187,7 +203,8 @@ class CompetenceService {
   struct OpenPrompt {
     int64_t id;
     std::string session;
-    Memory frame;  //!< the prompt's frame alone, as CA-zero compares it
+    Memory frame;            //!< the prompt's frame alone, as CA-zero compares it
+    int64_t created_ms = 0;  //!< when it was raised (Unix ms), for the skill's timeout
   };
   struct SessionState {
     Endpoint last;         //!< the previous answer or confidently known frame
@@ -198,7 +215,7 @@ class CompetenceService {
   Status Load();
   StatusOr<std::map<std::string, SkillModel>> BuildExperts(
       const ontology::KnowledgeGraph& graph,
-      const std::vector<ontology::CompetenceStatement>& statements, const VisualSpace& visual,
+      const std::vector<ontology::CompetenceStatement>& statements, const ModelSnapshot& snap,
       std::map<std::string, SkillModel> skills, std::string* digest,
       std::vector<std::string>* skipped) const;
   StatusOr<ExpertStatement> Compile(const ontology::KnowledgeGraph& graph,
@@ -207,9 +224,12 @@ class CompetenceService {
   std::optional<PromptRef> AttachOrRaise(const Frame& frame, const Assessment& a, const Vector& g,
                                          const std::vector<double>& n, const ontology::Actor& actor,
                                          Status* status);
-  // P(known) of features (g, n) with the prompt's frame as the only memory.
-  static double Closeness(const ModelSnapshot& snap, const Vector& g, const std::vector<double>& n,
-                          const OpenPrompt& p);
+  // P(known) of features (g, n) with the prompt's frame as the only memory,
+  // under the skill's method.
+  static double Closeness(const ModelSnapshot& snap, const MethodConfig& method, const Vector& g,
+                          const std::vector<double>& n, const OpenPrompt& p);
+  // Every stored skill's settings applied to the service's method.
+  StatusOr<std::map<std::string, SkillPolicy>> BuildPolicies() const;
   // The experiences an answer to `p` makes of its observations (see Answer),
   // with `answer` the prompt's frame and label. Takes endpoint_mu_.
   // `snap` gives the space, the kernel width and the method (threshold and
@@ -220,7 +240,8 @@ class CompetenceService {
   // Puts a prompt back among the open ones (an answer that failed).
   void Reopen(const std::string& key, OpenPrompt prompt);
   static OpenPrompt MakeOpenPrompt(const VisualSpace& visual, int64_t id, std::string session,
-                                   const Vector& g, const std::vector<double>& n);
+                                   const Vector& g, const std::vector<double>& n,
+                                   int64_t created_ms);
   // A stored pending prompt as frames can join it; nullopt when its frame
   // is not of this space's dimension.
   static std::optional<OpenPrompt> StoredOpenPrompt(const VisualSpace& visual,

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "ontology/clock.h"
 #include "ontology/skill.h"
 #include "reasoning/competence_service.h"
 #include "reasoning/competence_service_internal.h"
@@ -16,25 +17,38 @@ using service_internal::Key;
 using service_internal::ToFloats;
 using service_internal::ToVector;
 
-double CompetenceService::Closeness(const ModelSnapshot& snap, const Vector& g,
-                                    const std::vector<double>& n, const OpenPrompt& p) {
+namespace {
+// When a prompt was raised (its created_at, which the store always writes
+// readable); were it unreadable, the prompt counts as raised now rather
+// than as timed out.
+int64_t CreatedMillis(const std::string& created_at) {
+  auto ms = ontology::ParseUtcMillis(created_at);
+  return ms.ok() ? *ms : ontology::NowUnixMillis();
+}
+}  // namespace
+
+double CompetenceService::Closeness(const ModelSnapshot& snap, const MethodConfig& method,
+                                    const Vector& g, const std::vector<double>& n,
+                                    const OpenPrompt& p) {
   // The same test as a memory of the prompt's frame alone: CA-zero's kernel
   // or (default method) environment overlap.
-  return AssessCaZero(p.frame, g, n, snap.calibration.kernel_width, snap.method).p_known;
+  return AssessCaZero(p.frame, g, n, snap.calibration.kernel_width, method).p_known;
 }
 
 CompetenceService::OpenPrompt CompetenceService::MakeOpenPrompt(const VisualSpace& visual,
                                                                 int64_t id, std::string session,
                                                                 const Vector& g,
-                                                                const std::vector<double>& n) {
-  return {id, std::move(session), Memory().WithFeatures(visual, {id, false}, g, n)};
+                                                                const std::vector<double>& n,
+                                                                int64_t created_ms) {
+  return {id, std::move(session), Memory().WithFeatures(visual, {id, false}, g, n), created_ms};
 }
 
 std::optional<CompetenceService::OpenPrompt> CompetenceService::StoredOpenPrompt(
     const VisualSpace& visual, const ontology::FeedbackPrompt& p) {
   if (static_cast<int>(p.embedding.size()) != visual.dim()) return std::nullopt;
   Vector g = visual.Features(ToVector(p.embedding));
-  return MakeOpenPrompt(visual, p.id, p.session, g, visual.Neighbourhood(g));
+  return MakeOpenPrompt(visual, p.id, p.session, g, visual.Neighbourhood(g),
+                        CreatedMillis(p.created_at));
 }
 
 std::optional<PromptRef> CompetenceService::AttachOrRaise(const Frame& frame, const Assessment& a,
@@ -43,12 +57,13 @@ std::optional<PromptRef> CompetenceService::AttachOrRaise(const Frame& frame, co
                                                           const ontology::Actor& actor,
                                                           Status* status) {
   std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  const SkillPolicy& policy = snap->Policy(a.skill);
   std::lock_guard<std::mutex> lock(open_mu_);
   std::vector<OpenPrompt>& open = open_[Key(a.skill, frame.robot)];
   const OpenPrompt* joined = nullptr;
-  double best = snap->method.known_threshold;
+  double best = policy.method.known_threshold;
   for (const OpenPrompt& p : open) {
-    const double closeness = Closeness(*snap, g, n, p);
+    const double closeness = Closeness(*snap, policy.method, g, n, p);
     if (closeness < best) continue;
     if (joined == nullptr || closeness > best || p.id < joined->id) {
       joined = &p;
@@ -61,7 +76,10 @@ std::optional<PromptRef> CompetenceService::AttachOrRaise(const Frame& frame, co
         options_.embedder, a.id,          joined->id};
     auto added = store_.AddObservation(obs, actor);
     if (!added.ok()) *status = added.status();
-    return PromptRef{joined->id, false};
+    const bool timed_out =
+        policy.prompt_timeout_ms > 0 &&
+        ontology::NowUnixMillis() >= joined->created_ms + policy.prompt_timeout_ms;
+    return PromptRef{joined->id, false, timed_out};
   }
   ontology::PromptDraft draft;
   draft.robot = frame.robot;
@@ -77,7 +95,8 @@ std::optional<PromptRef> CompetenceService::AttachOrRaise(const Frame& frame, co
     *status = prompt.status();
     return std::nullopt;
   }
-  open.push_back(MakeOpenPrompt(*snap->visual, prompt->id, frame.session, g, n));
+  open.push_back(MakeOpenPrompt(*snap->visual, prompt->id, frame.session, g, n,
+                                CreatedMillis(prompt->created_at)));
   return PromptRef{prompt->id, true};
 }
 
@@ -113,7 +132,7 @@ std::vector<ontology::ExperienceDraft> CompetenceService::PropagationDrafts(
     for (const ontology::Observation* o : frames)
       g.push_back(visual.Features(ToVector(o->embedding)));
     const std::vector<std::optional<bool>> labels =
-        Propagate(g, previous, answer, kernel_width, snap.method.known_threshold);
+        Propagate(g, previous, answer, kernel_width, snap.Policy(p.skill).method.known_threshold);
     // The answered frame and the last frames kept, with their labels: a frame
     // is merged only into one of the same label.
     std::deque<std::pair<const Vector*, bool>> kept;

@@ -44,4 +44,12 @@ Decision Decide(const CaZeroResult& zero, const ExpertResult& expert) {
   return d;
 }
 
+Decision Fallback(bool go_on, const CaZeroResult& zero) {
+  Decision d;
+  d.action = go_on ? Action::kContinue : Action::kRequestAssistance;
+  d.competence = zero.competence;
+  d.source = "timeout";
+  return d;
+}
+
 }  // namespace kenning

@@ -29,6 +29,12 @@ struct Decision {
 //! 4. Otherwise: unknown, ask_human.
 Decision Decide(const CaZeroResult& zero, const ExpertResult& expert);
 
+//! The decision for a frame nobody knows whose prompt has waited past its
+//! skill's timeout: the skill's fallback (`go_on`: continue, else
+//! request_assistance), verdict unknown, CA-zero's competence, source
+//! "timeout".
+Decision Fallback(bool go_on, const CaZeroResult& zero);
+
 }  // namespace kenning
 
 #endif  // KENNING_REASONING_DECISION_H_

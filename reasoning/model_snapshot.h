@@ -9,6 +9,7 @@
 #include "reasoning/ca_expert.h"
 #include "reasoning/memory.h"
 #include "reasoning/method.h"
+#include "reasoning/skill_policy.h"
 #include "reasoning/visual_space.h"
 
 namespace kenning {
@@ -21,6 +22,7 @@ struct Versions {
   std::string references;   //!< reference set name and size
   std::string calibration;  //!< "S*=0.743 scale=0.933 n=2985"
   std::string knowledge;    //!< digest of the statements and relations in force
+  std::string settings;     //!< the skill's settings in force (SkillPolicy::summary)
 };
 
 //! One skill's memory and statements.
@@ -37,6 +39,10 @@ struct ModelSnapshot {
   SpaceCalibration calibration;
   std::shared_ptr<const VisualSpace> visual;
   std::map<std::string, SkillModel> skills;  //!< by skill name
+  //! Each stored skill's settings applied; a skill not stored yet has
+  //! `default_policy` (the method as it is).
+  std::map<std::string, SkillPolicy> policies;
+  SkillPolicy default_policy;
   Versions versions;
   //! Statements CA-expert cannot use, each with the reason (e.g. no known
   //! word in its concept and no graph relation).
@@ -47,6 +53,10 @@ struct ModelSnapshot {
     static const SkillModel kEmpty;
     auto it = skills.find(name);
     return it == skills.end() ? kEmpty : it->second;
+  }
+  const SkillPolicy& Policy(const std::string& name) const {
+    auto it = policies.find(name);
+    return it == policies.end() ? default_policy : it->second;
   }
 };
 

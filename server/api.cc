@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "ontology/clock.h"
+#include "server/assessment_json.h"
 #include "server/http_server.h"
 #include "server/json_body.h"
 #include "server/problem.h"
@@ -90,6 +91,11 @@ nlohmann::json ApiState::PromptAssessment(int64_t id) const {
   return it == prompt_assessments_.end() ? nlohmann::json(nullptr) : it->second;
 }
 
+nlohmann::json ApiState::PromptView(const ontology::FeedbackPrompt& p) const {
+  return PromptJson(p, PromptAssessment(p.id), deps.service->Deadline(p),
+                    ontology::NowUnixMillis());
+}
+
 void ApiState::ForgetPrompt(int64_t id) {
   std::lock_guard<std::mutex> lock(prompts_mu_);
   prompt_assessments_.erase(id);
@@ -127,8 +133,8 @@ Api::Api(ApiDeps deps) : state_(std::make_unique<ApiState>()) {
         slots > 0 ? static_cast<size_t>(slots) : std::thread::hardware_concurrency() + 1);
   }
   state_->started_at = ontology::FormatUtcMillis(ontology::NowUnixMillis());
-  for (auto group : {AssessRoutes, PromptRoutes, KnowledgeRoutes, AuditRoutes, AdminRoutes,
-                     RobotRoutes, SystemRoutes}) {
+  for (auto group : {AssessRoutes, PromptRoutes, KnowledgeRoutes, SkillRoutes, AuditRoutes,
+                     AdminRoutes, RobotRoutes, SystemRoutes}) {
     for (Route& r : group(*state_)) routes_.push_back(std::move(r));
   }
   for (const Route& r : routes_) route_segments_.push_back(Segments(r.pattern));

@@ -81,6 +81,9 @@ struct ApiState {
   void RememberPrompt(int64_t id, nlohmann::json assessment);
   nlohmann::json PromptAssessment(int64_t id) const;
   void ForgetPrompt(int64_t id);
+  //! The prompt as the API shows it: PromptJson with the assessment that
+  //! raised it and its deadline under the settings in force now.
+  nlohmann::json PromptView(const ontology::FeedbackPrompt& p) const;
   //! A lease for one long-poll or event stream of the caller, or throws the
   //! 429 (this token holds its most) or 503 (the server holds its most)
   //! Problem, both with Retry-After.
@@ -95,6 +98,7 @@ struct ApiState {
 std::vector<Route> AssessRoutes(ApiState& state);
 std::vector<Route> PromptRoutes(ApiState& state);
 std::vector<Route> KnowledgeRoutes(ApiState& state);
+std::vector<Route> SkillRoutes(ApiState& state);
 std::vector<Route> AuditRoutes(ApiState& state);
 std::vector<Route> AdminRoutes(ApiState& state);
 std::vector<Route> RobotRoutes(ApiState& state);

@@ -99,7 +99,7 @@ json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state,
     p.p_known = a->known.p_known;
     p.created_at = time;
     state.RememberPrompt(p.id, j);
-    state.events.Publish("prompt.raised", ontology::DumpJson(PromptJson(p, j)), frame.robot);
+    state.events.Publish("prompt.raised", ontology::DumpJson(state.PromptView(p)), frame.robot);
   }
   return j;
 }

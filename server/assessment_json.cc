@@ -1,5 +1,6 @@
 #include "server/assessment_json.h"
 
+#include "ontology/clock.h"
 #include "reasoning/assessment_record.h"
 
 namespace kenning::server {
@@ -35,7 +36,10 @@ json ToJson(const Assessment& a, const std::string& time) {
             {"method", a.versions.method},
             {"versions", VersionsJson(a.versions)}};
   if (a.prompt) {
-    j["prompt"] = {{"id", a.prompt->id}, {"status", "pending"}, {"created", a.prompt->created}};
+    j["prompt"] = {{"id", a.prompt->id},
+                   {"status", "pending"},
+                   {"created", a.prompt->created},
+                   {"timed_out", a.prompt->timed_out}};
   }
   return j;
 }
@@ -75,7 +79,8 @@ json ToJson(const TimelinePoint& p) {
           {"answer", p.answer ? json(*p.answer) : json(nullptr)}};
 }
 
-json PromptJson(const ontology::FeedbackPrompt& p, const json& assessment) {
+json PromptJson(const ontology::FeedbackPrompt& p, const json& assessment,
+                const std::optional<PromptDeadline>& deadline, int64_t now_ms) {
   json answer = nullptr;
   if (p.answer) {
     answer = {{"competent", *p.answer},
@@ -93,7 +98,11 @@ json PromptJson(const ontology::FeedbackPrompt& p, const json& assessment) {
           {"p_known", p.p_known},
           {"frame_url", "/v1/prompts/" + id + "/frame"},
           {"assessment", assessment},
-          {"answer", answer}};
+          {"answer", answer},
+          {"deadline", deadline ? json(ontology::FormatUtcMillis(deadline->at_ms)) : json(nullptr)},
+          {"timed_out", deadline && now_ms >= deadline->at_ms},
+          {"fallback",
+           deadline ? json(ontology::FallbackActionName(deadline->fallback)) : json(nullptr)}};
 }
 
 }  // namespace kenning::server

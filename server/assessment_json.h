@@ -1,6 +1,9 @@
 #ifndef KENNING_SERVER_ASSESSMENT_JSON_H_
 #define KENNING_SERVER_ASSESSMENT_JSON_H_
 
+#include <cstdint>
+#include <optional>
+
 #include <nlohmann/json.hpp>
 
 #include "ontology/memory_records.h"
@@ -13,8 +16,11 @@ namespace kenning::server {
 //! free of JSON.
 nlohmann::json ToJson(const Assessment& a, const std::string& time);
 nlohmann::json ToJson(const TimelinePoint& p);
-//! `assessment`: the JSON of the assessment that raised it, or null.
-nlohmann::json PromptJson(const ontology::FeedbackPrompt& p, const nlohmann::json& assessment);
+//! `assessment`: the JSON of the assessment that raised it, or null;
+//! `deadline`: when a pending prompt stops waiting (CompetenceService::
+//! Deadline), shown with whether `now_ms` is past it and the fallback.
+nlohmann::json PromptJson(const ontology::FeedbackPrompt& p, const nlohmann::json& assessment,
+                          const std::optional<PromptDeadline>& deadline, int64_t now_ms);
 
 //! The timeline point an assessment adds.
 TimelinePoint ToPoint(const Assessment& a, const std::string& time);

@@ -1,9 +1,9 @@
-// The knowledge graph (concepts, relations), reference environments, skills;
-// statements are in server/knowledge_statement_routes.cc.
+// The knowledge graph (concepts, relations) and reference environments;
+// statements are in server/knowledge_statement_routes.cc, skills in
+// server/skill_routes.cc.
 #include "server/knowledge_routes.h"
 
 #include "ontology/json_mapping.h"
-#include "ontology/skill.h"
 #include "server/json_body.h"
 #include "server/knowledge_body.h"
 #include "server/knowledge_json.h"
@@ -61,28 +61,6 @@ HttpResponse DeleteRelation(RequestContext& ctx, ApiState& state) {
     throw Problem(404, "not-found", "no relation with id " + std::to_string(id));
   CheckEdit(state.deps.store->DeleteRelation(id, ctx.actor));
   return Changed(state, "deleted", "relation", id, deleted, 200);
-}
-
-// POST /v1/skills is idempotent: an existing name answers 200 with that skill.
-// Names follow ontology::SkillName (case-insensitive, stored folded).
-HttpResponse CreateSkill(RequestContext& ctx, ApiState& state) {
-  json body = ParseJsonObject(ctx.http);
-  auto name = ontology::SkillName(RequiredString(body, "name"));
-  if (!name.ok()) {
-    throw Problem(400, "invalid-input", "field 'name': " + name.status().message(), "name");
-  }
-  const std::string description = OptionalString(body, "description").value_or("");
-  auto created = state.deps.store->CreateSkill(*name, description, ctx.actor);
-  if (created.status().code() == StatusCode::kConflict) {
-    auto existing = state.deps.store->GetSkill(*name);
-    Check(existing.status());
-    return JsonResponse(ontology::ToJson(*existing));
-  }
-  Check(created.status(), "name");
-  state.events.Publish(
-      "knowledge.changed",
-      ontology::DumpJson({{"action", "created"}, {"entity", "skill"}, {"id", created->id}}));
-  return JsonResponse(ontology::ToJson(*created), 201);
 }
 
 json Environments(ApiState& state) {
@@ -146,16 +124,6 @@ std::vector<Route> KnowledgeRoutes(ApiState& state) {
        }},
       {"GET", "/v1/environments", kExpert | kAuditor,
        [&state](RequestContext&) { return JsonResponse(Environments(state)); }},
-      {"GET", "/v1/skills", kExpert | kAuditor,
-       [&state](RequestContext&) {
-         auto skills = state.deps.store->ListSkills();
-         Check(skills.status());
-         json out = json::array();
-         for (const auto& s : *skills) out.push_back(ontology::ToJson(s));
-         return JsonResponse({{"skills", out}});
-       }},
-      {"POST", "/v1/skills", kExpert,
-       [&state](RequestContext& ctx) { return CreateSkill(ctx, state); }},
   };
   for (Route& r : StatementRoutes(state)) routes.push_back(std::move(r));
   return routes;

@@ -31,29 +31,38 @@ ontology::FeedbackPrompt ReadPrompt(const RequestContext& ctx, ApiState& state) 
 json PromptNow(ApiState& state, const ontology::FeedbackPrompt& last) {
   auto p = state.deps.store->GetPrompt(last.id);
   const ontology::FeedbackPrompt& now = p.ok() ? *p : last;
-  return PromptJson(now, state.PromptAssessment(now.id));
+  return state.PromptView(now);
 }
 
-// GET /v1/prompts/{id}?wait=N: answers at once unless the prompt is pending
-// and N > 0; then it streams the answer when the prompt is answered, N
-// seconds pass, the server stops, or the client leaves (checked every
-// second), whichever comes first. The wait holds a connection thread, so it
-// holds a lease of the wait budget too.
+// GET /v1/prompts/{id}?wait=N: answers at once unless the prompt is pending,
+// not timed out, and N > 0; then it streams the prompt when it is answered,
+// it times out (its skill's prompt_timeout_s: the robot is told the
+// fallback), N seconds pass, the server stops, or the client leaves (checked
+// every second), whichever comes first. The wait holds a connection thread,
+// so it holds a lease of the wait budget too.
 HttpResponse GetPrompt(RequestContext& ctx, ApiState& state) {
   ontology::FeedbackPrompt p = ReadPrompt(ctx, state);
   const int64_t wait_s = QueryInt(ctx.http, "wait", 0, 0, state.deps.limits.max_wait_s);
-  if (wait_s == 0 || p.status != ontology::PromptStatus::kPending) {
-    return JsonResponse(PromptJson(p, state.PromptAssessment(p.id)));
+  json at_once = state.PromptView(p);
+  if (wait_s == 0 || p.status != ontology::PromptStatus::kPending || at_once["timed_out"] == true) {
+    return JsonResponse(at_once);
   }
   std::shared_ptr<WaitBudget::Lease> lease = state.LeaseWait(ctx);
-  const auto deadline = PromptWatch::Clock::now() + std::chrono::seconds(wait_s);
+  auto deadline = PromptWatch::Clock::now() + std::chrono::seconds(wait_s);
+  if (auto timeout = state.deps.service->Deadline(p)) {
+    const auto left = std::chrono::milliseconds(timeout->at_ms - ontology::NowUnixMillis());
+    deadline = std::min(deadline, PromptWatch::Clock::now() + left);
+  }
   std::shared_ptr<PromptWatch::Ticket> ticket = state.prompt_watch.Watch(p.id);
   HttpResponse r;
   r.stream = [&state, p, deadline, lease, ticket](StreamSink& sink) {
     json now = PromptNow(state, p);  // after the ticket: no answer is missed
     while (now["status"] == "pending" && !state.prompt_watch.closed() && sink.Alive()) {
       const auto at = PromptWatch::Clock::now();
-      if (at >= deadline) break;
+      if (at >= deadline) {
+        now = PromptNow(state, p);  // says timed_out when that ended the wait
+        break;
+      }
       if (state.prompt_watch.Wait(*ticket, std::min(deadline, at + std::chrono::seconds(1)))) {
         now = PromptNow(state, p);
       }
@@ -82,7 +91,7 @@ std::vector<Route> PromptRoutes(ApiState& state) {
          auto prompts = state.deps.store->ListPrompts(filter);
          Check(prompts.status());
          json out = json::array();
-         for (const auto& p : *prompts) out.push_back(PromptJson(p, state.PromptAssessment(p.id)));
+         for (const auto& p : *prompts) out.push_back(state.PromptView(p));
          return JsonResponse({{"prompts", out}});
        }},
       {"GET", "/v1/prompts/{id}", kRobot | kExpert | kAuditor,
@@ -112,8 +121,7 @@ std::vector<Route> PromptRoutes(ApiState& state) {
          const ontology::FeedbackPrompt& p = outcome->prompt;
          state.robots.AddAnswer(p.robot, p.id, competent,
                                 ontology::FormatUtcMillis(ontology::NowUnixMillis()));
-         json j = {{"prompt", PromptJson(p, state.PromptAssessment(p.id))},
-                   {"propagated", outcome->propagated}};
+         json j = {{"prompt", state.PromptView(p)}, {"propagated", outcome->propagated}};
          state.ForgetPrompt(p.id);
          state.events.Publish("prompt.answered", ontology::DumpJson(j), p.robot);
          state.prompt_watch.Notify(p.id);
@@ -133,7 +141,7 @@ std::vector<Route> PromptRoutes(ApiState& state) {
          const ontology::FeedbackPrompt& p = outcome->prompt;
          state.robots.AddRetraction(p.robot, p.id, outcome->competent,
                                     ontology::FormatUtcMillis(ontology::NowUnixMillis()));
-         json j = {{"prompt", PromptJson(p, state.PromptAssessment(p.id))},
+         json j = {{"prompt", state.PromptView(p)},
                    {"retracted", outcome->retracted},
                    {"rejoined", outcome->rejoined}};
          state.events.Publish("prompt.retracted", ontology::DumpJson(j), p.robot);

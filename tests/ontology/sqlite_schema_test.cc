@@ -125,6 +125,12 @@ TEST(SqliteSchemaTest, MigratesVersionOneKeepingData) {
   EXPECT_TRUE(verification->ok) << verification->message;
   EXPECT_EQ(verification->rows, 3);
 
+  // Version 4's skill settings: none set, version 1.
+  auto skill = store->GetSkill("default");
+  ASSERT_TRUE(skill.ok()) << skill.status().ToString();
+  EXPECT_EQ(skill->version, 1);
+  EXPECT_EQ(skill->settings, SkillSettings{});
+
   // Version-2 tables work, and the chain continues from the old head.
   PromptDraft prompt;
   prompt.embedding = {1.0f, 2.0f};
@@ -145,7 +151,7 @@ TEST(SqliteSchemaTest, CreatesCurrentSchemaFromEmptyFile) {
   TempDir dir;
   ASSERT_NE(OpenStore(dir.path()), nullptr);
   RawDb raw(dir.path() / "kenning.db");
-  EXPECT_EQ(raw.Text("PRAGMA user_version"), "3");
+  EXPECT_EQ(raw.Text("PRAGMA user_version"), "4");
   EXPECT_EQ(raw.Text("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(raw.Text("SELECT name FROM skills WHERE id = 1"), "default");
   EXPECT_EQ(raw.Text("SELECT count(*) FROM sqlite_master WHERE name = 'feedback_prompts'"), "1");

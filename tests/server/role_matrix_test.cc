@@ -54,7 +54,7 @@ class RoleMatrixTest : public ServerTest {
     std::vector<std::string> headers;
     if (!authorization.empty()) headers.push_back(authorization);
     std::string body;
-    if (route.method == "POST" || route.method == "PUT") {
+    if (route.method == "POST" || route.method == "PUT" || route.method == "PATCH") {
       headers.push_back("Content-Type: application/json");
       body = "{}";
     }
