@@ -2,7 +2,7 @@
 // report, with the histogram of nearest-neighbour distances and S* marked.
 import * as api from './api.js';
 import {el, fmtTime, replace, svg} from './dom.js';
-import {showError, statusBox} from './ui.js';
+import {session, showError, statusBox} from './ui.js';
 
 const W = 640;
 const H = 240;
@@ -46,6 +46,25 @@ function histogram(h, sStar) {
   svg('text', {x: W / 2, y: H - 4, class: 'axis-label'}, 'distance to the nearest other reference image'));
 }
 
+// Each skill's settings in force; "set" marks the ones its admin changed
+// (the others are the method's or the defaults).
+function skillsTable(skills) {
+  const cols = [['known_threshold', 'known threshold'], ['expert_threshold', 'expert threshold'],
+    ['continue_weight', 'continue weight'], ['prompt_timeout_s', 'prompt timeout (s)'],
+    ['fallback', 'fallback']];
+  const cell = (s, key) => {
+    const set = s.settings && s.settings[key] !== null && s.settings[key] !== undefined;
+    return el('td', {class: set ? 'set' : '', dataset: {key}},
+        text(s.effective ? s.effective[key] : null), set ? ' (set)' : '');
+  };
+  return el('table', {class: 'table', id: 'skills-table'},
+      el('thead', {}, el('tr', {}, el('th', {}, 'skill'), el('th', {}, 'version'),
+          cols.map(([, label]) => el('th', {}, label)))),
+      el('tbody', {}, skills.map((s) => el('tr', {dataset: {skill: s.name}},
+          el('td', {}, s.name), el('td', {}, text(s.version)),
+          cols.map(([key]) => cell(s, key))))));
+}
+
 export default {
   id: 'about',
   title: 'About',
@@ -71,6 +90,13 @@ export default {
             histogram(cal.histogram || {}, cal.s_star),
             cal.report ? [el('h4', {}, 'Report'), typeof cal.report === 'object' ?
               facts(cal.report) : el('pre', {}, text(cal.report))] : null);
+        if (session.role !== 'robot') {
+          const res = await api.get('/v1/skills');
+          body.append(el('h3', {}, 'Skills'),
+              el('p', {class: 'hint'}, 'An admin changes these with PATCH ' +
+                '/v1/skills/{name}/settings; every answer names them in versions.settings.'),
+              skillsTable(res.skills || []));
+        }
       } catch (err) {
         showError(status, err);
       }

@@ -22,6 +22,7 @@ function details(prompt) {
     ['Skill', prompt.skill],
     ['Session', prompt.session || '–'],
     ['Raised', fmtTime(prompt.created_at)],
+    ['Answer by', deadline(prompt)],
     ['P(known)', fmtP(prompt.p_known)],
     ['Nearest memory', nearest ? `${nearest.label} at distance ${fmtP(nearest.distance)}` :
       'none (the memory is empty)'],
@@ -32,6 +33,23 @@ function details(prompt) {
     rows.push(['Because', explanationText(expert.explanation)]);
   }
   return el('dl', {class: 'facts'}, rows.map(([k, v]) => [el('dt', {}, k), el('dd', {}, v)]));
+}
+
+// The prompt's deadline (its skill's prompt timeout); the view marks it
+// timed out when the time comes (markTimedOut).
+function deadline(prompt) {
+  if (!prompt.deadline) return 'no time limit';
+  return el('span', {class: 'deadline', dataset: {deadline: prompt.deadline,
+    fallback: prompt.fallback || 'request_assistance'}}, fmtTime(prompt.deadline));
+}
+
+function markTimedOut(card) {
+  const span = card.querySelector('.deadline');
+  if (!span || card.classList.contains('timed-out')) return;
+  if (Date.parse(span.dataset.deadline) > Date.now()) return;
+  card.classList.add('timed-out');
+  span.textContent = `${fmtTime(span.dataset.deadline)}: timed out, its robot is told ` +
+    `${span.dataset.fallback}; an answer still teaches the memory`;
 }
 
 function suggestion(prompt, competent) {
@@ -173,8 +191,10 @@ export default {
       const c = card(prompt);
       cards.set(prompt.id, c);
       list.prepend(c);
+      markTimedOut(c);
       refreshEmpty();
     }
+    const clock = setInterval(() => { for (const c of cards.values()) markTimedOut(c); }, 1000);
 
     async function load() {
       try {
@@ -202,6 +222,7 @@ export default {
     ];
     load();
     return () => {
+      clearInterval(clock);
       offs.forEach((off) => off());
       for (const id of cards.keys()) api.revokeFrames(`prompt-${id}`);
     };

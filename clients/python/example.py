@@ -28,11 +28,16 @@ def main(url, token, robot, folder):
             return 0  # the robot stops and calls for help
         if a["action"] == "ask_human":
             p = k.wait_for_answer(a["prompt"]["id"], timeout=60)
-            if p["status"] != "answered":
+            if p.get("timed_out"):
+                print("nobody answered in time: the skill says %s" % p["fallback"])
+                if p["fallback"] != "continue":
+                    return 0
+            elif p["status"] != "answered":
                 print("no answer within 60 s: stopping")
                 return 0
-            print("  the human says: %s" % ("competent" if p["answer"]["competent"]
-                                            else "not competent"))
+            else:
+                print("  the human says: %s" % ("competent" if p["answer"]["competent"]
+                                                else "not competent"))
     return 0
 
 

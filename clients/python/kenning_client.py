@@ -73,14 +73,16 @@ class Client:
     def wait_for_answer(self, prompt_id, timeout=60.0, poll=30):
         """Waits until a human answered the prompt, with long-polls of at most `poll` s
         (the server's limit is 60). Returns the prompt; its "status" is "answered" unless
-        `timeout` passed first (then still "pending")."""
+        `timeout` passed first or the prompt timed out (then still "pending"; "timed_out" says
+        the skill's prompt timeout passed and its robot is told "fallback")."""
         deadline = time.monotonic() + timeout
         while True:
             left = deadline - time.monotonic()
             wait = max(0, min(poll, round(left)))
             p = self._call("GET", "/v1/prompts/%d?wait=%d" % (int(prompt_id), wait),
                            read_timeout=wait + self.timeout)
-            if p.get("status") != "pending" or time.monotonic() >= deadline or wait == 0:
+            if (p.get("status") != "pending" or p.get("timed_out") or
+                    time.monotonic() >= deadline or wait == 0):
                 return p
 
     # ---- plumbing -----------------------------------------------------------------------------

@@ -47,6 +47,8 @@ class ServeFixture:
         self.robot = kenning("token", "create", "--data", data, "--name", "r1", "--role", "robot")
         self.expert = kenning("token", "create", "--data", data, "--name", "alice",
                               "--role", "expert")
+        self.admin = kenning("token", "create", "--data", data, "--name", "root",
+                             "--role", "admin")
         self.log = open(os.path.join(d, "serve.log"), "w+")
         self.process = subprocess.Popen(
             [KENNING, "serve", "--listen", "127.0.0.1:0", "--data", data, "--references",
@@ -68,14 +70,16 @@ class ServeFixture:
             self.close()
             raise RuntimeError("kenning serve did not start")
 
-    def answer(self, prompt_id, competent):
+    def call(self, method, path, body, token):
         request = urllib.request.Request(
-            "%s/v1/prompts/%d/answer" % (self.url, prompt_id),
-            data=json.dumps({"competent": competent}).encode(), method="POST",
-            headers={"Authorization": "Bearer " + self.expert,
-                     "Content-Type": "application/json"})
+            self.url + path, data=json.dumps(body).encode(), method=method,
+            headers={"Authorization": "Bearer " + token, "Content-Type": "application/json"})
         with urllib.request.urlopen(request, timeout=10) as r:
             return json.loads(r.read())
+
+    def answer(self, prompt_id, competent):
+        return self.call("POST", "/v1/prompts/%d/answer" % prompt_id, {"competent": competent},
+                         self.expert)
 
     def close(self):
         self.process.terminate()
@@ -92,6 +96,22 @@ class PythonClientTest(unittest.TestCase):
 
     def tearDown(self):
         self.serve.close()
+
+    def test_a_wait_ends_when_the_skills_prompt_timeout_passes(self):
+        self.serve.call("PATCH", "/v1/skills/default/settings",
+                        {"version": 1, "prompt_timeout_s": 1}, self.serve.admin)
+        a = self.client.assess(embedding=[0.95, 0.05, 0.05, 0], session="drive")
+        self.assertEqual(a["action"], "ask_human")
+        start = time.monotonic()
+        p = self.client.wait_for_answer(a["prompt"]["id"], timeout=20)
+        self.assertLess(time.monotonic() - start, 10)  # the deadline, not the 20 s asked for
+        self.assertEqual(p["status"], "pending")
+        self.assertTrue(p["timed_out"])
+        self.assertEqual(p["fallback"], "request_assistance")
+        # The robot's next frame of the place is told the fallback.
+        b = self.client.assess(embedding=[0.95, 0.05, 0.05, 0], session="drive")
+        self.assertEqual(b["action"], "request_assistance")
+        self.assertEqual(b["competence"]["source"], "timeout")
 
     def test_an_unknown_place_asks_and_the_answer_is_waited_for(self):
         a = self.client.assess(embedding=[0.95, 0.05, 0.05, 0], session="drive")

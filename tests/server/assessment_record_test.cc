@@ -6,8 +6,10 @@
 // from reasoning/decision.cc.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <map>
 #include <string>
+#include <thread>
 
 #include "base/sha256.h"
 #include "tests/server/server_fixture.h"
@@ -22,8 +24,9 @@ struct Rebuilt {
   std::string verdict, action, source;
 };
 
-// docs/api.md, "An assessment's audit row": the rule, step by step.
-Rebuilt Rebuild(const json& out) {
+// docs/api.md, "An assessment's audit row": the rule, step by step, from
+// the row's outputs and versions.
+Rebuilt Rebuild(const json& out, const json& versions) {
   const json& k = out["known"];
   const json& x = out["expert"];
   Rebuilt r;
@@ -55,6 +58,12 @@ Rebuilt Rebuild(const json& out) {
     }
   } else if (applies) {
     from(expert_competent, "expert");
+  } else if (out["prompt"].is_object() && out["prompt"]["timed_out"].get<bool>()) {
+    // The prompt joined timed out: the skill's fallback, named in the
+    // versions the row carries.
+    const std::string settings = versions["settings"];
+    const bool go_on = settings.find("fallback=continue") != std::string::npos;
+    r = {r.zero_verdict, "unknown", go_on ? "continue" : "request_assistance", "timeout"};
   } else {
     r = {r.zero_verdict, "unknown", "ask_human", "none"};
   }
@@ -152,7 +161,7 @@ TEST_F(AssessmentRecordTest, EveryVerdictIsRebuiltFromItsAuditRowAlone) {
       EXPECT_EQ(out["known"]["nearest"]["label"], a["known"]["nearest"]["label"]);
     }
     // And the rule applied to them alone gives what the robot was told.
-    const Rebuilt r = Rebuild(out);
+    const Rebuilt r = Rebuild(out, row["versions"]);
     EXPECT_EQ(r.zero_verdict, out["known"]["verdict"]);
     EXPECT_EQ(r.action, a["action"]);
     EXPECT_EQ(r.verdict, a["competence"]["verdict"]);
@@ -184,10 +193,32 @@ TEST_F(AssessmentRecordTest, AConflictBetweenMemoryAndStatementIsRebuiltToo) {
   // P(known) of a frame 0.05 from the answered one is near 1, above the
   // statement's 0.37: the memory decides.
   EXPECT_GT(out["known"]["p"].get<double>(), out["expert"]["p_incompetent"].get<double>());
-  const Rebuilt r = Rebuild(out);
+  const Rebuilt r = Rebuild(out, row["versions"]);
   EXPECT_EQ(r.action, "continue");
   EXPECT_EQ(r.action, near["action"]);
   EXPECT_EQ(r.source, "memory");
+}
+
+// A prompt nobody answered within its skill's timeout (1 s here): the frame
+// that joins it is told the fallback, and its row says so.
+TEST_F(AssessmentRecordTest, AFallbackAfterATimeoutIsRebuiltToo) {
+  ontology::SkillSettings settings;
+  settings.prompt_timeout_s = 1;
+  ASSERT_TRUE(store_->UpdateSkillSettings("default", 1, settings, {"root", "admin"}).ok());
+  ASSERT_TRUE(service_->ReloadKnowledge().ok());
+  const json asked = Assess(3.0f, 3.0f, "yard");
+  ASSERT_EQ(asked["action"], "ask_human");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  const json late = Assess(3.0f, 3.05f, "yard");
+  ASSERT_EQ(late["action"], "request_assistance") << late.dump();
+  const json row = Rows().at(late["id"].get<std::string>());
+  EXPECT_TRUE(row["outputs"]["prompt"]["timed_out"].get<bool>());
+  EXPECT_EQ(row["outputs"]["prompt"]["id"], asked["prompt"]["id"]);
+  const Rebuilt r = Rebuild(row["outputs"], row["versions"]);
+  EXPECT_EQ(r.action, "request_assistance");
+  EXPECT_EQ(r.verdict, "unknown");
+  EXPECT_EQ(r.source, "timeout");
+  EXPECT_EQ(r.source, late["competence"]["source"]);
 }
 
 }  // namespace

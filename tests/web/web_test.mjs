@@ -122,6 +122,7 @@ const tokens = {
   expert: token('expert', 'alice'),
   expert2: token('expert', 'bob'),
   auditor: token('auditor', 'audrey'),
+  admin: token('admin', 'root'),
   r1: token('robot', 'r1'),
   r2: token('robot', 'r2'),
 };
@@ -405,6 +406,35 @@ try {
     await page.waitForSelector('#map-drawing svg circle.frame', {timeout: 10000});
     await shot(page, 'map');
   });
+
+  await check('a prompt past its skill\'s timeout is marked in the inbox; about lists the settings',
+      async () => {
+        const made = await api('POST', '/v1/skills', tokens.expert, {name: 'inspection'});
+        assert(made.status === 201, `skill: ${made.status} ${made.text}`);
+        const set = await api('PATCH', '/v1/skills/inspection/settings', tokens.admin,
+            {version: made.json.version, prompt_timeout_s: 2});
+        assert(set.status === 200, `settings: ${set.status} ${set.text}`);
+        const r = await api('POST', '/v1/assess?robot=r1&session=inspect&skill=inspection',
+            tokens.r1, image('office', 0), {'Content-Type': 'image/jpeg'});
+        assert(r.status === 200 && r.json.action === 'ask_human' && r.json.prompt,
+            `inspection frame: ${r.status} ${r.text}`);
+        assert(r.json.versions.settings.includes('prompt_timeout_s=2'),
+            `versions.settings: ${r.json.versions.settings}`);
+        await view(page, 'inbox');
+        const card = `li[data-prompt-id="${r.json.prompt.id}"]`;
+        await page.waitForSelector(`${card} .deadline`, {timeout: 10000});
+        await page.waitForSelector(`${card}.timed-out`, {timeout: 10000});
+        const text = await page.textContent(`${card} .deadline`);
+        assert(text.includes('timed out') && text.includes('request_assistance'), `deadline: ${text}`);
+        await shot(page, 'inbox-timed-out');
+        await page.click(`${card} button[name=competent]`);
+        await page.waitForSelector(card, {state: 'detached', timeout: 10000});
+        await view(page, 'about');
+        const row = '#skills-table tr[data-skill="inspection"]';
+        await page.waitForSelector(row, {timeout: 10000});
+        const timeout = await page.textContent(`${row} td[data-key="prompt_timeout_s"]`);
+        assert(timeout.includes('2') && timeout.includes('(set)'), `timeout cell: ${timeout}`);
+      });
 
   await check('about shows the calibration histogram with S* marked', async () => {
     await view(page, 'about');
