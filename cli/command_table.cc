@@ -10,6 +10,8 @@ const std::vector<CommandInfo>& Commands() {
   static const std::vector<CommandInfo> table = {
       {10, "serve", "Serve the REST API and the expert page", true},
       {15, "demo", "Replay a robot drive against kenning, playing the human expert", true},
+      {20, "replay",
+       "Send a recording (video or image folder) to kenning frame by frame; CSV, JSON, SVG", true},
       {30, "references", "Build, import and inspect reference sets", true},
       {35, "embed", "Embed image files (JPEG/PNG) with a visual embedder", true},
       {40, "calibrate",

@@ -2,14 +2,12 @@
 // running kenning or one started in this process, playing the human expert.
 
 #include <signal.h>
-#include <stdlib.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "base/paths.h"
 #include "cli/command_registry.h"
@@ -17,7 +15,7 @@
 #include "cli/demo_route.h"
 #include "cli/demo_svg.h"
 #include "cli/http_client.h"
-#include "ontology/audit_record.h"
+#include "cli/self_started.h"
 #include "server/host.h"
 
 namespace kenning::cli {
@@ -36,61 +34,6 @@ struct DemoArgs {
   bool no_answer = false;
   std::string svg;
   std::string json;
-};
-
-// A kenning served from a thread of this process for the length of the demo,
-// with a temporary store unless --data was given.
-class SelfStarted {
- public:
-  ~SelfStarted() {
-    if (host_ != nullptr) host_->Stop();
-    if (thread_.joinable()) thread_.join();
-    host_.reset();
-    if (!temp_dir_.empty()) {
-      std::error_code ec;
-      std::filesystem::remove_all(temp_dir_, ec);
-    }
-  }
-
-  Status Start(DemoArgs& a, const std::string& robot) {
-    if (!a.data_given) {
-      std::string tmpl = (std::filesystem::temp_directory_path() / "kenning-demo-XXXXXX").string();
-      if (mkdtemp(tmpl.data()) == nullptr) return InternalError("cannot create a temporary folder");
-      temp_dir_ = tmpl;
-      a.host.data_dir = tmpl;
-    }
-    a.host.host = "127.0.0.1";
-    a.host.port = 0;
-    a.host.create_admin_token = false;
-    auto host = server::Host::Start(a.host);
-    if (!host.ok()) return host.status();
-    host_ = std::move(*host);
-    const ontology::Actor actor = ontology::LocalOperator();
-    auto r = host_->store().CreateToken(robot, ontology::Role::kRobot, "", actor);
-    if (!r.ok()) return r.status();
-    auto e = host_->store().CreateToken("demo-expert", ontology::Role::kExpert, "", actor);
-    if (!e.ok()) return e.status();
-    a.token = r->plaintext;
-    a.expert_token = e->plaintext;
-    a.url = "http://127.0.0.1:" + std::to_string(host_->port());
-    server::Host* h = host_.get();
-    thread_ = std::thread([h] {
-      Status served = h->Run();
-      if (!served.ok()) std::fprintf(stderr, "kenning: %s\n", served.ToString().c_str());
-    });
-    std::fprintf(stderr, "kenning: demo server on %s/ (data: %s)\n", a.url.c_str(),
-                 a.host.data_dir.c_str());
-    if (a.no_answer) {
-      std::fprintf(stderr, "kenning: sign in on the page with the expert token %s\n",
-                   a.expert_token.c_str());
-    }
-    return Status::Ok();
-  }
-
- private:
-  std::unique_ptr<server::Host> host_;
-  std::thread thread_;
-  std::filesystem::path temp_dir_;
 };
 
 void Run(DemoArgs& a) {
@@ -115,8 +58,17 @@ void Run(DemoArgs& a) {
   }
   SelfStarted self;
   if (a.self_start) {
-    Status started = self.Start(a, route.robot);
+    Status started = self.Start(a.host, a.data_given, route.robot);
     if (!started.ok()) Fail(started);
+    a.token = self.robot_token();
+    a.expert_token = self.expert_token();
+    a.url = self.url();
+    std::fprintf(stderr, "kenning: demo server on %s/ (data: %s)\n", a.url.c_str(),
+                 self.data_dir().c_str());
+    if (a.no_answer) {
+      std::fprintf(stderr, "kenning: sign in on the page with the expert token %s\n",
+                   a.expert_token.c_str());
+    }
   } else if (a.token.empty() || (a.expert_token.empty() && !a.no_answer)) {
     Fail(InvalidArgumentError(
         "--token (a robot token) and --expert-token (or --no-answer) are needed with --url; "

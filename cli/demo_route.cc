@@ -15,24 +15,6 @@ namespace {
 
 using nlohmann::json;
 
-// The problem the server sent (application/problem+json "detail"), else the body.
-std::string ServerError(const HttpResponse& r) {
-  json j = json::parse(r.body, nullptr, /*allow_exceptions=*/false);
-  std::string message = r.body.substr(0, 200);
-  if (j.is_object() && j.contains("detail") && j["detail"].is_string()) {
-    message = j["detail"].get<std::string>();
-  }
-  return "HTTP " + std::to_string(r.status) + ": " + message;
-}
-
-Status FromHttp(const std::string& what, const HttpResponse& r) {
-  const std::string message = what + ": " + ServerError(r);
-  if (r.status == 401) return UnauthenticatedError(message + " (check the token)");
-  if (r.status == 403) return PermissionDeniedError(message + " (check the token's role)");
-  if (r.status == 404) return NotFoundError(message);
-  return UnavailableError(message);
-}
-
 // The photos of one environment, sorted by name.
 StatusOr<std::vector<std::filesystem::path>> Photos(const std::filesystem::path& dir) {
   std::error_code ec;
@@ -62,7 +44,7 @@ Status HandlePrompt(int64_t id, bool truth, const ReplayOptions& o, const HttpCl
     KENNING_ASSIGN_OR_RETURN(HttpResponse r, http.Request("POST", path + "/answer", body.dump(),
                                                           "application/json", o.expert_token));
     if (r.status == 409) return Status::Ok();  // already answered (e.g. on the page)
-    if (r.status != 200) return FromHttp("answering prompt " + std::to_string(id), r);
+    if (r.status != 200) return HttpError("answering prompt " + std::to_string(id), r);
     return Status::Ok();
   }
   std::fprintf(stderr, "kenning: waiting for an answer to prompt %lld on the page\n",
@@ -70,7 +52,7 @@ Status HandlePrompt(int64_t id, bool truth, const ReplayOptions& o, const HttpCl
   for (;;) {
     KENNING_ASSIGN_OR_RETURN(HttpResponse r,
                              http.Request("GET", path + "?wait=30", "", "", o.robot_token, 45000));
-    if (r.status != 200) return FromHttp("waiting for prompt " + std::to_string(id), r);
+    if (r.status != 200) return HttpError("waiting for prompt " + std::to_string(id), r);
     json j = json::parse(r.body, nullptr, false);
     if (j.is_object() && j.value("status", "") == "answered") return Status::Ok();
   }
@@ -156,7 +138,7 @@ StatusOr<std::vector<DemoFrame>> ReplayRoute(const Route& route, const ReplayOpt
         KENNING_ASSIGN_OR_RETURN(HttpResponse r,
                                  http.Request("POST", query, ReadFileBytes(photo),
                                               png ? "image/png" : "image/jpeg", o.robot_token));
-        if (r.status != 200) return FromHttp("assessing " + photo.string(), r);
+        if (r.status != 200) return HttpError("assessing " + photo.string(), r);
         json j = json::parse(r.body, nullptr, false);
         DemoFrame f;
         f.pass = pass;

@@ -34,7 +34,8 @@ std::string Escape(const std::string& text) {
 
 }  // namespace
 
-std::string DemoTimelineSvg(const std::vector<DemoFrame>& frames) {
+std::string DemoTimelineSvg(const std::vector<DemoFrame>& frames,
+                            const TimelineSvgOptions& options) {
   const size_t n = frames.size();
   const double plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
   auto x = [&](size_t i) { return kLeft + (n <= 1 ? plot_w / 2 : plot_w * i / (n - 1)); };
@@ -43,8 +44,8 @@ std::string DemoTimelineSvg(const std::vector<DemoFrame>& frames) {
                   "\" height=\"" + Num(kHeight) + "\" viewBox=\"0 0 " + Num(kWidth) + " " +
                   Num(kHeight) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s += "<text x=\"" + Num(kLeft) + "\" y=\"20\" font-size=\"14\">kenning demo: P(known) and " +
-       "signed P(competent) per frame</text>\n";
+  s += "<text x=\"" + Num(kLeft) + "\" y=\"20\" font-size=\"14\">" + Escape(options.title) +
+       "</text>\n";
   // Axes and grid: -1, -0.5, 0, 0.5, 1.
   for (double v : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
     s += "<line x1=\"" + Num(kLeft) + "\" x2=\"" + Num(kWidth - kRight) + "\" y1=\"" + Num(y(v)) +
@@ -69,8 +70,8 @@ std::string DemoTimelineSvg(const std::vector<DemoFrame>& frames) {
     }
     if (new_env) {
       s += "<text x=\"" + Num(bx + 4) + "\" y=\"" + Num(kHeight - kBottom + 16) + "\">" +
-           Escape(frames[i].environment) + (frames[i].truth ? " (competent)" : " (not)") +
-           "</text>\n";
+           Escape(frames[i].environment) +
+           (options.label_truth ? (frames[i].truth ? " (competent)" : " (not)") : "") + "</text>\n";
     }
   }
   // The two series.
@@ -117,10 +118,10 @@ std::string DemoTimelineSvg(const std::vector<DemoFrame>& frames) {
   return s;
 }
 
-Status WriteDemoTimelineSvg(const std::vector<DemoFrame>& frames,
-                            const std::filesystem::path& file) {
+Status WriteDemoTimelineSvg(const std::vector<DemoFrame>& frames, const std::filesystem::path& file,
+                            const TimelineSvgOptions& options) {
   std::ofstream out(file, std::ios::binary);
-  out << DemoTimelineSvg(frames);
+  out << DemoTimelineSvg(frames, options);
   out.close();
   if (!out) return InternalError("cannot write the SVG " + file.string());
   return Status::Ok();

@@ -4,6 +4,8 @@
 
 #include <mutex>
 
+#include <nlohmann/json.hpp>
+
 namespace kenning::cli {
 namespace {
 
@@ -61,6 +63,20 @@ std::string HttpClient::Escape(const std::string& value) {
   std::string out(escaped);
   curl_free(escaped);
   return out;
+}
+
+Status HttpError(const std::string& what, const HttpResponse& r) {
+  const nlohmann::json j = nlohmann::json::parse(r.body, nullptr, /*allow_exceptions=*/false);
+  std::string detail = r.body.substr(0, 200);
+  if (j.is_object() && j.contains("detail") && j["detail"].is_string()) {
+    detail = j["detail"].get<std::string>();
+  }
+  const std::string message = what + ": HTTP " + std::to_string(r.status) + ": " + detail;
+  if (r.status == 401) return UnauthenticatedError(message + " (check the token)");
+  if (r.status == 403) return PermissionDeniedError(message + " (check the token's role)");
+  if (r.status == 404) return NotFoundError(message);
+  if (r.status == 400 || r.status == 422) return InvalidArgumentError(message);
+  return UnavailableError(message);
 }
 
 }  // namespace kenning::cli

@@ -36,6 +36,12 @@ class HttpClient {
   std::string base_;
 };
 
+//! A refused request as a Status naming `what`, the HTTP status and the
+//! problem's detail (or the start of the body): Unauthenticated for 401,
+//! PermissionDenied for 403, NotFound for 404, InvalidArgument for 400 and
+//! 422, Unavailable otherwise.
+Status HttpError(const std::string& what, const HttpResponse& r);
+
 }  // namespace kenning::cli
 
 #endif  // KENNING_CLI_HTTP_CLIENT_H_

@@ -1,6 +1,7 @@
 #include "embeddings/image_decoder.h"
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -118,6 +119,13 @@ StatusOr<cv::Mat> AsBgr8(const cv::Mat& image) {
       return InvalidArgumentError("image must have 1, 3 or 4 channels (got " +
                                   std::to_string(image.channels()) + ")");
   }
+}
+
+bool IsImageFileName(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext == ".jpg" || ext == ".jpeg" || ext == ".png";
 }
 
 }  // namespace kenning

@@ -40,6 +40,10 @@ StatusOr<cv::Mat> DecodeImage(std::span<const uint8_t> bytes,
 StatusOr<cv::Mat> ReadImageFile(const std::filesystem::path& path,
                                 const ImageDecodeOptions& options = {});
 
+//! Whether a file name ends in .jpg, .jpeg or .png (any case): the images
+//! kenning reads from folders.
+bool IsImageFileName(const std::filesystem::path& path);
+
 //! Returns `image` as 8-bit 3-channel BGR: CV_8UC3 is shared (no copy),
 //! CV_8UC1 is expanded, CV_8UC4 loses alpha. Anything else (empty, float,
 //! 16-bit) is InvalidArgument. Used by embedders to accept decoded frames.

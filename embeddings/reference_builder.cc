@@ -8,16 +8,10 @@
 #include <vector>
 
 #include "base/progress.h"
+#include "embeddings/image_decoder.h"
 
 namespace kenning {
 namespace {
-
-bool IsImage(const std::filesystem::path& p) {
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext == ".jpg" || ext == ".jpeg" || ext == ".png";
-}
 
 struct Job {
   int environment;
@@ -49,7 +43,7 @@ StatusOr<ReferenceSet> BuildReferenceSet(const std::filesystem::path& dir,
   for (const auto& env_dir : env_dirs) {
     std::vector<std::filesystem::path> images;
     for (const auto& entry : std::filesystem::directory_iterator(env_dir, ec)) {
-      if (entry.is_regular_file() && IsImage(entry.path())) images.push_back(entry.path());
+      if (entry.is_regular_file() && IsImageFileName(entry.path())) images.push_back(entry.path());
     }
     if (images.empty()) continue;
     std::sort(images.begin(), images.end());

@@ -34,7 +34,7 @@ endforeach()
 kenning_test_binary(ontology kenning_ontology)
 kenning_test_binary(reasoning kenning_reasoning)
 # tests/cli/ runs the built kenning executable.
-kenning_test_binary(cli kenning_ontology)
+kenning_test_binary(cli kenning_embeddings kenning_ontology)
 if(TARGET cli_tests)
   add_dependencies(cli_tests kenning)
 endif()

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/paths.h"
+#include "tests/cli/scene15_references.h"
 #include "tests/kenning_binary.h"
 #include "tests/ontology/temp_dir.h"
 
@@ -23,23 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A small reference set from scene15 train (MobileNetV2, 40 photos per
-// environment), built once and cached in the build dir: the same file, built
-// the same way, as the page test's (tests/web/web_test.mjs). The built-in gist
-// embedder is too weak for this claim: it takes a kitchen for an office.
-fs::path References(const fs::path& train) {
-  const fs::path file = fs::path(KENNING_BINARY_DIR) / "web-test-references.knref";
-  if (!fs::exists(file)) {
-    const fs::path partial = file.string() + ".partial";
-    testing::KenningResult r = testing::RunKenning(
-        "references build " + train.string() + " -o " + partial.string() +
-        " --embedder mobilenetv2 --limit 40 --no-progress --dataset scene15-train-40");
-    if (r.exit_code != 0) return {};
-    fs::rename(partial, file);
-  }
-  return file;
-}
-
+// The built-in gist embedder is too weak for this claim: it takes a kitchen
+// for an office; MobileNetV2 references (tests/cli/scene15_references.h).
 TEST(DemoCommandTest, AsksInNewEnvironmentsAndNoMoreOnTheSecondPass) {
   if (!fs::exists(testing::KenningBinary())) GTEST_SKIP() << "build kenning first (ninja kenning)";
   const auto train = FindSharedData("datasets/scene15/train");
@@ -47,7 +33,7 @@ TEST(DemoCommandTest, AsksInNewEnvironmentsAndNoMoreOnTheSecondPass) {
   if (!train || !test || !FindSharedData("models/mobilenetv2-12-int8.onnx")) {
     GTEST_SKIP() << "no shared scene15 data or MobileNetV2 model (../shared)";
   }
-  const fs::path refs = References(*train);
+  const fs::path refs = testing::Scene15References(*train);
   ASSERT_FALSE(refs.empty()) << "kenning references build failed";
 
   ontology::TempDir dir;
