@@ -109,18 +109,7 @@ const CommandRegistration kDemo(Command("demo").order, [](CLI::App& root) {
   cmd->add_option("--expert-token", args->expert_token,
                   "Expert token the simulated human answers prompts with (with --url)")
       ->envname("KENNING_EXPERT_TOKEN");
-  cmd->add_flag("--self-start", args->self_start,
-                "Start kenning in this process on a free port (temporary --data unless given)");
-  cmd->add_option("--data", h.data_dir, "With --self-start: the store's folder")
-      ->each([args](const std::string&) { args->data_given = true; });
-  cmd->add_option("--references", h.references,
-                  "With --self-start: image folder or reference file (as serve)");
-  cmd->add_option("--vectors", h.vectors, "With --self-start: word-vector file")
-      ->capture_default_str();
-  cmd->add_option("--embedder", h.embedder, "With --self-start: mobilenetv2, gist or ONNX config")
-      ->capture_default_str();
-  cmd->add_option("--method", h.method, "With --self-start: default or paper")
-      ->capture_default_str();
+  AddSelfStartOptions(cmd, &h, &args->self_start, &args->data_given);
   cmd->add_option("--route", args->route_file,
                   "Route JSON {robot, passes, segments: [{environment, frames, competent}]}; "
                   "default: office (competent) then kitchen (not), 15 frames, 2 passes");

@@ -267,18 +267,7 @@ const CommandRegistration kReplay(Command("replay").order, [](CLI::App& root) {
                   "The robot's name (default: the token's; with --self-start 'replay')");
   cmd->add_option("--skill", args->skill, "The skill assessed (default: the default skill)");
   cmd->add_option("--session", args->session, "The drive's session (default: the input's name)");
-  cmd->add_flag("--self-start", args->self_start,
-                "Start kenning in this process on a free port (temporary --data unless given)");
-  cmd->add_option("--data", h.data_dir, "With --self-start: the store's folder")
-      ->each([args](const std::string&) { args->data_given = true; });
-  cmd->add_option("--references", h.references,
-                  "With --self-start: image folder or reference file (as serve)");
-  cmd->add_option("--vectors", h.vectors, "With --self-start: word-vector file")
-      ->capture_default_str();
-  cmd->add_option("--embedder", h.embedder, "With --self-start: mobilenetv2, gist or ONNX config")
-      ->capture_default_str();
-  cmd->add_option("--method", h.method, "With --self-start: default or paper")
-      ->capture_default_str();
+  AddSelfStartOptions(cmd, &h, &args->self_start, &args->data_given);
   cmd->add_option("--csv", args->csv, "Write one row per frame as CSV");
   cmd->add_option("--json", args->json, "Write the frames and a summary as JSON");
   cmd->add_option("--svg", args->svg, "Write the timeline plot as SVG");

@@ -48,4 +48,21 @@ Status SelfStarted::Start(server::HostOptions host, bool data_given, const std::
   return Status::Ok();
 }
 
+void AddSelfStartOptions(CLI::App* cmd, server::HostOptions* host, bool* self_start,
+                         bool* data_given) {
+  cmd->add_flag("--self-start", *self_start,
+                "Start kenning in this process on a free port (temporary --data unless given)");
+  cmd->add_option("--data", host->data_dir, "With --self-start: the store's folder")
+      ->each([data_given](const std::string&) { *data_given = true; });
+  cmd->add_option("--references", host->references,
+                  "With --self-start: image folder or reference file (as serve)");
+  cmd->add_option("--vectors", host->vectors, "With --self-start: word-vector file")
+      ->capture_default_str();
+  cmd->add_option("--embedder", host->embedder,
+                  "With --self-start: mobilenetv2, gist or ONNX config")
+      ->capture_default_str();
+  cmd->add_option("--method", host->method, "With --self-start: default or paper")
+      ->capture_default_str();
+}
+
 }  // namespace kenning::cli

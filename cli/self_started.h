@@ -6,6 +6,8 @@
 #include <string>
 #include <thread>
 
+#include <CLI/CLI.hpp>
+
 #include "base/status.h"
 #include "server/host.h"
 
@@ -35,6 +37,12 @@ class SelfStarted {
   std::filesystem::path temp_dir_, data_dir_;
   std::string url_, robot_token_, expert_token_;
 };
+
+//! The options of a command that can start its own kenning: --self-start,
+//! --data (sets *data_given), --references, --vectors, --embedder, --method,
+//! written into `host`. The pointers must outlive the command (its args).
+void AddSelfStartOptions(CLI::App* cmd, server::HostOptions* host, bool* self_start,
+                         bool* data_given);
 
 }  // namespace kenning::cli
 
