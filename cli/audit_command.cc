@@ -7,7 +7,6 @@
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
 #include "ontology/audit_export.h"
-#include "ontology/clock.h"
 #include "ontology/sqlite_store.h"
 
 namespace kenning::cli {
@@ -25,14 +24,6 @@ struct AuditOptions {
   std::string entity;
   std::string output;
 };
-
-// "2024-05-01" or "2024-05-01T12:00:00Z" -> "2024-05-01T12:00:00.000Z".
-std::string CanonicalTime(const std::string& text, const char* option) {
-  if (text.empty()) return text;
-  auto ms = ontology::ParseUtcMillis(text);
-  if (!ms.ok()) Fail(ms.status().WithContext(option));
-  return ontology::FormatUtcMillis(*ms);
-}
 
 void RunVerify(const AuditOptions& o) {
   auto store = SqliteStore::OpenExistingDataDir(o.data);
@@ -53,8 +44,8 @@ void RunExport(const AuditOptions& o) {
   auto format = ontology::ParseAuditFormat(o.format);
   if (!format.ok()) Fail(format.status());
   ontology::AuditFilter filter;
-  filter.since = CanonicalTime(o.since, "--since");
-  filter.until = CanonicalTime(o.until, "--until");
+  filter.since = UtcTimeOption(o.since, "--since");
+  filter.until = UtcTimeOption(o.until, "--until");
   filter.actor = o.actor;
   filter.action = o.action;
   filter.entity = o.entity;

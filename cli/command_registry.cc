@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <utility>
 
+#include "ontology/clock.h"
+
 namespace kenning::cli {
 namespace {
 
@@ -50,6 +52,13 @@ void Fail(const Status& status) {
   }
   if (!status.ok()) std::fprintf(stderr, "kenning: %s\n", line.c_str());
   throw CLI::RuntimeError(ExitCode(status.code()));
+}
+
+std::string UtcTimeOption(const std::string& text, const char* option) {
+  if (text.empty()) return text;
+  auto ms = ontology::ParseUtcMillis(text);
+  if (!ms.ok()) Fail(ms.status().WithContext(option));
+  return ontology::FormatUtcMillis(*ms);
 }
 
 }  // namespace kenning::cli

@@ -29,6 +29,11 @@ std::vector<CommandSetup> RegisteredCommands();
 //! subcommand callbacks; throws CLI::RuntimeError to unwind cleanly.
 [[noreturn]] void Fail(const Status& status);
 
+//! A time option ("2024-05-01" or "2024-05-01T12:00:00Z") as the audit
+//! trail writes times ("2024-05-01T12:00:00.000Z"); "" stays "". Ends the
+//! command with an error naming `option` when the text is not a time.
+std::string UtcTimeOption(const std::string& text, const char* option);
+
 //! Process exit status for a code: 0 ok, 2 invalid argument, 3 not found,
 //! 4 data loss, 1 anything else.
 int ExitCode(StatusCode code);

@@ -27,6 +27,8 @@ const std::vector<CommandInfo>& Commands() {
       {80, "knowledge", "Export, import and seed concepts, relations, statements", false},
       {85, "token", "Create, list and revoke API tokens", false},
       {90, "audit", "Verify and export the audit trail", false},
+      {95, "report", "An auditor's report of one robot over a period: one self-contained HTML file",
+       true},
   };
   return table;
 }

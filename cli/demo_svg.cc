@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "cli/markup.h"
+
 namespace kenning::cli {
 namespace {
 
@@ -13,23 +15,6 @@ std::string Num(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.1f", v);
   return buffer;
-}
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else if (c == '"')
-      out += "&quot;";
-    else
-      out += c;
-  }
-  return out;
 }
 
 }  // namespace
@@ -44,7 +29,7 @@ std::string DemoTimelineSvg(const std::vector<DemoFrame>& frames,
                   "\" height=\"" + Num(kHeight) + "\" viewBox=\"0 0 " + Num(kWidth) + " " +
                   Num(kHeight) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s += "<text x=\"" + Num(kLeft) + "\" y=\"20\" font-size=\"14\">" + Escape(options.title) +
+  s += "<text x=\"" + Num(kLeft) + "\" y=\"20\" font-size=\"14\">" + EscapeMarkup(options.title) +
        "</text>\n";
   // Axes and grid: -1, -0.5, 0, 0.5, 1.
   for (double v : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
@@ -70,7 +55,7 @@ std::string DemoTimelineSvg(const std::vector<DemoFrame>& frames,
     }
     if (new_env) {
       s += "<text x=\"" + Num(bx + 4) + "\" y=\"" + Num(kHeight - kBottom + 16) + "\">" +
-           Escape(frames[i].environment) +
+           EscapeMarkup(frames[i].environment) +
            (options.label_truth ? (frames[i].truth ? " (competent)" : " (not)") : "") + "</text>\n";
     }
   }
