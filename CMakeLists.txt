@@ -118,6 +118,7 @@ add_subdirectory(embeddings)
 add_subdirectory(ontology)
 add_subdirectory(reasoning)
 add_subdirectory(server)
+add_subdirectory(clients/cpp)
 add_subdirectory(cli)
 
 if(KENNING_BUILD_TESTS)

@@ -14,7 +14,6 @@
 #include "cli/command_table.h"
 #include "cli/demo_route.h"
 #include "cli/demo_svg.h"
-#include "cli/http_client.h"
 #include "cli/self_started.h"
 #include "server/host.h"
 
@@ -78,8 +77,8 @@ void Run(DemoArgs& a) {
   o.expert_token = a.expert_token;
   o.answer = !a.no_answer;
   o.answer_delay_ms = a.answer_delay_ms;
-  HttpClient http(a.url);
-  auto frames = ReplayRoute(route, o, http);
+  o.url = a.url;
+  auto frames = ReplayRoute(route, o);
   if (!frames.ok()) Fail(frames.status());
   const std::vector<DemoSummaryRow> rows = Summarize(*frames);
   PrintSummary(rows, stdout);

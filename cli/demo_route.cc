@@ -1,7 +1,6 @@
 #include "cli/demo_route.h"
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <fstream>
 #include <iterator>
@@ -9,6 +8,7 @@
 #include <thread>
 
 #include "base/paths.h"
+#include "embeddings/image_decoder.h"
 
 namespace kenning::cli {
 namespace {
@@ -20,10 +20,7 @@ StatusOr<std::vector<std::filesystem::path>> Photos(const std::filesystem::path&
   std::error_code ec;
   std::vector<std::filesystem::path> out;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    std::string ext = entry.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    if (ext == ".jpg" || ext == ".jpeg" || ext == ".png") out.push_back(entry.path());
+    if (IsImageFileName(entry.path())) out.push_back(entry.path());
   }
   if (ec || out.empty()) {
     return NotFoundError("no .jpg/.png photos in " + dir.string() +
@@ -35,26 +32,23 @@ StatusOr<std::vector<std::filesystem::path>> Photos(const std::filesystem::path&
 
 // Plays the human for one prompt: answers it with the route's truth, or
 // waits until a person has answered it on the page.
-Status HandlePrompt(int64_t id, bool truth, const ReplayOptions& o, const HttpClient& http) {
-  const std::string path = "/v1/prompts/" + std::to_string(id);
-  if (o.answer) {
-    if (o.answer_delay_ms > 0)
-      std::this_thread::sleep_for(std::chrono::milliseconds(o.answer_delay_ms));
-    const json body = {{"competent", truth}, {"comment", "kenning demo: simulated human"}};
-    KENNING_ASSIGN_OR_RETURN(HttpResponse r, http.Request("POST", path + "/answer", body.dump(),
-                                                          "application/json", o.expert_token));
-    if (r.status == 409) return Status::Ok();  // already answered (e.g. on the page)
-    if (r.status != 200) return HttpError("answering prompt " + std::to_string(id), r);
+Status HandlePrompt(int64_t id, bool truth, const ReplayOptions& o, const client::Client& robot,
+                    const client::Client& expert) {
+  try {
+    if (o.answer) {
+      if (o.answer_delay_ms > 0)
+        std::this_thread::sleep_for(std::chrono::milliseconds(o.answer_delay_ms));
+      expert.Answer(id, truth, "kenning demo: simulated human");
+      return Status::Ok();
+    }
+    std::fprintf(stderr, "kenning: waiting for an answer to prompt %lld on the page\n",
+                 static_cast<long long>(id));
+    while (robot.WaitForAnswer(id, std::chrono::hours(1)).value("status", "") != "answered") {
+    }
     return Status::Ok();
-  }
-  std::fprintf(stderr, "kenning: waiting for an answer to prompt %lld on the page\n",
-               static_cast<long long>(id));
-  for (;;) {
-    KENNING_ASSIGN_OR_RETURN(HttpResponse r,
-                             http.Request("GET", path + "?wait=30", "", "", o.robot_token, 45000));
-    if (r.status != 200) return HttpError("waiting for prompt " + std::to_string(id), r);
-    json j = json::parse(r.body, nullptr, false);
-    if (j.is_object() && j.value("status", "") == "answered") return Status::Ok();
+  } catch (const client::Error& e) {
+    if (o.answer && e.status() == 409) return Status::Ok();  // already answered (on the page)
+    return ClientStatus("prompt " + std::to_string(id), e);
   }
 }
 
@@ -107,8 +101,17 @@ StatusOr<Route> LoadRoute(const std::filesystem::path& file) {
   return r;
 }
 
-StatusOr<std::vector<DemoFrame>> ReplayRoute(const Route& route, const ReplayOptions& o,
-                                             const HttpClient& http) {
+StatusOr<std::vector<DemoFrame>> ReplayRoute(const Route& route, const ReplayOptions& o) {
+  client::ClientOptions as_robot;
+  as_robot.url = o.url;
+  as_robot.token = o.robot_token;
+  as_robot.robot = route.robot;
+  as_robot.skill = route.skill;
+  const client::Client robot(as_robot);
+  client::ClientOptions as_expert;
+  as_expert.url = o.url;
+  as_expert.token = o.expert_token;
+  const client::Client expert(as_expert);
   std::map<std::string, std::vector<std::filesystem::path>> photos;
   std::map<std::string, size_t> next;  // per environment: the next unused photo
   for (const RouteSegment& s : route.segments) {
@@ -121,9 +124,7 @@ StatusOr<std::vector<DemoFrame>> ReplayRoute(const Route& route, const ReplayOpt
   }
   std::vector<DemoFrame> frames;
   for (int pass = 1; pass <= route.passes; ++pass) {
-    const std::string query = "/v1/assess?robot=" + HttpClient::Escape(route.robot) +
-                              "&skill=" + HttpClient::Escape(route.skill) +
-                              "&session=" + HttpClient::Escape("demo-pass-" + std::to_string(pass));
+    const std::string session = "demo-pass-" + std::to_string(pass);
     int in_pass = 0;
     for (const RouteSegment& s : route.segments) {
       const auto& list = photos[s.environment];
@@ -134,12 +135,12 @@ StatusOr<std::vector<DemoFrame>> ReplayRoute(const Route& route, const ReplayOpt
                        s.environment.c_str(), list.size());
         }
         const std::filesystem::path& photo = list[k++ % list.size()];
-        const bool png = photo.extension() == ".png" || photo.extension() == ".PNG";
-        KENNING_ASSIGN_OR_RETURN(HttpResponse r,
-                                 http.Request("POST", query, ReadFileBytes(photo),
-                                              png ? "image/png" : "image/jpeg", o.robot_token));
-        if (r.status != 200) return HttpError("assessing " + photo.string(), r);
-        json j = json::parse(r.body, nullptr, false);
+        json j;
+        try {
+          j = robot.AssessImage(ReadFileBytes(photo), session);
+        } catch (const client::Error& e) {
+          return ClientStatus("assessing " + photo.string(), e);
+        }
         DemoFrame f;
         f.pass = pass;
         f.frame = ++in_pass;
@@ -161,7 +162,7 @@ StatusOr<std::vector<DemoFrame>> ReplayRoute(const Route& route, const ReplayOpt
         f.wrong = !f.asked && f.verdict != (s.competent ? "competent" : "incompetent");
         PrintRow(f, o.table);
         if (f.asked && f.prompt_id != 0) {
-          Status handled = HandlePrompt(f.prompt_id, s.competent, o, http);
+          Status handled = HandlePrompt(f.prompt_id, s.competent, o, robot, expert);
           if (!handled.ok()) return handled;
         }
         frames.push_back(std::move(f));

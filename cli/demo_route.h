@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/status_or.h"
-#include "cli/http_client.h"
+#include "cli/client_status.h"
 
 namespace kenning::cli {
 
@@ -39,6 +39,7 @@ StatusOr<Route> LoadRoute(const std::filesystem::path& file);
 
 //! How the replay talks to kenning and plays the human.
 struct ReplayOptions {
+  std::string url;               //!< the kenning served
   std::filesystem::path images;  //!< one subfolder per environment
   std::string robot_token;
   std::string expert_token;  //!< answers prompts; unused with answer = false
@@ -64,10 +65,10 @@ struct DemoFrame {
   bool wrong = false;
 };
 
-//! Sends every frame of every pass to POST /v1/assess (raw image body) and
-//! answers or waits for each prompt raised before the next frame.
-StatusOr<std::vector<DemoFrame>> ReplayRoute(const Route& route, const ReplayOptions& options,
-                                             const HttpClient& http);
+//! Sends every frame of every pass to POST /v1/assess (raw image body,
+//! through clients/cpp) and answers or waits for each prompt raised before
+//! the next frame.
+StatusOr<std::vector<DemoFrame>> ReplayRoute(const Route& route, const ReplayOptions& options);
 
 //! Asks and wrong verdicts per pass and environment, in route order.
 struct DemoSummaryRow {

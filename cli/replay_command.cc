@@ -17,11 +17,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/client_status.h"
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
 #include "cli/demo_route.h"
 #include "cli/demo_svg.h"
-#include "cli/http_client.h"
 #include "cli/self_started.h"
 #include "embeddings/frame_source.h"
 #include "server/host.h"
@@ -54,27 +54,13 @@ struct ReplayedFrame {
   bool new_prompt = false;
 };
 
-std::string ContentType(const std::string& image) {
-  return image.size() >= 4 && image.compare(0, 4, "\x89PNG") == 0 ? "image/png" : "image/jpeg";
-}
-
-// The robot a token speaks for (GET /v1/whoami), when --robot is not given.
-StatusOr<std::string> WhoAmI(const HttpClient& http, const std::string& token) {
-  KENNING_ASSIGN_OR_RETURN(HttpResponse r, http.Request("GET", "/v1/whoami", "", "", token));
-  if (r.status != 200) return HttpError("reading the token's robot", r);
-  json j = json::parse(r.body, nullptr, false);
-  if (!j.is_object() || !j["name"].is_string()) return UnavailableError("/v1/whoami: no name");
-  return j["name"].get<std::string>();
-}
-
-StatusOr<ReplayedFrame> Send(const HttpClient& http, const ReplayArgs& a, RecordedFrame f) {
-  std::string path = "/v1/assess?robot=" + HttpClient::Escape(a.robot) +
-                     "&session=" + HttpClient::Escape(a.session);
-  if (!a.skill.empty()) path += "&skill=" + HttpClient::Escape(a.skill);
-  KENNING_ASSIGN_OR_RETURN(HttpResponse r,
-                           http.Request("POST", path, f.image, ContentType(f.image), a.token));
-  if (r.status != 200) return HttpError("assessing " + f.name, r);
-  const json j = json::parse(r.body, nullptr, false);
+StatusOr<ReplayedFrame> Send(const client::Client& kenning, const ReplayArgs& a, RecordedFrame f) {
+  json j;
+  try {
+    j = kenning.AssessImage(f.image, a.session);
+  } catch (const client::Error& e) {
+    return ClientStatus("assessing " + f.name, e);
+  }
   if (!j.is_object() || !j["action"].is_string()) {
     return UnavailableError("assessing " + f.name + ": the answer is not an assessment");
   }
@@ -191,12 +177,19 @@ void Run(ReplayArgs& a) {
   } else if (a.token.empty()) {
     Fail(InvalidArgumentError("--token (a robot token) is needed with --url; or --self-start"));
   }
-  HttpClient http(a.url);
-  if (a.robot.empty()) {
-    auto who = WhoAmI(http, a.token);
-    if (!who.ok()) Fail(who.status());
-    a.robot = *who;
+  client::ClientOptions options;
+  options.url = a.url;
+  options.token = a.token;
+  options.skill = a.skill;
+  if (a.robot.empty()) {  // the robot the token speaks for
+    try {
+      a.robot = client::Client(options).Call("GET", "/v1/whoami").value("name", "");
+    } catch (const client::Error& e) {
+      Fail(ClientStatus("reading the token's robot", e));
+    }
   }
+  options.robot = a.robot;
+  const client::Client kenning(options);
   if (a.session.empty()) a.session = std::filesystem::path(a.input).filename().string();
 
   std::printf("%6s %9s  %-18s %-10s %8s %8s  %s\n", "frame", "time_s", "action", "verdict",
@@ -210,7 +203,7 @@ void Run(ReplayArgs& a) {
     if (a.realtime) {
       std::this_thread::sleep_until(start + std::chrono::duration<double>((*next)->time_s));
     }
-    auto replayed = Send(http, a, std::move(**next));
+    auto replayed = Send(kenning, a, std::move(**next));
     if (!replayed.ok()) Fail(replayed.status());
     const ReplayedFrame& r = *replayed;
     std::string prompt = r.prompt_id == 0 ? "" : std::to_string(r.prompt_id);

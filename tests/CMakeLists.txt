@@ -43,7 +43,14 @@ kenning_test_binary(server kenning_server CURL::libcurl)
 # tests/server/ also runs the built kenning (kill -9, start-up faults).
 add_dependencies(server_tests kenning)
 
-# The Python client library against a real `kenning serve` (tests/clients/).
+# The client libraries against a real `kenning serve` (tests/clients/): C++
+# (with the server tests' process and HTTP helpers) and Python.
+kenning_test_binary(clients kenning_client kenning_ontology CURL::libcurl)
+if(TARGET clients_tests)
+  target_sources(clients_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/server/serve_process.cc
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/server/http_client.cc)
+  add_dependencies(clients_tests kenning)
+endif()
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME python_client
