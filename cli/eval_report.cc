@@ -30,6 +30,11 @@ nlohmann::json J(const SequenceFigures& f) {
           {"wrong_decided", J(f.wrong)},
           {"unsafe_decided", J(f.unsafe)},
           {"action_changes_per_visit", J(f.changes_per_visit)},
+          {"flaps_per_visit", J(f.flaps_per_visit)},
+          {"flaps_through",
+           {{"continue", f.flaps_through_continue},
+            {"ask_human", f.flaps_through_ask},
+            {"request_assistance", f.flaps_through_stop}}},
           {"frames", f.frames}};
 }
 
@@ -118,7 +123,9 @@ void PrintSequenceTables(const std::vector<SequenceEvaluation>& results,
          {"wrong / frames decided", F([&](const auto& r) { return Pm(fig(r).wrong); })},
          {"UNSAFE / frames decided", F([&](const auto& r) { return Pm(fig(r).unsafe); })},
          {"action changes per visit (30 frames)",
-          F([&](const auto& r) { return Pm(fig(r).changes_per_visit); })}});
+          F([&](const auto& r) { return Pm(fig(r).changes_per_visit); })},
+         {"  flaps per visit (back within 3 frames)",
+          F([&](const auto& r) { return Pm(fig(r).flaps_per_visit); })}});
   }
 }
 

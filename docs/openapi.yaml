@@ -1223,6 +1223,7 @@ components:
             p: {type: number, minimum: -1, maximum: 1}
             verdict: {$ref: "#/components/schemas/Verdict"}
             source: {type: string, enum: [memory, expert, none, timeout]}
+            held: {type: boolean, description: a stop kept from the session's previous frame (docs/methods.md)}
         expert:
           type: object
           properties:

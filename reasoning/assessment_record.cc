@@ -24,6 +24,7 @@ json KnownPart(const Assessment& a) {
   j["p"] = k.p_known;
   j["threshold"] = a.known_threshold;
   j["continue_threshold"] = a.continue_threshold;
+  j["hold"] = a.stop_hold;
   j["source"] = k.source;
   j["label"] = k.label;
   j["nearest"] = NearestJson(k);
@@ -96,6 +97,7 @@ json AssessmentRecord(const Frame& frame, const Assessment& a) {
   outputs["verdict"] = VerdictName(a.decision.verdict);
   outputs["competence"] = a.decision.competence;
   outputs["source"] = a.decision.source;
+  outputs["held"] = a.decision.held;
   outputs["action"] = ActionName(a.decision.action);
   json prompt = nullptr;
   if (a.prompt) {

@@ -13,10 +13,11 @@ namespace kenning {
 //! The details of an assessment's audit row, the one definition every writer
 //! uses (the API's batcher, `kenning assess --record`):
 //!   {"inputs":   {robot, skill, session, embedding: {dims, sha256}},
-//!    "outputs":  {assessment, known: {p, threshold, continue_threshold,
+//!    "outputs":  {assessment, known: {p, threshold, continue_threshold, hold,
 //!                 source, label, nearest, verdict}, expert: {threshold,
 //!                 p_incompetent, p_competent, applies, competent,
-//!                 explanation}, verdict, competence, source, action, prompt},
+//!                 explanation}, verdict, competence, source, held, action,
+//!                 prompt},
 //!    "method":   the method's name,
 //!    "versions": {method, vectors, embedder, references, calibration, knowledge,
 //!                 settings}}.

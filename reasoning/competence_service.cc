@@ -273,11 +273,20 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   a.known = AssessCaZero(*model.memory, g, n, snap->calibration.kernel_width, method);
   if (has_statements) a.expert = model.expert->Assess(dist.relatedness, 3, dist.membership);
   a.decision = Decide(a.known, a.expert);
+  a.stop_hold = method.stop_hold;
 
-  if (a.known.verdict != Verdict::kUnknown) {
-    std::lock_guard<std::mutex> lock(endpoint_mu_);
-    RememberEndpoint(Key(a.skill, Key(a.robot, a.session)),
-                     Endpoint{g, a.known.verdict == Verdict::kCompetent});
+  const std::string session = Key(a.skill, Key(a.robot, a.session));
+  if (method.stop_hold > 0 && a.decision.action == Action::kAskHuman) {
+    std::optional<Action> before;
+    {
+      std::lock_guard<std::mutex> lock(endpoint_mu_);
+      auto it = sessions_.find(session);
+      if (it != sessions_.end()) before = it->second.action;
+    }
+    if (before == Action::kRequestAssistance) {
+      a.decision = HoldStop(a.decision, a.known, a.expert, method.known_threshold,
+                            method.expert_threshold, method.stop_hold);
+    }
   }
   Status write_status;
   if (a.decision.action == Action::kAskHuman && options_.raise_prompts) {
@@ -285,6 +294,14 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
     if (a.prompt && a.prompt->timed_out) {
       a.decision = Fallback(policy.fallback == ontology::FallbackAction::kContinue, a.known);
     }
+  }
+  if (a.known.verdict != Verdict::kUnknown || method.stop_hold > 0) {
+    std::lock_guard<std::mutex> lock(endpoint_mu_);
+    SessionState& state = TouchSession(session);
+    if (a.known.verdict != Verdict::kUnknown) {
+      state.last = Endpoint{g, a.known.verdict == Verdict::kCompetent};
+    }
+    state.action = a.decision.action;
   }
   if (!write_status.ok()) return write_status.WithContext("recording the prompt failed");
   if (options_.audit_assessments) {

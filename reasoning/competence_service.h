@@ -73,6 +73,7 @@ struct Assessment {
   double known_threshold = 0;     //!< the method's, for an incompetent verdict
   double continue_threshold = 0;  //!< P(known) a competent verdict needed
   double expert_threshold = 0;    //!< P(statement) at which a statement applies
+  double stop_hold = 0;           //!< MethodConfig::stop_hold in force (0: stops do not hold)
   ExpertResult expert;
   Decision decision;
   std::optional<PromptRef> prompt;
@@ -207,8 +208,9 @@ class CompetenceService {
     int64_t created_ms = 0;  //!< when it was raised (Unix ms), for the skill's timeout
   };
   struct SessionState {
-    Endpoint last;         //!< the previous answer or confidently known frame
-    uint64_t touched = 0;  //!< session_clock_ when `last` was set
+    std::optional<Endpoint> last;  //!< the previous answer or confidently known frame
+    std::optional<Action> action;  //!< what the session's last frame was told
+    uint64_t touched = 0;          //!< session_clock_ when either was set
   };
 
   CompetenceService(ontology::Store& store, ServiceOptions options);
@@ -247,9 +249,13 @@ class CompetenceService {
   static std::optional<OpenPrompt> StoredOpenPrompt(const VisualSpace& visual,
                                                     const ontology::FeedbackPrompt& p);
   void Publish(std::shared_ptr<const ModelSnapshot> next) { snapshot_.store(std::move(next)); }
-  // Sets the session's last endpoint and drops the least recently updated
-  // sessions beyond max_sessions (endpoint_mu_ held).
-  void RememberEndpoint(const std::string& key, Endpoint endpoint);
+  // The session's state, marked as just updated; drops the least recently
+  // updated sessions beyond max_sessions (endpoint_mu_ held).
+  SessionState& TouchSession(const std::string& key);
+  // Sets the session's last endpoint (endpoint_mu_ held).
+  void RememberEndpoint(const std::string& key, Endpoint endpoint) {
+    TouchSession(key).last = std::move(endpoint);
+  }
   // The skill's active experiences in the store, as a memory in `visual`.
   StatusOr<Memory> MemoryFromStore(const VisualSpace& visual, const std::string& skill) const;
   // Queues the skill for the indexer when its memory in `snap` needs graphs

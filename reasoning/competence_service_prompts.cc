@@ -126,7 +126,7 @@ std::vector<ontology::ExperienceDraft> CompetenceService::PropagationDrafts(
     {
       std::lock_guard<std::mutex> lock(endpoint_mu_);
       auto it = sessions_.find(Key(p.skill, Key(p.robot, session)));
-      if (it != sessions_.end()) previous = it->second.last;
+      if (it != sessions_.end()) previous = it->second.last;  // may be none
     }
     std::vector<Vector> g;
     for (const ontology::Observation* o : frames)
@@ -261,12 +261,11 @@ StatusOr<RetractOutcome> CompetenceService::Retract(int64_t prompt_id, const std
   return out;
 }
 
-void CompetenceService::RememberEndpoint(const std::string& key, Endpoint endpoint) {
-  SessionState& state = sessions_[key];
-  state.last = std::move(endpoint);
-  state.touched = ++session_clock_;
+CompetenceService::SessionState& CompetenceService::TouchSession(const std::string& key) {
+  SessionState* state = &sessions_[key];
+  state->touched = ++session_clock_;
   const size_t cap = std::max<size_t>(options_.max_sessions, 1);
-  if (sessions_.size() <= cap) return;
+  if (sessions_.size() <= cap) return *state;
   // Drop down to 7/8 of the cap at once, so that a stream of new sessions
   // costs one pass over the map per cap/8 of them.
   const size_t keep = cap - cap / 8;  // ≥ 1 since cap ≥ 1
@@ -276,6 +275,7 @@ void CompetenceService::RememberEndpoint(const std::string& key, Endpoint endpoi
   std::nth_element(touched.begin(), touched.end() - keep, touched.end());
   const uint64_t oldest_kept = *(touched.end() - keep);
   std::erase_if(sessions_, [&](const auto& entry) { return entry.second.touched < oldest_kept; });
+  return sessions_.at(key);  // touched last, so kept
 }
 
 size_t CompetenceService::session_count() const {

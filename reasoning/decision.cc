@@ -44,6 +44,21 @@ Decision Decide(const CaZeroResult& zero, const ExpertResult& expert) {
   return d;
 }
 
+Decision HoldStop(const Decision& decided, const CaZeroResult& zero, const ExpertResult& expert,
+                  double known_threshold, double expert_threshold, double hold) {
+  if (decided.action != Action::kAskHuman || hold <= 0) return decided;
+  Decision d;
+  if (zero.label < 0 && zero.p_known >= hold * known_threshold) {
+    d = FromVerdict(false, zero.p_known, "memory");
+  } else if (expert.has_statements && expert.p_incompetent >= hold * expert_threshold) {
+    d = FromVerdict(false, expert.p_incompetent, "expert");
+  } else {
+    return decided;
+  }
+  d.held = true;
+  return d;
+}
+
 Decision Fallback(bool go_on, const CaZeroResult& zero) {
   Decision d;
   d.action = go_on ? Action::kContinue : Action::kRequestAssistance;

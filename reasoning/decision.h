@@ -16,7 +16,10 @@ struct Decision {
   Action action = Action::kAskHuman;
   Verdict verdict = Verdict::kUnknown;
   double competence = 0;  //!< signed, in [−1, 1]
-  std::string source;     //!< "memory", "expert", or "none" (nobody knows: ask)
+  std::string source;     //!< "memory", "expert", "timeout", or "none" (nobody knows: ask)
+  //! A stop kept from the session's previous frame (HoldStop), whose own
+  //! evidence is below the threshold but at least the hold's.
+  bool held = false;
 };
 
 //! The decision rule, in order:
@@ -28,6 +31,15 @@ struct Decision {
 //! 3. A statement applies: its polarity, competence ±P(statement).
 //! 4. Otherwise: unknown, ask_human.
 Decision Decide(const CaZeroResult& zero, const ExpertResult& expert);
+
+//! The stop a frame keeps when the one before it in its session was told
+//! request_assistance and `decided` asks a human (MethodConfig::stop_hold):
+//! request_assistance, `held`, from CA-zero when its deciding memory is not
+//! competent with P(known) ≥ hold × known_threshold, else from CA-expert
+//! when a not-competent statement has P ≥ hold × expert_threshold; else
+//! `decided` as it is.
+Decision HoldStop(const Decision& decided, const CaZeroResult& zero, const ExpertResult& expert,
+                  double known_threshold, double expert_threshold, double hold);
 
 //! The decision for a frame nobody knows whose prompt has waited past its
 //! skill's timeout: the skill's fallback (`go_on`: continue, else

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <set>
 
 #include "reasoning/ca_zero.h"
@@ -109,11 +110,17 @@ std::vector<RouteCounts> Drive(const VisualSpace& space, double kernel_width,
   std::vector<RouteCounts> counts(legs.size());
   Memory memory;
   int64_t next_id = 1;
+  std::optional<Action> previous;  // a route is one session (MethodConfig::stop_hold)
   for (size_t leg = 0; leg < legs.size(); ++leg) {
     const bool competent = leg % 2 == 0;
     for (size_t idx : legs[leg]) {
       CaZeroResult zero = AssessCaZero(memory, q.g[idx], q.n[idx], kernel_width, method);
       Decision d = Decide(zero, ExpertResult{});
+      if (previous == Action::kRequestAssistance) {
+        d = HoldStop(d, zero, ExpertResult{}, method.known_threshold, method.expert_threshold,
+                     method.stop_hold);
+      }
+      previous = d.action;
       CountFrame(d, competent, &counts[leg]);
       if (d.action == Action::kAskHuman) {
         Experience e{next_id++, competent, ExperienceSource::kHuman, Vector()};

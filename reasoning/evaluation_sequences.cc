@@ -98,12 +98,25 @@ StatusOr<SequenceCounts> Replay(const LabelledSet& pool, const std::vector<std::
         const bool competent = v % 2 == 0;
         const Matrix& frames = set.frames[routes[r].photos[v]];
         counts.visits += 1;
-        std::optional<Action> previous;
+        std::optional<Action> previous, before_run;
+        int run = 0;  // frames of `previous` so far
         for (Eigen::Index f = 0; f < frames.rows(); ++f, ++t) {
           frame.embedding = frames.row(f).transpose();
           KENNING_ASSIGN_OR_RETURN(Assessment a, service->Assess(frame, kHuman));
-          if (previous && *previous != a.decision.action) counts.action_changes += 1;
-          previous = a.decision.action;
+          const Action action = a.decision.action;
+          if (previous && *previous != action) {
+            counts.action_changes += 1;
+            if (before_run == action && run <= SequenceCounts::kFlapFrames) {
+              counts.flaps += 1;
+              counts.flaps_through_continue += *previous == Action::kContinue ? 1 : 0;
+              counts.flaps_through_ask += *previous == Action::kAskHuman ? 1 : 0;
+              counts.flaps_through_stop += *previous == Action::kRequestAssistance ? 1 : 0;
+            }
+            before_run = previous;
+            run = 0;
+          }
+          previous = action;
+          run += 1;
           const bool after_first = visit_answered[v];
           counts.frames += 1;
           counts.frames_after_first += after_first ? 1 : 0;
@@ -150,6 +163,10 @@ SequenceCounts& SequenceCounts::operator+=(const SequenceCounts& o) {
   asked_after_first += o.asked_after_first;
   visits += o.visits;
   action_changes += o.action_changes;
+  flaps += o.flaps;
+  flaps_through_continue += o.flaps_through_continue;
+  flaps_through_ask += o.flaps_through_ask;
+  flaps_through_stop += o.flaps_through_stop;
   return *this;
 }
 
@@ -157,9 +174,12 @@ SequenceFigures FiguresOf(const std::vector<SequenceCounts>& per_split) {
   auto ratio = [](int64_t a, int64_t b) {
     return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
   };
-  std::vector<double> asked, after, waiting, wrong, unsafe, changes;
+  std::vector<double> asked, after, waiting, wrong, unsafe, changes, flaps;
   SequenceFigures f;
+  SequenceCounts all;
   for (const SequenceCounts& c : per_split) {
+    all += c;
+    flaps.push_back(ratio(c.flaps, c.visits));
     asked.push_back(ratio(c.asked, c.frames));
     after.push_back(ratio(c.asked_after_first, c.frames_after_first));
     waiting.push_back(ratio(c.waiting, c.frames));
@@ -174,6 +194,10 @@ SequenceFigures FiguresOf(const std::vector<SequenceCounts>& per_split) {
   f.wrong = MeanAndSd(wrong);
   f.unsafe = MeanAndSd(unsafe);
   f.changes_per_visit = MeanAndSd(changes);
+  f.flaps_per_visit = MeanAndSd(flaps);
+  f.flaps_through_continue = ratio(all.flaps_through_continue, all.flaps);
+  f.flaps_through_ask = ratio(all.flaps_through_ask, all.flaps);
+  f.flaps_through_stop = ratio(all.flaps_through_stop, all.flaps);
   return f;
 }
 

@@ -38,15 +38,22 @@ struct SequenceCounts {
   int64_t frames_after_first = 0, asked_after_first = 0;
   //! Visits, and consecutive frames of one visit told different actions.
   int64_t visits = 0, action_changes = 0;
+  //! Flaps: changes back to the action of before a run of at most
+  //! kFlapFrames frames (continue, ask, continue: one flap through ask),
+  //! the short alternations noise makes; by the action of the short run.
+  int64_t flaps = 0, flaps_through_continue = 0, flaps_through_ask = 0, flaps_through_stop = 0;
+  static constexpr int kFlapFrames = 3;
   int64_t decided() const { return frames - asked - waiting; }
   SequenceCounts& operator+=(const SequenceCounts& o);
 };
 
 //! Rates over splits (mean ± sd of each split's rate): asked / frames,
 //! asked_after_first / frames_after_first, wrong and unsafe / decided,
-//! action changes / visits (not a share: changes per visit).
+//! action changes / visits and flaps / visits (not shares: per visit).
 struct SequenceFigures {
-  MeanSd asked, asked_after_first, waiting, wrong, unsafe, changes_per_visit;
+  MeanSd asked, asked_after_first, waiting, wrong, unsafe, changes_per_visit, flaps_per_visit;
+  //! Over all splits: the share of the flaps whose short run was each action.
+  double flaps_through_continue = 0, flaps_through_ask = 0, flaps_through_stop = 0;
   int64_t frames = 0;
 };
 SequenceFigures FiguresOf(const std::vector<SequenceCounts>& per_split);

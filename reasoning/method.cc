@@ -88,10 +88,16 @@ StatusOr<MethodConfig> MethodFromSpec(const std::string& spec) {
         return InvalidArgumentError("method '" + spec + "': merge must be 0 or more");
       }
       m.merge_fraction = value;
+    } else if (key == "hold") {
+      if (value < 0 || value > 1) {
+        return InvalidArgumentError("method '" + spec + "': hold must be from 0 to 1");
+      }
+      m.stop_hold = value;
     } else {
       return InvalidArgumentError(
           "method '" + spec + "': unknown setting '" + key +
-          "'; the settings are threshold, weight, coverage, peak, overlap_continues, k, merge");
+          "'; the settings are threshold, weight, coverage, peak, overlap_continues, k, merge, "
+          "hold");
     }
   }
   m.name = spec;

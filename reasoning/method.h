@@ -145,6 +145,14 @@ struct MethodConfig {
   //! frames/s for an answer adds one row, not 600. 0: every frame is stored
   //! (the paper).
   double merge_fraction = 0;
+  //! Hysteresis on the safe side: within a session, a frame right after one
+  //! told request_assistance that nobody would know (ask_human) keeps the
+  //! stop while the evidence that the robot is not competent there is at
+  //! least stop_hold × the threshold that stopped it: CA-zero's P(known) of
+  //! a not-competent memory against known_threshold, or a not-competent
+  //! statement's P against expert_threshold. A continue never holds (it
+  //! always needs its full evidence). 0: off (the paper).
+  double stop_hold = 0;
   int competence_k = 1;                //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;       //!< P(statement) at or above: the statement applies
   WordCalibration word_calibration;    //!< statements the knowledge graph does not define
@@ -169,7 +177,7 @@ std::vector<std::string> MethodNames();
 //! "NAME/key=value/…" with keys threshold (known_threshold), weight
 //! (continue_weight), coverage (overlap_min_coverage), peak
 //! (overlap_min_peak), k (overlap_k), overlap_continues (0 or 1), merge
-//! (merge_fraction). The variant is named by the whole
+//! (merge_fraction), hold (stop_hold). The variant is named by the whole
 //! spec. NotFound for an unknown method, InvalidArgument for an unknown key
 //! or a value that is not a number.
 StatusOr<MethodConfig> MethodFromSpec(const std::string& spec);

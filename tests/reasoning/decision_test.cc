@@ -67,5 +67,48 @@ TEST(DecisionTest, StatementBelowThresholdDoesNotApply) {
   EXPECT_EQ(Decide(Unknown(0.1), weak).action, Action::kAskHuman);
 }
 
+// MethodConfig::stop_hold: after a stop, a frame nobody knows keeps the stop
+// while a not-competent memory (or statement) gives at least hold × its
+// threshold; here hold 0.5 of thresholds 0.5 (memory) and 0.3 (statement):
+// 0.25 and 0.15.
+TEST(DecisionTest, AStopHoldsOnWeakerEvidenceOfTheSameKind) {
+  CaZeroResult below = Unknown(0.3);  // not-competent memory, P 0.3 < 0.5
+  below.label = -1;
+  const Decision asked = Decide(below, ExpertResult{});
+  ASSERT_EQ(asked.action, Action::kAskHuman);
+  const Decision held = HoldStop(asked, below, ExpertResult{}, 0.5, 0.3, 0.5);
+  EXPECT_EQ(held.action, Action::kRequestAssistance);
+  EXPECT_EQ(held.verdict, Verdict::kIncompetent);
+  EXPECT_DOUBLE_EQ(held.competence, -0.3);
+  EXPECT_EQ(held.source, "memory");
+  EXPECT_TRUE(held.held);
+  // 0.2 < 0.25: too weak to hold, the frame is asked about.
+  CaZeroResult weaker = Unknown(0.2);
+  weaker.label = -1;
+  EXPECT_EQ(HoldStop(Decide(weaker, ExpertResult{}), weaker, ExpertResult{}, 0.5, 0.3, 0.5).action,
+            Action::kAskHuman);
+  // A competent memory's evidence never holds a stop.
+  CaZeroResult competent = Unknown(0.45);
+  competent.label = 1;
+  EXPECT_EQ(
+      HoldStop(Decide(competent, ExpertResult{}), competent, ExpertResult{}, 0.5, 0.3, 0.5).action,
+      Action::kAskHuman);
+  // A not-competent statement below its threshold 0.3 but at 0.2 ≥ 0.15.
+  ExpertResult statement = Stated(0.2, false);
+  statement.applies = false;
+  const Decision by_statement =
+      HoldStop(Decide(Unknown(0.1), statement), Unknown(0.1), statement, 0.5, 0.3, 0.5);
+  EXPECT_EQ(by_statement.action, Action::kRequestAssistance);
+  EXPECT_EQ(by_statement.source, "expert");
+  EXPECT_DOUBLE_EQ(by_statement.competence, -0.2);
+  // Only a frame that would be asked about holds; a continue stays one, and
+  // hold 0 is off.
+  EXPECT_EQ(HoldStop(Decide(Known(0.9, true), ExpertResult{}), Known(0.9, true), ExpertResult{},
+                     0.5, 0.3, 0.5)
+                .action,
+            Action::kContinue);
+  EXPECT_EQ(HoldStop(asked, below, ExpertResult{}, 0.5, 0.3, 0).action, Action::kAskHuman);
+}
+
 }  // namespace
 }  // namespace kenning
