@@ -33,10 +33,11 @@ struct ServiceOptions {
   //! Raise (or join) a human prompt when nobody knows the place; false for a
   //! read-only assessment (`kenning assess`).
   bool raise_prompts = true;
-  //! Robot sessions whose last endpoint (see Propagate) is kept in memory;
-  //! beyond it the least recently updated are dropped, and an answer in a
-  //! dropped session propagates as after a restart (from the answer alone).
-  //! One endpoint is a feature vector, ~5 kB at 1280 dimensions.
+  //! Robot sessions whose state is kept in memory: the last endpoint (see
+  //! Propagate) and the last action (MethodConfig::stop_hold); beyond it
+  //! the least recently updated are dropped, and an answer in a dropped
+  //! session propagates as after a restart (from the answer alone). One
+  //! endpoint is a feature vector, ~5 kB at 1280 dimensions.
   size_t max_sessions = 4096;
 };
 
@@ -184,7 +185,7 @@ class CompetenceService {
   StatusOr<StatementPreview> Preview(const std::string& concept_text, bool competent,
                                      const std::string& text, const std::string& skill) const;
 
-  //! Sessions whose last endpoint is kept (at most ServiceOptions::max_sessions).
+  //! Sessions whose state is kept (at most ServiceOptions::max_sessions).
   size_t session_count() const;
 
   //! The snapshot assessments read now.

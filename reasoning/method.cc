@@ -32,6 +32,10 @@ MethodConfig DefaultMethod() {
   // the overlap deciding `continue`, 23% of the frames of routes through
   // environments the references do not show were unsafe; without, 0.05%.
   m.overlap_continues = false;
+  // Chosen on the validation camera sweeps (docs/evaluation.md, "Flapping"):
+  // flaps per visit 0.154 -> 0.050 outside the references, 0.054 -> 0.013
+  // inside, unsafe 0 either way (hold 0.8: 0.125 and 0.029).
+  m.stop_hold = 0.5;
   m.visual = VisualRelatedness::kKernelMassShare;
   m.semantic = SemanticRelatedness::kCosine;
   m.known_threshold = 0.5;

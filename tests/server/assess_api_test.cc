@@ -162,7 +162,9 @@ TEST_F(ServerTest, MetricsCountTheSessionsKept) {
   EXPECT_EQ(sessions(), 0);
   HttpResult first = assess(0.2f, "drive-1");
   ASSERT_EQ(first.status, 200) << first.body;
-  EXPECT_EQ(sessions(), 0);  // unknown: nothing to propagate from yet
+  // Unknown: nothing to propagate from yet, but the session's last action is
+  // kept (a stop may hold at its next frame, MethodConfig::stop_hold).
+  EXPECT_EQ(sessions(), 1);
   const int64_t prompt = first.json()["prompt"]["id"];
   ASSERT_EQ(client()
                 .Post("/v1/prompts/" + std::to_string(prompt) + "/answer", {{"competent", true}},

@@ -26,7 +26,7 @@ struct Rebuilt {
 
 // docs/api.md, "An assessment's audit row": the rule, step by step, from
 // the row's outputs and versions.
-Rebuilt Rebuild(const json& out, const json& versions) {
+Rebuilt Rebuild(const json& out, const json& versions, const std::string& previous_action = "") {
   const json& k = out["known"];
   const json& x = out["expert"];
   Rebuilt r;
@@ -58,6 +58,14 @@ Rebuilt Rebuild(const json& out, const json& versions) {
     }
   } else if (applies) {
     from(expert_competent, "expert");
+  } else if (previous_action == "request_assistance" && label < 0 &&
+             p >= k["hold"].get<double>() * k["threshold"].get<double>()) {
+    from(false, "memory");  // the stop holds (step 5)
+  } else if (previous_action == "request_assistance" && !x["explanation"].is_null() &&
+             !expert_competent &&
+             x["p_incompetent"].get<double>() >=
+                 k["hold"].get<double>() * x["threshold"].get<double>()) {
+    from(false, "expert");
   } else if (out["prompt"].is_object() && out["prompt"]["timed_out"].get<bool>()) {
     // The prompt joined timed out: the skill's fallback, named in the
     // versions the row carries.
@@ -161,7 +169,13 @@ TEST_F(AssessmentRecordTest, EveryVerdictIsRebuiltFromItsAuditRowAlone) {
       EXPECT_EQ(out["known"]["nearest"]["label"], a["known"]["nearest"]["label"]);
     }
     // And the rule applied to them alone gives what the robot was told.
-    const Rebuilt r = Rebuild(out, row["versions"]);
+    // The session's previous row (step 5 of the rule).
+    std::string previous;
+    for (size_t j = 0; j < i; ++j) {
+      if (responses_[j]["session"] == a["session"]) previous = responses_[j]["action"];
+    }
+    const Rebuilt r = Rebuild(out, row["versions"], previous);
+    EXPECT_EQ(out["held"].get<bool>(), a["competence"]["held"].get<bool>());
     EXPECT_EQ(r.zero_verdict, out["known"]["verdict"]);
     EXPECT_EQ(r.action, a["action"]);
     EXPECT_EQ(r.verdict, a["competence"]["verdict"]);

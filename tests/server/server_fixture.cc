@@ -39,14 +39,15 @@ void ServerTest::SetUp() {
     ASSERT_TRUE(t.ok()) << t.status().ToString();
     tokens_[role] = t->plaintext;
   }
+  method_ = DefaultMethod();
+  method_.features = VisualFeatures::kRaw;
   StartServer();
 }
 
 void ServerTest::StartServer(server::ApiLimits limits, server::HttpLimits http) {
   StopServer();
   ServiceOptions options;
-  options.method = DefaultMethod();
-  options.method.features = VisualFeatures::kRaw;  // points on a plane, not directions
+  options.method = method_;
   options.references = {
       {"office", Cluster(0, 0)}, {"kitchen", Cluster(0, 6)}, {"forest", Cluster(6, 0)}};
   options.references_name = "toy";

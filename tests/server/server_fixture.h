@@ -45,6 +45,9 @@ class ServerTest : public ::testing::Test {
   std::vector<ontology::AuditRecord> AuditRows(const std::string& action);
 
   std::filesystem::path dir_;
+  //! The method the next StartServer serves: the default, on raw features
+  //! (points on a plane, not directions).
+  MethodConfig method_;
   std::unique_ptr<WordVectors> vectors_;
   std::unique_ptr<SemanticSpace> semantic_;
   std::unique_ptr<ontology::SqliteStore> store_;
