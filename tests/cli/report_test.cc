@@ -43,6 +43,18 @@ int TableRows(const std::string& html, const std::string& id) {
   return rows;
 }
 
+// The frames the assistance table's runs cover, summed.
+int StopFrames(const std::string& html) {
+  const size_t start = html.find("<table id=\"assistance\">");
+  const size_t end = html.find("</table>", start);
+  int frames = 0;
+  const std::string tag = "<span class=\"frames\">";
+  for (size_t at = html.find(tag, start); at < end; at = html.find(tag, at + 1)) {
+    frames += std::atoi(html.c_str() + at + tag.size());
+  }
+  return frames;
+}
+
 int Count(const std::string& text, const std::string& what) {
   int n = 0;
   for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -108,7 +120,10 @@ TEST(ReportCommandTest, ADriveIsReportedCompletelyAndATamperedTrailIsFlagged) {
   EXPECT_NE(html.find("Verified: the hash chain"), std::string::npos);
   // Every prompt the drive raised (and the one answered above), every stop.
   EXPECT_EQ(TableRows(html, "prompts"), static_cast<int>(prompts.size()));
-  EXPECT_EQ(TableRows(html, "assistance"), assistance);
+  // Runs of stops for one reason are one row each; together they are every stop.
+  EXPECT_EQ(StopFrames(html), assistance);
+  EXPECT_GE(TableRows(html, "assistance"), 1);
+  EXPECT_LE(TableRows(html, "assistance"), assistance);
   EXPECT_EQ(Count(html, "class=\"session\""), 2) << "demo-pass-1 and demo-pass-2";
   EXPECT_EQ(Count(html, "<svg class=\"timeline\""), 2);
   EXPECT_EQ(TableRows(html, "versions"), 1) << "one set of versions for the whole drive";
