@@ -43,19 +43,15 @@ Status CheckFrameIn(const Frame& frame, int dim) {
 CompetenceService::CompetenceService(ontology::Store& store, ServiceOptions options)
     : store_(store),
       options_(std::move(options)),
+      sessions_(options_.max_sessions),
       id_prefix_(std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
                                     std::chrono::system_clock::now().time_since_epoch())
-                                    .count())) {}
+                                    .count())),
+      indexer_([this](const std::string& skill, const std::atomic<bool>& cancel) {
+        return IndexSkill(skill, cancel);
+      }) {}
 
-CompetenceService::~CompetenceService() {
-  {
-    std::lock_guard<std::mutex> lock(index_mu_);
-    index_stop_ = true;
-  }
-  index_cancel_ = true;
-  index_cv_.notify_all();
-  if (indexer_.joinable()) indexer_.join();
-}
+CompetenceService::~CompetenceService() = default;
 
 StatusOr<std::unique_ptr<CompetenceService>> CompetenceService::Create(ontology::Store& store,
                                                                        ServiceOptions options) {
@@ -156,37 +152,17 @@ StatusOr<Memory> CompetenceService::MemoryFromStore(const VisualSpace& visual,
 void CompetenceService::ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill) {
   auto it = snap.skills.find(skill);
   if (it == snap.skills.end() || !it->second.memory->NeedsIndex(*snap.visual)) return;
-  std::lock_guard<std::mutex> lock(index_mu_);
-  if (index_stop_) return;
-  index_queue_.insert(skill);
-  if (!indexer_.joinable()) indexer_ = std::thread([this] { IndexerLoop(); });
-  index_cv_.notify_all();
+  indexer_.Schedule(skill);
 }
 
-void CompetenceService::IndexerLoop() {
-  std::unique_lock<std::mutex> lock(index_mu_);
-  while (true) {
-    index_cv_.wait(lock, [&] { return index_stop_ || !index_queue_.empty(); });
-    if (index_stop_) return;
-    const std::string skill = *index_queue_.begin();
-    index_queue_.erase(index_queue_.begin());
-    index_busy_ = true;
-    lock.unlock();
-    const std::optional<bool> published = IndexSkill(skill);
-    lock.lock();
-    if (published) ++(*published ? index_counts_.built : index_counts_.failed);
-    index_busy_ = false;
-    index_cv_.notify_all();
-  }
-}
-
-std::optional<bool> CompetenceService::IndexSkill(const std::string& skill) {
+std::optional<bool> CompetenceService::IndexSkill(const std::string& skill,
+                                                  const std::atomic<bool>& cancel) {
   // Build over the memory published now; answers meanwhile append to newer
   // memories, which adopt the graphs and search the rows after them exactly.
   std::shared_ptr<const ModelSnapshot> snap = snapshot();
   std::shared_ptr<const Memory> memory = snap->Skill(skill).memory;
   if (!memory->NeedsIndex(*snap->visual)) return std::nullopt;
-  StatusOr<Memory> indexed = memory->Indexed(*snap->visual, &index_cancel_);
+  StatusOr<Memory> indexed = memory->Indexed(*snap->visual, &cancel);
   if (!indexed.ok()) return false;
   std::lock_guard<std::mutex> write_lock(write_mu_);
   std::shared_ptr<const ModelSnapshot> now = snapshot();
@@ -199,15 +175,7 @@ std::optional<bool> CompetenceService::IndexSkill(const std::string& skill) {
   return true;
 }
 
-void CompetenceService::WaitForIndexing() {
-  std::unique_lock<std::mutex> lock(index_mu_);
-  index_cv_.wait(lock, [&] { return index_stop_ || (index_queue_.empty() && !index_busy_); });
-}
-
-CompetenceService::IndexCounts CompetenceService::index_counts() const {
-  std::lock_guard<std::mutex> lock(index_mu_);
-  return index_counts_;
-}
+void CompetenceService::WaitForIndexing() { indexer_.Wait(); }
 
 StatusOr<std::map<std::string, SkillModel>> CompetenceService::BuildExperts(
     const ontology::KnowledgeGraph& graph,
@@ -277,13 +245,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
 
   const std::string session = Key(a.skill, Key(a.robot, a.session));
   if (method.stop_hold > 0 && a.decision.action == Action::kAskHuman) {
-    std::optional<Action> before;
-    {
-      std::lock_guard<std::mutex> lock(endpoint_mu_);
-      auto it = sessions_.find(session);
-      if (it != sessions_.end()) before = it->second.action;
-    }
-    if (before == Action::kRequestAssistance) {
+    if (sessions_.LastAction(session) == Action::kRequestAssistance) {
       a.decision = HoldStop(a.decision, a.known, a.expert, method.known_threshold,
                             method.expert_threshold, method.stop_hold);
     }
@@ -296,12 +258,11 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
     }
   }
   if (a.known.verdict != Verdict::kUnknown || method.stop_hold > 0) {
-    std::lock_guard<std::mutex> lock(endpoint_mu_);
-    SessionState& state = TouchSession(session);
+    std::optional<Endpoint> endpoint;
     if (a.known.verdict != Verdict::kUnknown) {
-      state.last = Endpoint{g, a.known.verdict == Verdict::kCompetent};
+      endpoint = Endpoint{g, a.known.verdict == Verdict::kCompetent};
     }
-    state.action = a.decision.action;
+    sessions_.Record(session, a.decision.action, std::move(endpoint));
   }
   if (!write_status.ok()) return write_status.WithContext("recording the prompt failed");
   if (options_.audit_assessments) {

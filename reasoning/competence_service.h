@@ -2,23 +2,22 @@
 #define KENNING_REASONING_COMPETENCE_SERVICE_H_
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "base/status_or.h"
 #include "ontology/store.h"
 #include "reasoning/decision.h"
+#include "reasoning/memory_indexer.h"
 #include "reasoning/model_snapshot.h"
 #include "reasoning/propagation.h"
 #include "reasoning/semantic_space.h"
+#include "reasoning/session_states.h"
 #include "reasoning/statement_preview.h"
 
 namespace kenning {
@@ -196,10 +195,8 @@ class CompetenceService {
   void WaitForIndexing();
   //! Graph builds published so far, and builds that failed (the memory keeps
   //! its previous graphs and exact tail; a later change retries).
-  struct IndexCounts {
-    uint64_t built = 0, failed = 0;
-  };
-  IndexCounts index_counts() const;
+  using IndexCounts = MemoryIndexer::Counts;
+  IndexCounts index_counts() const { return indexer_.counts(); }
 
  private:
   struct OpenPrompt {
@@ -208,12 +205,6 @@ class CompetenceService {
     Memory frame;            //!< the prompt's frame alone, as CA-zero compares it
     int64_t created_ms = 0;  //!< when it was raised (Unix ms), for the skill's timeout
   };
-  struct SessionState {
-    std::optional<Endpoint> last;  //!< the previous answer or confidently known frame
-    std::optional<Action> action;  //!< what the session's last frame was told
-    uint64_t touched = 0;          //!< session_clock_ when either was set
-  };
-
   CompetenceService(ontology::Store& store, ServiceOptions options);
   Status Load();
   StatusOr<std::map<std::string, SkillModel>> BuildExperts(
@@ -234,7 +225,7 @@ class CompetenceService {
   // Every stored skill's settings applied to the service's method.
   StatusOr<std::map<std::string, SkillPolicy>> BuildPolicies() const;
   // The experiences an answer to `p` makes of its observations (see Answer),
-  // with `answer` the prompt's frame and label. Takes endpoint_mu_.
+  // with `answer` the prompt's frame and label; reads the sessions' endpoints.
   // `snap` gives the space, the kernel width and the method (threshold and
   // merge_fraction).
   std::vector<ontology::ExperienceDraft> PropagationDrafts(
@@ -250,49 +241,31 @@ class CompetenceService {
   static std::optional<OpenPrompt> StoredOpenPrompt(const VisualSpace& visual,
                                                     const ontology::FeedbackPrompt& p);
   void Publish(std::shared_ptr<const ModelSnapshot> next) { snapshot_.store(std::move(next)); }
-  // The session's state, marked as just updated; drops the least recently
-  // updated sessions beyond max_sessions (endpoint_mu_ held).
-  SessionState& TouchSession(const std::string& key);
-  // Sets the session's last endpoint (endpoint_mu_ held).
-  void RememberEndpoint(const std::string& key, Endpoint endpoint) {
-    TouchSession(key).last = std::move(endpoint);
-  }
   // The skill's active experiences in the store, as a memory in `visual`.
   StatusOr<Memory> MemoryFromStore(const VisualSpace& visual, const std::string& skill) const;
-  // Queues the skill for the indexer when its memory in `snap` needs graphs
-  // (starting the thread on first use).
+  // Queues the skill for the indexer when its memory in `snap` needs graphs.
   void ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill);
-  void IndexerLoop();
-  // Builds and publishes graphs for the skill's memory: nullopt when it
-  // needed none, else whether they were published.
-  std::optional<bool> IndexSkill(const std::string& skill);
+  // Builds and publishes graphs for the skill's memory (on the indexer's
+  // thread): nullopt when it needed none, else whether they were published.
+  std::optional<bool> IndexSkill(const std::string& skill, const std::atomic<bool>& cancel);
 
   ontology::Store& store_;
   ServiceOptions options_;
   Matrix env_words_raw_, env_words_unit_;
   std::atomic<std::shared_ptr<const ModelSnapshot>> snapshot_;
-  // Lock order: write_mu_, open_mu_, the store's writer, endpoint_mu_.
+  // Lock order: write_mu_, open_mu_, the store's writer, the sessions' own.
   std::mutex write_mu_;  // Answer, ReloadKnowledge
   // open_; held across the store write that joins or raises a prompt, so an
   // answer that closed a prompt sees every frame that joined it.
   std::mutex open_mu_;
   std::map<std::string, std::vector<OpenPrompt>> open_;  // skill \x1f robot
-  // sessions_, session_clock_; never held across a store call (an answer's
-  // transaction takes it for the previous endpoints).
-  mutable std::mutex endpoint_mu_;
-  std::map<std::string, SessionState> sessions_;  // skill \x1f robot \x1f session
-  uint64_t session_clock_ = 0;                    // RememberEndpoint calls
+  // By skill \x1f robot \x1f session; an answer's transaction reads the
+  // previous endpoints (never across a store call).
+  SessionStates sessions_;
   std::atomic<uint64_t> assessments_{0};
   std::string id_prefix_;  // distinguishes assessment ids across restarts
-
-  // The indexer: skills waiting for graphs, the one being built, counts.
-  mutable std::mutex index_mu_;
-  std::condition_variable index_cv_;
-  std::set<std::string> index_queue_;
-  bool index_busy_ = false, index_stop_ = false;
-  std::atomic<bool> index_cancel_{false};
-  IndexCounts index_counts_;
-  std::thread indexer_;
+  // Last: destroyed first, so a build under way stops before the rest goes.
+  MemoryIndexer indexer_;
 };
 
 }  // namespace kenning

@@ -122,12 +122,8 @@ std::vector<ontology::ExperienceDraft> CompetenceService::PropagationDrafts(
   }
   std::vector<ontology::ExperienceDraft> drafts;
   for (const auto& [session, frames] : by_session) {
-    std::optional<Endpoint> previous;
-    {
-      std::lock_guard<std::mutex> lock(endpoint_mu_);
-      auto it = sessions_.find(Key(p.skill, Key(p.robot, session)));
-      if (it != sessions_.end()) previous = it->second.last;  // may be none
-    }
+    const std::optional<Endpoint> previous =
+        sessions_.LastEndpoint(Key(p.skill, Key(p.robot, session)));
     std::vector<Vector> g;
     for (const ontology::Observation* o : frames)
       g.push_back(visual.Features(ToVector(o->embedding)));
@@ -227,8 +223,7 @@ StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool compet
     next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
     Publish(next);
     ScheduleIndexing(*next, skill);
-    std::lock_guard<std::mutex> lock(endpoint_mu_);
-    RememberEndpoint(Key(skill, Key(out.prompt.robot, out.prompt.session)), answer);
+    sessions_.SetEndpoint(Key(skill, Key(out.prompt.robot, out.prompt.session)), answer);
   }
   return out;
 }
@@ -253,34 +248,11 @@ StatusOr<RetractOutcome> CompetenceService::Retract(int64_t prompt_id, const std
   next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
   Publish(next);
   ScheduleIndexing(*next, skill);
-  {
-    std::lock_guard<std::mutex> lock(endpoint_mu_);
-    sessions_.erase(Key(skill, Key(r.prompt.robot, r.prompt.session)));
-  }
+  sessions_.Forget(Key(skill, Key(r.prompt.robot, r.prompt.session)));
   if (auto open = StoredOpenPrompt(visual, r.prompt)) Reopen(Key(skill, r.prompt.robot), *open);
   return out;
 }
 
-CompetenceService::SessionState& CompetenceService::TouchSession(const std::string& key) {
-  SessionState* state = &sessions_[key];
-  state->touched = ++session_clock_;
-  const size_t cap = std::max<size_t>(options_.max_sessions, 1);
-  if (sessions_.size() <= cap) return *state;
-  // Drop down to 7/8 of the cap at once, so that a stream of new sessions
-  // costs one pass over the map per cap/8 of them.
-  const size_t keep = cap - cap / 8;  // ≥ 1 since cap ≥ 1
-  std::vector<uint64_t> touched;
-  touched.reserve(sessions_.size());
-  for (const auto& [k, s] : sessions_) touched.push_back(s.touched);
-  std::nth_element(touched.begin(), touched.end() - keep, touched.end());
-  const uint64_t oldest_kept = *(touched.end() - keep);
-  std::erase_if(sessions_, [&](const auto& entry) { return entry.second.touched < oldest_kept; });
-  return sessions_.at(key);  // touched last, so kept
-}
-
-size_t CompetenceService::session_count() const {
-  std::lock_guard<std::mutex> lock(endpoint_mu_);
-  return sessions_.size();
-}
+size_t CompetenceService::session_count() const { return sessions_.size(); }
 
 }  // namespace kenning
