@@ -118,7 +118,8 @@ void AddServiceMetrics(ApiState& state) {
                            "Frames scanned against the reference images (passes are shared).",
                            [counts] { return static_cast<double>(counts().scans); });
   state.metrics.AddGauge(
-      "kenning_sessions", "Robot sessions whose state is kept (last endpoint, last action).", [&state] {
+      "kenning_sessions", "Robot sessions whose state is kept (last endpoint, last action).",
+      [&state] {
         return state.deps.service ? static_cast<double>(state.deps.service->session_count()) : 0.0;
       });
   auto index = [&state] {
