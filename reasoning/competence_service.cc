@@ -288,7 +288,8 @@ Status CompetenceService::ReloadKnowledge() {
 
 std::optional<PromptDeadline> CompetenceService::Deadline(const ontology::FeedbackPrompt& p) const {
   if (p.status != ontology::PromptStatus::kPending) return std::nullopt;
-  const SkillPolicy& policy = snapshot()->Policy(p.skill);
+  const std::shared_ptr<const ModelSnapshot> snap = snapshot();  // held while read
+  const SkillPolicy& policy = snap->Policy(p.skill);
   if (policy.prompt_timeout_ms <= 0) return std::nullopt;
   auto created = ontology::ParseUtcMillis(p.created_at);
   if (!created.ok()) return std::nullopt;

@@ -16,7 +16,9 @@ using nlohmann::json;
 // and "effective": every value in force, the method's where the skill sets
 // none, as answers name it in versions.settings.
 json SkillJson(const ontology::Skill& s, ApiState& state) {
-  const SkillPolicy& policy = state.deps.service->snapshot()->Policy(s.name);
+  // The snapshot is held while its policy is read (a publish may replace it).
+  const std::shared_ptr<const ModelSnapshot> snap = state.deps.service->snapshot();
+  const SkillPolicy& policy = snap->Policy(s.name);
   json j = ontology::ToJson(s);
   j["effective"] = {{"known_threshold", policy.method.known_threshold},
                     {"expert_threshold", policy.method.expert_threshold},
