@@ -6,6 +6,8 @@
 #include <map>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/markup.h"
 
 namespace kenning::cli {
