@@ -181,8 +181,8 @@ TEST_F(SkillSettingsTest, APromptNobodyAnswersTimesOutAndTheRobotIsToldTheFallba
   ASSERT_EQ(Patch({{"version", 3}, {"prompt_timeout_s", 0}}).status, 200);
   const json never = AssessAt(-3.0f, 9.0f).json();
   EXPECT_EQ(never["action"], "ask_human") << never.dump();
-  HttpResult listed = client().Get("/v1/prompts?status=pending", token("expert"));
-  for (const json& p : listed.json()["prompts"]) {
+  const json listed = client().Get("/v1/prompts?status=pending", token("expert")).json();
+  for (const json& p : listed["prompts"]) {  // the document kept: the loop reads into it
     EXPECT_TRUE(p["deadline"].is_null()) << p.dump();
     EXPECT_FALSE(p["timed_out"].get<bool>()) << p.dump();
   }
