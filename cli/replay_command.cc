@@ -213,8 +213,8 @@ void Run(ReplayArgs& a) {
                 prompt.c_str());
     frames.push_back(*std::move(replayed));
   }
-  const json summary = ReplayJson(a, frames)["summary"];
-  std::printf("summary: %s\n", summary.dump().c_str());
+  const json result = ReplayJson(a, frames);  // the summary printed and the --json file
+  std::printf("summary: %s\n", result["summary"].dump().c_str());
   std::fflush(stdout);
   if (!a.csv.empty()) {
     Status written = WriteCsv(frames, a.csv);
@@ -223,7 +223,7 @@ void Run(ReplayArgs& a) {
   }
   if (!a.json.empty()) {
     std::ofstream out(a.json);
-    out << ReplayJson(a, frames).dump(2) << "\n";
+    out << result.dump(2) << "\n";
     out.close();
     if (!out) Fail(InternalError("cannot write " + a.json));
     std::fprintf(stderr, "kenning: wrote %s\n", a.json.c_str());

@@ -1,6 +1,19 @@
 // What the page test asks of a view, apart from the test's own steps: that
 // a view shows what the API holds before it is checked, and that no markup
 // from stored text turned into script.
+import net from 'node:net';
+
+// A free local TCP port for the server under test.
+export function freePort() {
+  return new Promise((resolve, reject) => {
+    const s = net.createServer();
+    s.once('error', reject);
+    s.listen(0, '127.0.0.1', () => { const {port} = s.address(); s.close(() => resolve(port)); });
+  });
+}
+
+export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
 export function assert(cond, message) {
   if (!cond) throw new Error(message);
 }

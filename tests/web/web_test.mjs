@@ -10,12 +10,13 @@
 import {spawn, spawnSync} from 'node:child_process';
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
-import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
 import {fileURLToPath} from 'node:url';
 
-import {assert, assertNoInjection, view, viewReady as viewReadyWith} from './page_checks.mjs';
+import {
+  assert, assertNoInjection, freePort, sleep, view, viewReady as viewReadyWith,
+} from './page_checks.mjs';
 
 const SKIP = 77;
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -71,15 +72,6 @@ function run(args) {
   return r.stdout.trim();
 }
 
-function freePort() {
-  return new Promise((resolve, reject) => {
-    const s = net.createServer();
-    s.once('error', reject);
-    s.listen(0, '127.0.0.1', () => { const {port} = s.address(); s.close(() => resolve(port)); });
-  });
-}
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 function image(cls, index) {
   const dir = path.join(scene15, 'test', cls);
