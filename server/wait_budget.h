@@ -17,10 +17,15 @@ namespace kenning::server {
 //! ordinary requests (assessments, /healthz) need. Thread-safe.
 class WaitBudget {
  public:
-  //! Held while one wait runs; gives its place back when destroyed.
+  //! Held while one wait runs; gives its place back when released or
+  //! destroyed, whichever comes first.
   class Lease {
    public:
-    ~Lease();
+    ~Lease() { Release(); }
+    //! Gives the place back now (once; later calls do nothing). A wait calls
+    //! it before it writes its last bytes, so a client that has read them may
+    //! open its next wait at once.
+    void Release();
     Lease(const Lease&) = delete;
     Lease& operator=(const Lease&) = delete;
 
@@ -29,6 +34,7 @@ class WaitBudget {
     Lease(WaitBudget* budget, std::string caller) : budget_(budget), caller_(std::move(caller)) {}
     WaitBudget* budget_;
     std::string caller_;
+    std::once_flag released_;
   };
 
   WaitBudget(size_t per_caller, size_t total) : per_caller_(per_caller), total_(total) {}

@@ -96,7 +96,25 @@ TEST_F(WaitsTest, AHeldLongPollReturnsTheAnswer) {
   EXPECT_EQ(j["id"], prompt);
   EXPECT_EQ(j["status"], "answered");
   EXPECT_EQ(j["answer"]["competent"], false);
-  EXPECT_TRUE(HoldsWaits(0));
+  // Given back before the answer was written, so no polling here: a client
+  // that has read the answer may open its next wait at once.
+  EXPECT_EQ(api_->state().waits->active(), 0u);
+}
+
+// A robot with one wait per token polls in a loop: each wait that ends
+// (here after its 1 s) makes room for the next, which is never refused.
+TEST_F(WaitsTest, AWaitThatEndedMakesRoomForTheNextAtOnce) {
+  server::ApiLimits limits;
+  limits.max_waits_per_token = 1;
+  StartServer(limits);
+  const int64_t prompt = Prompt();
+  for (int round = 0; round < 3; ++round) {
+    HttpResult r =
+        client().Get("/v1/prompts/" + std::to_string(prompt) + "?wait=1", token("robot"));
+    ASSERT_EQ(r.status, 200) << "round " << round << ": " << r.body;
+    EXPECT_EQ(r.json()["status"], "pending");
+    EXPECT_EQ(api_->state().waits->active(), 0u) << "round " << round;
+  }
 }
 
 // Past its own limit a token gets 429 with Retry-After; another token is
