@@ -1,9 +1,13 @@
 #include "server/frame_decoder.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <optional>
 #include <span>
 #include <string_view>
+#include <thread>
 
 #include "base/base64.h"
 #include "embeddings/image_decoder.h"
@@ -267,18 +271,56 @@ std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext
       admit(pending[i].frame, batch ? "frames[" + std::to_string(i) + "]." : "");
     }
   }
+  // Each image is embedded on one core, so a batch's images are spread over
+  // up to one worker a core; the assessment gate still bounds how many run
+  // at once across all requests. The first failure by frame order is thrown
+  // (in a batch, naming its frame), as if the images had been embedded one
+  // after another.
+  std::vector<size_t> images;
+  for (size_t i = 0; i < pending.size(); ++i) {
+    if (pending[i].image) images.push_back(i);
+  }
+  std::vector<std::exception_ptr> failed(pending.size());
+  std::atomic<size_t> next{0};
+  const auto work = [&] {
+    for (size_t k; (k = next.fetch_add(1)) < images.size();) {
+      PendingFrame& p = pending[images[k]];
+      try {
+        if (p.base64) {
+          auto bytes = Base64Decode(*p.image);
+          Check(bytes.status(), "image");
+          EmbedImage(*bytes, state, &p.frame);
+        } else {
+          EmbedImage(*p.image, state, &p.frame);
+        }
+      } catch (...) {
+        failed[images[k]] = std::current_exception();
+      }
+    }
+  };
+  const size_t workers =
+      std::min<size_t>(images.size(), std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> helpers;
+  for (size_t w = 1; w < workers; ++w) helpers.emplace_back(work);
+  work();
+  for (std::thread& t : helpers) t.join();
+  for (size_t i = 0; i < failed.size(); ++i) {
+    if (!failed[i]) continue;
+    try {
+      std::rethrow_exception(failed[i]);
+    } catch (Problem& p) {
+      if (batch) {
+        const std::string at = "frames[" + std::to_string(i) + "]";
+        p.field = p.field.empty() ? at : at + "." + p.field;
+        p.detail = "frame " + std::to_string(i) + ": " + p.detail +
+                   "; no frame of this batch was assessed";
+      }
+      throw;
+    }
+  }
   std::vector<Frame> frames;
   frames.reserve(pending.size());
-  for (PendingFrame& p : pending) {
-    if (p.image && p.base64) {
-      auto bytes = Base64Decode(*p.image);
-      Check(bytes.status(), "image");
-      EmbedImage(*bytes, state, &p.frame);
-    } else if (p.image) {
-      EmbedImage(*p.image, state, &p.frame);
-    }
-    frames.push_back(std::move(p.frame));
-  }
+  for (PendingFrame& p : pending) frames.push_back(std::move(p.frame));
   return frames;
 }
 

@@ -30,8 +30,10 @@ using FrameAdmission = std::function<void(const Frame& frame, const std::string&
 //! frame's `skill` is folded (ontology::SkillName); "" when it names none.
 //! Every frame is read and passed to `admit` first; then images are
 //! size-checked, decoded, embedded and thumbnailed, each inside the
-//! assessment gate (state.assess_gate) like an assessment. Throws a Problem
-//! naming the field (400, 413, 415, 503 without an embedder).
+//! assessment gate (state.assess_gate) like an assessment, a batch's images
+//! on up to one worker a core. Throws a Problem naming the field (400, 413,
+//! 415, 503 without an embedder); in a batch, the first failing frame's
+//! ("frames[2].image"), and then none of its frames is assessed.
 //! `batch`: the body must hold `frames` (at most limits.max_batch_frames).
 std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
                                 ApiState& state, bool batch, const FrameAdmission& admit = {});

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <future>
 #include <mutex>
@@ -48,6 +49,11 @@ class ToyEmbedder : public VisualEmbedder {
   void WaitForCalls(int n) const {
     std::unique_lock<std::mutex> lock(mu_);
     cv_.wait(lock, [&] { return calls_ >= n; });
+  }
+  //! Whether `n` calls have begun within `seconds`.
+  bool CallsWithin(int n, int seconds) const {
+    std::unique_lock<std::mutex> lock(mu_);
+    return cv_.wait_for(lock, std::chrono::seconds(seconds), [&] { return calls_ >= n; });
   }
   int calls() const {
     std::lock_guard<std::mutex> lock(mu_);
@@ -142,6 +148,65 @@ TEST_F(AssessAdmissionTest, EmbeddingAnImageHoldsASlotOfTheAssessmentGate) {
   toy_.Hold(false);
   EXPECT_EQ(image.get().status, 200);
   EXPECT_EQ(frame.get().status, 200);
+}
+
+// With two cores and two slots, a batch's images are embedded two at a time:
+// both calls begin while neither may finish. Each answer is still its own
+// frame's: a statement about nature stops the forest images, (255, 0) × 6/255
+// = (6, 0), and asks about the office ones, (0, 0), which nobody knows yet.
+TEST_F(AssessAdmissionTest, ABatchsImagesAreEmbeddedSideBySideAndAnsweredInOrder) {
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "needs two cores";
+  server::ApiLimits limits;
+  limits.assess_slots = 2;
+  StartServer(limits);
+  ASSERT_EQ(client()
+                .Post("/v1/statements", {{"text", "not competent in nature"}}, token("expert"))
+                .status,
+            201);
+  const std::string office = Base64Encode(Png(0, 0)), forest = Base64Encode(Png(255, 0));
+  json frames = json::array();
+  for (const std::string& image : {office, forest, forest, office}) {
+    frames.push_back({{"robot", "r1"}, {"image", image}});
+  }
+  toy_.Hold(true);
+  auto batch = std::async(std::launch::async, [&] {
+    return client().Post("/v1/assess/batch", {{"frames", frames}}, token("robot"));
+  });
+  const bool side_by_side = toy_.CallsWithin(2, 20);
+  toy_.Hold(false);
+  EXPECT_TRUE(side_by_side) << "the second image waited for the first";
+  HttpResult r = batch.get();
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json answers = r.json()["assessments"];
+  ASSERT_EQ(answers.size(), 4u);
+  const char* expected[] = {"ask_human", "request_assistance", "request_assistance", "ask_human"};
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(answers[i]["action"], expected[i]) << i;
+  EXPECT_EQ(toy_.calls(), 4);
+}
+
+// A batch with two unreadable images names the first of them, and records
+// none of its frames: the robot may fix it and send it again whole.
+TEST_F(AssessAdmissionTest, ABatchWithABadImageNamesTheFirstAndAssessesNone) {
+  const std::string good = Base64Encode(Png(10, 10));
+  const std::string bad = Base64Encode("not a picture");
+  json frames = json::array();
+  for (const std::string& image : {good, good, bad, good, bad}) {
+    frames.push_back({{"robot", "r1"}, {"image", image}});
+  }
+  HttpResult r = client().Post("/v1/assess/batch", {{"frames", frames}}, token("robot"));
+  ASSERT_EQ(r.status, 400) << r.body;
+  EXPECT_EQ(r.json()["field"], "frames[2].image");
+  const std::string detail = r.json()["detail"];
+  EXPECT_EQ(detail.rfind("frame 2: ", 0), 0u) << detail;
+  EXPECT_NE(detail.find("no frame of this batch was assessed"), std::string::npos) << detail;
+  // Assessed, the first frame would have raised a prompt (nobody knows it).
+  EXPECT_TRUE(client().Get("/v1/prompts", token("expert")).json()["prompts"].empty());
+  // Fixed, the same batch is answered whole.
+  frames[2]["image"] = good;
+  frames[4]["image"] = good;
+  r = client().Post("/v1/assess/batch", {{"frames", frames}}, token("robot"));
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.json()["assessments"].size(), 5u);
 }
 
 }  // namespace
