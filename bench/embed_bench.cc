@@ -1,5 +1,7 @@
 // Embedding throughput per visual embedder on scene15 images (images/s with
-// 1 and 2 threads sharing one embedder), plus JPEG decoding. Images are read
+// 1 and 2 threads sharing one embedder), plus the other stages of a JPEG
+// request, one thread each (Stage/...): base64, decoding, MobileNetV2's
+// preprocessing (resize, crop, normalisation) and the thumbnail. Images are read
 // from <shared>/datasets/scene15/train and decoded once before timing the
 // embedders. Skips (prints a note) without the shared data.
 
@@ -17,7 +19,10 @@
 
 #include "base/paths.h"
 #include "embeddings/embedder_factory.h"
+#include "base/base64.h"
 #include "embeddings/image_decoder.h"
+#include "embeddings/onnx_embedder.h"
+#include "embeddings/thumbnail.h"
 
 namespace kenning {
 namespace {
@@ -92,18 +97,48 @@ BENCHMARK_CAPTURE(Embed, gist, "gist")
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3);
 
-void Decode(benchmark::State& state) {
+// One stage of a JPEG request over the corpus, one image after another.
+template <typename F>
+void Stage(benchmark::State& state, F stage) {
   const Corpus& corpus = Images();
   if (corpus.bytes.empty()) {
     state.SkipWithError("needs scene15 under the shared data path");
     return;
   }
   size_t i = 0;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(DecodeImage(corpus.bytes[i++ % corpus.bytes.size()]));
+  for (auto _ : state) benchmark::DoNotOptimize(stage(corpus, i++ % corpus.bytes.size()));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(Decode)->Unit(benchmark::kMicrosecond);
+
+void Decode(benchmark::State& state) {
+  Stage(state, [](const Corpus& c, size_t i) { return DecodeImage(c.bytes[i]); });
+}
+BENCHMARK(Decode)->Name("Stage/decode")->Unit(benchmark::kMicrosecond);
+
+void Base64(benchmark::State& state) {
+  std::vector<std::string> encoded;
+  for (const auto& b : Images().bytes) {
+    encoded.push_back(Base64Encode(std::string_view(reinterpret_cast<const char*>(b.data()),
+                                                    b.size())));
+  }
+  Stage(state, [&](const Corpus&, size_t i) { return Base64Decode(encoded[i]); });
+}
+BENCHMARK(Base64)->Name("Stage/base64_decode")->Unit(benchmark::kMicrosecond);
+
+void Preprocess(benchmark::State& state) {
+  if (!FindSharedData("models/mobilenetv2-12-int8.onnx")) {
+    state.SkipWithError("needs the model under the shared data path");
+    return;
+  }
+  const auto& onnx = dynamic_cast<const OnnxEmbedder&>(Embedder("mobilenetv2"));
+  Stage(state, [&](const Corpus& c, size_t i) { return onnx.Preprocess(c.images[i]); });
+}
+BENCHMARK(Preprocess)->Name("Stage/preprocess_mobilenetv2")->Unit(benchmark::kMicrosecond);
+
+void Thumbnail(benchmark::State& state) {
+  Stage(state, [](const Corpus& c, size_t i) { return EncodeThumbnail(c.images[i]); });
+}
+BENCHMARK(Thumbnail)->Name("Stage/thumbnail")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace kenning
