@@ -39,12 +39,12 @@
 #include <vector>
 
 #include "bench/clustered_environments.h"
-#include "embeddings/npy_reader.h"
 #include "reasoning/ca_expert.h"
 #include "reasoning/ca_zero.h"
 #include "reasoning/decision.h"
 #include "reasoning/memory.h"
 #include "reasoning/visual_space.h"
+#include "references/npy_reader.h"
 
 namespace kenning {
 namespace {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "embeddings/types.h"
 #include "reasoning/visual_space.h"
+#include "search/types.h"
 
 namespace kenning::bench {
 

@@ -17,12 +17,12 @@
 #include <mutex>
 #include <vector>
 
-#include "base/paths.h"
-#include "embeddings/embedder_factory.h"
 #include "base/base64.h"
-#include "embeddings/image_decoder.h"
-#include "embeddings/onnx_embedder.h"
-#include "embeddings/thumbnail.h"
+#include "base/paths.h"
+#include "vision/embedder_factory.h"
+#include "vision/image_decoder.h"
+#include "vision/onnx_embedder.h"
+#include "vision/thumbnail.h"
 
 namespace kenning {
 namespace {
@@ -118,8 +118,8 @@ BENCHMARK(Decode)->Name("Stage/decode")->Unit(benchmark::kMicrosecond);
 void Base64(benchmark::State& state) {
   std::vector<std::string> encoded;
   for (const auto& b : Images().bytes) {
-    encoded.push_back(Base64Encode(std::string_view(reinterpret_cast<const char*>(b.data()),
-                                                    b.size())));
+    encoded.push_back(
+        Base64Encode(std::string_view(reinterpret_cast<const char*>(b.data()), b.size())));
   }
   Stage(state, [&](const Corpus&, size_t i) { return Base64Decode(encoded[i]); });
 }

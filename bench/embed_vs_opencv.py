@@ -5,8 +5,8 @@ The baseline for bench/embed_bench's Embed/mobilenetv2: the same 60 scene15
 train images (the first 4 of each environment, sorted), decoded once before
 timing; each timed call resizes (shorter side, then centre crop), converts to
 RGB, normalises with the model's mean and std, runs the net to the embedding
-layer and dequantises the int8 output, as embeddings/onnx_embedder.cc does
-with embeddings/models/mobilenetv2.json. With 2 threads each thread has its
+layer and dequantises the int8 output, as vision/onnx_embedder.cc does
+with vision/models/mobilenetv2.json. With 2 threads each thread has its
 own net (as kenning's pool gives each concurrent caller); OpenCV's own thread
 pool is left at its default on both sides. Prints images/s as JSON.
 

@@ -31,10 +31,10 @@
 #include <vector>
 
 #include "bench/clustered_environments.h"
-#include "embeddings/word_vectors.h"
 #include "ontology/sqlite_store.h"
 #include "reasoning/competence_service.h"
 #include "reasoning/semantic_space.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning {
 namespace {

@@ -20,11 +20,11 @@
 #include <random>
 #include <string>
 
-#include "embeddings/calibration.h"
-#include "embeddings/hnsw_index.h"
-#include "embeddings/knn.h"
-#include "embeddings/npy_reader.h"
-#include "embeddings/reference_set.h"
+#include "references/npy_reader.h"
+#include "references/reference_set.h"
+#include "search/calibration.h"
+#include "search/hnsw_index.h"
+#include "search/knn.h"
 
 namespace kenning {
 namespace {

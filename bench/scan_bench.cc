@@ -13,9 +13,9 @@
 #include <random>
 #include <vector>
 
-#include "embeddings/batched_scan.h"
-#include "embeddings/dot_product.h"
-#include "embeddings/half.h"
+#include "search/batched_scan.h"
+#include "search/dot_product.h"
+#include "search/half.h"
 
 namespace kenning {
 namespace {

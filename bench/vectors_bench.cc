@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "embeddings/phrase_embedder.h"
-#include "embeddings/word_vectors.h"
+#include "wordvec/phrase_embedder.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning {
 namespace {

@@ -37,7 +37,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def read_kvec(path):
-    """(words, matrix) of a .kvec file (layout: embeddings/vector_file_format.h)."""
+    """(words, matrix) of a .kvec file (layout: wordvec/vector_file_format.h)."""
     with open(path, 'rb') as f:
         header = f.read(152)
     assert header[:8] == b'KENNVEC\n', path

@@ -22,7 +22,7 @@ foreach(cmd ${front_cmds})
 endforeach()
 add_executable(kenning ${front_srcs})
 target_include_directories(kenning PRIVATE "${CMAKE_SOURCE_DIR}")
-target_link_libraries(kenning PRIVATE kenning_embeddings kenning_ontology
+target_link_libraries(kenning PRIVATE kenning_wordvec kenning_ontology
                                       nlohmann_json::nlohmann_json)
 target_link_options(kenning PRIVATE "LINKER:--as-needed")
 kenning_warnings(kenning)

@@ -14,16 +14,16 @@
 #include "base/paths.h"
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
-#include "embeddings/embedder_factory.h"
-#include "embeddings/image_decoder.h"
-#include "embeddings/npy_reader.h"
-#include "embeddings/reference_builder.h"
-#include "embeddings/reference_set.h"
-#include "embeddings/word_vectors.h"
 #include "ontology/skill.h"
 #include "ontology/sqlite_store.h"
 #include "reasoning/competence_service.h"
 #include "reasoning/reference_adapter.h"
+#include "references/npy_reader.h"
+#include "references/reference_builder.h"
+#include "references/reference_set.h"
+#include "vision/embedder_factory.h"
+#include "vision/image_decoder.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning::cli {
 namespace {

@@ -6,8 +6,8 @@
 
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
-#include "embeddings/calibration.h"
-#include "embeddings/reference_set.h"
+#include "references/reference_set.h"
+#include "search/calibration.h"
 
 namespace kenning::cli {
 namespace {

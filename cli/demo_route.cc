@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "base/paths.h"
-#include "embeddings/image_decoder.h"
+#include "vision/image_decoder.h"
 
 namespace kenning::cli {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
-#include "embeddings/embedder_factory.h"
-#include "embeddings/image_decoder.h"
-#include "embeddings/npy_reader.h"
+#include "references/npy_reader.h"
+#include "vision/embedder_factory.h"
+#include "vision/image_decoder.h"
 
 namespace kenning::cli {
 namespace {

@@ -20,15 +20,15 @@
 #include "cli/command_table.h"
 #include "cli/eval_report.h"
 #include "cli/eval_sequences.h"
-#include "embeddings/embedder_factory.h"
-#include "embeddings/reference_builder.h"
-#include "embeddings/reference_set.h"
-#include "embeddings/word_vectors.h"
 #include "reasoning/evaluation.h"
 #include "reasoning/evaluation_sequences.h"
 #include "reasoning/evaluation_splits.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/semantic_space.h"
+#include "references/reference_builder.h"
+#include "references/reference_set.h"
+#include "vision/embedder_factory.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning::cli {
 namespace {

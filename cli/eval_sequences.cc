@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "base/sha256.h"
-#include "embeddings/image_decoder.h"
-#include "embeddings/reference_set.h"
+#include "references/reference_set.h"
+#include "vision/image_decoder.h"
 
 namespace kenning::cli {
 namespace {

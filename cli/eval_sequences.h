@@ -5,9 +5,9 @@
 #include <filesystem>
 
 #include "base/status_or.h"
-#include "embeddings/camera_sweep.h"
-#include "embeddings/visual_embedder.h"
 #include "reasoning/evaluation_sequences.h"
+#include "vision/camera_sweep.h"
+#include "vision/visual_embedder.h"
 
 namespace kenning::cli {
 

@@ -20,15 +20,15 @@
 #include "base/sha256.h"
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
-#include "embeddings/embedder_factory.h"
-#include "embeddings/reference_builder.h"
-#include "embeddings/reference_set.h"
-#include "embeddings/word_vectors.h"
 #include "ontology/default_graph.h"
 #include "ontology/sqlite_store.h"
 #include "reasoning/ca_expert.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/statement_evaluation.h"
+#include "references/reference_builder.h"
+#include "references/reference_set.h"
+#include "vision/embedder_factory.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning::cli {
 namespace {

@@ -12,12 +12,12 @@
 #include "base/paths.h"
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
-#include "embeddings/embedder_factory.h"
-#include "embeddings/reference_accuracy.h"
-#include "embeddings/reference_builder.h"
-#include "embeddings/reference_import.h"
-#include "embeddings/reference_places365.h"
-#include "embeddings/reference_set.h"
+#include "references/reference_accuracy.h"
+#include "references/reference_builder.h"
+#include "references/reference_import.h"
+#include "references/reference_places365.h"
+#include "references/reference_set.h"
+#include "vision/embedder_factory.h"
 
 namespace kenning::cli {
 namespace {

@@ -23,8 +23,8 @@
 #include "cli/demo_route.h"
 #include "cli/demo_svg.h"
 #include "cli/self_started.h"
-#include "embeddings/frame_source.h"
 #include "server/host.h"
+#include "vision/frame_source.h"
 
 namespace kenning::cli {
 namespace {

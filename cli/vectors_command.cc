@@ -9,9 +9,9 @@
 #include "base/progress.h"
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
-#include "embeddings/phrase_embedder.h"
-#include "embeddings/vector_file_import.h"
-#include "embeddings/word_vectors.h"
+#include "wordvec/phrase_embedder.h"
+#include "wordvec/vector_file_import.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning::cli {
 namespace {

@@ -1,2 +1,2 @@
 kenning_library(kenning_reasoning reasoning EIGEN)
-kenning_link(kenning_reasoning PUBLIC kenning_embeddings kenning_ontology nlohmann_json::nlohmann_json)
+kenning_link(kenning_reasoning PUBLIC kenning_references kenning_wordvec kenning_ontology nlohmann_json::nlohmann_json)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "embeddings/normalization.h"
+#include "search/normalization.h"
 
 namespace kenning {
 namespace {

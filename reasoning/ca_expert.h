@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "base/status_or.h"
-#include "embeddings/types.h"
 #include "reasoning/method.h"
+#include "search/types.h"
 
 namespace kenning {
 

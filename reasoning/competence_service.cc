@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "base/sha256.h"
-#include "embeddings/embedder_validation.h"
 #include "ontology/clock.h"
 #include "ontology/skill.h"
 #include "reasoning/assessment_record.h"
 #include "reasoning/competence_service_internal.h"
+#include "search/embedder_validation.h"
 
 namespace kenning {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "embeddings/types.h"
+#include "search/types.h"
 
 namespace kenning::service_internal {
 

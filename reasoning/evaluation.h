@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "base/status_or.h"
-#include "embeddings/types.h"
 #include "reasoning/method.h"
 #include "reasoning/visual_space.h"
+#include "search/types.h"
 
 namespace kenning {
 

@@ -6,9 +6,9 @@
 #include <cstring>
 #include <limits>
 
-#include "embeddings/dot_product.h"
-#include "embeddings/hnsw_index.h"
-#include "embeddings/weighted_rows.h"
+#include "search/dot_product.h"
+#include "search/hnsw_index.h"
+#include "search/weighted_rows.h"
 
 namespace kenning {
 namespace {

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "base/status_or.h"
-#include "embeddings/half.h"
-#include "embeddings/types.h"
 #include "reasoning/visual_space.h"
+#include "search/half.h"
+#include "search/types.h"
 
 namespace kenning {
 

@@ -47,7 +47,7 @@ enum class SemanticRelatedness {
 
 //! How CA-zero searches its memory. Exact search up to `approximate_above`
 //! experiences (a filtered scan, the same answer as a full one); above it,
-//! HNSW graphs (embeddings/hnsw_index.h) over the experiences present when
+//! HNSW graphs (search/hnsw_index.h) over the experiences present when
 //! the graphs were built, plus an exact scan of those added since. Once more
 //! than `tail_limit` are outside the graphs, the competence service rebuilds
 //! them on its background thread (Memory::NeedsIndex, Memory::Indexed).

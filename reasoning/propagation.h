@@ -4,7 +4,7 @@
 #include <optional>
 #include <vector>
 
-#include "embeddings/types.h"
+#include "search/types.h"
 
 namespace kenning {
 

@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "embeddings/reference_set.h"
 #include "reasoning/evaluation.h"
 #include "reasoning/visual_space.h"
+#include "references/reference_set.h"
 
 namespace kenning {
 

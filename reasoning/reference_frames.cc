@@ -5,7 +5,7 @@
 #include <limits>
 #include <mutex>
 
-#include "embeddings/knn.h"
+#include "search/knn.h"
 
 namespace kenning {
 namespace {

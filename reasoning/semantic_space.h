@@ -5,10 +5,10 @@
 #include <string_view>
 
 #include "base/status_or.h"
-#include "embeddings/phrase_embedder.h"
-#include "embeddings/types.h"
-#include "embeddings/word_vectors.h"
 #include "reasoning/method.h"
+#include "search/types.h"
+#include "wordvec/phrase_embedder.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning {
 

@@ -10,13 +10,13 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
-#include "embeddings/calibration.h"
-#include "embeddings/dot_product.h"
-#include "embeddings/knn.h"
-#include "embeddings/negative_exp.h"
-#include "embeddings/normalization.h"
-#include "embeddings/smallest.h"
-#include "embeddings/weighted_rows.h"
+#include "search/calibration.h"
+#include "search/dot_product.h"
+#include "search/knn.h"
+#include "search/negative_exp.h"
+#include "search/normalization.h"
+#include "search/smallest.h"
+#include "search/weighted_rows.h"
 
 namespace kenning {
 

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "base/status_or.h"
-#include "embeddings/batched_scan.h"
-#include "embeddings/half.h"
-#include "embeddings/types.h"
 #include "reasoning/method.h"
+#include "search/batched_scan.h"
+#include "search/half.h"
+#include "search/types.h"
 
 namespace kenning {
 
@@ -40,7 +40,7 @@ struct EnvironmentImages {
 class VisualSpace {
  public:
   //! `kernel_width` is S* in the normalised space (see Calibrate in
-  //! embeddings/calibration.h); `mean_pairwise_distance` the scale of the
+  //! search/calibration.h); `mean_pairwise_distance` the scale of the
   //! method's features (both computed by the caller on the same features).
   //! InvalidArgument for an empty set, an empty environment or mixed dimensions.
   static StatusOr<VisualSpace> Build(const std::vector<EnvironmentImages>& environments,

@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 
 #include "base/fifo_gate.h"
-#include "embeddings/visual_embedder.h"
 #include "ontology/store.h"
 #include "reasoning/competence_service.h"
 #include "server/audit_batcher.h"
@@ -22,6 +21,7 @@
 #include "server/robot_log.h"
 #include "server/route.h"
 #include "server/wait_budget.h"
+#include "vision/visual_embedder.h"
 
 namespace kenning::server {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "embeddings/types.h"
+#include "search/types.h"
 
 namespace kenning::server {
 

@@ -10,14 +10,14 @@
 #include <thread>
 
 #include "base/base64.h"
-#include "embeddings/image_decoder.h"
-#include "embeddings/thumbnail.h"
 #include "ontology/concept.h"
 #include "ontology/json_mapping.h"
 #include "ontology/skill.h"
 #include "server/embedding_json.h"
 #include "server/json_body.h"
 #include "server/problem.h"
+#include "vision/image_decoder.h"
+#include "vision/thumbnail.h"
 
 namespace kenning::server {
 namespace {

@@ -4,14 +4,14 @@
 #include <optional>
 
 #include "base/paths.h"
-#include "embeddings/embedder_factory.h"
-#include "embeddings/reference_builder.h"
-#include "embeddings/reference_set.h"
-#include "embeddings/word_vectors.h"
 #include "ontology/default_graph.h"
 #include "ontology/sqlite_store.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/semantic_space.h"
+#include "references/reference_builder.h"
+#include "references/reference_set.h"
+#include "vision/embedder_factory.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning::server {
 namespace {
@@ -173,7 +173,7 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
                    code == StatusCode::kNotFound   ? "check the path, or use --embedder gist"
                    : code == StatusCode::kDataLoss ? "re-download or re-export the model file"
                                                    : "fix the config (see "
-                                                     "embeddings/models/mobilenetv2.json)");
+                                                     "vision/models/mobilenetv2.json)");
   }
   p.embedder = *std::move(embedder);
   auto file = ReferenceFile(o, *p.embedder);

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "embeddings/types.h"
+#include "search/types.h"
 
 namespace kenning::server {
 

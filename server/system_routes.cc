@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "base/paths.h"
-#include "embeddings/calibration.h"
+#include "search/calibration.h"
 #include "server/api.h"
 #include "server/json_body.h"
 #include "server/problem.h"

@@ -13,7 +13,7 @@ function(kenning_test_binary folder)
       KENNING_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       KENNING_BINARY_DIR="${CMAKE_BINARY_DIR}")
   kenning_warnings(${folder}_tests)
-  if(folder MATCHES "^(embeddings|reasoning|server)$")
+  if(folder MATCHES "^(search|wordvec|vision|references|reasoning|server)$")
     kenning_pch(${folder}_tests GTEST EIGEN)
   else()
     kenning_pch(${folder}_tests GTEST)
@@ -23,18 +23,21 @@ function(kenning_test_binary folder)
 endfunction()
 
 kenning_test_binary(base kenning_base)
-kenning_test_binary(embeddings kenning_embeddings)
+kenning_test_binary(search kenning_search)
+kenning_test_binary(wordvec kenning_wordvec)
+kenning_test_binary(vision kenning_vision)
+kenning_test_binary(references kenning_references)
 # The dot-product, exp and weighted-sum kernels again on the lesser paths the processor also runs
-# (embeddings/dot_product.h: KENNING_ISA), so each path keeps its promises.
+# (search/dot_product.h: KENNING_ISA), so each path keeps its promises.
 foreach(isa avx2 portable)
   add_test(NAME dot_product_kernels_${isa}
-           COMMAND embeddings_tests --gtest_filter=DotProduct*:BatchedScan*:NegativeExp*:WeightedSumOfRows*)
+           COMMAND search_tests --gtest_filter=DotProduct*:BatchedScan*:NegativeExp*:WeightedSumOfRows*)
   set_tests_properties(dot_product_kernels_${isa} PROPERTIES ENVIRONMENT "KENNING_ISA=${isa}")
 endforeach()
 kenning_test_binary(ontology kenning_ontology)
 kenning_test_binary(reasoning kenning_reasoning)
 # tests/cli/ runs the built kenning executable.
-kenning_test_binary(cli kenning_embeddings kenning_ontology)
+kenning_test_binary(cli kenning_references kenning_wordvec kenning_ontology)
 if(TARGET cli_tests)
   add_dependencies(cli_tests kenning)
 endif()

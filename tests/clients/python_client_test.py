@@ -22,7 +22,7 @@ from kenning_client import Client, KenningError  # noqa: E402
 
 BUILD = os.environ.get("KENNING_BINARY_DIR", os.path.join(ROOT, "build"))
 KENNING = os.path.join(BUILD, "kenning")
-# The served embedder must be the one the references name (embeddings/gist_embedder.cc); the
+# The served embedder must be the one the references name (vision/gist_embedder.cc); the
 # frames here are embeddings, so which embedder it is does not matter otherwise.
 GIST_VERSION = "gist/v1:128px,pad32,fc4,4x8gabor,4x4grid,lab4x4w0.5"
 

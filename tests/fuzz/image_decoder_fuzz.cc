@@ -9,8 +9,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "embeddings/image_decoder.h"
 #include "tests/fuzz/fuzz_check.h"
+#include "vision/image_decoder.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace kenning;

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "embeddings/vector_file_format.h"
-#include "embeddings/word_vectors.h"
 #include "tests/fuzz/fuzz_check.h"
+#include "wordvec/vector_file_format.h"
+#include "wordvec/word_vectors.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace kenning;

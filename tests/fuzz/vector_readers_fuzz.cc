@@ -10,11 +10,11 @@
 #include <iterator>
 #include <string>
 
-#include "embeddings/vector_file_format.h"
-#include "embeddings/vector_readers.h"
-#include "embeddings/word_vectors.h"
 #include "tests/fuzz/fuzz_check.h"
 #include "tests/fuzz/fuzz_temp_dir.h"
+#include "wordvec/vector_file_format.h"
+#include "wordvec/vector_readers.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning::fuzz {
 namespace {

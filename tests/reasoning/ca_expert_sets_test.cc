@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "embeddings/word_vectors.h"
 #include "reasoning/ca_expert.h"
 #include "reasoning/statement_compiler.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning {
 namespace {

@@ -15,13 +15,13 @@
 #include <random>
 #include <thread>
 
-#include "embeddings/gist_embedder.h"
 #include "ontology/sqlite_store.h"
 #include "tests/kenning_binary.h"
 #include "tests/ontology/raw_db.h"
 #include "tests/ontology/temp_dir.h"
 #include "tests/server/http_client.h"
 #include "tests/server/serve_process.h"
+#include "vision/gist_embedder.h"
 
 namespace kenning::testing {
 namespace {

@@ -8,11 +8,11 @@
 #include <fstream>
 #include <iterator>
 
-#include "embeddings/gist_embedder.h"
 #include "ontology/sqlite_store.h"
 #include "tests/kenning_binary.h"
 #include "tests/ontology/temp_dir.h"
 #include "tests/server/serve_process.h"
+#include "vision/gist_embedder.h"
 
 namespace kenning::testing {
 namespace {

@@ -10,13 +10,13 @@
 #include <string>
 #include <thread>
 
-#include "embeddings/word_vectors.h"
 #include "ontology/sqlite_store.h"
 #include "reasoning/competence_service.h"
 #include "reasoning/semantic_space.h"
 #include "server/api.h"
 #include "server/http_server.h"
 #include "tests/server/http_client.h"
+#include "wordvec/word_vectors.h"
 
 namespace kenning::testing {
 

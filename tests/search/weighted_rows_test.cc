@@ -1,0 +1,63 @@
+#include "search/weighted_rows.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace kenning {
+namespace {
+
+// A 3 × 2 case worked out by hand: out = 2·(1, 2) − 1·(3, 4) + 0.5·(6, 8)
+// = (2 − 3 + 3, 4 − 4 + 4) = (2, 4).
+TEST(WeightedSumOfRowsTest, SumsTheRowsWithTheirWeights) {
+  const float a[] = {1, 2, 3, 4, 6, 8};
+  const float w[] = {2, -1, 0.5f};
+  float out[2] = {-7, -7};  // overwritten, not added to
+  WeightedSumOfRows(a, 3, 2, w, out);
+  EXPECT_EQ(out[0], 2.0f);
+  EXPECT_EQ(out[1], 4.0f);
+}
+
+// Columns 1 and 2 of a 3 × 4 matrix: rows 4 floats apart, 2 outputs; the
+// columns outside the range never enter a sum.
+TEST(WeightedSumOfRowsTest, SumsAColumnRangeOfAWiderMatrix) {
+  const float a[] = {100, 1, 2, 100, 100, 3, 4, 100, 100, 6, 8, 100};
+  const float w[] = {2, -1, 0.5f};
+  float out[3] = {-7, -7, -7};
+  WeightedSumOfRows(a + 1, 3, 2, 4, w, out);
+  EXPECT_EQ(out[0], 2.0f);   // 2·1 − 3 + 0.5·6
+  EXPECT_EQ(out[1], 4.0f);   // 2·2 − 4 + 0.5·8
+  EXPECT_EQ(out[2], -7.0f);  // past the outputs asked for
+}
+
+// Every shape the blocks and tails meet (rows not a multiple of 4, outputs
+// not a multiple of 8, more outputs than one block of 1024), against the
+// sum in double: within float rounding of Σ|w_j a_ji|.
+TEST(WeightedSumOfRowsTest, MatchesTheSumInDoubleForEveryShape) {
+  std::mt19937 rng(13);
+  std::normal_distribution<float> normal;
+  for (int rows : {1, 3, 4, 7, 64}) {
+    for (int cols : {1, 7, 8, 13, 1024, 2987}) {
+      std::vector<float> a(static_cast<size_t>(rows) * cols), w(static_cast<size_t>(rows));
+      for (auto& x : a) x = normal(rng);
+      for (auto& x : w) x = normal(rng);
+      std::vector<float> out(static_cast<size_t>(cols));
+      WeightedSumOfRows(a.data(), rows, cols, w.data(), out.data());
+      for (int i = 0; i < cols; ++i) {
+        double sum = 0, magnitude = 0;
+        for (int j = 0; j < rows; ++j) {
+          const double term = static_cast<double>(w[j]) * a[static_cast<size_t>(j) * cols + i];
+          sum += term;
+          magnitude += std::abs(term);
+        }
+        ASSERT_NEAR(out[i], sum, 1e-6 * rows * magnitude + 1e-30)
+            << rows << " × " << cols << ", output " << i;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace kenning

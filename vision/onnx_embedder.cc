@@ -1,0 +1,152 @@
+#include "vision/onnx_embedder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+
+#include <opencv2/imgproc.hpp>
+
+#include "base/sha256.h"
+#include "vision/image_decoder.h"
+#include "vision/image_resize.h"
+
+namespace kenning {
+
+OnnxEmbedder::OnnxEmbedder(OnnxEmbedderConfig config, std::vector<uchar> model_bytes)
+    : config_(std::move(config)), model_bytes_(std::move(model_bytes)) {}
+
+OnnxEmbedder::~OnnxEmbedder() = default;
+
+StatusOr<std::unique_ptr<OnnxEmbedder>> OnnxEmbedder::Create(OnnxEmbedderConfig config) {
+  std::ifstream in(config.model_path, std::ios::binary);
+  if (!in) return NotFoundError("cannot open ONNX model " + config.model_path.string());
+  std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.empty()) return DataLossError("ONNX model " + config.model_path.string() + " is empty");
+  Sha256 hasher;
+  hasher.Update(bytes.data(), bytes.size());
+  std::string model_hash = HexEncode(hasher.Final());
+  std::unique_ptr<OnnxEmbedder> e(new OnnxEmbedder(std::move(config), std::move(bytes)));
+  e->version_ = e->config_.name + "/onnx:" + model_hash.substr(0, 12) +
+                "/cfg:" + Sha256Hex(e->config_.Canonical()).substr(0, 8);
+
+  // Probe: a mid-grey image through every configured layer checks the layer
+  // names, the output types and the embedding length once, at load time.
+  e->dim_ = -1;
+  cv::Mat grey(e->config_.input_height, e->config_.input_width, CV_8UC3, cv::Scalar(128, 128, 128));
+  StatusOr<Outputs> probe = e->Run(grey, !e->config_.logits_layer.empty());
+  if (!probe.ok()) return probe.status().WithContext("checking " + e->config_.model_path.string());
+  e->dim_ = static_cast<int>(probe->embedding.size());
+  if (e->config_.dim != 0 && e->config_.dim != e->dim_) {
+    return InvalidArgumentError("layer '" + e->config_.embedding_layer + "' gives " +
+                                std::to_string(e->dim_) + " values but the config says dim " +
+                                std::to_string(e->config_.dim));
+  }
+  return e;
+}
+
+StatusOr<cv::Mat> OnnxEmbedder::Preprocess(const cv::Mat& image) const {
+  KENNING_ASSIGN_OR_RETURN(cv::Mat bgr, AsBgr8(image));
+  cv::Mat crop = ResizeAndCenterCrop(bgr, cv::Size(config_.input_width, config_.input_height));
+  cv::Mat ordered;
+  if (config_.rgb) {
+    cv::cvtColor(crop, ordered, cv::COLOR_BGR2RGB);
+  } else {
+    ordered = crop;
+  }
+  cv::Mat f;
+  ordered.convertTo(f, CV_32FC3, config_.scale);
+  const auto& m = config_.mean;
+  const auto& s = config_.std;
+  cv::subtract(f, cv::Scalar(m[0], m[1], m[2]), f);
+  cv::divide(f, cv::Scalar(s[0], s[1], s[2]), f);
+  return cv::dnn::blobFromImage(f);  // NCHW, no further scaling
+}
+
+StatusOr<std::unique_ptr<cv::dnn::Net>> OnnxEmbedder::AcquireNet() const {
+  {
+    std::lock_guard<std::mutex> lock(pool_mutex_);
+    if (!idle_nets_.empty()) {
+      std::unique_ptr<cv::dnn::Net> net = std::move(idle_nets_.back());
+      idle_nets_.pop_back();
+      return net;
+    }
+  }
+  try {
+    auto net = std::make_unique<cv::dnn::Net>(cv::dnn::readNetFromONNX(
+        reinterpret_cast<const char*>(model_bytes_.data()), model_bytes_.size()));
+    net->setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+    net->setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+    return net;
+  } catch (const cv::Exception& e) {
+    return DataLossError("OpenCV DNN cannot read ONNX model " + config_.model_path.string() + ": " +
+                         e.what());
+  }
+}
+
+void OnnxEmbedder::ReleaseNet(std::unique_ptr<cv::dnn::Net> net) const {
+  std::lock_guard<std::mutex> lock(pool_mutex_);
+  idle_nets_.push_back(std::move(net));
+}
+
+StatusOr<Vector> OnnxEmbedder::ToVector(const cv::Mat& out, bool dequantize) const {
+  const int n = static_cast<int>(out.total());
+  Vector v(n);
+  if (out.depth() == CV_8S && dequantize && config_.dequantize) {
+    const auto* p = out.ptr<int8_t>();
+    const double offset = config_.dequantize->offset, scale = config_.dequantize->scale;
+    for (int i = 0; i < n; ++i) v[i] = static_cast<float>((p[i] + offset) * scale);
+    return v;
+  }
+  if (out.depth() == CV_32F && !(dequantize && config_.dequantize)) {
+    const auto* p = out.ptr<float>();
+    for (int i = 0; i < n; ++i) v[i] = p[i];
+    return v;
+  }
+  return InvalidArgumentError(
+      std::string("layer output has OpenCV depth ") + std::to_string(out.depth()) +
+      (config_.dequantize ? " but 'dequantize' expects int8 (depth 1)"
+                          : "; an int8 output (depth 1) needs 'dequantize' in the config"));
+}
+
+StatusOr<OnnxEmbedder::Outputs> OnnxEmbedder::Run(const cv::Mat& bgr, bool with_logits) const {
+  KENNING_ASSIGN_OR_RETURN(cv::Mat blob, Preprocess(bgr));
+  KENNING_ASSIGN_OR_RETURN(std::unique_ptr<cv::dnn::Net> net, AcquireNet());
+  std::vector<cv::String> layers = {config_.embedding_layer};
+  if (with_logits) layers.push_back(config_.logits_layer);
+  std::vector<cv::Mat> outs;
+  try {
+    net->setInput(blob);
+    net->forward(outs, layers);
+  } catch (const cv::Exception& e) {
+    // A failed forward leaves the net in an unknown state: drop it.
+    return InvalidArgumentError("forward pass to layer(s) '" + config_.embedding_layer +
+                                (with_logits ? "', '" + config_.logits_layer : std::string()) +
+                                "' failed (check the layer names): " + e.what());
+  }
+  ReleaseNet(std::move(net));
+  Outputs result;
+  KENNING_ASSIGN_OR_RETURN(result.embedding, ToVector(outs[0], /*dequantize=*/true));
+  if (dim_ > 0 && result.embedding.size() != dim_) {
+    return InternalError("embedding length changed from " + std::to_string(dim_) + " to " +
+                         std::to_string(result.embedding.size()));
+  }
+  if (with_logits) {
+    KENNING_ASSIGN_OR_RETURN(result.logits, ToVector(outs[1], false));
+  }
+  return result;
+}
+
+StatusOr<Vector> OnnxEmbedder::Embed(const cv::Mat& bgr) const {
+  KENNING_ASSIGN_OR_RETURN(Outputs out, Run(bgr, false));
+  return std::move(out.embedding);
+}
+
+StatusOr<OnnxEmbedder::Outputs> OnnxEmbedder::EmbedWithLogits(const cv::Mat& bgr) const {
+  if (config_.logits_layer.empty()) {
+    return FailedPreconditionError("embedder '" + config_.name + "' has no logits_layer");
+  }
+  return Run(bgr, true);
+}
+
+}  // namespace kenning
