@@ -96,7 +96,7 @@ def main():
     p.add_argument("--seconds", type=float, default=3)
     p.add_argument("--threads", type=int, nargs="*", default=[1, 2])
     a = p.parse_args()
-    with open(os.path.join(ROOT, "embeddings", "models", "mobilenetv2.json")) as f:
+    with open(os.path.join(ROOT, "vision", "models", "mobilenetv2.json")) as f:
         embedder = Embedder(json.load(f))
     images = load_images(os.path.join(shared_dir(), "datasets", "scene15", "train"))
     result = {"opencv": cv2.__version__, "images": len(images), "opencv_threads":

@@ -27,7 +27,7 @@ train="$bench_shared/datasets/scene15/train"
 
 bench_tempdir work
 for class in "$train"/*/; do
-  find "$class" -name '*.jpg' | sort | head -4
+  find "$class" -name '*.jpg' | sort | sed -n 1,4p
 done >"$work/jpegs"
 # Batches of 16 of the same photos, as JSON bodies with base64 images.
 python3 - "$work" <<'PY'

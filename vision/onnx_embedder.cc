@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "base/sha256.h"
@@ -19,6 +20,13 @@ OnnxEmbedder::OnnxEmbedder(OnnxEmbedderConfig config, std::vector<uchar> model_b
 OnnxEmbedder::~OnnxEmbedder() = default;
 
 StatusOr<std::unique_ptr<OnnxEmbedder>> OnnxEmbedder::Create(OnnxEmbedderConfig config) {
+  // One forward pass runs on its caller's thread alone; concurrency comes from
+  // the callers (requests, reference builds), one net each. OpenCV's own pool
+  // would split each pass over the cores: measured over HTTP on 2 cores, one
+  // robot at a time, that took 42 ms of CPU a request against 23 ms for the
+  // same median latency (21 ms), so the second core was lost to the next
+  // request (docs/benchmarks.md, "The JPEG path").
+  cv::setNumThreads(1);
   std::ifstream in(config.model_path, std::ios::binary);
   if (!in) return NotFoundError("cannot open ONNX model " + config.model_path.string());
   std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

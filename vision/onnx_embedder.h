@@ -25,6 +25,8 @@ namespace kenning {
 //! idle net (building one when none is idle) and returns it afterwards: N
 //! concurrent callers use N nets, never one net at once. Embed is therefore
 //! safe to call from any number of threads on one shared instance.
+//! Create turns OpenCV's own thread pool off for the process
+//! (cv::setNumThreads(1)): each forward pass runs on its caller's thread.
 //!
 //! Batches are run one image at a time: OpenCV 4.6's int8 fully-connected
 //! layer accepts batch size 1 only.
