@@ -104,11 +104,11 @@ class SqliteStore final : public Store {
   Status RevokeToken(int64_t id, const Actor& actor) override;
   StatusOr<std::vector<ApiToken>> ListTokens() override;
 
-  StatusOr<int64_t> SaveReferenceSet(const ReferenceSet& set, const Actor& actor) override;
-  StatusOr<ReferenceSet> LoadReferenceSet() override;
-  StatusOr<int64_t> SaveCalibrationReport(const CalibrationReport& report,
+  StatusOr<int64_t> SaveReferenceSet(const ReferenceSetRecord& set, const Actor& actor) override;
+  StatusOr<ReferenceSetRecord> LoadReferenceSet() override;
+  StatusOr<int64_t> SaveCalibrationReport(const CalibrationRecord& report,
                                           const Actor& actor) override;
-  StatusOr<CalibrationReport> LatestCalibrationReport(const std::string& space) override;
+  StatusOr<CalibrationRecord> LatestCalibrationReport(const std::string& space) override;
 
   StatusOr<int64_t> AppendAudit(const AuditEntry& entry) override;
   StatusOr<std::vector<int64_t>> AppendAudits(const std::vector<AuditEntry>& entries) override;

@@ -26,11 +26,11 @@ StatusOr<ApiToken> TokenFromRow(const SqliteStatement& row) {
   return t;
 }
 
-Status CheckReferenceSet(const ReferenceSet& set) {
+Status CheckReferenceSet(const ReferenceSetRecord& set) {
   if (set.visual_dim <= 0) return InvalidArgumentError("a reference set needs visual_dim > 0");
   if (set.environments.empty()) return InvalidArgumentError("a reference set needs environments");
   std::unordered_set<std::string> names;
-  for (const ReferenceEnvironment& e : set.environments) {
+  for (const ReferenceEnvironmentRecord& e : set.environments) {
     std::string key = NormalizeName(e.name);
     if (key.empty()) return InvalidArgumentError("a reference environment has no name");
     if (!names.insert(key).second) {
@@ -56,10 +56,10 @@ Status CheckReferenceSet(const ReferenceSet& set) {
 }
 
 // Makes every environment of the set a concept of kind reference.
-Status MarkReferenceConcepts(SqliteConnection& db, const ReferenceSet& set,
+Status MarkReferenceConcepts(SqliteConnection& db, const ReferenceSetRecord& set,
                              const std::string& author, const std::string& now) {
   KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
-  for (const ReferenceEnvironment& e : set.environments) {
+  for (const ReferenceEnvironmentRecord& e : set.environments) {
     if (const Concept* existing = graph.Find(e.name)) {
       KENNING_ASSIGN_OR_RETURN(auto stmt,
                                db.Prepare("UPDATE concepts SET kind = 'reference' WHERE id = ?"));
@@ -167,7 +167,7 @@ StatusOr<std::vector<ApiToken>> SqliteStore::ListTokens() {
   return out;
 }
 
-StatusOr<int64_t> SqliteStore::SaveReferenceSet(const ReferenceSet& set, const Actor& actor) {
+StatusOr<int64_t> SqliteStore::SaveReferenceSet(const ReferenceSetRecord& set, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   KENNING_RETURN_IF_ERROR(CheckReferenceSet(set));
   int64_t id = 0;
@@ -183,7 +183,7 @@ StatusOr<int64_t> SqliteStore::SaveReferenceSet(const ReferenceSet& set, const A
     id = db.LastInsertRowId();
     int64_t images = 0;
     for (size_t i = 0; i < set.environments.size(); ++i) {
-      const ReferenceEnvironment& e = set.environments[i];
+      const ReferenceEnvironmentRecord& e = set.environments[i];
       KENNING_ASSIGN_OR_RETURN(
           auto env, db.Prepare("INSERT INTO reference_environments (set_id, position, name, "
                                "phrase, image_count, visual, semantic, image_ids) VALUES (?, ?, "
@@ -212,8 +212,8 @@ StatusOr<int64_t> SqliteStore::SaveReferenceSet(const ReferenceSet& set, const A
   return id;
 }
 
-StatusOr<ReferenceSet> SqliteStore::LoadReferenceSet() {
-  ReferenceSet set;
+StatusOr<ReferenceSetRecord> SqliteStore::LoadReferenceSet() {
+  ReferenceSetRecord set;
   KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(auto stmt,
                              db.Prepare("SELECT id, dataset, visual_embedder, semantic_embedder, "
@@ -231,7 +231,7 @@ StatusOr<ReferenceSet> SqliteStore::LoadReferenceSet() {
     while (true) {
       KENNING_ASSIGN_OR_RETURN(bool more, envs.Step());
       if (!more) break;
-      ReferenceEnvironment e;
+      ReferenceEnvironmentRecord e;
       e.name = envs.Text(0);
       e.phrase = envs.Text(1);
       e.image_count = envs.Int(2);
@@ -250,7 +250,7 @@ StatusOr<ReferenceSet> SqliteStore::LoadReferenceSet() {
   return set;
 }
 
-StatusOr<int64_t> SqliteStore::SaveCalibrationReport(const CalibrationReport& r,
+StatusOr<int64_t> SqliteStore::SaveCalibrationReport(const CalibrationRecord& r,
                                                      const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   auto report = ParseJson(r.report_json, "the calibration report");
@@ -277,8 +277,8 @@ StatusOr<int64_t> SqliteStore::SaveCalibrationReport(const CalibrationReport& r,
   return id;
 }
 
-StatusOr<CalibrationReport> SqliteStore::LatestCalibrationReport(const std::string& space) {
-  CalibrationReport r;
+StatusOr<CalibrationRecord> SqliteStore::LatestCalibrationReport(const std::string& space) {
+  CalibrationRecord r;
   KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(
         auto stmt, db.Prepare("SELECT id, space, embedder, dataset, n, s_star, mean_distance, "

@@ -220,13 +220,13 @@ class Store {
 
   // Reference environments and calibration.
   //! Stores the set (replacing the current one) and returns its id.
-  virtual StatusOr<int64_t> SaveReferenceSet(const ReferenceSet& set, const Actor& actor) = 0;
+  virtual StatusOr<int64_t> SaveReferenceSet(const ReferenceSetRecord& set, const Actor& actor) = 0;
   //! The current set; NotFound when none was saved.
-  virtual StatusOr<ReferenceSet> LoadReferenceSet() = 0;
-  virtual StatusOr<int64_t> SaveCalibrationReport(const CalibrationReport& report,
+  virtual StatusOr<ReferenceSetRecord> LoadReferenceSet() = 0;
+  virtual StatusOr<int64_t> SaveCalibrationReport(const CalibrationRecord& report,
                                                   const Actor& actor) = 0;
   //! The newest report for the space ("" = any space); NotFound when none.
-  virtual StatusOr<CalibrationReport> LatestCalibrationReport(const std::string& space) = 0;
+  virtual StatusOr<CalibrationRecord> LatestCalibrationReport(const std::string& space) = 0;
 
   // Audit trail.
   //! Appends a row for an event the store does not record by itself, such as

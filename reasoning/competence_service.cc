@@ -20,15 +20,6 @@ namespace {
 using service_internal::Key;
 using service_internal::ToVector;
 
-ExperienceSource FromStore(ontology::ExperienceSource s) {
-  switch (s) {
-    case ontology::ExperienceSource::kHuman: return ExperienceSource::kHuman;
-    case ontology::ExperienceSource::kPropagated: return ExperienceSource::kPropagated;
-    case ontology::ExperienceSource::kImported: return ExperienceSource::kImported;
-  }
-  return ExperienceSource::kImported;
-}
-
 // What Assess refuses a frame for, in a visual space of `dim` dimensions.
 Status CheckFrameIn(const Frame& frame, int dim) {
   KENNING_RETURN_IF_ERROR(ValidateEmbedding(
@@ -144,7 +135,7 @@ StatusOr<Memory> CompetenceService::MemoryFromStore(const VisualSpace& visual,
     if (h.embedder != options_.embedder || static_cast<int>(h.embedding.size()) != visual.dim()) {
       continue;
     }
-    items.push_back({h.id, h.competent, FromStore(h.source), ToVector(h.embedding)});
+    items.push_back({h.id, h.competent, h.source, ToVector(h.embedding)});
   }
   return Memory::Build(visual, items);
 }

@@ -9,14 +9,15 @@
 #include <vector>
 
 #include "base/status_or.h"
+#include "ontology/memory_records.h"
 #include "reasoning/visual_space.h"
 #include "search/half.h"
 #include "search/types.h"
 
 namespace kenning {
 
-//! Where a memory experience came from.
-enum class ExperienceSource { kHuman, kPropagated, kImported };
+//! Where a memory experience came from: the store's type, one for both layers.
+using ExperienceSource = ontology::ExperienceSource;
 
 //! One experience as CA-zero uses it.
 struct Experience {

@@ -28,15 +28,15 @@ Status WithFix(const Status& status, const std::string& fix) {
 
 // The store keeps reference sets in its own record type (and makes every
 // environment a concept); these convert between that and the embeddings'.
-ontology::ReferenceSet ToStored(const ReferenceSet& set, const std::string& embedder,
-                                const std::string& semantic) {
-  ontology::ReferenceSet out;
+ontology::ReferenceSetRecord ToStored(const ReferenceSet& set, const std::string& embedder,
+                                      const std::string& semantic) {
+  ontology::ReferenceSetRecord out;
   out.dataset = set.dataset;
   out.visual_embedder = embedder;
   out.semantic_embedder = semantic;
   out.visual_dim = set.dim;
   for (const ReferenceEnvironment& e : set.environments) {
-    ontology::ReferenceEnvironment r;
+    ontology::ReferenceEnvironmentRecord r;
     r.name = e.name;
     r.phrase = e.phrase;
     r.image_count = e.embeddings.rows();
@@ -47,13 +47,13 @@ ontology::ReferenceSet ToStored(const ReferenceSet& set, const std::string& embe
   return out;
 }
 
-ReferenceSet FromStored(const ontology::ReferenceSet& set, const VisualEmbedder& embedder) {
+ReferenceSet FromStored(const ontology::ReferenceSetRecord& set, const VisualEmbedder& embedder) {
   ReferenceSet out;
   out.embedder_name = embedder.name();
   out.embedder_version = embedder.version();
   out.dataset = set.dataset;
   out.dim = static_cast<int>(set.visual_dim);
-  for (const ontology::ReferenceEnvironment& r : set.environments) {
+  for (const ontology::ReferenceEnvironmentRecord& r : set.environments) {
     ReferenceEnvironment e;
     e.name = r.name;
     e.phrase = r.phrase;

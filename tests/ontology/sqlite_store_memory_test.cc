@@ -179,7 +179,7 @@ TEST(SqliteStoreMemoryTest, ReferenceSetRoundTripsAndBecomesConcepts) {
   auto store = OpenStore(dir.path());
   ASSERT_TRUE(
       store->CreateConcept({"forest", "", {"woods"}, ConceptKind::kEnvironment}, kAlice).ok());
-  ReferenceSet set;
+  ReferenceSetRecord set;
   set.dataset = "scene15/train";
   set.visual_embedder = "mobilenetv2-int8@1";
   set.semantic_embedder = "glove-100d@1";
@@ -210,8 +210,8 @@ TEST(SqliteStoreMemoryTest, KeepsTheLatestCalibrationPerSpace) {
   TempDir dir;
   auto store = OpenStore(dir.path());
   EXPECT_EQ(store->LatestCalibrationReport("").status().code(), StatusCode::kNotFound);
-  CalibrationReport visual{0, "visual", "mobilenetv2", "scene15", 1500, 12.5, 10.25, "{}", "", ""};
-  CalibrationReport semantic = visual;
+  CalibrationRecord visual{0, "visual", "mobilenetv2", "scene15", 1500, 12.5, 10.25, "{}", "", ""};
+  CalibrationRecord semantic = visual;
   semantic.space = "semantic";
   semantic.s_star = 0.75;
   ASSERT_TRUE(store->SaveCalibrationReport(visual, kAlice).ok());
