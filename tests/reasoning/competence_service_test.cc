@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ontology/sqlite_store.h"
+#include "tests/reasoning/toy_words.h"
 
 namespace kenning {
 namespace {
@@ -30,13 +31,8 @@ class CompetenceServiceTest : public ::testing::Test {
     std::string pattern = (fs::temp_directory_path() / "kenning-service-XXXXXX").string();
     ASSERT_NE(::mkdtemp(pattern.data()), nullptr) << pattern << ": " << std::strerror(errno);
     dir_ = pattern;
-    std::ofstream words(dir_ / "words.txt");
-    words << "office 0 1 0\nkitchen 0 0.8 0.6\nforest 1 0 0\nnature 0.9 0 0.1\n"
-             "woods 0.95 0.05 0\n";
-    words.close();
-    auto vectors = WordVectors::Load(dir_ / "words.txt", VectorFormat::kGlove);
-    ASSERT_TRUE(vectors.ok()) << vectors.status().ToString();
-    vectors_ = std::make_unique<WordVectors>(*std::move(vectors));
+    vectors_ = testing::ToyWords(dir_, "nature 0.9 0 0.1\nwoods 0.95 0.05 0\n");
+    ASSERT_NE(vectors_, nullptr);
     semantic_ = std::make_unique<SemanticSpace>(*vectors_);
     OpenService();
   }

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "tests/ontology/temp_dir.h"
+#include "tests/reasoning/toy_words.h"
 
 namespace kenning {
 namespace {
@@ -20,12 +21,8 @@ namespace fs = std::filesystem;
 class EvaluateSequencesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::ofstream words(dir_ / "words.txt");
-    words << "office 0 1 0\nkitchen 0 0.8 0.6\nforest 1 0 0\n";
-    words.close();
-    auto vectors = WordVectors::Load(dir_ / "words.txt", VectorFormat::kGlove);
-    ASSERT_TRUE(vectors.ok()) << vectors.status().ToString();
-    vectors_ = std::make_unique<WordVectors>(*std::move(vectors));
+    vectors_ = testing::ToyWords(dir_);
+    ASSERT_NE(vectors_, nullptr);
     semantic_ = std::make_unique<SemanticSpace>(*vectors_);
     const std::vector<std::pair<float, float>> centres = {{100, 0}, {0, 100}, {0, 0}};
     pool_.classes = sequences_.classes = {"forest", "kitchen", "office"};

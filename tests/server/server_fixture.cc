@@ -1,4 +1,5 @@
 #include "tests/server/server_fixture.h"
+#include "tests/reasoning/toy_words.h"
 
 #include <fstream>
 
@@ -20,13 +21,8 @@ void ServerTest::SetUp() {
                                       "-" + info->name() + "-" + std::to_string(getpid()));
   fs::remove_all(dir_);
   fs::create_directories(dir_);
-  std::ofstream words(dir_ / "words.txt");
-  words << "office 0 1 0\nkitchen 0 0.8 0.6\nforest 1 0 0\nnature 0.9 0 0.1\n"
-           "woods 0.95 0.05 0\nlab 0.1 0.9 0.2\n";
-  words.close();
-  auto vectors = WordVectors::Load(dir_ / "words.txt", VectorFormat::kGlove);
-  ASSERT_TRUE(vectors.ok()) << vectors.status().ToString();
-  vectors_ = std::make_unique<WordVectors>(*std::move(vectors));
+  vectors_ = testing::ToyWords(dir_, "nature 0.9 0 0.1\nwoods 0.95 0.05 0\nlab 0.1 0.9 0.2\n");
+  ASSERT_NE(vectors_, nullptr);
   semantic_ = std::make_unique<SemanticSpace>(*vectors_);
   auto store = ontology::SqliteStore::OpenDataDir(dir_ / "data");
   ASSERT_TRUE(store.ok()) << store.status().ToString();
