@@ -96,14 +96,16 @@ KENNING_AVX2 void AvxDotsOfRows(const T* const* rows, int64_t count, int cols, c
   for (; r < count; ++r) out[r] = AvxDot(rows[r], x, cols);
 }
 
-template <typename T>
-KENNING_AVX2 void AvxDots(const T* a, int64_t rows, int cols, const float* x, float* out) {
+// Contiguous rows (row-major, `cols` apart) through a kernel over row
+// pointers, 64 rows at a time.
+template <typename T, void (*RowsKernel)(const T* const*, int64_t, int, const float*, float*)>
+void ContiguousDots(const T* a, int64_t rows, int cols, const float* x, float* out) {
   constexpr int64_t kStep = 64;
   const T* pointers[kStep];
   for (int64_t start = 0; start < rows; start += kStep) {
     const int64_t count = std::min(kStep, rows - start);
     for (int64_t r = 0; r < count; ++r) pointers[r] = a + (start + r) * cols;
-    AvxDotsOfRows(pointers, count, cols, x, out + start);
+    RowsKernel(pointers, count, cols, x, out + start);
   }
 }
 
@@ -245,17 +247,6 @@ KENNING_AVX512 void Avx512DotsOfRows(const T* const* rows, int64_t count, int co
   for (; r < count; ++r) Avx512RowBlock<1>(rows + r, cols, x, out + r);
 }
 
-template <typename T>
-KENNING_AVX512 void Avx512Dots(const T* a, int64_t rows, int cols, const float* x, float* out) {
-  constexpr int64_t kStep = 64;
-  const T* pointers[kStep];
-  for (int64_t start = 0; start < rows; start += kStep) {
-    const int64_t count = std::min(kStep, rows - start);
-    for (int64_t r = 0; r < count; ++r) pointers[r] = a + (start + r) * cols;
-    Avx512DotsOfRows(pointers, count, cols, x, out + start);
-  }
-}
-
 // R rows × Q queries, R·Q accumulators: each pair summed as Avx512Dot sums it.
 template <int R, int Q, typename T>
 KENNING_AVX512 void Avx512Tile(const T* a, int cols, const float* const* xs, float* const* outs,
@@ -313,7 +304,7 @@ template <typename T>
 KENNING_AVX512 void Avx512DotsMany(const T* a, int64_t rows, int cols, const float* const* xs,
                                    int count, float* const* outs) {
   if (count == 1) {  // one query: the row blocks keep more sums in flight
-    Avx512Dots(a, rows, cols, xs[0], outs[0]);
+    ContiguousDots<T, Avx512DotsOfRows<T>>(a, rows, cols, xs[0], outs[0]);
     return;
   }
   // Four rows at a time stay in L1 while every query passes over them.
@@ -399,8 +390,8 @@ float Dot(const T* x, const float* y, int n) {
 template <typename T>
 void Dots(const T* a, int64_t rows, int cols, const float* x, float* out) {
   switch (Kernels()) {
-    case Isa::kAvx512: return Avx512Dots(a, rows, cols, x, out);
-    case Isa::kAvx2: return AvxDots(a, rows, cols, x, out);
+    case Isa::kAvx512: return ContiguousDots<T, Avx512DotsOfRows<T>>(a, rows, cols, x, out);
+    case Isa::kAvx2: return ContiguousDots<T, AvxDotsOfRows<T>>(a, rows, cols, x, out);
     case Isa::kPortable: break;
   }
   for (int64_t r = 0; r < rows; ++r) out[r] = PortableDot(a + r * cols, x, cols);
