@@ -94,7 +94,7 @@ ontology::StatementDraft StatementBody(const json& body) {
   return draft;
 }
 
-int64_t ExpectedVersion(const HttpRequest& request, const json* body) {
+int64_t ExpectedVersion(const HttpRequest& request, const json* body, std::string_view what) {
   if (body != nullptr) {
     if (auto v = OptionalInt(*body, "version")) {
       if (*v < 1) Invalid("version", "field 'version' must be a positive integer");
@@ -107,7 +107,8 @@ int64_t ExpectedVersion(const HttpRequest& request, const json* body) {
   if (tag.empty()) {
     throw Problem(428, "precondition-required",
                   "say which version you edit: \"version\" in the body, ?version=N or "
-                  "If-Match: \"N\" (read the statement for its version)");
+                  "If-Match: \"N\" (read the " +
+                      std::string(what) + " for its version)");
   }
   if (tag.rfind("W/", 0) == 0) tag.remove_prefix(2);
   if (tag.size() >= 2 && tag.front() == '"' && tag.back() == '"')
@@ -115,7 +116,8 @@ int64_t ExpectedVersion(const HttpRequest& request, const json* body) {
   int64_t v = 0;
   auto [end, ec] = std::from_chars(tag.data(), tag.data() + tag.size(), v);
   if (ec != std::errc() || end != tag.data() + tag.size() || v < 1) {
-    Invalid("If-Match", "header If-Match must be a statement version such as \"3\"");
+    Invalid("If-Match",
+            "header If-Match must be a " + std::string(what) + " version such as \"3\"");
   }
   return v;
 }

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -29,8 +30,9 @@ ontology::StatementDraft StatementBody(const nlohmann::json& body);
 //! The version an edit is based on: the body's "version" (`body` may be
 //! null), else the "version" query parameter, else an `If-Match: "<n>"`
 //! header. Throws 400 for a malformed one, 428 "precondition-required"
-//! when none is given.
-int64_t ExpectedVersion(const HttpRequest& request, const nlohmann::json* body);
+//! when none is given; both name `what` is edited ("statement", "skill").
+int64_t ExpectedVersion(const HttpRequest& request, const nlohmann::json* body,
+                        std::string_view what = "statement");
 
 //! {"name", "phrase"?, "aliases"?, "kind"?}; throws 400 naming the field.
 ontology::ConceptDraft ConceptBody(const nlohmann::json& body);

@@ -63,7 +63,7 @@ HttpResponse CreateSkill(RequestContext& ctx, ApiState& state) {
 HttpResponse PatchSettings(RequestContext& ctx, ApiState& state) {
   ontology::Skill skill = FindSkill(ctx, state);
   json body = ParseJsonObject(ctx.http);
-  const int64_t version = ExpectedVersion(ctx.http, &body);
+  const int64_t version = ExpectedVersion(ctx.http, &body, "skill");
   body.erase("version");
   ontology::SkillSettings settings = skill.settings;
   Status read = ontology::FromJson(body, &settings);

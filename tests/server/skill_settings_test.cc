@@ -119,6 +119,9 @@ TEST_F(SkillSettingsTest, BadSettingsAreRefusedAndChangeNothing) {
 
   HttpResult missing = Patch({{"known_threshold", 0.6}});
   EXPECT_EQ(missing.status, 428) << missing.body;
+  EXPECT_NE(missing.json()["detail"].get<std::string>().find("read the skill for its version"),
+            std::string::npos)
+      << "says what to read, a skill, not a statement: " << missing.body;
 
   HttpResult nobody = Patch({{"version", 1}, {"known_threshold", 0.6}}, "admin", "welding");
   EXPECT_EQ(nobody.status, 404) << nobody.body;
