@@ -126,13 +126,10 @@ std::vector<Route> AssessRoutes(ApiState& state) {
          // Every frame is checked before any is assessed: a refused batch
          // records nothing, so the robot can fix it and send it again whole.
          for (size_t i = 0; i < frames.size(); ++i) {
-           const std::string at = "frames[" + std::to_string(i) + "]";
            const Status checked = state.deps.service->CheckFrame(frames[i]);
            if (!checked.ok()) {
-             throw Problem(400, "invalid-input",
-                           "frame " + std::to_string(i) + ": " + checked.message() +
-                               "; no frame of this batch was assessed",
-                           at + (frames[i].robot.empty() ? ".robot" : ".embedding"));
+             throw InBatch(i, Problem(400, "invalid-input", checked.message(),
+                                      frames[i].robot.empty() ? "robot" : "embedding"));
            }
          }
          json out = json::array();

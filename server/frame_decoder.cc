@@ -261,6 +261,14 @@ std::vector<PendingFrame> ReadFrames(const HttpRequest& request, const ApiLimits
 
 }  // namespace
 
+Problem InBatch(size_t index, Problem problem) {
+  const std::string at = "frames[" + std::to_string(index) + "]";
+  problem.field = problem.field.empty() ? at : at + "." + problem.field;
+  problem.detail = "frame " + std::to_string(index) + ": " + problem.detail +
+                   "; no frame of this batch was assessed";
+  return problem;
+}
+
 std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
                                 ApiState& state, bool batch, const FrameAdmission& admit) {
   (void)ctx;
@@ -273,17 +281,19 @@ std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext
   }
   // Each image is embedded on one core, so a batch's images are spread over
   // up to one worker a core; the assessment gate still bounds how many run
-  // at once across all requests. The first failure by frame order is thrown
-  // (in a batch, naming its frame), as if the images had been embedded one
-  // after another.
+  // at once across all requests. Images are taken in frame order, so once one
+  // fails every earlier one has been taken: the rest are left, and the first
+  // failure by frame order is thrown (in a batch, naming its frame), as if
+  // the images had been embedded one after another.
   std::vector<size_t> images;
   for (size_t i = 0; i < pending.size(); ++i) {
     if (pending[i].image) images.push_back(i);
   }
   std::vector<std::exception_ptr> failed(pending.size());
   std::atomic<size_t> next{0};
+  std::atomic<bool> failing{false};
   const auto work = [&] {
-    for (size_t k; (k = next.fetch_add(1)) < images.size();) {
+    for (size_t k; !failing && (k = next.fetch_add(1)) < images.size();) {
       PendingFrame& p = pending[images[k]];
       try {
         if (p.base64) {
@@ -295,6 +305,7 @@ std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext
         }
       } catch (...) {
         failed[images[k]] = std::current_exception();
+        failing = true;
       }
     }
   };
@@ -309,12 +320,7 @@ std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext
     try {
       std::rethrow_exception(failed[i]);
     } catch (Problem& p) {
-      if (batch) {
-        const std::string at = "frames[" + std::to_string(i) + "]";
-        p.field = p.field.empty() ? at : at + "." + p.field;
-        p.detail = "frame " + std::to_string(i) + ": " + p.detail +
-                   "; no frame of this batch was assessed";
-      }
+      if (batch) throw InBatch(i, std::move(p));
       throw;
     }
   }

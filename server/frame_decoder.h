@@ -10,6 +10,7 @@
 
 #include "reasoning/competence_service.h"
 #include "server/api.h"
+#include "server/problem.h"
 
 namespace kenning::server {
 
@@ -35,6 +36,10 @@ using FrameAdmission = std::function<void(const Frame& frame, const std::string&
 //! 415, 503 without an embedder); in a batch, the first failing frame's
 //! ("frames[2].image"), and then none of its frames is assessed.
 //! `batch`: the body must hold `frames` (at most limits.max_batch_frames).
+//! `problem` as one about frame `index` of a batch that was refused whole:
+//! its field under "frames[index]" and its detail saying so.
+Problem InBatch(size_t index, Problem problem);
+
 std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
                                 ApiState& state, bool batch, const FrameAdmission& admit = {});
 

@@ -177,7 +177,10 @@ void FromResponse(HttpResponse out, httplib::Response& res) {
     auto producer = std::make_shared<StreamProducer>(std::move(out.stream));
     res.set_chunked_content_provider(out.content_type, [producer](size_t, httplib::DataSink& sink) {
       SinkAdapter adapter(sink);
-      (*producer)(adapter);
+      if (*producer) (*producer)(adapter);
+      // What the stream holds (a wait's lease, a watch ticket) ends before the
+      // answer does, so a client that has read it may open its next wait at once.
+      *producer = nullptr;
       sink.done();
       return true;
     });

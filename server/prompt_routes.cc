@@ -67,7 +67,6 @@ HttpResponse GetPrompt(RequestContext& ctx, ApiState& state) {
         now = PromptNow(state, p);
       }
     }
-    lease->Release();  // before the answer: its reader may wait again at once
     if (sink.Alive()) sink.Write(ontology::DumpJson(now));
   };
   return r;

@@ -2,9 +2,7 @@
 
 namespace kenning::server {
 
-void WaitBudget::Lease::Release() {
-  std::call_once(released_, [this] { budget_->Release(caller_); });
-}
+WaitBudget::Lease::~Lease() { budget_->Release(caller_); }
 
 StatusOr<std::shared_ptr<WaitBudget::Lease>> WaitBudget::Acquire(const std::string& caller) {
   std::lock_guard<std::mutex> lock(mu_);

@@ -17,15 +17,10 @@ namespace kenning::server {
 //! ordinary requests (assessments, /healthz) need. Thread-safe.
 class WaitBudget {
  public:
-  //! Held while one wait runs; gives its place back when released or
-  //! destroyed, whichever comes first.
+  //! Held while one wait runs; gives its place back when destroyed.
   class Lease {
    public:
-    ~Lease() { Release(); }
-    //! Gives the place back now (once; later calls do nothing). A wait calls
-    //! it before it writes its last bytes, so a client that has read them may
-    //! open its next wait at once.
-    void Release();
+    ~Lease();
     Lease(const Lease&) = delete;
     Lease& operator=(const Lease&) = delete;
 
@@ -34,7 +29,6 @@ class WaitBudget {
     Lease(WaitBudget* budget, std::string caller) : budget_(budget), caller_(std::move(caller)) {}
     WaitBudget* budget_;
     std::string caller_;
-    std::once_flag released_;
   };
 
   WaitBudget(size_t per_caller, size_t total) : per_caller_(per_caller), total_(total) {}
