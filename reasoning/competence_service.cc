@@ -7,7 +7,6 @@
 #include <utility>
 #include <vector>
 
-#include "base/sha256.h"
 #include "ontology/clock.h"
 #include "ontology/skill.h"
 #include "reasoning/assessment_record.h"
@@ -17,8 +16,8 @@
 namespace kenning {
 namespace {
 
-using service_internal::Key;
-using service_internal::ToVector;
+using service_internal::SessionKey;
+using service_internal::ToFloats;
 
 // What Assess refuses a frame for, in a visual space of `dim` dimensions.
 Status CheckFrameIn(const Frame& frame, int dim) {
@@ -38,9 +37,8 @@ CompetenceService::CompetenceService(ontology::Store& store, ServiceOptions opti
       id_prefix_(std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
                                     std::chrono::system_clock::now().time_since_epoch())
                                     .count())),
-      indexer_([this](const std::string& skill, const std::atomic<bool>& cancel) {
-        return IndexSkill(skill, cancel);
-      }) {}
+      models_(store, options_.embedder),
+      answers_(store, models_, open_, sessions_, options_.embedder) {}
 
 CompetenceService::~CompetenceService() = default;
 
@@ -59,21 +57,11 @@ Status CompetenceService::Load() {
   KENNING_ASSIGN_OR_RETURN(SpaceCalibration cal, CalibrateSpace(options_.references, method));
   KENNING_ASSIGN_OR_RETURN(VisualSpace visual, VisualSpace::Build(options_.references, method,
                                                                   cal.scale, cal.kernel_width));
-  const Eigen::Index envs = static_cast<Eigen::Index>(visual.environment_count());
-  const Eigen::Index dim = static_cast<Eigen::Index>(options_.semantic->dim());
-  env_words_raw_.resize(envs, dim);
-  env_words_unit_.resize(envs, dim);
-  for (Eigen::Index e = 0; e < envs; ++e) {
-    const EnvironmentImages& env = options_.references[static_cast<size_t>(e)];
-    auto p = options_.semantic->Embed(env.phrase.empty() ? env.name : env.phrase);
-    if (!p.ok()) {
-      return p.status().WithContext("reference environment '" +
-                                    visual.name(static_cast<size_t>(e)) +
-                                    "' has no word vector; rename it or add an alias");
-    }
-    env_words_raw_.row(e) = p->raw.transpose();
-    env_words_unit_.row(e) = p->unit.transpose();
-  }
+  KENNING_ASSIGN_OR_RETURN(
+      ExpertBuilder experts,
+      ExpertBuilder::Create(options_.references, visual, *options_.semantic, method));
+  experts_.emplace(std::move(experts));
+  const size_t envs = visual.environment_count();
 
   auto snap = std::make_shared<ModelSnapshot>();
   snap->method = method;
@@ -92,15 +80,10 @@ Status CompetenceService::Load() {
   snap->default_policy = MakeSkillPolicy(method, {}, 0);
   KENNING_ASSIGN_OR_RETURN(snap->policies, BuildPolicies());
   for (const auto& [skill, policy] : snap->policies) {
-    KENNING_ASSIGN_OR_RETURN(Memory memory, MemoryFromStore(*snap->visual, skill));
+    KENNING_ASSIGN_OR_RETURN(Memory memory, models_.MemoryFromStore(*snap->visual, skill));
     snap->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
   }
-
-  KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
-  KENNING_ASSIGN_OR_RETURN(auto statements, store_.ListStatements({}));
-  KENNING_ASSIGN_OR_RETURN(snap->skills,
-                           BuildExperts(graph, statements, *snap, std::move(snap->skills),
-                                        &snap->versions.knowledge, &snap->skipped_statements));
+  KENNING_ASSIGN_OR_RETURN(snap, WithKnowledge(*snap));
 
   ontology::PromptFilter pending;
   pending.status = ontology::PromptStatus::kPending;
@@ -108,12 +91,12 @@ Status CompetenceService::Load() {
   pending.limit = 100000;
   KENNING_ASSIGN_OR_RETURN(auto prompts, store_.ListPrompts(pending));
   for (const auto& p : prompts) {
-    if (auto open = StoredOpenPrompt(*snap->visual, p)) {
-      open_[Key(p.skill, p.robot)].push_back(*std::move(open));
+    if (auto open = OpenPrompts::FromStored(*snap->visual, p)) {
+      open_.Add(p.skill, p.robot, *std::move(open));
     }
   }
-  Publish(snap);
-  for (const auto& [name, model] : snap->skills) ScheduleIndexing(*snap, name);
+  models_.Publish(std::move(snap));
+  models_.ScheduleAll();
   return Status::Ok();
 }
 
@@ -126,81 +109,16 @@ StatusOr<std::map<std::string, SkillPolicy>> CompetenceService::BuildPolicies() 
   return policies;
 }
 
-StatusOr<Memory> CompetenceService::MemoryFromStore(const VisualSpace& visual,
-                                                    const std::string& skill) const {
-  KENNING_ASSIGN_OR_RETURN(auto stored, store_.ListExperiences(skill));
-  std::vector<Experience> items;
-  for (const auto& h : stored) {
-    // Vectors of another embedder are not comparable with this space.
-    if (h.embedder != options_.embedder || static_cast<int>(h.embedding.size()) != visual.dim()) {
-      continue;
-    }
-    items.push_back({h.id, h.competent, h.source, ToVector(h.embedding)});
-  }
-  return Memory::Build(visual, items);
-}
-
-void CompetenceService::ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill) {
-  auto it = snap.skills.find(skill);
-  if (it == snap.skills.end() || !it->second.memory->NeedsIndex(*snap.visual)) return;
-  indexer_.Schedule(skill);
-}
-
-std::optional<bool> CompetenceService::IndexSkill(const std::string& skill,
-                                                  const std::atomic<bool>& cancel) {
-  // Build over the memory published now; answers meanwhile append to newer
-  // memories, which adopt the graphs and search the rows after them exactly.
-  std::shared_ptr<const ModelSnapshot> snap = snapshot();
-  std::shared_ptr<const Memory> memory = snap->Skill(skill).memory;
-  if (!memory->NeedsIndex(*snap->visual)) return std::nullopt;
-  StatusOr<Memory> indexed = memory->Indexed(*snap->visual, &cancel);
-  if (!indexed.ok()) return false;
-  std::lock_guard<std::mutex> write_lock(write_mu_);
-  std::shared_ptr<const ModelSnapshot> now = snapshot();
-  Memory adopted = now->Skill(skill).memory->WithGraphsOf(*indexed);
-  if (adopted.indexed_rows() != indexed->size()) return false;
-  auto next = std::make_shared<ModelSnapshot>(*now);
-  next->skills[skill].memory = std::make_shared<const Memory>(std::move(adopted));
-  Publish(next);
-  ScheduleIndexing(*next, skill);  // rows answered during the build
-  return true;
-}
-
-void CompetenceService::WaitForIndexing() { indexer_.Wait(); }
-
-StatusOr<std::map<std::string, SkillModel>> CompetenceService::BuildExperts(
-    const ontology::KnowledgeGraph& graph,
-    const std::vector<ontology::CompetenceStatement>& statements, const ModelSnapshot& snap,
-    std::map<std::string, SkillModel> skills, std::string* digest,
-    std::vector<std::string>* skipped) const {
-  const VisualSpace& visual = *snap.visual;
-  std::map<std::string, std::vector<ExpertStatement>> by_skill;
-  std::string fingerprint;
-  skipped->clear();
-  for (const auto& s : statements) {
-    if (s.deleted) continue;
-    fingerprint += std::to_string(s.id) + ":" + std::to_string(s.version) + ";";
-    auto compiled = Compile(graph, s, visual);
-    if (!compiled.ok()) {
-      skipped->push_back(compiled.status().message());
-      continue;
-    }
-    by_skill[s.skill.empty() ? ontology::kDefaultSkill : s.skill].push_back(*std::move(compiled));
-  }
-  for (const auto& r : graph.relations()) fingerprint += "r" + std::to_string(r.id) + ";";
-  for (auto& [name, model] : skills) model.expert = std::make_shared<const ExpertModel>();
-  const bool cosine = options_.method.semantic == SemanticRelatedness::kCosine;
-  for (auto& [name, list] : by_skill) {
-    // The skill's expert threshold decides when its statements apply.
-    KENNING_ASSIGN_OR_RETURN(
-        ExpertModel m, ExpertModel::Build(cosine ? env_words_unit_ : env_words_raw_, visual.names(),
-                                          std::move(list), snap.Policy(name).method));
-    skills[name].expert = std::make_shared<const ExpertModel>(std::move(m));
-  }
-  *digest = std::to_string(statements.size()) + " statements, " +
-            std::to_string(graph.relations().size()) + " relations @" +
-            Sha256Hex(fingerprint).substr(0, 12);
-  return skills;
+StatusOr<std::shared_ptr<ModelSnapshot>> CompetenceService::WithKnowledge(
+    const ModelSnapshot& snap) const {
+  KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
+  KENNING_ASSIGN_OR_RETURN(auto statements, store_.ListStatements({}));
+  auto next = std::make_shared<ModelSnapshot>(snap);
+  KENNING_ASSIGN_OR_RETURN(next->policies, BuildPolicies());
+  KENNING_ASSIGN_OR_RETURN(next->skills,
+                           experts_->Build(graph, statements, *next, next->skills,
+                                           &next->versions.knowledge, &next->skipped_statements));
+  return next;
 }
 
 Status CompetenceService::CheckFrame(const Frame& frame) const {
@@ -234,7 +152,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   a.decision = Decide(a.known, a.expert);
   a.stop_hold = method.stop_hold;
 
-  const std::string session = Key(a.skill, Key(a.robot, a.session));
+  const std::string session = SessionKey(a.skill, a.robot, a.session);
   if (method.stop_hold > 0 && a.decision.action == Action::kAskHuman) {
     if (sessions_.LastAction(session) == Action::kRequestAssistance) {
       a.decision = HoldStop(a.decision, a.known, a.expert, method.known_threshold,
@@ -243,7 +161,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   }
   Status write_status;
   if (a.decision.action == Action::kAskHuman && options_.raise_prompts) {
-    a.prompt = AttachOrRaise(frame, a, g, n, actor, &write_status);
+    a.prompt = JoinOrRaise(*snap, frame, a, g, n, actor, &write_status);
     if (a.prompt && a.prompt->timed_out) {
       a.decision = Fallback(policy.fallback == ontology::FallbackAction::kContinue, a.known);
     }
@@ -263,17 +181,45 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   return a;
 }
 
+std::optional<PromptRef> CompetenceService::JoinOrRaise(
+    const ModelSnapshot& snap, const Frame& frame, const Assessment& a, const Vector& g,
+    const std::vector<double>& n, const ontology::Actor& actor, Status* status) {
+  auto join = [&](int64_t prompt_id) {
+    ontology::ObservationDraft obs{
+        frame.robot,       frame.session, a.skill,  ToFloats(frame.embedding),
+        options_.embedder, a.id,          prompt_id};
+    return store_.AddObservation(obs, actor).status();
+  };
+  auto raise = [&] {
+    ontology::PromptDraft draft;
+    draft.robot = frame.robot;
+    draft.skill = a.skill;
+    draft.session = frame.session;
+    draft.thumbnail_jpeg = frame.thumbnail_jpeg;
+    draft.embedding = ToFloats(frame.embedding);
+    draft.embedder = options_.embedder;
+    draft.p_known = a.known.p_known;
+    draft.context_json = frame.context_json.empty() ? "{}" : frame.context_json;
+    return store_.CreatePrompt(draft, actor);
+  };
+  return open_.JoinOrRaise(snap, a.skill, frame.robot, g, n, join, raise, status);
+}
+
+StatusOr<AnswerOutcome> CompetenceService::Answer(int64_t prompt_id, bool competent,
+                                                  const std::string& comment,
+                                                  const ontology::Actor& actor) {
+  return answers_.Answer(prompt_id, competent, comment, actor);
+}
+
+StatusOr<RetractOutcome> CompetenceService::Retract(int64_t prompt_id, const std::string& reason,
+                                                    const ontology::Actor& actor) {
+  return answers_.Retract(prompt_id, reason, actor);
+}
+
 Status CompetenceService::ReloadKnowledge() {
-  std::lock_guard<std::mutex> write_lock(write_mu_);
-  std::shared_ptr<const ModelSnapshot> snap = snapshot();
-  KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
-  KENNING_ASSIGN_OR_RETURN(auto statements, store_.ListStatements({}));
-  auto next = std::make_shared<ModelSnapshot>(*snap);
-  KENNING_ASSIGN_OR_RETURN(next->policies, BuildPolicies());
-  KENNING_ASSIGN_OR_RETURN(
-      next->skills, BuildExperts(graph, statements, *next, next->skills, &next->versions.knowledge,
-                                 &next->skipped_statements));
-  Publish(std::move(next));
+  std::unique_lock<std::mutex> write_lock = models_.LockWriters();
+  KENNING_ASSIGN_OR_RETURN(std::shared_ptr<ModelSnapshot> next, WithKnowledge(*snapshot()));
+  models_.Publish(std::move(next));
   return Status::Ok();
 }
 
@@ -286,5 +232,20 @@ std::optional<PromptDeadline> CompetenceService::Deadline(const ontology::Feedba
   if (!created.ok()) return std::nullopt;
   return PromptDeadline{*created + policy.prompt_timeout_ms, policy.fallback};
 }
+
+StatusOr<StatementPreview> CompetenceService::Preview(const std::string& concept_text,
+                                                      bool competent, const std::string& text,
+                                                      const std::string& skill) const {
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  KENNING_ASSIGN_OR_RETURN(ontology::KnowledgeGraph graph, store_.LoadGraph());
+  ontology::CompetenceStatement draft;
+  draft.polarity = competent ? ontology::Polarity::kCompetent : ontology::Polarity::kNotCompetent;
+  draft.concept_text = concept_text;
+  draft.source_text = text;
+  draft.skill = skill;
+  return experts_->Preview(graph, draft, *snap);
+}
+
+size_t CompetenceService::session_count() const { return sessions_.size(); }
 
 }  // namespace kenning

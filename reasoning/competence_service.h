@@ -12,10 +12,12 @@
 
 #include "base/status_or.h"
 #include "ontology/store.h"
+#include "reasoning/answer_recorder.h"
 #include "reasoning/decision.h"
-#include "reasoning/memory_indexer.h"
+#include "reasoning/expert_builder.h"
+#include "reasoning/model_publisher.h"
 #include "reasoning/model_snapshot.h"
-#include "reasoning/propagation.h"
+#include "reasoning/open_prompts.h"
 #include "reasoning/semantic_space.h"
 #include "reasoning/session_states.h"
 #include "reasoning/statement_preview.h"
@@ -50,15 +52,6 @@ struct Frame {
   std::string context_json = "{}";  //!< what the robot adds, a JSON object
 };
 
-//! The human prompt a frame raised or joined.
-struct PromptRef {
-  int64_t id = 0;
-  bool created = false;  //!< false: the frame joined an open prompt nearby
-  //! The prompt it joined has waited past its skill's prompt timeout: the
-  //! frame is decided by the skill's fallback (Decision::source "timeout").
-  bool timed_out = false;
-};
-
 //! When a pending prompt stops waiting (the skill's prompt_timeout_s after
 //! it was raised) and what its robot is told from then on.
 struct PromptDeadline {
@@ -80,22 +73,15 @@ struct Assessment {
   Versions versions;
 };
 
-struct AnswerOutcome {
-  ontology::FeedbackPrompt prompt;
-  int64_t propagated = 0;  //!< observations labelled from this answer
-};
-
-struct RetractOutcome {
-  ontology::FeedbackPrompt prompt;  //!< pending again
-  bool competent = false;           //!< the answer taken back
-  int64_t retracted = 0;            //!< experiences out of the memory
-  int64_t rejoined = 0;             //!< propagated frames that joined the prompt again
-};
-
 //! kenning's assessment engine: CA-zero and CA-expert over an immutable
 //! snapshot, feedback prompts, learning from answers, and propagation along a
 //! robot's session. Durable state lives in the Store; the snapshot is derived
 //! from it at Create and after each change.
+//!
+//! It is a facade over parts with one job each: ModelPublisher (the snapshot
+//! and its rebuilds, the indexer), OpenPrompts (prompts and joining them),
+//! AnswerRecorder (answers, propagation, retraction) and ExpertBuilder
+//! (statement compilation); each states its own thread-safety.
 //!
 //! Thread-safety: Assess may run on any number of threads at once and reads
 //! the snapshot published last. It waits for no writer, except that a frame
@@ -177,7 +163,7 @@ class CompetenceService {
   //! time out or the prompt is not pending.
   std::optional<PromptDeadline> Deadline(const ontology::FeedbackPrompt& p) const;
 
-  //! What a statement not yet saved would do (reasoning/competence_preview.cc):
+  //! What a statement not yet saved would do (ExpertBuilder::Preview):
   //! every reference environment ranked by visual (= 1) × semantic
   //! relatedness, with graph paths, and how many of its reference images the
   //! statement alone would act on at the method's threshold.
@@ -188,84 +174,42 @@ class CompetenceService {
   size_t session_count() const;
 
   //! The snapshot assessments read now.
-  std::shared_ptr<const ModelSnapshot> snapshot() const { return snapshot_.load(); }
+  std::shared_ptr<const ModelSnapshot> snapshot() const { return models_.current(); }
 
   //! Blocks until no memory waits for its graphs (builds started by Create
   //! and Answer are published); for tools and tests that want the final state.
-  void WaitForIndexing();
+  void WaitForIndexing() { models_.WaitForIndexing(); }
   //! Graph builds published so far, and builds that failed (the memory keeps
   //! its previous graphs and exact tail; a later change retries).
   using IndexCounts = MemoryIndexer::Counts;
-  IndexCounts index_counts() const { return indexer_.counts(); }
+  IndexCounts index_counts() const { return models_.index_counts(); }
 
  private:
-  struct OpenPrompt {
-    int64_t id;
-    std::string session;
-    Memory frame;            //!< the prompt's frame alone, as CA-zero compares it
-    int64_t created_ms = 0;  //!< when it was raised (Unix ms), for the skill's timeout
-  };
   CompetenceService(ontology::Store& store, ServiceOptions options);
   Status Load();
-  StatusOr<std::map<std::string, SkillModel>> BuildExperts(
-      const ontology::KnowledgeGraph& graph,
-      const std::vector<ontology::CompetenceStatement>& statements, const ModelSnapshot& snap,
-      std::map<std::string, SkillModel> skills, std::string* digest,
-      std::vector<std::string>* skipped) const;
-  StatusOr<ExpertStatement> Compile(const ontology::KnowledgeGraph& graph,
-                                    const ontology::CompetenceStatement& s,
-                                    const VisualSpace& visual) const;
-  std::optional<PromptRef> AttachOrRaise(const Frame& frame, const Assessment& a, const Vector& g,
-                                         const std::vector<double>& n, const ontology::Actor& actor,
-                                         Status* status);
-  // P(known) of features (g, n) with the prompt's frame as the only memory,
-  // under the skill's method.
-  static double Closeness(const ModelSnapshot& snap, const MethodConfig& method, const Vector& g,
-                          const std::vector<double>& n, const OpenPrompt& p);
   // Every stored skill's settings applied to the service's method.
   StatusOr<std::map<std::string, SkillPolicy>> BuildPolicies() const;
-  // The experiences an answer to `p` makes of its observations (see Answer),
-  // with `answer` the prompt's frame and label; reads the sessions' endpoints.
-  // `snap` gives the space, the kernel width and the method (threshold and
-  // merge_fraction).
-  std::vector<ontology::ExperienceDraft> PropagationDrafts(
-      const ModelSnapshot& snap, const ontology::FeedbackPrompt& p, const Endpoint& answer,
-      const std::vector<ontology::Observation>& observations) const;
-  // Puts a prompt back among the open ones (an answer that failed).
-  void Reopen(const std::string& key, OpenPrompt prompt);
-  static OpenPrompt MakeOpenPrompt(const VisualSpace& visual, int64_t id, std::string session,
-                                   const Vector& g, const std::vector<double>& n,
-                                   int64_t created_ms);
-  // A stored pending prompt as frames can join it; nullopt when its frame
-  // is not of this space's dimension.
-  static std::optional<OpenPrompt> StoredOpenPrompt(const VisualSpace& visual,
-                                                    const ontology::FeedbackPrompt& p);
-  void Publish(std::shared_ptr<const ModelSnapshot> next) { snapshot_.store(std::move(next)); }
-  // The skill's active experiences in the store, as a memory in `visual`.
-  StatusOr<Memory> MemoryFromStore(const VisualSpace& visual, const std::string& skill) const;
-  // Queues the skill for the indexer when its memory in `snap` needs graphs.
-  void ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill);
-  // Builds and publishes graphs for the skill's memory (on the indexer's
-  // thread): nullopt when it needed none, else whether they were published.
-  std::optional<bool> IndexSkill(const std::string& skill, const std::atomic<bool>& cancel);
+  // A copy of `snap` with the stored skills' settings and statements.
+  StatusOr<std::shared_ptr<ModelSnapshot>> WithKnowledge(const ModelSnapshot& snap) const;
+  std::optional<PromptRef> JoinOrRaise(const ModelSnapshot& snap, const Frame& frame,
+                                       const Assessment& a, const Vector& g,
+                                       const std::vector<double>& n, const ontology::Actor& actor,
+                                       Status* status);
 
   ontology::Store& store_;
   ServiceOptions options_;
-  Matrix env_words_raw_, env_words_unit_;
-  std::atomic<std::shared_ptr<const ModelSnapshot>> snapshot_;
-  // Lock order: write_mu_, open_mu_, the store's writer, the sessions' own.
-  std::mutex write_mu_;  // Answer, ReloadKnowledge
-  // open_; held across the store write that joins or raises a prompt, so an
-  // answer that closed a prompt sees every frame that joined it.
-  std::mutex open_mu_;
-  std::map<std::string, std::vector<OpenPrompt>> open_;  // skill \x1f robot
+  std::optional<ExpertBuilder> experts_;  // set by Load
+  OpenPrompts open_;
   // By skill \x1f robot \x1f session; an answer's transaction reads the
   // previous endpoints (never across a store call).
   SessionStates sessions_;
   std::atomic<uint64_t> assessments_{0};
   std::string id_prefix_;  // distinguishes assessment ids across restarts
-  // Last: destroyed first, so a build under way stops before the rest goes.
-  MemoryIndexer indexer_;
+  // Lock order: the writers' lock (models_), the open prompts', the store's
+  // writer, the sessions' own. Last but one and last: the answers refer to
+  // the models, and the models' indexer stops before the rest goes.
+  ModelPublisher models_;
+  AnswerRecorder answers_;
 };
 
 }  // namespace kenning

@@ -13,6 +13,12 @@ namespace kenning::service_internal {
 //! Joins map key parts ("skill\x1frobot", "skill\x1frobot\x1fsession").
 inline std::string Key(const std::string& a, const std::string& b) { return a + '\x1f' + b; }
 
+//! The key of a robot's session in SessionStates.
+inline std::string SessionKey(const std::string& skill, const std::string& robot,
+                              const std::string& session) {
+  return Key(skill, Key(robot, session));
+}
+
 inline Vector ToVector(const std::vector<float>& v) {
   return Eigen::Map<const Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
 }

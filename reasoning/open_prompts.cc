@@ -1,0 +1,93 @@
+#include "reasoning/open_prompts.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "ontology/clock.h"
+#include "reasoning/ca_zero.h"
+#include "reasoning/competence_service_internal.h"
+
+namespace kenning {
+namespace {
+
+using service_internal::Key;
+
+// When a prompt was raised (its created_at, which the store always writes
+// readable); were it unreadable, the prompt counts as raised now rather
+// than as timed out.
+int64_t CreatedMillis(const std::string& created_at) {
+  auto ms = ontology::ParseUtcMillis(created_at);
+  return ms.ok() ? *ms : ontology::NowUnixMillis();
+}
+
+OpenPrompts::Prompt MakePrompt(const VisualSpace& visual, int64_t id, std::string session,
+                               const Vector& g, const std::vector<double>& n,
+                               const std::string& created_at) {
+  return {id, std::move(session), Memory().WithFeatures(visual, {id, false}, g, n),
+          CreatedMillis(created_at)};
+}
+
+}  // namespace
+
+std::optional<OpenPrompts::Prompt> OpenPrompts::FromStored(const VisualSpace& visual,
+                                                           const ontology::FeedbackPrompt& p) {
+  if (static_cast<int>(p.embedding.size()) != visual.dim()) return std::nullopt;
+  Vector g = visual.Features(service_internal::ToVector(p.embedding));
+  return MakePrompt(visual, p.id, p.session, g, visual.Neighbourhood(g), p.created_at);
+}
+
+void OpenPrompts::Add(const std::string& skill, const std::string& robot, Prompt prompt) {
+  std::lock_guard<std::mutex> lock(mu_);
+  open_[Key(skill, robot)].push_back(std::move(prompt));
+}
+
+std::optional<PromptRef> OpenPrompts::JoinOrRaise(const ModelSnapshot& snap,
+                                                  const std::string& skill,
+                                                  const std::string& robot, const Vector& g,
+                                                  const std::vector<double>& n, const Join& join,
+                                                  const Raise& raise, Status* status) {
+  const SkillPolicy& policy = snap.Policy(skill);
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<Prompt>& open = open_[Key(skill, robot)];
+  const Prompt* joined = nullptr;
+  double best = policy.method.known_threshold;
+  for (const Prompt& p : open) {
+    // The same test as a memory of the prompt's frame alone: CA-zero's
+    // kernel or (default method) environment overlap.
+    const double closeness =
+        AssessCaZero(p.frame, g, n, snap.calibration.kernel_width, policy.method).p_known;
+    if (closeness < best) continue;
+    if (joined == nullptr || closeness > best || p.id < joined->id) {
+      joined = &p;
+      best = closeness;
+    }
+  }
+  if (joined != nullptr) {
+    Status added = join(joined->id);
+    if (!added.ok()) *status = added;
+    const bool timed_out =
+        policy.prompt_timeout_ms > 0 &&
+        ontology::NowUnixMillis() >= joined->created_ms + policy.prompt_timeout_ms;
+    return PromptRef{joined->id, false, timed_out};
+  }
+  StatusOr<ontology::FeedbackPrompt> prompt = raise();
+  if (!prompt.ok()) {
+    *status = prompt.status();
+    return std::nullopt;
+  }
+  open.push_back(MakePrompt(*snap.visual, prompt->id, prompt->session, g, n, prompt->created_at));
+  return PromptRef{prompt->id, true};
+}
+
+std::optional<OpenPrompts::Prompt> OpenPrompts::Close(const std::string& skill,
+                                                      const std::string& robot, int64_t id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<Prompt>& open = open_[Key(skill, robot)];
+  auto it = std::find_if(open.begin(), open.end(), [&](const Prompt& o) { return o.id == id; });
+  if (it == open.end()) return std::nullopt;
+  Prompt closed = std::move(*it);
+  open.erase(it);
+  return closed;
+}
+
+}  // namespace kenning
