@@ -52,34 +52,35 @@ namespace {
 constexpr int kDim = 1280, kEnvironments = 15, kPerEnvironment = 200, kWords = 100;
 
 struct Fixture {
-  MethodConfig method;
-  VisualSpace space;
-  Memory memory;
-  ExpertModel expert;
-  SpaceCalibration calibration;
-  std::vector<Vector> frames;
+  reasoning::MethodConfig method;
+  reasoning::VisualSpace space;
+  reasoning::Memory memory;
+  reasoning::ExpertModel expert;
+  reasoning::SpaceCalibration calibration;
+  std::vector<search::Vector> frames;
   // The raw inputs, one row each, for --dump (empty in the 1M case).
-  Matrix references, memory_raw, env_words, concepts;
+  search::Matrix references, memory_raw, env_words, concepts;
 };
 
 using bench::Around;
 
-Fixture Build(const MethodConfig& method, int memory_size, int statements) {
+Fixture Build(const reasoning::MethodConfig& method, int memory_size, int statements) {
   std::mt19937 rng(7);
   std::normal_distribution<float> normal;
-  std::vector<Vector> centres;
-  std::vector<EnvironmentImages> envs = bench::ClusteredEnvironments(
+  std::vector<search::Vector> centres;
+  std::vector<reasoning::EnvironmentImages> envs = bench::ClusteredEnvironments(
       kEnvironments, kPerEnvironment, kDim, 0.5f, rng, normal, &centres);
   Fixture f;
   f.method = method;
-  f.calibration = *CalibrateSpace(envs, method);
-  f.space = *VisualSpace::Build(envs, method, f.calibration.scale, f.calibration.kernel_width);
-  std::vector<Experience> items;
+  f.calibration = *reasoning::CalibrateSpace(envs, method);
+  f.space =
+      *reasoning::VisualSpace::Build(envs, method, f.calibration.scale, f.calibration.kernel_width);
+  std::vector<reasoning::Experience> items;
   for (int i = 0; i < memory_size; ++i) {
-    items.push_back({i, i % 3 != 0, ExperienceSource::kHuman,
+    items.push_back({i, i % 3 != 0, reasoning::ExperienceSource::kHuman,
                      Around(centres[static_cast<size_t>(i % kEnvironments)], rng, 0.5f)});
   }
-  f.memory = *Memory::Build(f.space, items);
+  f.memory = *reasoning::Memory::Build(f.space, items);
   f.references.resize(kEnvironments * kPerEnvironment, kDim);
   for (int e = 0; e < kEnvironments; ++e) {
     f.references.middleRows(e * kPerEnvironment, kPerEnvironment) =
@@ -88,17 +89,17 @@ Fixture Build(const MethodConfig& method, int memory_size, int statements) {
   f.memory_raw.resize(memory_size, kDim);
   for (int i = 0; i < memory_size; ++i)
     f.memory_raw.row(i) = items[static_cast<size_t>(i)].raw.transpose();
-  Matrix words(kEnvironments, kWords);
+  search::Matrix words(kEnvironments, kWords);
   for (int e = 0; e < kEnvironments; ++e) {
     for (int j = 0; j < kWords; ++j) words(e, j) = normal(rng);
   }
-  std::vector<ExpertStatement> list;
+  std::vector<reasoning::ExpertStatement> list;
   for (int s = 0; s < statements; ++s) {
-    ExpertStatement st;
+    reasoning::ExpertStatement st;
     st.id = s;
     st.competent = s % 2 == 0;
     st.text = "statement " + std::to_string(s);
-    st.concept_vector = Vector(kWords);
+    st.concept_vector = search::Vector(kWords);
     for (int j = 0; j < kWords; ++j) st.concept_vector[j] = normal(rng);
     list.push_back(std::move(st));
   }
@@ -106,7 +107,7 @@ Fixture Build(const MethodConfig& method, int memory_size, int statements) {
   f.concepts.resize(statements, kWords);
   for (int s = 0; s < statements; ++s)
     f.concepts.row(s) = list[static_cast<size_t>(s)].concept_vector.transpose();
-  f.expert = *ExpertModel::Build(words, f.space.names(), std::move(list), method);
+  f.expert = *reasoning::ExpertModel::Build(words, f.space.names(), std::move(list), method);
   for (int i = 0; i < 64; ++i) {
     f.frames.push_back(Around(centres[static_cast<size_t>(i % kEnvironments)], rng, 0.5f));
   }
@@ -114,14 +115,15 @@ Fixture Build(const MethodConfig& method, int memory_size, int statements) {
 }
 
 // The whole per-frame path: features, both distributions, CA-zero, CA-expert, the decision.
-Decision AssessOne(const Fixture& f, const Vector& frame, double* p_known = nullptr) {
-  Vector g = f.space.Features(frame);
-  VisualSpace::Distributions dist = f.space.Distribute(g, true);
-  CaZeroResult zero =
-      AssessCaZero(f.memory, g, dist.neighbourhood, f.calibration.kernel_width, f.method);
-  ExpertResult expert = f.expert.Assess(dist.relatedness);
+reasoning::Decision AssessOne(const Fixture& f, const search::Vector& frame,
+                              double* p_known = nullptr) {
+  search::Vector g = f.space.Features(frame);
+  reasoning::VisualSpace::Distributions dist = f.space.Distribute(g, true);
+  reasoning::CaZeroResult zero = reasoning::AssessCaZero(f.memory, g, dist.neighbourhood,
+                                                         f.calibration.kernel_width, f.method);
+  reasoning::ExpertResult expert = f.expert.Assess(dist.relatedness);
   if (p_known != nullptr) *p_known = zero.p_known;
-  return Decide(zero, expert);
+  return reasoning::Decide(zero, expert);
 }
 
 // Assesses the fixture's frames in turn, one per iteration. The p50_us
@@ -132,7 +134,7 @@ void AssessFrames(benchmark::State& state, const Fixture& f) {
   std::vector<double> micros;
   for (auto _ : state) {
     auto start = std::chrono::steady_clock::now();
-    Decision d = AssessOne(f, f.frames[i++ % f.frames.size()]);
+    reasoning::Decision d = AssessOne(f, f.frames[i++ % f.frames.size()]);
     benchmark::DoNotOptimize(d);
     micros.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
@@ -143,7 +145,8 @@ void AssessFrames(benchmark::State& state, const Fixture& f) {
   state.counters["p50_us"] = micros[micros.size() / 2];
 }
 
-void Assess(benchmark::State& state, const MethodConfig& method, const std::string& key) {
+void Assess(benchmark::State& state, const reasoning::MethodConfig& method,
+            const std::string& key) {
   static std::map<std::string, Fixture> cache;
   auto it = cache.find(key);
   if (it == cache.end()) it = cache.emplace(key, Build(method, 10000, 100)).first;
@@ -152,13 +155,13 @@ void Assess(benchmark::State& state, const MethodConfig& method, const std::stri
 
 // Manifold data: centre + B_e z (z ∈ R^8) + small noise.
 struct Manifolds {
-  std::vector<Vector> centres;
-  std::vector<Matrix> bases;  // 1280 × 8 each, stored as rows of d
-  Vector Sample(int e, std::mt19937& rng) const {
+  std::vector<search::Vector> centres;
+  std::vector<search::Matrix> bases;  // 1280 × 8 each, stored as rows of d
+  search::Vector Sample(int e, std::mt19937& rng) const {
     std::normal_distribution<float> normal;
-    Vector z(8);
+    search::Vector z(8);
     for (int j = 0; j < 8; ++j) z[j] = normal(rng);
-    Vector v = centres[static_cast<size_t>(e)] + bases[static_cast<size_t>(e)] * z;
+    search::Vector v = centres[static_cast<size_t>(e)] + bases[static_cast<size_t>(e)] * z;
     for (int j = 0; j < v.size(); ++j) v[j] += 0.05f * normal(rng);
     return v;
   }
@@ -179,14 +182,14 @@ int large_queries = 100;
 const LargeFixture& Large() {
   static LargeFixture* f = [] {
     auto* out = new LargeFixture;
-    out->base = Build(DefaultMethod(), 0, 100);
+    out->base = Build(reasoning::DefaultMethod(), 0, 100);
     std::mt19937 rng(11);
     std::normal_distribution<float> normal;
     const float spread = 0.5f / std::sqrt(8.0f);
     for (int e = 0; e < kEnvironments; ++e) {
-      Vector c(kDim);
+      search::Vector c(kDim);
       for (int j = 0; j < kDim; ++j) c[j] = std::abs(normal(rng));
-      Matrix b(kDim, 8);
+      search::Matrix b(kDim, 8);
       for (int i = 0; i < kDim; ++i) {
         for (int j = 0; j < 8; ++j) b(i, j) = spread * normal(rng);
       }
@@ -195,9 +198,10 @@ const LargeFixture& Large() {
     }
     const size_t n = large_memory;
     auto start = std::chrono::steady_clock::now();
-    Memory memory = *Memory::Build(out->base.space, n, [&](size_t i) {
-      return Experience{static_cast<int64_t>(i), i % 3 != 0, ExperienceSource::kImported,
-                        out->manifolds.Sample(static_cast<int>(i % kEnvironments), rng)};
+    reasoning::Memory memory = *reasoning::Memory::Build(out->base.space, n, [&](size_t i) {
+      return reasoning::Experience{static_cast<int64_t>(i), i % 3 != 0,
+                                   reasoning::ExperienceSource::kImported,
+                                   out->manifolds.Sample(static_cast<int>(i % kEnvironments), rng)};
     });
     out->base.memory = *memory.Indexed(out->base.space);
     out->build_seconds =
@@ -207,9 +211,9 @@ const LargeFixture& Large() {
       out->base.frames.push_back(out->manifolds.Sample(i % kEnvironments, rng));
     }
     int hits = 0;
-    std::vector<Memory::Match> found, exact;
-    for (const Vector& frame : out->base.frames) {
-      Vector g = out->base.space.Features(frame);
+    std::vector<reasoning::Memory::Match> found, exact;
+    for (const search::Vector& frame : out->base.frames) {
+      search::Vector g = out->base.space.Features(frame);
       out->base.memory.Nearest(g, 1, &found);
       out->base.memory.NearestExact(g, 1, &exact);
       hits += found[0].index == exact[0].index;
@@ -229,12 +233,14 @@ void BM_AssessDefault1M(benchmark::State& state) {
   state.counters["build_s"] = large.build_seconds;
 }
 
-void BM_AssessDefault(benchmark::State& state) { Assess(state, DefaultMethod(), "default"); }
-void BM_AssessPaper(benchmark::State& state) { Assess(state, PaperMethod(), "paper"); }
+void BM_AssessDefault(benchmark::State& state) {
+  Assess(state, reasoning::DefaultMethod(), "default");
+}
+void BM_AssessPaper(benchmark::State& state) { Assess(state, reasoning::PaperMethod(), "paper"); }
 // The default method with every reference distance exact (no principal-
 // component sketch, ReferenceScanConfig::components 0), for comparison.
 void BM_AssessDefaultExact(benchmark::State& state) {
-  MethodConfig method = DefaultMethod();
+  reasoning::MethodConfig method = reasoning::DefaultMethod();
   method.reference_scan.components = 0;
   Assess(state, method, "default-exact");
 }
@@ -249,23 +255,26 @@ BENCHMARK(BM_AssessDefault1M)->Unit(benchmark::kMicrosecond);
 // answers_<method>.npy (64 × 2), so that bench/assess_numpy.py --check DIR
 // can show it computes the same assessment.
 int Dump(const std::string& dir) {
-  for (const MethodConfig& method : {DefaultMethod(), PaperMethod()}) {
+  for (const reasoning::MethodConfig& method :
+       {reasoning::DefaultMethod(), reasoning::PaperMethod()}) {
     Fixture f = Build(method, 10000, 100);
-    Matrix frames(static_cast<Eigen::Index>(f.frames.size()), kDim);
-    Matrix answers(frames.rows(), 2);
+    search::Matrix frames(static_cast<Eigen::Index>(f.frames.size()), kDim);
+    search::Matrix answers(frames.rows(), 2);
     for (Eigen::Index i = 0; i < frames.rows(); ++i) {
       frames.row(i) = f.frames[static_cast<size_t>(i)].transpose();
       double p_known = 0;
-      Verdict v = AssessOne(f, f.frames[static_cast<size_t>(i)], &p_known).verdict;
-      answers(i, 0) = v == Verdict::kCompetent ? 1.0f : v == Verdict::kIncompetent ? -1.0f : 0.0f;
+      reasoning::Verdict v = AssessOne(f, f.frames[static_cast<size_t>(i)], &p_known).verdict;
+      answers(i, 0) = v == reasoning::Verdict::kCompetent     ? 1.0f
+                      : v == reasoning::Verdict::kIncompetent ? -1.0f
+                                                              : 0.0f;
       answers(i, 1) = static_cast<float>(p_known);
     }
-    const std::vector<std::pair<std::string, const Matrix*>> files = {
+    const std::vector<std::pair<std::string, const search::Matrix*>> files = {
         {"references", &f.references}, {"memory", &f.memory_raw},
         {"env_words", &f.env_words},   {"concepts", &f.concepts},
         {"frames", &frames},           {"answers_" + method.name, &answers}};
     for (const auto& [name, m] : files) {
-      Status s = WriteNpyFloat32(*m, dir + "/" + name + ".npy");
+      Status s = references::WriteNpyFloat32(*m, dir + "/" + name + ".npy");
       if (!s.ok()) {
         std::fprintf(stderr, "%s\n", s.ToString().c_str());
         return 1;

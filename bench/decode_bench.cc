@@ -53,20 +53,21 @@ BENCHMARK(BM_ParseWholeBody);
 
 // A frame of 1280 numbers decided by a statement of the sum rule with five
 // terms: the largest row an assessment writes.
-std::pair<kenning::Frame, kenning::Assessment> Decided() {
+std::pair<kenning::reasoning::Frame, kenning::reasoning::Assessment> Decided() {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
-  kenning::Frame frame;
+  kenning::reasoning::Frame frame;
   frame.robot = "wrk-robot";
   frame.session = "bench";
-  frame.embedding = kenning::Vector(1280);
+  frame.embedding = kenning::search::Vector(1280);
   for (int i = 0; i < 1280; ++i) frame.embedding[i] = uniform(rng);
-  kenning::Assessment a;
+  kenning::reasoning::Assessment a;
   a.id = "a1797893192631-17";
   a.robot = frame.robot;
   a.skill = "default";
   a.session = frame.session;
-  a.known = {0.62, true, 12, 0.31, true, 1, 0.62, kenning::Verdict::kCompetent, "memory"};
+  a.known = {0.62,    true, 12, 0.31, true, 1, 0.62, kenning::reasoning::Verdict::kCompetent,
+             "memory"};
   a.known_threshold = a.continue_threshold = 0.5;
   a.expert_threshold = 0.3;
   a.expert.has_statements = true;
@@ -77,8 +78,8 @@ std::pair<kenning::Frame, kenning::Assessment> Decided() {
   for (const char* e : {"forest", "coast", "mountain", "opencountry", "highway"}) {
     a.expert.explanation.terms.push_back({e, 0.15, 0.9});
   }
-  a.decision = {kenning::Action::kRequestAssistance, kenning::Verdict::kIncompetent, -0.72,
-                "expert"};
+  a.decision = {kenning::reasoning::Action::kRequestAssistance,
+                kenning::reasoning::Verdict::kIncompetent, -0.72, "expert"};
   a.versions = {"default",
                 "wink-100d.kvec@ee21d840774c",
                 "mobilenetv2/onnx:83530ad811bc",
@@ -92,7 +93,8 @@ void BM_AssessmentAuditRow(benchmark::State& state) {
   const auto [frame, a] = Decided();
   const kenning::ontology::Actor actor{"wrk-robot", "robot"};
   for (auto _ : state) {
-    auto entry = kenning::AssessmentAuditEntry(frame, a, actor, "2026-12-21T22:50:00.000Z");
+    auto entry =
+        kenning::reasoning::AssessmentAuditEntry(frame, a, actor, "2026-12-21T22:50:00.000Z");
     benchmark::DoNotOptimize(entry);
   }
 }

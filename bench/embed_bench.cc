@@ -50,7 +50,7 @@ const Corpus& Images() {
         std::ifstream in(files[i], std::ios::binary);
         c.bytes.emplace_back((std::istreambuf_iterator<char>(in)),
                              std::istreambuf_iterator<char>());
-        c.images.push_back(*DecodeImage(c.bytes.back()));
+        c.images.push_back(*vision::DecodeImage(c.bytes.back()));
       }
     }
     return c;
@@ -58,12 +58,12 @@ const Corpus& Images() {
   return corpus;
 }
 
-const VisualEmbedder& Embedder(const char* name) {
-  static std::map<std::string, std::unique_ptr<VisualEmbedder>> cache;
+const vision::VisualEmbedder& Embedder(const char* name) {
+  static std::map<std::string, std::unique_ptr<vision::VisualEmbedder>> cache;
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
   auto& e = cache[name];
-  if (!e) e = std::move(MakeEmbedder(name)).value();
+  if (!e) e = std::move(vision::MakeEmbedder(name)).value();
   return *e;
 }
 
@@ -76,7 +76,7 @@ void Embed(benchmark::State& state, const char* name) {
     state.SkipWithError("needs scene15 and the model under the shared data path");
     return;
   }
-  const VisualEmbedder& embedder = Embedder(name);
+  const vision::VisualEmbedder& embedder = Embedder(name);
   size_t i = static_cast<size_t>(state.thread_index());
   for (auto _ : state) {
     benchmark::DoNotOptimize(embedder.Embed(corpus.images[i % corpus.images.size()]));
@@ -111,7 +111,7 @@ void Stage(benchmark::State& state, F stage) {
 }
 
 void Decode(benchmark::State& state) {
-  Stage(state, [](const Corpus& c, size_t i) { return DecodeImage(c.bytes[i]); });
+  Stage(state, [](const Corpus& c, size_t i) { return vision::DecodeImage(c.bytes[i]); });
 }
 BENCHMARK(Decode)->Name("Stage/decode")->Unit(benchmark::kMicrosecond);
 
@@ -130,13 +130,13 @@ void Preprocess(benchmark::State& state) {
     state.SkipWithError("needs the model under the shared data path");
     return;
   }
-  const auto& onnx = dynamic_cast<const OnnxEmbedder&>(Embedder("mobilenetv2"));
+  const auto& onnx = dynamic_cast<const vision::OnnxEmbedder&>(Embedder("mobilenetv2"));
   Stage(state, [&](const Corpus& c, size_t i) { return onnx.Preprocess(c.images[i]); });
 }
 BENCHMARK(Preprocess)->Name("Stage/preprocess_mobilenetv2")->Unit(benchmark::kMicrosecond);
 
 void Thumbnail(benchmark::State& state) {
-  Stage(state, [](const Corpus& c, size_t i) { return EncodeThumbnail(c.images[i]); });
+  Stage(state, [](const Corpus& c, size_t i) { return vision::EncodeThumbnail(c.images[i]); });
 }
 BENCHMARK(Thumbnail)->Name("Stage/thumbnail")->Unit(benchmark::kMicrosecond);
 

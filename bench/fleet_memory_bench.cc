@@ -65,8 +65,8 @@ using bench::Around;
 Result Day(double merge, const Options& o, const fs::path& dir) {
   std::mt19937 rng(11);
   std::normal_distribution<float> normal;
-  std::vector<Vector> centres;
-  std::vector<EnvironmentImages> envs = bench::ClusteredEnvironments(
+  std::vector<search::Vector> centres;
+  std::vector<reasoning::EnvironmentImages> envs = bench::ClusteredEnvironments(
       kEnvironments, kPerEnvironment, kDim, kSpread, rng, normal, &centres);
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -78,13 +78,13 @@ Result Day(double merge, const Options& o, const fs::path& dir) {
       words << '\n';
     }
   }
-  auto vectors = WordVectors::Load(dir / "words.txt", VectorFormat::kGlove);
+  auto vectors = wordvec::WordVectors::Load(dir / "words.txt", wordvec::VectorFormat::kGlove);
   if (!vectors.ok()) Die(vectors.status());
-  SemanticSpace semantic(*vectors);
+  reasoning::SemanticSpace semantic(*vectors);
   auto store = ontology::SqliteStore::OpenDataDir(dir / "data");
   if (!store.ok()) Die(store.status());
-  ServiceOptions so;
-  so.method = DefaultMethod();
+  reasoning::ServiceOptions so;
+  so.method = reasoning::DefaultMethod();
   so.method.merge_fraction = merge;
   so.method.memory_index.approximate_above = 1 << 30;
   so.references = envs;
@@ -92,35 +92,35 @@ Result Day(double merge, const Options& o, const fs::path& dir) {
   so.embedder = "bench";
   so.semantic = &semantic;
   so.audit_assessments = false;
-  auto service = CompetenceService::Create(**store, std::move(so));
+  auto service = reasoning::CompetenceService::Create(**store, std::move(so));
   if (!service.ok()) Die(service.status());
   const ontology::Actor human{"bench", "expert"};
 
   Result r;
-  std::vector<Vector> views;
+  std::vector<search::Vector> views;
   for (int robot = 0; robot < o.robots; ++robot) {
-    Frame frame;
+    reasoning::Frame frame;
     frame.robot = "robot-" + std::to_string(robot);
     for (int v = 0; v < o.visits; ++v) {
       frame.session = "visit-" + std::to_string(v);
       const int e = static_cast<int>(rng() % kEnvironments);
       const bool competent = e % 2 == 0;
-      const Vector view = Around(centres[static_cast<size_t>(e)], rng, kSpread);
+      const search::Vector view = Around(centres[static_cast<size_t>(e)], rng, kSpread);
       views.push_back(view);
       std::optional<int64_t> prompt;
       for (int f = 0; f < 1 + o.wait + o.after; ++f) {
         frame.embedding = Around(view, rng, kJitter);
         auto a = (*service)->Assess(frame, human);
         if (!a.ok()) Die(a.status());
-        if (a->decision.action == Action::kAskHuman) {
+        if (a->decision.action == reasoning::Action::kAskHuman) {
           if (a->prompt && a->prompt->created) {
             r.asked += 1;
             if (!prompt) prompt = a->prompt->id;
           }
         } else {
           r.decided += 1;
-          r.wrong += (a->decision.verdict == Verdict::kCompetent) != competent ? 1 : 0;
-          r.unsafe += !competent && a->decision.action == Action::kContinue ? 1 : 0;
+          r.wrong += (a->decision.verdict == reasoning::Verdict::kCompetent) != competent ? 1 : 0;
+          r.unsafe += !competent && a->decision.action == reasoning::Action::kContinue ? 1 : 0;
         }
         if (prompt && f == o.wait) {
           auto answered = (*service)->Answer(*prompt, competent, "", human);
@@ -134,7 +134,7 @@ Result Day(double merge, const Options& o, const fs::path& dir) {
 
   // The cost of one frame against the memory the day left, and its answer.
   std::vector<double> us;
-  Frame probe;
+  reasoning::Frame probe;
   probe.robot = "probe";
   for (int i = 0; i < o.probes; ++i) {
     probe.session = "probe-" + std::to_string(i);

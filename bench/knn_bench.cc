@@ -30,16 +30,16 @@ namespace kenning {
 namespace {
 
 // Clustered Gaussian data (like embeddings: structure, not uniform noise).
-const Matrix& Data(int rows) {
-  static std::map<int, Matrix> cache;
+const search::Matrix& Data(int rows) {
+  static std::map<int, search::Matrix> cache;
   auto it = cache.find(rows);
   if (it != cache.end()) return it->second;
   std::mt19937 rng(rows);
   std::normal_distribution<float> normal;
   const int dim = 1280, clusters = 50;
-  Matrix centres(clusters, dim);
+  search::Matrix centres(clusters, dim);
   for (int i = 0; i < centres.size(); ++i) centres.data()[i] = normal(rng);
-  Matrix x(rows, dim);
+  search::Matrix x(rows, dim);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < dim; ++c) x(r, c) = centres(r % clusters, c) + 0.5f * normal(rng);
   }
@@ -47,34 +47,34 @@ const Matrix& Data(int rows) {
 }
 
 void BM_ExactSelfKnn(benchmark::State& state) {
-  const Matrix& x = Data(static_cast<int>(state.range(0)));
-  ExactKnnIndex index = *ExactKnnIndex::Create(x);
+  const search::Matrix& x = Data(static_cast<int>(state.range(0)));
+  search::ExactKnnIndex index = *search::ExactKnnIndex::Create(x);
   for (auto _ : state) benchmark::DoNotOptimize(index.SearchSelf(1));
   state.SetItemsProcessed(state.iterations() * x.rows());
 }
 BENCHMARK(BM_ExactSelfKnn)->Arg(3000)->Arg(30000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Calibrate(benchmark::State& state) {
-  const Matrix& x = Data(static_cast<int>(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(Calibrate(x, {}));
+  const search::Matrix& x = Data(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(search::Calibrate(x, {}));
 }
 BENCHMARK(BM_Calibrate)->Arg(3000)->Arg(30000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // One frame against 13,000 vectors (10k memories + 3k references): the
 // per-frame floor of an exact scan.
 void BM_SingleQuery(benchmark::State& state) {
-  const Matrix& x = Data(13000);
-  ExactKnnIndex index = *ExactKnnIndex::Create(x);
-  Vector q = Data(3000).row(7).transpose();
+  const search::Matrix& x = Data(13000);
+  search::ExactKnnIndex index = *search::ExactKnnIndex::Create(x);
+  search::Vector q = Data(3000).row(7).transpose();
   for (auto _ : state) benchmark::DoNotOptimize(index.SearchOne(q, 1));
 }
 BENCHMARK(BM_SingleQuery)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 void BM_HnswSelfKnn(benchmark::State& state) {
-  const Matrix& x = Data(static_cast<int>(state.range(0)));
-  auto hnsw = HnswIndex::Build(x);
-  KnnResult exact = *ExactKnnIndex::Create(x)->SearchSelf(1);
-  KnnResult approx;
+  const search::Matrix& x = Data(static_cast<int>(state.range(0)));
+  auto hnsw = search::HnswIndex::Build(x);
+  search::KnnResult exact = *search::ExactKnnIndex::Create(x)->SearchSelf(1);
+  search::KnnResult approx;
   for (auto _ : state) approx = *(*hnsw)->Search(x, 1, true);
   int hits = 0;
   for (Eigen::Index i = 0; i < x.rows(); ++i) hits += approx.indices(i, 0) == exact.indices(i, 0);
@@ -84,8 +84,8 @@ void BM_HnswSelfKnn(benchmark::State& state) {
 BENCHMARK(BM_HnswSelfKnn)->Arg(3000)->Arg(30000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_HnswBuild(benchmark::State& state) {
-  const Matrix& x = Data(static_cast<int>(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(HnswIndex::Build(x));
+  const search::Matrix& x = Data(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(search::HnswIndex::Build(x));
 }
 BENCHMARK(BM_HnswBuild)->Arg(3000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
@@ -94,17 +94,19 @@ BENCHMARK(BM_HnswBuild)->Arg(3000)->Unit(benchmark::kMillisecond)->UseRealTime()
 // references (MobileNetV2), against the exact answer.
 void BM_HnswScene15(benchmark::State& state) {
   const std::string dir = std::string(KENNING_SOURCE_DIR) + "/var/references/";
-  StatusOr<ReferenceSet> train = LoadReferenceSet(dir + "scene15_train_mobilenetv2.knref");
-  StatusOr<ReferenceSet> test = LoadReferenceSet(dir + "scene15_test_mobilenetv2.knref");
+  StatusOr<references::ReferenceSet> train =
+      references::LoadReferenceSet(dir + "scene15_train_mobilenetv2.knref");
+  StatusOr<references::ReferenceSet> test =
+      references::LoadReferenceSet(dir + "scene15_test_mobilenetv2.knref");
   if (!train.ok() || !test.ok()) {
     state.SkipWithError("build var/references/scene15_{train,test}_mobilenetv2.knref first");
     return;
   }
-  Matrix base = train->Stacked(), queries = test->Stacked();
-  auto hnsw = HnswIndex::Build(base);
-  KnnOptions options;
-  KnnResult exact = *ExactKnnIndex::Create(base)->Search(queries, options);
-  KnnResult approx;
+  search::Matrix base = train->Stacked(), queries = test->Stacked();
+  auto hnsw = search::HnswIndex::Build(base);
+  search::KnnOptions options;
+  search::KnnResult exact = *search::ExactKnnIndex::Create(base)->Search(queries, options);
+  search::KnnResult approx;
   for (auto _ : state) approx = *(*hnsw)->Search(queries, 1);
   int hits = 0;
   for (Eigen::Index i = 0; i < queries.rows(); ++i)
@@ -115,7 +117,7 @@ void BM_HnswScene15(benchmark::State& state) {
 BENCHMARK(BM_HnswScene15)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // (n, k) int32 .npy.
-void WriteIndices(const IndexMatrix& idx, const std::string& path) {
+void WriteIndices(const search::IndexMatrix& idx, const std::string& path) {
   std::string header = "{'descr': '<i4', 'fortran_order': False, 'shape': (" +
                        std::to_string(idx.rows()) + ", " + std::to_string(idx.cols()) + "), }";
   header.append((64 - (10 + header.size() + 1) % 64) % 64, ' ');
@@ -139,15 +141,15 @@ std::string Flag(int argc, char** argv, const char* name, const char* fallback) 
 }
 
 int RunSelfKnn(int argc, char** argv) {
-  StatusOr<Matrix> x = ReadNpyFloat32(Flag(argc, argv, "self_knn", ""));
+  StatusOr<search::Matrix> x = references::ReadNpyFloat32(Flag(argc, argv, "self_knn", ""));
   if (!x.ok()) {
     std::fprintf(stderr, "%s\n", x.status().ToString().c_str());
     return 1;
   }
   const int k = std::stoi(Flag(argc, argv, "k", "1"));
   const int repeat = std::stoi(Flag(argc, argv, "repeat", "3"));
-  ExactKnnIndex index = *ExactKnnIndex::Create(*x);
-  KnnResult r;
+  search::ExactKnnIndex index = *search::ExactKnnIndex::Create(*x);
+  search::KnnResult r;
   double best = 1e30;
   for (int i = 0; i < repeat; ++i) {
     auto start = std::chrono::steady_clock::now();

@@ -38,11 +38,11 @@ const std::vector<float>& References() {
 }
 
 template <>
-const std::vector<Half>& References() {
-  static const std::vector<Half> a = [] {
+const std::vector<search::Half>& References() {
+  static const std::vector<search::Half> a = [] {
     const std::vector<float>& f = References<float>();
-    std::vector<Half> v(f.size());
-    ToHalf(f.data(), static_cast<int64_t>(f.size()), v.data());
+    std::vector<search::Half> v(f.size());
+    search::ToHalf(f.data(), static_cast<int64_t>(f.size()), v.data());
     return v;
   }();
   return a;
@@ -56,8 +56,8 @@ std::vector<float> Query(int seed) {
   return x;
 }
 
-BatchedScan& Shared() {
-  static BatchedScan scan;
+search::BatchedScan& Shared() {
+  static search::BatchedScan scan;
   return scan;
 }
 
@@ -67,18 +67,18 @@ void BM_Scan(benchmark::State& state) {
   const std::vector<T>& a = References<T>();
   const std::vector<float> x = Query(state.thread_index());
   std::vector<float> out(kRows);
-  const BatchedScan::Counts before = Shared().counts();  // no scan runs before the loop
+  const search::BatchedScan::Counts before = Shared().counts();  // no scan runs before the loop
   for (auto _ : state) {
     if (kBatched) {
       Shared().DotProducts(a.data(), kRows, kCols, x.data(), out.data());
     } else {
-      DotProducts(a.data(), kRows, kCols, x.data(), out.data());
+      search::DotProducts(a.data(), kRows, kCols, x.data(), out.data());
     }
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(state.iterations());
   if (kBatched && state.thread_index() == 0) {
-    const BatchedScan::Counts c = Shared().counts();
+    const search::BatchedScan::Counts c = Shared().counts();
     const double passes = double(c.passes - before.passes);
     state.counters["scans_per_pass"] = passes > 0 ? double(c.scans - before.scans) / passes : 0.0;
   }
@@ -102,7 +102,7 @@ void BM_ScanMany(benchmark::State& state) {
     outs.push_back(out[q].data());
   }
   for (auto _ : state) {
-    DotProductsMany(a.data(), kRows, kCols, xs.data(), count, outs.data());
+    search::DotProductsMany(a.data(), kRows, kCols, xs.data(), count, outs.data());
     benchmark::DoNotOptimize(outs.data());
   }
   state.SetItemsProcessed(state.iterations() * count);
@@ -116,7 +116,7 @@ BENCHMARK_TEMPLATE(BM_Scan, true, float)
     ->ThreadRange(1, 16)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_Scan, true, Half)
+BENCHMARK_TEMPLATE(BM_Scan, true, search::Half)
     ->ThreadRange(1, 16)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
@@ -125,7 +125,7 @@ BENCHMARK_TEMPLATE(BM_ScanMany, float)
     ->Arg(6)
     ->Arg(8)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(BM_ScanMany, Half)
+BENCHMARK_TEMPLATE(BM_ScanMany, search::Half)
     ->DenseRange(1, 4)
     ->Arg(6)
     ->Arg(8)

@@ -23,9 +23,9 @@ std::string VectorsPath() {
 }
 
 // The opened file, or nullptr (the benchmark then reports the error).
-const WordVectors* Vectors(benchmark::State& state) {
-  static StatusOr<WordVectors>* vectors =
-      new StatusOr<WordVectors>(WordVectors::Open(VectorsPath()));
+const wordvec::WordVectors* Vectors(benchmark::State& state) {
+  static StatusOr<wordvec::WordVectors>* vectors =
+      new StatusOr<wordvec::WordVectors>(wordvec::WordVectors::Open(VectorsPath()));
   if (!vectors->ok()) {
     state.SkipWithError(vectors->status().ToString().c_str());
     return nullptr;
@@ -34,18 +34,18 @@ const WordVectors* Vectors(benchmark::State& state) {
 }
 
 // A word in the middle of the vocabulary (or "forest" when present).
-std::string ProbeWord(const WordVectors& v) {
+std::string ProbeWord(const wordvec::WordVectors& v) {
   if (v.FindExact("forest")) return "forest";
   return std::string(v.word(v.size() / 2));
 }
 
 void BM_OpenAndFirstLookup(benchmark::State& state) {
-  const WordVectors* warm = Vectors(state);
+  const wordvec::WordVectors* warm = Vectors(state);
   if (warm == nullptr) return;
   const std::string word = ProbeWord(*warm);
   const std::string path = VectorsPath();
   for (auto _ : state) {
-    StatusOr<WordVectors> v = WordVectors::Open(path);
+    StatusOr<wordvec::WordVectors> v = wordvec::WordVectors::Open(path);
     StatusOr<size_t> index = v->Find(word);
     float first = v->vector(*index)[0];
     benchmark::DoNotOptimize(first);
@@ -54,7 +54,7 @@ void BM_OpenAndFirstLookup(benchmark::State& state) {
 BENCHMARK(BM_OpenAndFirstLookup)->Unit(benchmark::kMicrosecond);
 
 void BM_Find(benchmark::State& state) {
-  const WordVectors* v = Vectors(state);
+  const wordvec::WordVectors* v = Vectors(state);
   if (v == nullptr) return;
   std::vector<std::string> words;
   for (size_t i = 0; i < v->size(); i += v->size() / 1000 + 1) words.emplace_back(v->word(i));
@@ -68,11 +68,11 @@ void BM_Find(benchmark::State& state) {
 BENCHMARK(BM_Find);
 
 void BM_Nearest(benchmark::State& state) {
-  const WordVectors* v = Vectors(state);
+  const wordvec::WordVectors* v = Vectors(state);
   if (v == nullptr) return;
-  Vector query = v->vector(*v->Find(ProbeWord(*v)));
+  search::Vector query = v->vector(*v->Find(ProbeWord(*v)));
   for (auto _ : state) {
-    StatusOr<std::vector<Neighbor>> n = v->Nearest(query, 10);
+    StatusOr<std::vector<wordvec::Neighbor>> n = v->Nearest(query, 10);
     benchmark::DoNotOptimize(n);
   }
   state.counters["words"] = static_cast<double>(v->size());
@@ -81,12 +81,12 @@ void BM_Nearest(benchmark::State& state) {
 BENCHMARK(BM_Nearest)->Unit(benchmark::kMillisecond);
 
 void BM_EmbedPhrase(benchmark::State& state) {
-  const WordVectors* v = Vectors(state);
+  const wordvec::WordVectors* v = Vectors(state);
   if (v == nullptr) return;
-  PhraseEmbedder embedder(*v);
+  wordvec::PhraseEmbedder embedder(*v);
   const std::string phrase = v->FindExact("living") ? "livingroom" : ProbeWord(*v);
   for (auto _ : state) {
-    StatusOr<PhraseEmbedding> p = embedder.Embed(phrase);
+    StatusOr<wordvec::PhraseEmbedding> p = embedder.Embed(phrase);
     benchmark::DoNotOptimize(p);
   }
 }

@@ -43,14 +43,14 @@ T OrFail(StatusOr<T> value, const std::string& context) {
 }
 
 // An embedding from .npy (one row) or a JSON array (or {"embedding": [...]}).
-StatusOr<Vector> ReadEmbedding(const fs::path& path) {
+StatusOr<search::Vector> ReadEmbedding(const fs::path& path) {
   if (path.extension() == ".npy") {
-    KENNING_ASSIGN_OR_RETURN(Matrix m, ReadNpyFloat32(path));
+    KENNING_ASSIGN_OR_RETURN(search::Matrix m, references::ReadNpyFloat32(path));
     if (m.rows() != 1) {
       return InvalidArgumentError("'" + path.string() + "' holds " + std::to_string(m.rows()) +
                                   " rows; give one embedding");
     }
-    return Vector(m.row(0).transpose());
+    return search::Vector(m.row(0).transpose());
   }
   std::ifstream file(path);
   if (!file) return NotFoundError("cannot open '" + path.string() + "'");
@@ -60,7 +60,7 @@ StatusOr<Vector> ReadEmbedding(const fs::path& path) {
     return InvalidArgumentError("'" + path.string() +
                                 "' is not a JSON array of numbers (or {\"embedding\": [...]})");
   }
-  Vector v(static_cast<Eigen::Index>(j.size()));
+  search::Vector v(static_cast<Eigen::Index>(j.size()));
   for (size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_number()) {
       return InvalidArgumentError("'" + path.string() + "': element " + std::to_string(i) +
@@ -71,24 +71,26 @@ StatusOr<Vector> ReadEmbedding(const fs::path& path) {
   return v;
 }
 
-ReferenceSet OpenReferences(const AssessArgs& args, const VisualEmbedder& embedder) {
+references::ReferenceSet OpenReferences(const AssessArgs& args,
+                                        const vision::VisualEmbedder& embedder) {
   std::string source = args.references;
   if (source.empty()) {
     auto shared = FindSharedData("datasets/scene15/train");
     if (!shared) Fail(NotFoundError("no reference set: pass --references FILE|DIR"));
     source = shared->string();
   }
-  if (fs::is_regular_file(source)) return OrFail(LoadReferenceSet(source), "--references");
+  if (fs::is_regular_file(source))
+    return OrFail(references::LoadReferenceSet(source), "--references");
   if (!fs::is_directory(source)) {
     Fail(NotFoundError("--references '" + source +
                        "' is neither a reference file nor an image folder"));
   }
-  ReferenceBuildOptions build;
+  references::ReferenceBuildOptions build;
   build.dataset = fs::path(source).lexically_normal().string();
-  return OrFail(BuildReferenceSet(source, embedder, build), "--references " + source);
+  return OrFail(references::BuildReferenceSet(source, embedder, build), "--references " + source);
 }
 
-nlohmann::json Evidence(const ExpertEvidence& e) {
+nlohmann::json Evidence(const reasoning::ExpertEvidence& e) {
   return {{"statement", e.statement},
           {"environment", e.environment},
           {"visual", e.visual},
@@ -97,11 +99,11 @@ nlohmann::json Evidence(const ExpertEvidence& e) {
           {"path", e.path}};
 }
 
-void Print(const Assessment& a, bool json) {
-  const ExpertEvidence& why = a.expert.explanation;
+void Print(const reasoning::Assessment& a, bool json) {
+  const reasoning::ExpertEvidence& why = a.expert.explanation;
   if (json) {
-    nlohmann::json out = {{"verdict", VerdictName(a.decision.verdict)},
-                          {"action", ActionName(a.decision.action)},
+    nlohmann::json out = {{"verdict", reasoning::VerdictName(a.decision.verdict)},
+                          {"action", reasoning::ActionName(a.decision.action)},
                           {"competence", a.decision.competence},
                           {"source", a.decision.source},
                           {"p_known", a.known.p_known},
@@ -116,8 +118,9 @@ void Print(const Assessment& a, bool json) {
     std::printf("%s\n", out.dump(2).c_str());
     return;
   }
-  std::printf("verdict     %s (competence %+.3f, from %s)\n", VerdictName(a.decision.verdict),
-              a.decision.competence, a.decision.source.c_str());
+  std::printf("verdict     %s (competence %+.3f, from %s)\n",
+              reasoning::VerdictName(a.decision.verdict), a.decision.competence,
+              a.decision.source.c_str());
   std::printf("P(known)    %.3f (threshold %.2f, by %s)\n", a.known.p_known, a.known_threshold,
               a.known.source.c_str());
   if (a.expert.has_statements) {
@@ -127,38 +130,39 @@ void Print(const Assessment& a, bool json) {
   } else {
     std::printf("explanation no competence statements for this skill\n");
   }
-  std::printf("action      %s\n", ActionName(a.decision.action));
+  std::printf("action      %s\n", reasoning::ActionName(a.decision.action));
   if (a.prompt) std::printf("prompt      %lld\n", static_cast<long long>(a.prompt->id));
 }
 
 void Run(const AssessArgs& args) {
-  const MethodConfig method = OrFail(MethodByName(args.method), "--method");
-  auto vectors = OrFail(WordVectors::Load(args.vectors), "--vectors " + args.vectors);
-  SemanticSpace semantic(vectors);
-  std::unique_ptr<VisualEmbedder> embedder = OrFail(MakeEmbedder(args.embedder), "--embedder");
+  const reasoning::MethodConfig method = OrFail(reasoning::MethodByName(args.method), "--method");
+  auto vectors = OrFail(wordvec::WordVectors::Load(args.vectors), "--vectors " + args.vectors);
+  reasoning::SemanticSpace semantic(vectors);
+  std::unique_ptr<vision::VisualEmbedder> embedder =
+      OrFail(vision::MakeEmbedder(args.embedder), "--embedder");
   const fs::path input(args.input);
   if (!fs::is_regular_file(input)) Fail(NotFoundError("no file '" + args.input + "'"));
   const std::string ext = input.extension().string();
-  Vector embedding =
+  search::Vector embedding =
       ext == ".npy" || ext == ".json"
           ? OrFail(ReadEmbedding(input), args.input)
-          : OrFail(embedder->Embed(OrFail(ReadImageFile(input), args.input)), args.input);
+          : OrFail(embedder->Embed(OrFail(vision::ReadImageFile(input), args.input)), args.input);
   auto store = OrFail(ontology::SqliteStore::OpenDataDir(args.data), "--data " + args.data);
   // The skill's name by the one rule (ontology/skill.h), and a skill that exists.
   const std::string skill =
       args.skill.empty() ? "" : OrFail(ontology::SkillName(args.skill), "--skill");
   if (!skill.empty()) (void)OrFail(store->GetSkill(skill), "--skill");
-  ReferenceSet refs = OpenReferences(args, *embedder);
-  ServiceOptions options;
+  references::ReferenceSet refs = OpenReferences(args, *embedder);
+  reasoning::ServiceOptions options;
   options.method = method;
-  options.references = ToEnvironments(refs);
+  options.references = reasoning::ToEnvironments(refs);
   options.references_name = refs.dataset;
   options.embedder = embedder->name() + " " + embedder->version();
   options.semantic = &semantic;
   options.audit_assessments = args.record;
   options.raise_prompts = args.record;
-  auto service = OrFail(CompetenceService::Create(*store, std::move(options)), "");
-  Frame frame;
+  auto service = OrFail(reasoning::CompetenceService::Create(*store, std::move(options)), "");
+  reasoning::Frame frame;
   frame.robot = args.robot;
   frame.skill = skill;
   frame.embedding = std::move(embedding);

@@ -21,26 +21,26 @@ struct CalibrateOptions {
 };
 
 void RunCalibrate(const CalibrateOptions& o) {
-  StatusOr<ReferenceSet> set = LoadReferenceSet(o.file);
+  StatusOr<references::ReferenceSet> set = references::LoadReferenceSet(o.file);
   if (!set.ok()) Fail(set.status());
-  Matrix x = set->Stacked();
+  search::Matrix x = set->Stacked();
   if (o.l2) {
     for (Eigen::Index i = 0; i < x.rows(); ++i) {
       float norm = x.row(i).norm();
       if (norm > 0) x.row(i) /= norm;
     }
   }
-  CalibrationOptions options;
+  search::CalibrationOptions options;
   options.embedder_name = set->embedder_name;
   options.embedder_version = set->embedder_version + (o.l2 ? " (L2-normalised)" : "");
   options.dataset = set->dataset;
   options.histogram_bins = o.bins;
   options.threads = o.threads;
-  StatusOr<CalibrationReport> report = Calibrate(x, options);
+  StatusOr<search::CalibrationReport> report = search::Calibrate(x, options);
   if (!report.ok()) Fail(report.status().WithContext(o.file));
-  std::printf(
-      "%s",
-      (o.json ? CalibrationReportJson(*report) + "\n" : CalibrationReportText(*report)).c_str());
+  std::printf("%s", (o.json ? search::CalibrationReportJson(*report) + "\n"
+                            : search::CalibrationReportText(*report))
+                        .c_str());
 }
 
 static CommandRegistration reg(Command("calibrate").order, [](CLI::App& root) {

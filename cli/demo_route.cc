@@ -20,7 +20,7 @@ StatusOr<std::vector<std::filesystem::path>> Photos(const std::filesystem::path&
   std::error_code ec;
   std::vector<std::filesystem::path> out;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    if (IsImageFileName(entry.path())) out.push_back(entry.path());
+    if (vision::IsImageFileName(entry.path())) out.push_back(entry.path());
   }
   if (ec || out.empty()) {
     return NotFoundError("no .jpg/.png photos in " + dir.string() +

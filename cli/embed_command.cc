@@ -23,18 +23,19 @@ struct EmbedOptions {
 };
 
 void RunEmbed(const EmbedOptions& o) {
-  StatusOr<std::unique_ptr<VisualEmbedder>> embedder = MakeEmbedder(o.embedder, o.model);
+  StatusOr<std::unique_ptr<vision::VisualEmbedder>> embedder =
+      vision::MakeEmbedder(o.embedder, o.model);
   if (!embedder.ok()) Fail(embedder.status());
-  Matrix all(static_cast<Eigen::Index>(o.images.size()), (*embedder)->dim());
+  search::Matrix all(static_cast<Eigen::Index>(o.images.size()), (*embedder)->dim());
   for (size_t i = 0; i < o.images.size(); ++i) {
-    StatusOr<cv::Mat> image = ReadImageFile(o.images[i]);
+    StatusOr<cv::Mat> image = vision::ReadImageFile(o.images[i]);
     if (!image.ok()) Fail(image.status());
-    StatusOr<Vector> v = (*embedder)->Embed(*image);
+    StatusOr<search::Vector> v = (*embedder)->Embed(*image);
     if (!v.ok()) Fail(v.status().WithContext(o.images[i]));
     all.row(static_cast<Eigen::Index>(i)) = v->transpose();
   }
   if (!o.npy.empty()) {
-    Status written = WriteNpyFloat32(all, o.npy);
+    Status written = references::WriteNpyFloat32(all, o.npy);
     if (!written.ok()) Fail(written);
   }
   if (o.json) {

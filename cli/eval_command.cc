@@ -43,24 +43,24 @@ struct EvalArgs {
   std::vector<std::string> methods = {"paper", "default"};
   bool exact_references = false;
   int reference_components = -1;  // -1: the method's own
-  EvalOptions options;
+  reasoning::EvalOptions options;
   // The real case: class splits, outside and inside the references.
-  SplitOptions split;
+  reasoning::SplitOptions split;
   std::string half = "all";  // all, validation (1st, 3rd … query of a class), test (2nd, 4th …)
   bool no_photos = false;    // skip today's protocol
   // Camera sweeps over still photos (--sequences DIR), replayed through the service.
   std::string sequences;
   int sequence_photos = 16;
-  CameraSweepOptions sweep;
-  SequenceOptions sequence;
+  vision::CameraSweepOptions sweep;
+  reasoning::SequenceOptions sequence;
 };
 
 // A reference file as it is, or an image folder embedded once and cached
 // under --cache by folder and embedder version.
-ReferenceSet LoadOrEmbed(const std::string& source, const EvalArgs& args,
-                         const VisualEmbedder* embedder) {
+references::ReferenceSet LoadOrEmbed(const std::string& source, const EvalArgs& args,
+                                     const vision::VisualEmbedder* embedder) {
   if (fs::is_regular_file(source)) {
-    StatusOr<ReferenceSet> set = LoadReferenceSet(source);
+    StatusOr<references::ReferenceSet> set = references::LoadReferenceSet(source);
     if (!set.ok()) Fail(set.status());
     return *std::move(set);
   }
@@ -72,26 +72,29 @@ ReferenceSet LoadOrEmbed(const std::string& source, const EvalArgs& args,
           .substr(0, 16);
   fs::path cached = fs::path(args.cache) / (key + ".refs");
   if (fs::exists(cached)) {
-    StatusOr<ReferenceSet> set = LoadReferenceSet(cached);
+    StatusOr<references::ReferenceSet> set = references::LoadReferenceSet(cached);
     if (set.ok()) return *std::move(set);
   }
-  ReferenceBuildOptions options;
+  references::ReferenceBuildOptions options;
   options.dataset = source;
-  StatusOr<ReferenceSet> set = BuildReferenceSet(source, *embedder, options);
+  StatusOr<references::ReferenceSet> set =
+      references::BuildReferenceSet(source, *embedder, options);
   if (!set.ok()) Fail(set.status());
   std::error_code ec;
   fs::create_directories(args.cache, ec);
-  if (!ec) (void)SaveReferenceSet(*set, cached);  // a cache: failing to write only costs time
+  if (!ec)
+    (void)references::SaveReferenceSet(*set, cached);  // a cache: failing to write only costs time
   return *std::move(set);
 }
 
-PhraseVectors EmbedOrFail(const SemanticSpace& semantic, const std::string& phrase) {
-  StatusOr<PhraseVectors> p = semantic.Embed(phrase);
+reasoning::PhraseVectors EmbedOrFail(const reasoning::SemanticSpace& semantic,
+                                     const std::string& phrase) {
+  StatusOr<reasoning::PhraseVectors> p = semantic.Embed(phrase);
   if (!p.ok()) Fail(p.status().WithContext("phrase '" + phrase + "'"));
   return *std::move(p);
 }
 
-nlohmann::json ToJson(const MethodEvaluation& r) {
+nlohmann::json ToJson(const reasoning::MethodEvaluation& r) {
   nlohmann::json tradeoff = nlohmann::json::array();
   for (const auto& t : r.tradeoff) {
     tradeoff.push_back({{"threshold", t.threshold},
@@ -118,7 +121,7 @@ nlohmann::json ToJson(const MethodEvaluation& r) {
             {"tradeoff", tradeoff}}}};
 }
 
-void PrintTable(const std::vector<MethodEvaluation>& results, const EvalArgs& args) {
+void PrintTable(const std::vector<reasoning::MethodEvaluation>& results, const EvalArgs& args) {
   const int frames = 2 * args.options.frames_per_leg;
   std::printf("\n%-34s", "measure");
   for (const auto& r : results) std::printf("%14s", r.method.c_str());
@@ -182,36 +185,37 @@ void Run(EvalArgs args) {
                              "or reference files)"));
   }
   if (args.memory.empty()) args.memory = args.references;
-  std::vector<MethodConfig> methods;
+  std::vector<reasoning::MethodConfig> methods;
   for (const auto& name : args.methods) {
-    StatusOr<MethodConfig> m = MethodFromSpec(name);
+    StatusOr<reasoning::MethodConfig> m = reasoning::MethodFromSpec(name);
     if (!m.ok()) Fail(m.status());
     if (args.reference_components >= 0) m->reference_scan.components = args.reference_components;
     if (args.exact_references) m->reference_scan.components = 0;
     methods.push_back(*m);
   }
-  StatusOr<WordVectors> vectors = WordVectors::Open(args.vectors);
+  StatusOr<wordvec::WordVectors> vectors = wordvec::WordVectors::Open(args.vectors);
   if (!vectors.ok()) {
     Fail(vectors.status().WithContext("--vectors (run scripts/setup to convert the defaults)"));
   }
-  SemanticSpace semantic(*vectors);
-  std::unique_ptr<VisualEmbedder> embedder;
-  auto embedder_for = [&]() -> const VisualEmbedder* {
+  reasoning::SemanticSpace semantic(*vectors);
+  std::unique_ptr<vision::VisualEmbedder> embedder;
+  auto embedder_for = [&]() -> const vision::VisualEmbedder* {
     if (!embedder) {
-      auto made = MakeEmbedder(args.embedder);
+      auto made = vision::MakeEmbedder(args.embedder);
       if (!made.ok()) Fail(made.status());
       embedder = *std::move(made);
     }
     return embedder.get();
   };
   auto needs_embedder = [](const std::string& s) { return fs::is_directory(s); };
-  const VisualEmbedder* e = (needs_embedder(args.references) || needs_embedder(args.memory) ||
-                             needs_embedder(args.queries))
-                                ? embedder_for()
-                                : nullptr;
-  ReferenceSet refs = LoadOrEmbed(args.references, args, e);
-  ReferenceSet memory = args.memory == args.references ? refs : LoadOrEmbed(args.memory, args, e);
-  ReferenceSet queries = LoadOrEmbed(args.queries, args, e);
+  const vision::VisualEmbedder* e = (needs_embedder(args.references) ||
+                                     needs_embedder(args.memory) || needs_embedder(args.queries))
+                                        ? embedder_for()
+                                        : nullptr;
+  references::ReferenceSet refs = LoadOrEmbed(args.references, args, e);
+  references::ReferenceSet memory =
+      args.memory == args.references ? refs : LoadOrEmbed(args.memory, args, e);
+  references::ReferenceSet queries = LoadOrEmbed(args.queries, args, e);
   if (refs.embedder_version != queries.embedder_version ||
       refs.embedder_version != memory.embedder_version) {
     Fail(
@@ -219,20 +223,20 @@ void Run(EvalArgs args) {
                              "embedders; rebuild them with the same --embedder"));
   }
 
-  EvalData data;
-  data.references = ToLabelled(refs);
-  data.memory = ToLabelled(memory);
-  data.queries = ToLabelled(queries);
+  reasoning::EvalData data;
+  data.references = reasoning::ToLabelled(refs);
+  data.memory = reasoning::ToLabelled(memory);
+  data.queries = reasoning::ToLabelled(queries);
   const Eigen::Index envs = static_cast<Eigen::Index>(refs.environments.size());
   data.env_words_raw.resize(envs, static_cast<Eigen::Index>(vectors->dim()));
   data.env_words_unit.resizeLike(data.env_words_raw);
   for (Eigen::Index i = 0; i < envs; ++i) {
     const auto& env = refs.environments[static_cast<size_t>(i)];
-    PhraseVectors p = EmbedOrFail(semantic, env.phrase.empty() ? env.name : env.phrase);
+    reasoning::PhraseVectors p = EmbedOrFail(semantic, env.phrase.empty() ? env.name : env.phrase);
     data.env_words_raw.row(i) = p.raw.transpose();
     data.env_words_unit.row(i) = p.unit.transpose();
   }
-  PhraseVectors concept_vectors = EmbedOrFail(semantic, args.statement);
+  reasoning::PhraseVectors concept_vectors = EmbedOrFail(semantic, args.statement);
   data.concept_raw = concept_vectors.raw;
   data.concept_unit = concept_vectors.unit;
   data.statement = "not competent in " + args.statement;
@@ -244,7 +248,7 @@ void Run(EvalArgs args) {
       static_cast<long long>(refs.image_count()), refs.environments.size(),
       static_cast<long long>(memory.image_count()), static_cast<long long>(queries.image_count()),
       refs.embedder_name.c_str(), semantic.version().c_str());
-  std::vector<MethodEvaluation> results;
+  std::vector<reasoning::MethodEvaluation> results;
   nlohmann::json out = {{"references", args.references},
                         {"memory", args.memory},
                         {"queries", args.queries},
@@ -259,10 +263,10 @@ void Run(EvalArgs args) {
                         {"seed", args.options.seed},
                         {"methods", nlohmann::json::array()}};
   const int parity = args.half == "validation" ? 0 : args.half == "test" ? 1 : -1;
-  if (parity >= 0) data.queries = HalfOf(data.queries, parity);
+  if (parity >= 0) data.queries = reasoning::HalfOf(data.queries, parity);
   if (!args.no_photos) {
     for (const auto& m : methods) {
-      StatusOr<MethodEvaluation> r = Evaluate(data, m, args.options);
+      StatusOr<reasoning::MethodEvaluation> r = reasoning::Evaluate(data, m, args.options);
       if (!r.ok()) Fail(r.status().WithContext("method " + m.name));
       out["methods"].push_back(ToJson(*r));
       results.push_back(*std::move(r));
@@ -271,14 +275,15 @@ void Run(EvalArgs args) {
   }
   if (args.split.reference_classes > 0) {
     args.split.frames_per_leg = args.options.frames_per_leg;
-    std::vector<SplitEvaluation> splits;
+    std::vector<reasoning::SplitEvaluation> splits;
     out["class_splits"] = {{"reference_classes", args.split.reference_classes},
                            {"splits", args.split.splits},
                            {"routes", args.split.routes},
                            {"half", args.half},
                            {"methods", nlohmann::json::array()}};
     for (const auto& m : methods) {
-      StatusOr<SplitEvaluation> r = EvaluateSplits(data.memory, data.queries, m, args.split);
+      StatusOr<reasoning::SplitEvaluation> r =
+          reasoning::EvaluateSplits(data.memory, data.queries, m, args.split);
       if (!r.ok()) Fail(r.status().WithContext("class splits, method " + m.name));
       out["class_splits"]["methods"].push_back(JsonOf(*r));
       splits.push_back(*std::move(r));
@@ -286,14 +291,15 @@ void Run(EvalArgs args) {
     PrintSplitTables(splits, args.split, data.memory.classes.size());
   }
   if (!args.sequences.empty()) {
-    StatusOr<SequenceSet> seqs =
+    StatusOr<reasoning::SequenceSet> seqs =
         LoadOrEmbedSequences(args.sequences, args.sequence_photos, args.sweep, args.options.seed,
                              *embedder_for(), args.cache);
     if (!seqs.ok()) Fail(seqs.status().WithContext("--sequences"));
     if (seqs->frames.empty() || seqs->frames.front().cols() != data.memory.x.cols()) {
       Fail(InvalidArgumentError("--sequences were embedded in another dimension than the memory"));
     }
-    SequenceSet set = parity >= 0 ? SequenceHalf(*seqs, parity) : *std::move(seqs);
+    reasoning::SequenceSet set =
+        parity >= 0 ? reasoning::SequenceHalf(*seqs, parity) : *std::move(seqs);
     args.sequence.reference_classes = args.split.reference_classes > 0
                                           ? args.split.reference_classes
                                           : args.sequence.reference_classes;
@@ -301,7 +307,7 @@ void Run(EvalArgs args) {
     args.sequence.seed = args.split.seed;
     const fs::path scratch =
         fs::temp_directory_path() / ("kenning-eval-" + std::to_string(::getpid()));
-    std::vector<SequenceEvaluation> seq_results;
+    std::vector<reasoning::SequenceEvaluation> seq_results;
     out["sequences"] = {
         {"folder", args.sequences},          {"photos_per_class", args.sequence_photos},
         {"frames", args.sweep.frames},       {"window", args.sweep.window},
@@ -309,8 +315,8 @@ void Run(EvalArgs args) {
         {"routes", args.sequence.routes},    {"answer_delay", args.sequence.answer_delay},
         {"methods", nlohmann::json::array()}};
     for (const auto& m : methods) {
-      StatusOr<SequenceEvaluation> r =
-          EvaluateSequences(data.memory, set, semantic, m, args.sequence, scratch);
+      StatusOr<reasoning::SequenceEvaluation> r =
+          reasoning::EvaluateSequences(data.memory, set, semantic, m, args.sequence, scratch);
       if (!r.ok()) Fail(r.status().WithContext("sequences, method " + m.name));
       out["sequences"]["methods"].push_back(JsonOf(*r));
       seq_results.push_back(*std::move(r));

@@ -8,22 +8,22 @@
 namespace kenning::cli {
 namespace {
 
-std::string Pm(const MeanSd& m) {
+std::string Pm(const reasoning::MeanSd& m) {
   char b[48];
   std::snprintf(b, sizeof(b), "%.3f±%.3f", m.mean, m.sd);
   return b;
 }
 
-nlohmann::json J(const MeanSd& m) { return {{"mean", m.mean}, {"sd", m.sd}}; }
+nlohmann::json J(const reasoning::MeanSd& m) { return {{"mean", m.mean}, {"sd", m.sd}}; }
 
-nlohmann::json J(const RouteFigures& f) {
+nlohmann::json J(const reasoning::RouteFigures& f) {
   return {{"asked", J(f.asked)},
           {"wrong_unasked", J(f.wrong)},
           {"unsafe_unasked", J(f.unsafe)},
           {"frames", f.frames}};
 }
 
-nlohmann::json J(const SequenceFigures& f) {
+nlohmann::json J(const reasoning::SequenceFigures& f) {
   return {{"asked", J(f.asked)},
           {"asked_after_first_answer", J(f.asked_after_first)},
           {"waiting", J(f.waiting)},
@@ -55,9 +55,9 @@ void Rows(const std::vector<R>& results, const char* title,
 
 }  // namespace
 
-void PrintSplitTables(const std::vector<SplitEvaluation>& results, const SplitOptions& options,
-                      size_t classes) {
-  using F = std::function<std::string(const SplitEvaluation&)>;
+void PrintSplitTables(const std::vector<reasoning::SplitEvaluation>& results,
+                      const reasoning::SplitOptions& options, size_t classes) {
+  using F = std::function<std::string(const reasoning::SplitEvaluation&)>;
   char title[256];
   for (int outside = 1; outside >= 0; --outside) {
     std::snprintf(title, sizeof(title),
@@ -65,17 +65,17 @@ void PrintSplitTables(const std::vector<SplitEvaluation>& results, const SplitOp
                   "routes A B A B × %d photos; mean ± sd over splits):",
                   outside ? "OUTSIDE" : "INSIDE", options.reference_classes, classes,
                   options.splits, options.routes, options.frames_per_leg);
-    auto fig = [outside](const SplitEvaluation& r) -> const RouteFigures& {
+    auto fig = [outside](const reasoning::SplitEvaluation& r) -> const reasoning::RouteFigures& {
       return outside ? r.outside : r.inside;
     };
-    Rows<SplitEvaluation>(
+    Rows<reasoning::SplitEvaluation>(
         results, title,
         {{"frames asked", F([&](const auto& r) { return Pm(fig(r).asked); })},
          {"wrong / frames not asked", F([&](const auto& r) { return Pm(fig(r).wrong); })},
          {"UNSAFE (continue, not competent)",
           F([&](const auto& r) { return Pm(fig(r).unsafe); })}});
   }
-  Rows<SplitEvaluation>(
+  Rows<reasoning::SplitEvaluation>(
       results, "CA-zero known/novel, the split's reference classes known, references of them only:",
       {{"AUROC", F([](const auto& r) { return Pm(r.auroc_known_refs); })},
        {"ECE of P(known)", F([](const auto& r) { return Pm(r.ece_known_refs); })}});
@@ -90,7 +90,7 @@ void PrintSplitTables(const std::vector<SplitEvaluation>& results, const SplitOp
   for (size_t w = 0; w < options.continue_weights.size(); ++w) {
     std::printf("%-8g", options.continue_weights[w]);
     for (const auto& r : results) {
-      for (const RouteFigures* f : {&r.tradeoff[w].inside, &r.tradeoff[w].outside}) {
+      for (const reasoning::RouteFigures* f : {&r.tradeoff[w].inside, &r.tradeoff[w].outside}) {
         char b[64];
         std::snprintf(b, sizeof(b), "%.3f / %.3f / %.4f", f->asked.mean, f->wrong.mean,
                       f->unsafe.mean);
@@ -101,9 +101,9 @@ void PrintSplitTables(const std::vector<SplitEvaluation>& results, const SplitOp
   }
 }
 
-void PrintSequenceTables(const std::vector<SequenceEvaluation>& results,
-                         const SequenceOptions& options) {
-  using F = std::function<std::string(const SequenceEvaluation&)>;
+void PrintSequenceTables(const std::vector<reasoning::SequenceEvaluation>& results,
+                         const reasoning::SequenceOptions& options) {
+  using F = std::function<std::string(const reasoning::SequenceEvaluation&)>;
   char title[256];
   for (int outside = 1; outside >= 0; --outside) {
     std::snprintf(title, sizeof(title),
@@ -111,10 +111,11 @@ void PrintSequenceTables(const std::vector<SequenceEvaluation>& results,
                   "%d frames after the prompt; through the competence service):",
                   outside ? "OUTSIDE" : "INSIDE", options.splits, options.routes, options.visits,
                   options.answer_delay);
-    auto fig = [outside](const SequenceEvaluation& r) -> const SequenceFigures& {
+    auto fig =
+        [outside](const reasoning::SequenceEvaluation& r) -> const reasoning::SequenceFigures& {
       return outside ? r.outside : r.inside;
     };
-    Rows<SequenceEvaluation>(
+    Rows<reasoning::SequenceEvaluation>(
         results, title,
         {{"frames asked (new prompts)", F([&](const auto& r) { return Pm(fig(r).asked); })},
          {"  after the visit's first answer",
@@ -129,7 +130,7 @@ void PrintSequenceTables(const std::vector<SequenceEvaluation>& results,
   }
 }
 
-nlohmann::json JsonOf(const SplitEvaluation& r) {
+nlohmann::json JsonOf(const reasoning::SplitEvaluation& r) {
   nlohmann::json tradeoff = nlohmann::json::array();
   for (const auto& w : r.tradeoff) {
     tradeoff.push_back(
@@ -143,7 +144,7 @@ nlohmann::json JsonOf(const SplitEvaluation& r) {
           {"tradeoff", tradeoff}};
 }
 
-nlohmann::json JsonOf(const SequenceEvaluation& r) {
+nlohmann::json JsonOf(const reasoning::SequenceEvaluation& r) {
   return {{"method", r.method}, {"inside", J(r.inside)}, {"outside", J(r.outside)}};
 }
 

@@ -13,13 +13,13 @@ namespace kenning::cli {
 //! Tables of `kenning eval`'s class-split protocols (outside and inside the
 //! references, the trade-off over the continue weight), every method side
 //! by side, on stdout.
-void PrintSplitTables(const std::vector<SplitEvaluation>& results, const SplitOptions& options,
-                      size_t classes);
-void PrintSequenceTables(const std::vector<SequenceEvaluation>& results,
-                         const SequenceOptions& options);
+void PrintSplitTables(const std::vector<reasoning::SplitEvaluation>& results,
+                      const reasoning::SplitOptions& options, size_t classes);
+void PrintSequenceTables(const std::vector<reasoning::SequenceEvaluation>& results,
+                         const reasoning::SequenceOptions& options);
 
-nlohmann::json JsonOf(const SplitEvaluation& r);
-nlohmann::json JsonOf(const SequenceEvaluation& r);
+nlohmann::json JsonOf(const reasoning::SplitEvaluation& r);
+nlohmann::json JsonOf(const reasoning::SequenceEvaluation& r);
 
 }  // namespace kenning::cli
 

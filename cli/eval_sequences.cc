@@ -30,10 +30,10 @@ uint64_t SeedOf(const std::string& text) {
   return std::stoull(hex, nullptr, 16);
 }
 
-SequenceSet FromReferenceSet(const ReferenceSet& set, int frames) {
-  SequenceSet out;
+reasoning::SequenceSet FromReferenceSet(const references::ReferenceSet& set, int frames) {
+  reasoning::SequenceSet out;
   for (size_t c = 0; c < set.environments.size(); ++c) {
-    const ReferenceEnvironment& env = set.environments[c];
+    const references::ReferenceEnvironment& env = set.environments[c];
     out.classes.push_back(env.name);
     for (Eigen::Index row = 0; row + frames <= env.embeddings.rows(); row += frames) {
       out.label.push_back(static_cast<int>(c));
@@ -45,9 +45,11 @@ SequenceSet FromReferenceSet(const ReferenceSet& set, int frames) {
 
 }  // namespace
 
-StatusOr<SequenceSet> LoadOrEmbedSequences(const fs::path& dir, int per_class,
-                                           const CameraSweepOptions& sweep, uint64_t seed,
-                                           const VisualEmbedder& embedder, const fs::path& cache) {
+StatusOr<reasoning::SequenceSet> LoadOrEmbedSequences(const fs::path& dir, int per_class,
+                                                      const vision::CameraSweepOptions& sweep,
+                                                      uint64_t seed,
+                                                      const vision::VisualEmbedder& embedder,
+                                                      const fs::path& cache) {
   if (!fs::is_directory(dir)) {
     return NotFoundError("'" + dir.string() + "' is not an image folder (DIR/<class>/*.jpg)");
   }
@@ -59,7 +61,7 @@ StatusOr<SequenceSet> LoadOrEmbedSequences(const fs::path& dir, int per_class,
                               .substr(0, 16);
   const fs::path cached = cache / ("sequences-" + key + ".refs");
   if (fs::exists(cached)) {
-    StatusOr<ReferenceSet> set = LoadReferenceSet(cached);
+    StatusOr<references::ReferenceSet> set = references::LoadReferenceSet(cached);
     if (set.ok()) return FromReferenceSet(*set, sweep.frames);
   }
   // The photos, class by class in name order.
@@ -68,7 +70,7 @@ StatusOr<SequenceSet> LoadOrEmbedSequences(const fs::path& dir, int per_class,
     fs::path path;
     std::string relative;
   };
-  ReferenceSet set;
+  references::ReferenceSet set;
   set.embedder_name = embedder.name();
   set.embedder_version = embedder.version();
   set.dataset = dir.string() + " camera sweeps";
@@ -87,7 +89,7 @@ StatusOr<SequenceSet> LoadOrEmbedSequences(const fs::path& dir, int per_class,
     if (files.empty()) continue;
     std::sort(files.begin(), files.end());
     files.resize(std::min(files.size(), static_cast<size_t>(per_class)));
-    ReferenceEnvironment env;
+    references::ReferenceEnvironment env;
     env.name = c.filename().string();
     for (const fs::path& f : files) {
       std::string rel = fs::relative(f, dir).string();
@@ -100,17 +102,17 @@ StatusOr<SequenceSet> LoadOrEmbedSequences(const fs::path& dir, int per_class,
   if (photos.empty())
     return InvalidArgumentError("'" + dir.string() + "' has no class folders with images");
 
-  std::vector<Matrix> embedded(photos.size());
+  std::vector<search::Matrix> embedded(photos.size());
   std::atomic<size_t> next{0};
   std::mutex error_mu;
   Status error;
   auto work = [&] {
     for (size_t i = next++; i < photos.size(); i = next++) {
       auto run = [&]() -> Status {
-        KENNING_ASSIGN_OR_RETURN(cv::Mat photo, ReadImageFile(photos[i].path));
+        KENNING_ASSIGN_OR_RETURN(cv::Mat photo, vision::ReadImageFile(photos[i].path));
         KENNING_ASSIGN_OR_RETURN(
             std::vector<cv::Mat> frames,
-            SimulateCameraSweep(photo, seed ^ SeedOf(photos[i].relative), sweep));
+            vision::SimulateCameraSweep(photo, seed ^ SeedOf(photos[i].relative), sweep));
         KENNING_ASSIGN_OR_RETURN(embedded[i], embedder.EmbedBatch(frames));
         return Status::Ok();
       };
@@ -128,11 +130,11 @@ StatusOr<SequenceSet> LoadOrEmbedSequences(const fs::path& dir, int per_class,
   for (auto& t : pool) t.join();
   if (!error.ok()) return error;
   for (size_t e = 0; e < set.environments.size(); ++e) {
-    std::vector<const Matrix*> rows;
+    std::vector<const search::Matrix*> rows;
     for (size_t i = 0; i < photos.size(); ++i) {
       if (photos[i].env == e) rows.push_back(&embedded[i]);
     }
-    Matrix& m = set.environments[e].embeddings;
+    search::Matrix& m = set.environments[e].embeddings;
     m.resize(static_cast<Eigen::Index>(rows.size()) * sweep.frames, set.dim);
     for (size_t k = 0; k < rows.size(); ++k) {
       m.middleRows(static_cast<Eigen::Index>(k) * sweep.frames, sweep.frames) = *rows[k];
@@ -140,7 +142,8 @@ StatusOr<SequenceSet> LoadOrEmbedSequences(const fs::path& dir, int per_class,
   }
   std::error_code ec;
   fs::create_directories(cache, ec);
-  if (!ec) (void)SaveReferenceSet(set, cached);  // a cache: failing to write only costs time
+  if (!ec)
+    (void)references::SaveReferenceSet(set, cached);  // a cache: failing to write only costs time
   return FromReferenceSet(set, sweep.frames);
 }
 

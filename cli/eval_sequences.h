@@ -17,10 +17,9 @@ namespace kenning::cli {
 //! run. Cached under `cache` (keyed by the folder, the photos' count, the
 //! sweep's options and seed, and the embedder's version): a rerun reads the
 //! cache. Errors name the photo.
-StatusOr<SequenceSet> LoadOrEmbedSequences(const std::filesystem::path& dir, int per_class,
-                                           const CameraSweepOptions& sweep, uint64_t seed,
-                                           const VisualEmbedder& embedder,
-                                           const std::filesystem::path& cache);
+StatusOr<reasoning::SequenceSet> LoadOrEmbedSequences(
+    const std::filesystem::path& dir, int per_class, const vision::CameraSweepOptions& sweep,
+    uint64_t seed, const vision::VisualEmbedder& embedder, const std::filesystem::path& cache);
 
 }  // namespace kenning::cli
 

@@ -47,21 +47,23 @@ struct Args {
 };
 
 // The split's embeddings, cached under --cache by folder and embedder.
-ReferenceSet Embedded(const fs::path& folder, const Args& args, const VisualEmbedder& embedder) {
+references::ReferenceSet Embedded(const fs::path& folder, const Args& args,
+                                  const vision::VisualEmbedder& embedder) {
   const std::string key =
       Sha256Hex(fs::absolute(folder).lexically_normal().string() + "|" + embedder.version());
   const fs::path cached = fs::path(args.cache) / ("split-" + key.substr(0, 16) + ".refs");
-  if (auto set = LoadReferenceSet(cached); set.ok()) return *std::move(set);
+  if (auto set = references::LoadReferenceSet(cached); set.ok()) return *std::move(set);
   std::fprintf(stderr, "kenning: embedding %s (once; cached in %s)\n", folder.c_str(),
                cached.c_str());
-  ReferenceBuildOptions options;
+  references::ReferenceBuildOptions options;
   options.dataset = folder.string();
   options.progress = true;
-  auto set = BuildReferenceSet(folder, embedder, options);
+  auto set = references::BuildReferenceSet(folder, embedder, options);
   if (!set.ok()) Fail(set.status());
   std::error_code ec;
   fs::create_directories(args.cache, ec);
-  if (!ec) (void)SaveReferenceSet(*set, cached);  // a cache: failing to write only costs time
+  if (!ec)
+    (void)references::SaveReferenceSet(*set, cached);  // a cache: failing to write only costs time
   return *std::move(set);
 }
 
@@ -108,7 +110,7 @@ std::string Percent(int64_t part, int64_t whole) {
   return text;
 }
 
-nlohmann::json ToJson(const StatementRates& r) {
+nlohmann::json ToJson(const reasoning::StatementRates& r) {
   return {{"under", r.under},
           {"under_frames", r.under_frames},
           {"under_acted", r.under_acted},
@@ -118,10 +120,12 @@ nlohmann::json ToJson(const StatementRates& r) {
 
 // Each concept's cosine with every environment's name, and the calibrated
 // weight q_e it gets.
-void PrintSimilarities(const Args& args, const StatementWorld& world, const WordCalibration& fit) {
-  MethodConfig plain = world.method;
+void PrintSimilarities(const Args& args, const reasoning::StatementWorld& world,
+                       const reasoning::WordCalibration& fit) {
+  reasoning::MethodConfig plain = world.method;
   plain.word_calibration.enabled = false;
-  auto words = ExpertModel::Build(world.environment_words, world.environments, {}, plain);
+  auto words =
+      reasoning::ExpertModel::Build(world.environment_words, world.environments, {}, plain);
   if (!words.ok()) Fail(words.status());
   std::printf("\n%-12s", "cosine (q)");
   for (const std::string& e : world.environments) std::printf(" %12.12s", e.c_str());
@@ -131,11 +135,12 @@ void PrintSimilarities(const Args& args, const StatementWorld& world, const Word
   for (const std::string& c : concepts) {
     auto p = world.semantic->Embed(c);
     if (!p.ok()) Fail(p.status());
-    const std::vector<double> s = words->SemanticRelatedness(SemanticSpace::For(*p, plain));
-    const std::vector<double> z = StandardisedSimilarity(s);
+    const std::vector<double> s =
+        words->SemanticRelatedness(reasoning::SemanticSpace::For(*p, plain));
+    const std::vector<double> z = reasoning::StandardisedSimilarity(s);
     std::printf("%-12.12s", c.c_str());
     for (size_t e = 0; e < s.size(); ++e) {
-      std::printf("  %.2f (%.2f)", s[e], CalibratedWordWeight(fit, z[e], s[e]));
+      std::printf("  %.2f (%.2f)", s[e], reasoning::CalibratedWordWeight(fit, z[e], s[e]));
     }
     std::printf("\n");
   }
@@ -143,19 +148,20 @@ void PrintSimilarities(const Args& args, const StatementWorld& world, const Word
 
 void Run(const Args& args) {
   if (args.dataset.empty()) Fail(InvalidArgumentError("give --dataset DIR (with train/, test/)"));
-  auto vectors = WordVectors::Open(args.vectors);
+  auto vectors = wordvec::WordVectors::Open(args.vectors);
   if (!vectors.ok()) {
     Fail(vectors.status().WithContext("--vectors (run scripts/setup to convert the defaults)"));
   }
-  SemanticSpace semantic(*vectors);
-  auto embedder = MakeEmbedder(args.embedder);
+  reasoning::SemanticSpace semantic(*vectors);
+  auto embedder = vision::MakeEmbedder(args.embedder);
   if (!embedder.ok()) Fail(embedder.status());
-  const ReferenceSet train = Embedded(fs::path(args.dataset) / "train", args, **embedder);
-  const ReferenceSet test = Embedded(fs::path(args.dataset) / "test", args, **embedder);
+  const references::ReferenceSet train =
+      Embedded(fs::path(args.dataset) / "train", args, **embedder);
+  const references::ReferenceSet test = Embedded(fs::path(args.dataset) / "test", args, **embedder);
 
-  const std::vector<EnvironmentImages> envs = ToEnvironments(train);
-  StatementWorld world;
-  world.method = DefaultMethod();
+  const std::vector<reasoning::EnvironmentImages> envs = reasoning::ToEnvironments(train);
+  reasoning::StatementWorld world;
+  world.method = reasoning::DefaultMethod();
   world.semantic = &semantic;
   world.environment_words.resize(static_cast<Eigen::Index>(envs.size()),
                                  static_cast<Eigen::Index>(semantic.dim()));
@@ -164,19 +170,19 @@ void Run(const Args& args) {
     auto p = semantic.Embed(envs[e].phrase.empty() ? envs[e].name : envs[e].phrase);
     if (!p.ok()) Fail(p.status().WithContext("environment '" + envs[e].name + "'"));
     world.environment_words.row(static_cast<Eigen::Index>(e)) =
-        SemanticSpace::For(*p, world.method).transpose();
+        reasoning::SemanticSpace::For(*p, world.method).transpose();
   }
-  auto cal = CalibrateSpace(envs, world.method);
+  auto cal = reasoning::CalibrateSpace(envs, world.method);
   if (!cal.ok()) Fail(cal.status());
-  auto visual = VisualSpace::Build(envs, world.method, cal->scale, cal->kernel_width);
+  auto visual = reasoning::VisualSpace::Build(envs, world.method, cal->scale, cal->kernel_width);
   if (!visual.ok()) Fail(visual.status());
   const ontology::KnowledgeGraph fresh = FreshGraph(world.environments);
   const ontology::KnowledgeGraph seeded = SeededGraph(world.environments, args);
 
   // 1. The word calibration, fitted on the validation concepts.
-  auto fitted = FitWordCalibration(args.validation, seeded, world);
+  auto fitted = reasoning::FitWordCalibration(args.validation, seeded, world);
   if (!fitted.ok()) Fail(fitted.status());
-  const WordCalibration& shipped = world.method.word_calibration;
+  const reasoning::WordCalibration& shipped = world.method.word_calibration;
   std::printf(
       "word calibration fitted on %zu validation concepts x %zu environments:\n"
       "  fitted:  z_slope %.3f  cosine_slope %.3f  intercept %.3f\n"
@@ -198,13 +204,13 @@ void Run(const Args& args) {
   if (args.similarities) PrintSimilarities(args, world, *fitted);
   // 2. Validation: the reference images as frames (leave-one-out), the
   // validation concepts, no graph, the fitted calibration.
-  StatementWorld validation_world = world;
+  reasoning::StatementWorld validation_world = world;
   validation_world.method.word_calibration = *fitted;
-  const ReferenceFrames train_frames = ReferenceFrames::Build(*visual);
+  const reasoning::ReferenceFrames train_frames = reasoning::ReferenceFrames::Build(*visual);
   std::printf("\nvalidation (train images leave-one-out, no graph, fitted calibration):\n");
   std::printf("%-14s %-22s %-22s  under\n", "concept", "under it: acted", "others: acted");
   for (const std::string& c : args.validation) {
-    auto r = RateStatement(c, fresh, seeded, validation_world, train_frames);
+    auto r = reasoning::RateStatement(c, fresh, seeded, validation_world, train_frames);
     if (!r.ok()) Fail(r.status());
     std::printf("%-14s %-22s %-22s\n", c.c_str(), Percent(r->under_acted, r->under_frames).c_str(),
                 Percent(r->other_acted, r->other_frames).c_str());
@@ -213,9 +219,9 @@ void Run(const Args& args) {
 
   // 3. The table: held-out images, the shipped method, with and without the
   // default graph, and without it under the paper's uncalibrated max.
-  auto test_frames = QueryFrames(*visual, ToLabelled(test));
+  auto test_frames = reasoning::QueryFrames(*visual, reasoning::ToLabelled(test));
   if (!test_frames.ok()) Fail(test_frames.status());
-  StatementWorld uncalibrated = world;
+  reasoning::StatementWorld uncalibrated = world;
   uncalibrated.method.word_calibration.enabled = false;
   std::printf("\ntest (%zu held-out images; request_assistance at P >= %.2f):\n",
               test_frames->environment.size(), world.method.expert_threshold);
@@ -223,9 +229,9 @@ void Run(const Args& args) {
               "graph: others", "words: under", "words: others", "uncalibrated: under",
               "uncalibrated: others");
   for (const std::string& c : args.statements) {
-    auto with = RateStatement(c, seeded, seeded, world, *test_frames);
-    auto without = RateStatement(c, fresh, seeded, world, *test_frames);
-    auto plain = RateStatement(c, fresh, seeded, uncalibrated, *test_frames);
+    auto with = reasoning::RateStatement(c, seeded, seeded, world, *test_frames);
+    auto without = reasoning::RateStatement(c, fresh, seeded, world, *test_frames);
+    auto plain = reasoning::RateStatement(c, fresh, seeded, uncalibrated, *test_frames);
     for (const auto* r : {&with, &without, &plain}) {
       if (!r->ok()) Fail(r->status());
     }

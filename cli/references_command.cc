@@ -30,33 +30,35 @@ struct ReferencesOptions {
 };
 
 // Places365 labels from --places365, else from the shared data when present.
-std::optional<Places365Labels> LoadPlaces(const ReferencesOptions& o) {
+std::optional<references::Places365Labels> LoadPlaces(const ReferencesOptions& o) {
   if (o.no_places365) return std::nullopt;
   std::optional<std::filesystem::path> folder =
       o.places365.empty() ? FindSharedData("places365") : std::filesystem::path(o.places365);
   if (!folder) return std::nullopt;
-  StatusOr<Places365Labels> labels = Places365Labels::LoadFolder(*folder);
+  StatusOr<references::Places365Labels> labels = references::Places365Labels::LoadFolder(*folder);
   if (!labels.ok()) Fail(labels.status());
   return std::move(labels).value();
 }
 
-void Save(const ReferenceSet& set, const std::string& output) {
-  Status saved = SaveReferenceSet(set, output);
+void Save(const references::ReferenceSet& set, const std::string& output) {
+  Status saved = references::SaveReferenceSet(set, output);
   if (!saved.ok()) Fail(saved);
 }
 
 void RunBuild(const ReferencesOptions& o) {
-  StatusOr<std::unique_ptr<VisualEmbedder>> embedder = MakeEmbedder(o.embedder, o.model);
+  StatusOr<std::unique_ptr<vision::VisualEmbedder>> embedder =
+      vision::MakeEmbedder(o.embedder, o.model);
   if (!embedder.ok()) Fail(embedder.status());
-  std::optional<Places365Labels> places = LoadPlaces(o);
-  ReferenceBuildOptions options;
+  std::optional<references::Places365Labels> places = LoadPlaces(o);
+  references::ReferenceBuildOptions options;
   options.threads = o.threads;
   options.max_per_environment = o.limit;
   options.dataset = o.dataset;
   options.progress = !o.no_progress;
   options.places = places ? &*places : nullptr;
   auto start = std::chrono::steady_clock::now();
-  StatusOr<ReferenceSet> set = BuildReferenceSet(o.dir, **embedder, options);
+  StatusOr<references::ReferenceSet> set =
+      references::BuildReferenceSet(o.dir, **embedder, options);
   if (!set.ok()) Fail(set.status());
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   Save(*set, o.output);
@@ -67,13 +69,14 @@ void RunBuild(const ReferencesOptions& o) {
 }
 
 void RunImport(const ReferencesOptions& o) {
-  std::optional<Places365Labels> places = LoadPlaces(o);
-  ReferenceImportOptions options;
+  std::optional<references::Places365Labels> places = LoadPlaces(o);
+  references::ReferenceImportOptions options;
   options.embedder_name = o.embedder_name;
   options.embedder_version = o.embedder_version;
   options.dataset = o.dataset;
   options.places = places ? &*places : nullptr;
-  StatusOr<ReferenceSet> set = ImportReferenceSet(o.embeddings, o.labels, options);
+  StatusOr<references::ReferenceSet> set =
+      references::ImportReferenceSet(o.embeddings, o.labels, options);
   if (!set.ok()) Fail(set.status());
   Save(*set, o.output);
   std::printf("wrote %s: %lld vectors in %zu environments, %d-d\n", o.output.c_str(),
@@ -81,7 +84,7 @@ void RunImport(const ReferencesOptions& o) {
 }
 
 void RunInfo(const ReferencesOptions& o) {
-  StatusOr<ReferenceSet> set = LoadReferenceSet(o.file);
+  StatusOr<references::ReferenceSet> set = references::LoadReferenceSet(o.file);
   if (!set.ok()) Fail(set.status());
   if (o.json) {
     nlohmann::json envs = nlohmann::json::array();
@@ -89,7 +92,7 @@ void RunInfo(const ReferencesOptions& o) {
       envs.push_back({{"name", e.name},
                       {"phrase", e.phrase},
                       {"aliases", e.aliases},
-                      {"kind", SceneKindName(e.kind)},
+                      {"kind", references::SceneKindName(e.kind)},
                       {"images", e.embeddings.rows()}});
     }
     nlohmann::json j = {
@@ -115,24 +118,26 @@ void RunInfo(const ReferencesOptions& o) {
     std::string aliases;
     for (const auto& a : e.aliases) aliases += (aliases.empty() ? "" : ", ") + a;
     std::printf("  %-16s %-18s %-8s %7lld  %s\n", e.name.c_str(), e.phrase.c_str(),
-                std::string(SceneKindName(e.kind)).c_str(),
+                std::string(references::SceneKindName(e.kind)).c_str(),
                 static_cast<long long>(e.embeddings.rows()), aliases.c_str());
   }
 }
 
 void RunAccuracy(const ReferencesOptions& o) {
-  StatusOr<ReferenceSet> refs = LoadReferenceSet(o.file);
+  StatusOr<references::ReferenceSet> refs = references::LoadReferenceSet(o.file);
   if (!refs.ok()) Fail(refs.status());
-  StatusOr<ReferenceSet> heldout = LoadReferenceSet(o.heldout);
+  StatusOr<references::ReferenceSet> heldout = references::LoadReferenceSet(o.heldout);
   if (!heldout.ok()) Fail(heldout.status());
   std::printf("1-NN accuracy of %s (%lld images) against %s (%lld references), %s\n",
               heldout->dataset.c_str(), static_cast<long long>(heldout->image_count()),
               refs->dataset.c_str(), static_cast<long long>(refs->image_count()),
               refs->embedder_version.c_str());
   std::printf("  %-16s %10s %10s\n", "environment", "raw", "L2-normed");
-  StatusOr<NearestNeighbourAccuracy> raw = EvaluateNearestNeighbour(*refs, *heldout, false);
+  StatusOr<references::NearestNeighbourAccuracy> raw =
+      references::EvaluateNearestNeighbour(*refs, *heldout, false);
   if (!raw.ok()) Fail(raw.status());
-  NearestNeighbourAccuracy l2 = *EvaluateNearestNeighbour(*refs, *heldout, true);
+  references::NearestNeighbourAccuracy l2 =
+      *references::EvaluateNearestNeighbour(*refs, *heldout, true);
   for (size_t i = 0; i < raw->environments.size(); ++i) {
     const auto& a = raw->environments[i];
     const auto& b = l2.environments[i];

@@ -47,14 +47,15 @@ struct ReplayArgs {
 
 // What kenning said of one frame.
 struct ReplayedFrame {
-  RecordedFrame frame;  // without its image
+  vision::RecordedFrame frame;  // without its image
   std::string action, verdict, decided_by;
   double p_known = 0, competence = 0;
   int64_t prompt_id = 0;
   bool new_prompt = false;
 };
 
-StatusOr<ReplayedFrame> Send(const client::Client& kenning, const ReplayArgs& a, RecordedFrame f) {
+StatusOr<ReplayedFrame> Send(const client::Client& kenning, const ReplayArgs& a,
+                             vision::RecordedFrame f) {
   json j;
   try {
     j = kenning.AssessImage(f.image, a.session);
@@ -162,7 +163,7 @@ std::vector<DemoFrame> TimelineFrames(const ReplayArgs& a,
 
 void Run(ReplayArgs& a) {
   signal(SIGPIPE, SIG_IGN);
-  auto source = FrameSource::Open(a.input, a.fps);
+  auto source = vision::FrameSource::Open(a.input, a.fps);
   if (!source.ok()) Fail(source.status());
   if (a.limit < 0) Fail(InvalidArgumentError("--limit must be 0 (all frames) or more"));
   SelfStarted self;

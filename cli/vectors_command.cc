@@ -29,7 +29,7 @@ struct VectorsOptions {
 };
 
 void RunImport(const VectorsOptions& o) {
-  StatusOr<VectorFormat> format = ParseVectorFormat(o.format);
+  StatusOr<wordvec::VectorFormat> format = wordvec::ParseVectorFormat(o.format);
   if (!format.ok()) Fail(format.status());
   std::error_code ec;
   uint64_t total = std::filesystem::file_size(o.source, ec);
@@ -37,25 +37,25 @@ void RunImport(const VectorsOptions& o) {
   auto start = std::chrono::steady_clock::now();
   Progress progress("importing " + std::filesystem::path(o.source).filename().string(), total);
   if (o.no_progress) progress.set_plain(true);
-  StatusOr<VectorImportResult> result =
-      ImportVectorFile(o.source, o.output, *format, &progress, o.sync);
+  StatusOr<wordvec::VectorImportResult> result =
+      wordvec::ImportVectorFile(o.source, o.output, *format, &progress, o.sync);
   if (!result.ok()) Fail(result.status());
   progress.Finish();
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("wrote %s: %llu words x %u dimensions from %s (%s) in %.2f s\n", o.output.c_str(),
               static_cast<unsigned long long>(result->count), result->dim, o.source.c_str(),
-              std::string(VectorFormatName(result->format)).c_str(), seconds);
+              std::string(wordvec::VectorFormatName(result->format)).c_str(), seconds);
 }
 
-WordVectors OpenOrFail(const std::string& path) {
-  StatusOr<WordVectors> vectors = WordVectors::Load(path);
+wordvec::WordVectors OpenOrFail(const std::string& path) {
+  StatusOr<wordvec::WordVectors> vectors = wordvec::WordVectors::Load(path);
   if (!vectors.ok()) Fail(vectors.status());
   return std::move(vectors).value();
 }
 
 void RunInfo(const VectorsOptions& o) {
-  WordVectors vectors = OpenOrFail(o.file);
-  const VectorFileInfo& info = vectors.info();
+  wordvec::WordVectors vectors = OpenOrFail(o.file);
+  const wordvec::VectorFileInfo& info = vectors.info();
   std::printf("file:            %s\n", o.file.c_str());
   std::printf("format version:  %u\n", info.format_version);
   std::printf("words:           %zu\n", vectors.size());
@@ -72,16 +72,16 @@ void RunInfo(const VectorsOptions& o) {
 }
 
 void RunNeighbors(const VectorsOptions& o) {
-  WordVectors vectors = OpenOrFail(o.file);
-  PhraseEmbedder embedder(vectors);
-  StatusOr<PhraseEmbedding> phrase = embedder.Embed(o.query);
+  wordvec::WordVectors vectors = OpenOrFail(o.file);
+  wordvec::PhraseEmbedder embedder(vectors);
+  StatusOr<wordvec::PhraseEmbedding> phrase = embedder.Embed(o.query);
   if (!phrase.ok()) Fail(phrase.status());
-  StatusOr<std::vector<Neighbor>> neighbors =
+  StatusOr<std::vector<wordvec::Neighbor>> neighbors =
       vectors.Nearest(phrase->vector, o.k, phrase->word_indices);
   if (!neighbors.ok()) Fail(neighbors.status());
-  std::printf("%s -> %s\n", o.query.c_str(), DescribeWords(*phrase, vectors).c_str());
+  std::printf("%s -> %s\n", o.query.c_str(), wordvec::DescribeWords(*phrase, vectors).c_str());
   std::printf("  %-24s %7s %8s\n", "word", "cosine", "rank");
-  for (const Neighbor& n : *neighbors) {
+  for (const wordvec::Neighbor& n : *neighbors) {
     std::printf("  %-24s %7.4f %8zu\n", std::string(vectors.word(n.index)).c_str(), n.similarity,
                 n.index);
   }

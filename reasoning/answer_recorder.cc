@@ -9,7 +9,7 @@
 #include "ontology/skill.h"
 #include "reasoning/competence_service_internal.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 using service_internal::SessionKey;
@@ -43,14 +43,14 @@ std::vector<ontology::ExperienceDraft> AnswerRecorder::PropagationDrafts(
   for (const auto& [session, frames] : by_session) {
     const std::optional<Endpoint> previous =
         sessions_.LastEndpoint(SessionKey(p.skill, p.robot, session));
-    std::vector<Vector> g;
+    std::vector<search::Vector> g;
     for (const ontology::Observation* o : frames)
       g.push_back(visual.Features(ToVector(o->embedding)));
     const std::vector<std::optional<bool>> labels =
         Propagate(g, previous, answer, kernel_width, snap.Policy(p.skill).method.known_threshold);
     // The answered frame and the last frames kept, with their labels: a frame
     // is merged only into one of the same label.
-    std::deque<std::pair<const Vector*, bool>> kept;
+    std::deque<std::pair<const search::Vector*, bool>> kept;
     if (answer.g.size() > 0) kept.emplace_back(&answer.g, answer.competent);
     for (size_t i = 0; i < frames.size(); ++i) {
       if (!labels[i].has_value()) continue;
@@ -89,7 +89,7 @@ StatusOr<AnswerOutcome> AnswerRecorder::Answer(int64_t prompt_id, bool competent
   // Closed first: once no frame can join it, every frame that did is stored.
   std::optional<OpenPrompts::Prompt> closed = open_.Close(skill, pending.robot, prompt_id);
   const bool usable = static_cast<int>(pending.embedding.size()) == visual.dim();
-  const Endpoint answer{usable ? visual.Features(ToVector(pending.embedding)) : Vector(),
+  const Endpoint answer{usable ? visual.Features(ToVector(pending.embedding)) : search::Vector(),
                         competent};
   std::vector<ontology::ExperienceDraft> drafts;  // as the transaction stored them
   auto propagate = [&](const ontology::FeedbackPrompt& p,
@@ -156,4 +156,4 @@ StatusOr<RetractOutcome> AnswerRecorder::Retract(int64_t prompt_id, const std::s
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -12,7 +12,7 @@
 #include "reasoning/propagation.h"
 #include "reasoning/session_states.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 struct AnswerOutcome {
   ontology::FeedbackPrompt prompt;
@@ -67,6 +67,6 @@ class AnswerRecorder {
   const std::string embedder_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_ANSWER_RECORDER_H_

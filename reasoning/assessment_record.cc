@@ -3,13 +3,13 @@
 #include "base/sha256.h"
 #include "ontology/json_mapping.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 using nlohmann::json;
 
 namespace {
 
-std::string EmbeddingDigest(const Vector& embedding) {
+std::string EmbeddingDigest(const search::Vector& embedding) {
   Sha256 h;
   h.Update(embedding.data(), static_cast<size_t>(embedding.size()) * sizeof(float));
   return HexEncode(h.Final());
@@ -141,4 +141,4 @@ ontology::AuditEntry AssessmentAuditEntry(const Frame& frame, const Assessment& 
   return entry;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

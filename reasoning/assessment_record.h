@@ -8,7 +8,7 @@
 #include "ontology/audit_record.h"
 #include "reasoning/competence_service.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! The details of an assessment's audit row, the one definition every writer
 //! uses (the API's batcher, `kenning assess --record`):
@@ -45,6 +45,6 @@ ontology::AuditEntry AssessmentAuditEntry(const Frame& frame, const Assessment& 
                                           const ontology::Actor& actor,
                                           const std::string& time = "");
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_ASSESSMENT_RECORD_H_

@@ -5,20 +5,20 @@
 
 #include "search/normalization.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 // The word space's scale (mean pairwise distance of the environment names);
 // 1 when it has none (fewer than two names, or all identical).
-double WordScale(const Matrix& x) {
+double WordScale(const search::Matrix& x) {
   if (x.rows() < 2) return 1.0;
-  StatusOr<MeanDistanceEstimate> m = MeanPairwiseDistance(x);
+  StatusOr<search::MeanDistanceEstimate> m = search::MeanPairwiseDistance(x);
   return m.ok() && m->mean > 0 ? m->mean : 1.0;
 }
 
 }  // namespace
 
-StatusOr<ExpertModel> ExpertModel::Build(const Matrix& environment_vectors,
+StatusOr<ExpertModel> ExpertModel::Build(const search::Matrix& environment_vectors,
                                          const std::vector<std::string>& environment_names,
                                          std::vector<ExpertStatement> statements,
                                          const MethodConfig& method) {
@@ -48,11 +48,11 @@ StatusOr<ExpertModel> ExpertModel::Build(const Matrix& environment_vectors,
   return m;
 }
 
-std::vector<double> ExpertModel::SemanticRelatedness(const Vector& c) const {
+std::vector<double> ExpertModel::SemanticRelatedness(const search::Vector& c) const {
   std::vector<double> s(env_names_.size(), 0.0);
   if (c.squaredNorm() == 0) return s;  // a concept known only through the graph
   for (size_t e = 0; e < env_names_.size(); ++e) {
-    Vector ev = env_vectors_.row(static_cast<Eigen::Index>(e)).transpose();
+    search::Vector ev = env_vectors_.row(static_cast<Eigen::Index>(e)).transpose();
     if (method_.semantic == SemanticRelatedness::kEuclideanKernel) {
       double d = (c - ev).norm() / scale_;
       s[e] = std::exp(-d * d);
@@ -247,4 +247,4 @@ std::vector<ExpertEvidence> ExpertModel::Preview(const ExpertStatement& statemen
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -10,7 +10,7 @@
 #include "reasoning/method.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! A competence statement as CA-expert uses it.
 struct ExpertStatement {
@@ -18,7 +18,7 @@ struct ExpertStatement {
   bool competent = false;  //!< polarity: "competent in X" (true) / "not competent in X"
   std::string text;
   std::string concept_name;
-  Vector concept_vector;  //!< the concept's phrase in the word space
+  search::Vector concept_vector;  //!< the concept's phrase in the word space
   //! What the knowledge graph states about an environment (by index) and the
   //! concept: semantic relatedness 1 (times the edge weights) along an is_a
   //! path, 0 for environments it leaves out once it places any; it replaces
@@ -83,13 +83,13 @@ class ExpertModel {
   ExpertModel() = default;
   //! `environment_vectors` is E × D (one phrase embedding per reference
   //! environment, in VisualSpace order). InvalidArgument on dimension mismatch.
-  static StatusOr<ExpertModel> Build(const Matrix& environment_vectors,
+  static StatusOr<ExpertModel> Build(const search::Matrix& environment_vectors,
                                      const std::vector<std::string>& environment_names,
                                      std::vector<ExpertStatement> statements,
                                      const MethodConfig& method);
 
   //! s_e(c) of a concept vector for every environment (the method's rule).
-  std::vector<double> SemanticRelatedness(const Vector& concept_vector) const;
+  std::vector<double> SemanticRelatedness(const search::Vector& concept_vector) const;
 
   //! Combines the frame's visual relatedness `v` (size E) with every statement.
   //! Conflicts: the larger probability wins, ties go to "not competent" (the
@@ -120,7 +120,7 @@ class ExpertModel {
   bool Sums(size_t statement, const std::vector<double>& membership) const;
 
   MethodConfig method_;
-  Matrix env_vectors_;  // E × D
+  search::Matrix env_vectors_;  // E × D
   std::vector<std::string> env_names_;
   double scale_ = 1;  // mean pairwise distance of env_vectors_ rows
   std::vector<ExpertStatement> statements_;
@@ -128,6 +128,6 @@ class ExpertModel {
   std::vector<bool> sets_;                     // statement scores as a set (graph or calibrated)
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_CA_EXPERT_H_

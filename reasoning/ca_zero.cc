@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace kenning {
+namespace kenning::reasoning {
 
 const char* VerdictName(Verdict v) {
   switch (v) {
@@ -14,8 +14,9 @@ const char* VerdictName(Verdict v) {
   return "unknown";
 }
 
-CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vector<double>& v,
-                          double kernel_width, const MethodConfig& method) {
+CaZeroResult AssessCaZero(const Memory& memory, const search::Vector& g,
+                          const std::vector<double>& v, double kernel_width,
+                          const MethodConfig& method) {
   CaZeroResult r;
   r.source = "none";
   if (memory.empty()) return r;
@@ -70,4 +71,4 @@ CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vect
   return r;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -8,7 +8,7 @@
 #include "reasoning/memory.h"
 #include "reasoning/method.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 enum class Verdict { kCompetent, kIncompetent, kUnknown };
 const char* VerdictName(Verdict v);
@@ -35,9 +35,10 @@ struct CaZeroResult {
 //! overlap). The verdict is incompetent at P(known) ≥ known_threshold and
 //! competent at P(known) ≥ ContinueThreshold(method) (the cost of an unsafe
 //! continue), else unknown. Thread-safe (pure).
-CaZeroResult AssessCaZero(const Memory& memory, const Vector& g, const std::vector<double>& v,
-                          double kernel_width, const MethodConfig& method);
+CaZeroResult AssessCaZero(const Memory& memory, const search::Vector& g,
+                          const std::vector<double>& v, double kernel_width,
+                          const MethodConfig& method);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_CA_ZERO_H_

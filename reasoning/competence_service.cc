@@ -13,7 +13,7 @@
 #include "reasoning/competence_service_internal.h"
 #include "search/embedder_validation.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 using service_internal::SessionKey;
@@ -21,7 +21,7 @@ using service_internal::ToFloats;
 
 // What Assess refuses a frame for, in a visual space of `dim` dimensions.
 Status CheckFrameIn(const Frame& frame, int dim) {
-  KENNING_RETURN_IF_ERROR(ValidateEmbedding(
+  KENNING_RETURN_IF_ERROR(search::ValidateEmbedding(
       std::span<const float>(frame.embedding.data(), static_cast<size_t>(frame.embedding.size())),
       dim));
   if (frame.robot.empty()) return InvalidArgumentError("'robot' is required: name the robot");
@@ -142,7 +142,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   a.expert_threshold = method.expert_threshold;
   a.id = "a" + id_prefix_ + "-" + std::to_string(++assessments_);
 
-  Vector g = visual.Features(frame.embedding);
+  search::Vector g = visual.Features(frame.embedding);
   const SkillModel& model = snap->Skill(a.skill);
   const bool has_statements = model.expert->statement_count() > 0;
   VisualSpace::Distributions dist = visual.Distribute(g, has_statements);
@@ -182,7 +182,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
 }
 
 std::optional<PromptRef> CompetenceService::JoinOrRaise(
-    const ModelSnapshot& snap, const Frame& frame, const Assessment& a, const Vector& g,
+    const ModelSnapshot& snap, const Frame& frame, const Assessment& a, const search::Vector& g,
     const std::vector<double>& n, const ontology::Actor& actor, Status* status) {
   auto join = [&](int64_t prompt_id) {
     ontology::ObservationDraft obs{
@@ -248,4 +248,4 @@ StatusOr<StatementPreview> CompetenceService::Preview(const std::string& concept
 
 size_t CompetenceService::session_count() const { return sessions_.size(); }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

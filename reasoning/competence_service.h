@@ -22,7 +22,7 @@
 #include "reasoning/session_states.h"
 #include "reasoning/statement_preview.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 struct ServiceOptions {
   MethodConfig method = DefaultMethod();
@@ -47,7 +47,7 @@ struct Frame {
   std::string robot;
   std::string skill;                //!< empty: the default skill
   std::string session;              //!< one drive; empty: the robot's default session
-  Vector embedding;                 //!< the embedder's raw vector
+  search::Vector embedding;         //!< the embedder's raw vector
   std::string thumbnail_jpeg;       //!< kept with a prompt, for the human
   std::string context_json = "{}";  //!< what the robot adds, a JSON object
 };
@@ -192,7 +192,7 @@ class CompetenceService {
   // A copy of `snap` with the stored skills' settings and statements.
   StatusOr<std::shared_ptr<ModelSnapshot>> WithKnowledge(const ModelSnapshot& snap) const;
   std::optional<PromptRef> JoinOrRaise(const ModelSnapshot& snap, const Frame& frame,
-                                       const Assessment& a, const Vector& g,
+                                       const Assessment& a, const search::Vector& g,
                                        const std::vector<double>& n, const ontology::Actor& actor,
                                        Status* status);
 
@@ -212,6 +212,6 @@ class CompetenceService {
   AnswerRecorder answers_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_COMPETENCE_SERVICE_H_

@@ -8,7 +8,7 @@
 
 #include "search/types.h"
 
-namespace kenning::service_internal {
+namespace kenning::reasoning::service_internal {
 
 //! Joins map key parts ("skill\x1frobot", "skill\x1frobot\x1fsession").
 inline std::string Key(const std::string& a, const std::string& b) { return a + '\x1f' + b; }
@@ -19,12 +19,14 @@ inline std::string SessionKey(const std::string& skill, const std::string& robot
   return Key(skill, Key(robot, session));
 }
 
-inline Vector ToVector(const std::vector<float>& v) {
-  return Eigen::Map<const Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
+inline search::Vector ToVector(const std::vector<float>& v) {
+  return Eigen::Map<const search::Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-inline std::vector<float> ToFloats(const Vector& v) { return {v.data(), v.data() + v.size()}; }
+inline std::vector<float> ToFloats(const search::Vector& v) {
+  return {v.data(), v.data() + v.size()};
+}
 
-}  // namespace kenning::service_internal
+}  // namespace kenning::reasoning::service_internal
 
 #endif  // KENNING_REASONING_COMPETENCE_SERVICE_INTERNAL_H_

@@ -1,6 +1,6 @@
 #include "reasoning/decision.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 const char* ActionName(Action a) {
   switch (a) {
@@ -67,4 +67,4 @@ Decision Fallback(bool go_on, const CaZeroResult& zero) {
   return d;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

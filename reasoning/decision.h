@@ -6,7 +6,7 @@
 #include "reasoning/ca_expert.h"
 #include "reasoning/ca_zero.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 enum class Action { kContinue, kAskHuman, kRequestAssistance };
 const char* ActionName(Action a);
@@ -47,6 +47,6 @@ Decision HoldStop(const Decision& decided, const CaZeroResult& zero, const Exper
 //! "timeout".
 Decision Fallback(bool go_on, const CaZeroResult& zero);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_DECISION_H_

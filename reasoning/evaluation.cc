@@ -15,7 +15,7 @@
 #include "reasoning/memory.h"
 #include "reasoning/metrics.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 StatusOr<MethodEvaluation> Evaluate(const EvalData& data, const MethodConfig& method,
                                     const EvalOptions& options) {
@@ -136,4 +136,4 @@ StatusOr<MethodEvaluation> Evaluate(const EvalData& data, const MethodConfig& me
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

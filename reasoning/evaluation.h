@@ -10,12 +10,12 @@
 #include "reasoning/visual_space.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! Embeddings with a class per row.
 struct LabelledSet {
   std::vector<std::string> classes;  //!< class names; labels index them
-  Matrix x;                          //!< n × d raw embeddings
+  search::Matrix x;                  //!< n × d raw embeddings
   std::vector<int> label;            //!< n
 };
 
@@ -28,10 +28,10 @@ struct EvalData {
   LabelledSet queries;  //!< held-out frames (classes named as in memory for known/novel)
   //! Phrase embeddings of the reference class names, E × D, two forms: the
   //! mean of raw word vectors (paper) and of unit word vectors (cosine).
-  Matrix env_words_raw, env_words_unit;
+  search::Matrix env_words_raw, env_words_unit;
   //! The statement's concept ("nature"), both forms, and the query classes
   //! that truly fall under it.
-  Vector concept_raw, concept_unit;
+  search::Vector concept_raw, concept_unit;
   std::string statement = "not competent in nature";
   std::vector<std::string> statement_classes;
 };
@@ -80,6 +80,6 @@ struct MethodEvaluation {
 StatusOr<MethodEvaluation> Evaluate(const EvalData& data, const MethodConfig& method,
                                     const EvalOptions& options);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_EVALUATION_H_

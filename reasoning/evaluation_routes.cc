@@ -10,7 +10,7 @@
 #include "reasoning/memory.h"
 #include "reasoning/metrics.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 RouteCounts& RouteCounts::operator+=(const RouteCounts& o) {
   frames += o.frames;
@@ -69,7 +69,7 @@ RouteFigures FiguresOf(const std::vector<RouteCounts>& per_split) {
 PreparedFrames Prepare(const VisualSpace& space, const LabelledSet& frames) {
   PreparedFrames q;
   for (Eigen::Index i = 0; i < frames.x.rows(); ++i) {
-    Vector g = space.Features(Vector(frames.x.row(i).transpose()));
+    search::Vector g = space.Features(search::Vector(frames.x.row(i).transpose()));
     VisualSpace::Distributions d = space.Distribute(g, true);
     // Memory keeps every experience's neighbourhood, whatever the method.
     if (d.neighbourhood.empty()) d.neighbourhood = space.Neighbourhood(g);
@@ -88,7 +88,8 @@ StatusOr<ZeroScores> KnownVsNovel(const VisualSpace& space, double kernel_width,
   std::vector<Experience> items;
   for (Eigen::Index i = 0; i < memory.x.rows(); ++i) {
     if (known_set.count(memory.classes[memory.label[i]]) == 0) continue;
-    items.push_back({i, true, ExperienceSource::kImported, Vector(memory.x.row(i).transpose())});
+    items.push_back(
+        {i, true, ExperienceSource::kImported, search::Vector(memory.x.row(i).transpose())});
   }
   KENNING_ASSIGN_OR_RETURN(Memory built, Memory::Build(space, items));
   std::vector<double> p;
@@ -123,7 +124,7 @@ std::vector<RouteCounts> Drive(const VisualSpace& space, double kernel_width,
       previous = d.action;
       CountFrame(d, competent, &counts[leg]);
       if (d.action == Action::kAskHuman) {
-        Experience e{next_id++, competent, ExperienceSource::kHuman, Vector()};
+        Experience e{next_id++, competent, ExperienceSource::kHuman, search::Vector()};
         memory = memory.WithFeatures(space, e, q.g[idx], q.n[idx]);
       }
     }
@@ -183,4 +184,4 @@ std::vector<EnvironmentImages> ByClass(const LabelledSet& set,
   return envs;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

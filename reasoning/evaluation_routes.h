@@ -10,7 +10,7 @@
 #include "reasoning/evaluation.h"
 #include "reasoning/visual_space.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! What a route replay counts. A frame is asked when the action is
 //! ask_human; a frame not asked is wrong when its verdict is not the truth,
@@ -47,7 +47,7 @@ RouteFigures FiguresOf(const std::vector<RouteCounts>& per_split);
 //! Frames in a method's space, computed once: features, CA-expert's
 //! relatedness and CA-zero's neighbourhood per row of a labelled set.
 struct PreparedFrames {
-  std::vector<Vector> g;
+  std::vector<search::Vector> g;
   std::vector<std::vector<double>> v, n;
 };
 PreparedFrames Prepare(const VisualSpace& space, const LabelledSet& frames);
@@ -87,6 +87,6 @@ StatusOr<std::vector<RouteLegs>> DrawRoutes(const LabelledSet& frames,
 std::vector<EnvironmentImages> ByClass(const LabelledSet& set,
                                        const std::vector<std::string>& only = {});
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_EVALUATION_ROUTES_H_

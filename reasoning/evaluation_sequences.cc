@@ -10,7 +10,7 @@
 #include "reasoning/competence_service.h"
 #include "reasoning/evaluation_splits.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 namespace fs = std::filesystem;
@@ -96,7 +96,7 @@ StatusOr<SequenceCounts> Replay(const LabelledSet& pool, const std::vector<std::
       int64_t t = 0;
       for (size_t v = 0; v < routes[r].photos.size(); ++v) {
         const bool competent = v % 2 == 0;
-        const Matrix& frames = set.frames[routes[r].photos[v]];
+        const search::Matrix& frames = set.frames[routes[r].photos[v]];
         counts.visits += 1;
         std::optional<Action> previous, before_run;
         int run = 0;  // frames of `previous` so far
@@ -245,4 +245,4 @@ StatusOr<SequenceEvaluation> EvaluateSequences(
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -11,14 +11,14 @@
 #include "reasoning/evaluation_routes.h"
 #include "reasoning/semantic_space.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! Photos seen through a moving camera: `frames[p]` (T × d raw embeddings,
 //! in time order) is the sweep over photo p, whose class is `label[p]`.
 struct SequenceSet {
   std::vector<std::string> classes;
   std::vector<int> label;
-  std::vector<Matrix> frames;
+  std::vector<search::Matrix> frames;
 };
 
 //! The sequences whose photo's position among its class's photos has parity
@@ -88,6 +88,6 @@ StatusOr<SequenceEvaluation> EvaluateSequences(const LabelledSet& pool,
                                                const SequenceOptions& options,
                                                const std::filesystem::path& scratch);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_EVALUATION_SEQUENCES_H_

@@ -5,7 +5,7 @@
 #include <random>
 #include <set>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 std::vector<int> ClassIndices(const LabelledSet& set, const std::vector<std::string>& names) {
@@ -133,4 +133,4 @@ StatusOr<SplitEvaluation> EvaluateSplits(const LabelledSet& pool, const Labelled
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

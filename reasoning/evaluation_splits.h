@@ -9,7 +9,7 @@
 #include "reasoning/evaluation.h"
 #include "reasoning/evaluation_routes.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! One class split: the classes whose images are the references, and the
 //! others, which the routes drive through.
@@ -63,6 +63,6 @@ struct SplitEvaluation {
 StatusOr<SplitEvaluation> EvaluateSplits(const LabelledSet& pool, const LabelledSet& queries,
                                          const MethodConfig& method, const SplitOptions& options);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_EVALUATION_SPLITS_H_

@@ -7,7 +7,7 @@
 #include "reasoning/reference_frames.h"
 #include "reasoning/statement_compiler.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 StatusOr<ExpertBuilder> ExpertBuilder::Create(const std::vector<EnvironmentImages>& references,
                                               const VisualSpace& visual,
@@ -32,7 +32,7 @@ StatusOr<ExpertBuilder> ExpertBuilder::Create(const std::vector<EnvironmentImage
   return builder;
 }
 
-const Matrix& ExpertBuilder::EnvironmentWords() const {
+const search::Matrix& ExpertBuilder::EnvironmentWords() const {
   return method_.semantic == SemanticRelatedness::kCosine ? env_words_unit_ : env_words_raw_;
 }
 
@@ -88,4 +88,4 @@ StatusOr<StatementPreview> ExpertBuilder::Preview(const ontology::KnowledgeGraph
   return PreviewStatement(alone, st, *ReferenceFrames::For(snap.visual));
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -15,7 +15,7 @@
 #include "reasoning/visual_space.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! Statement compilation: the stored statements of every skill as the
 //! CA-expert models a snapshot carries, and the preview of a statement not
@@ -53,13 +53,13 @@ class ExpertBuilder {
                                     const ontology::CompetenceStatement& s,
                                     const VisualSpace& visual) const;
   // The environments' word vectors as the method's relatedness reads them.
-  const Matrix& EnvironmentWords() const;
+  const search::Matrix& EnvironmentWords() const;
 
   const SemanticSpace* semantic_;
   MethodConfig method_;
-  Matrix env_words_raw_, env_words_unit_;
+  search::Matrix env_words_raw_, env_words_unit_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_EXPERT_BUILDER_H_

@@ -10,7 +10,7 @@
 #include "search/hnsw_index.h"
 #include "search/weighted_rows.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 constexpr size_t kMinChunkRows = 16, kMaxChunkRows = 8192;
@@ -70,7 +70,7 @@ struct Memory::Chunk {
         entries(rows) {}
 
   size_t capacity;
-  std::vector<Half> features;           // capacity × dim, the features rounded to half
+  std::vector<search::Half> features;   // capacity × dim, the features rounded to half
   std::vector<float> norms;             // squared
   std::vector<float> projected;         // capacity × bound width: P(h − μ), the rest, zeros
   std::vector<float> sqrt_relatedness;  // environments × capacity: one row per environment
@@ -85,8 +85,8 @@ struct Memory::Chunk {
 
 struct Memory::Graphs {
   size_t rows = 0;
-  std::unique_ptr<HnswIndex> features;  // over the feature rows
-  std::unique_ptr<HnswIndex> overlap;   // over sqrt_relatedness rows (unit vectors), or null
+  std::unique_ptr<search::HnswIndex> features;  // over the feature rows
+  std::unique_ptr<search::HnswIndex> overlap;  // over sqrt_relatedness rows (unit vectors), or null
 };
 
 //! A frame prepared for the scans.
@@ -121,7 +121,7 @@ StatusOr<Memory> Memory::With(const VisualSpace& space, const std::vector<Experi
   return out;
 }
 
-Memory Memory::WithFeatures(const VisualSpace& space, const Experience& e, const Vector& g,
+Memory Memory::WithFeatures(const VisualSpace& space, const Experience& e, const search::Vector& g,
                             const std::vector<double>& v) const {
   Memory out(*this);
   out.AppendRow(e, g.data(), v, space);
@@ -135,7 +135,7 @@ Status Memory::Append(const VisualSpace& space, size_t n,
     const size_t rows = std::min(kBatchRows, n - start);
     std::vector<Experience> block;
     block.reserve(rows);
-    Matrix raw(static_cast<Eigen::Index>(rows), d);
+    search::Matrix raw(static_cast<Eigen::Index>(rows), d);
     for (size_t r = 0; r < rows; ++r) {
       block.push_back(item(start + r));
       const Experience& e = block.back();
@@ -145,10 +145,10 @@ Status Memory::Append(const VisualSpace& space, size_t n,
                                     ", the visual space has " + std::to_string(d));
       }
       raw.row(static_cast<Eigen::Index>(r)) = e.raw.transpose();
-      block.back().raw = Vector();
+      block.back().raw = search::Vector();
     }
-    Matrix g = space.Features(raw);
-    raw = Matrix();
+    search::Matrix g = space.Features(raw);
+    raw = search::Matrix();
     std::vector<std::vector<double>> v;
     if (rows >= 64) {
       v = space.Neighbourhoods(g);
@@ -208,11 +208,11 @@ void Memory::AppendRow(const Experience& e, const float* g, const std::vector<do
   Chunk& c = *chunks_.back();
   // The row as every scan sees it: rounded to half, its norm and bound
   // projection taken from the rounded values.
-  Half* h = c.features.data() + slot * static_cast<size_t>(dim_);
-  ToHalf(g, dim_, h);
-  thread_local Vector f;
+  search::Half* h = c.features.data() + slot * static_cast<size_t>(dim_);
+  search::ToHalf(g, dim_, h);
+  thread_local search::Vector f;
   f.resize(dim_);
-  ToFloat(h, dim_, f.data());
+  search::ToFloat(h, dim_, f.data());
   c.norms[slot] = f.squaredNorm();
   c.repeats[slot] = 0;
   if (size_ > 0) {
@@ -220,7 +220,7 @@ void Memory::AppendRow(const Experience& e, const float* g, const std::vector<do
     const size_t r = size_ - 1 - starts_[before];
     const Chunk& b = *chunks_[before];
     if (std::memcmp(b.features.data() + r * static_cast<size_t>(dim_), h,
-                    static_cast<size_t>(dim_) * sizeof(Half)) == 0) {
+                    static_cast<size_t>(dim_) * sizeof(search::Half)) == 0) {
       c.repeats[slot] = b.repeats[r] == UINT32_MAX ? UINT32_MAX : b.repeats[r] + 1;
     }
   }
@@ -233,7 +233,7 @@ void Memory::AppendRow(const Experience& e, const float* g, const std::vector<do
         k < static_cast<int>(v.size()) ? static_cast<float>(std::sqrt(v[static_cast<size_t>(k)]))
                                        : 0.0f;
   }
-  c.entries[slot] = Experience{e.id, e.competent, e.source, Vector()};
+  c.entries[slot] = Experience{e.id, e.competent, e.source, search::Vector()};
   ++size_;
 }
 
@@ -248,7 +248,7 @@ bool Memory::NeedsIndex(const VisualSpace& space) const {
 StatusOr<Memory> Memory::Indexed(const VisualSpace& space, const std::atomic<bool>* cancel) const {
   if (size_ == 0) return *this;
   const MemoryIndexConfig& config = space.method().memory_index;
-  HnswOptions options;
+  search::HnswOptions options;
   options.m = config.m;
   options.ef_construction = config.ef_construction;
   options.ef_search = config.ef_search;
@@ -260,10 +260,10 @@ StatusOr<Memory> Memory::Indexed(const VisualSpace& space, const std::atomic<boo
   auto widened = [&](int64_t i) {  // the graph copies each row it is given
     thread_local std::vector<float> row;
     row.resize(static_cast<size_t>(dim_));
-    ToFloat(Row(static_cast<size_t>(i)), dim_, row.data());
+    search::ToFloat(Row(static_cast<size_t>(i)), dim_, row.data());
     return static_cast<const float*>(row.data());
   };
-  KENNING_ASSIGN_OR_RETURN(graphs->features, HnswIndex::Build(n, dim_, widened, options));
+  KENNING_ASSIGN_OR_RETURN(graphs->features, search::HnswIndex::Build(n, dim_, widened, options));
   if (space.method().known == KnownMeasure::kEnvironmentOverlap && environments_ > 0) {
     auto row = [&](int64_t i) {  // gathered: the graph copies it too
       thread_local std::vector<float> gathered;
@@ -271,7 +271,8 @@ StatusOr<Memory> Memory::Indexed(const VisualSpace& space, const std::atomic<boo
       SqrtRelatedness(static_cast<size_t>(i), gathered.data());
       return static_cast<const float*>(gathered.data());
     };
-    KENNING_ASSIGN_OR_RETURN(graphs->overlap, HnswIndex::Build(n, environments_, row, options));
+    KENNING_ASSIGN_OR_RETURN(graphs->overlap,
+                             search::HnswIndex::Build(n, environments_, row, options));
   }
   Memory out(*this);
   out.graphs_ = std::move(graphs);
@@ -308,7 +309,7 @@ float Memory::NormOf(size_t i) const {
   return chunks_[c]->norms[i - starts_[c]];
 }
 
-const Half* Memory::Row(size_t i) const {
+const search::Half* Memory::Row(size_t i) const {
   const size_t c = ChunkOf(i);
   return chunks_[c]->features.data() + (i - starts_[c]) * static_cast<size_t>(dim_);
 }
@@ -321,12 +322,12 @@ void Memory::SqrtRelatedness(size_t i, float* out) const {
   }
 }
 
-float Memory::SquaredDistance(const Vector& g, size_t i) const {
+float Memory::SquaredDistance(const search::Vector& g, size_t i) const {
   const size_t c = ChunkOf(i);
   const size_t r = i - starts_[c];
   const Chunk& chunk = *chunks_[c];
   const float dot =
-      DotProduct(chunk.features.data() + r * static_cast<size_t>(dim_), g.data(), dim_);
+      search::DotProduct(chunk.features.data() + r * static_cast<size_t>(dim_), g.data(), dim_);
   return std::max(0.0f, chunk.norms[r] - 2.0f * dot + g.squaredNorm());
 }
 
@@ -373,8 +374,8 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
     const Chunk& chunk = *chunks_[c];
     const size_t offset = first - starts_[c];
     float* lb = scratch.data() + (first - begin);
-    SquaredDistances(chunk.projected.data() + offset * static_cast<size_t>(bound_width_),
-                     static_cast<int64_t>(end - first), bound_width_, q.projected, lb);
+    search::SquaredDistances(chunk.projected.data() + offset * static_cast<size_t>(bound_width_),
+                             static_cast<int64_t>(end - first), bound_width_, q.projected, lb);
     for (size_t r = 0; r < end - first; ++r) {
       if (Outranked(chunk.repeats[offset + r], first + r, begin, k)) {
         lb[r] = std::numeric_limits<float>::infinity();
@@ -384,18 +385,18 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
       if (lb[r] < Worst(seeds, k)) Offer(seeds, k, {first + r, lb[r]});
     }
   }
-  const Eigen::Map<const Vector> g(q.g, dim_);
+  const Eigen::Map<const search::Vector> g(q.g, dim_);
   for (const Match& s : seeds) {
     Offer(*top, k, {s.index, SquaredDistance(g, s.index)});
     scratch[s.index - begin] = std::numeric_limits<float>::infinity();
   }
   constexpr size_t kGroup = 16;
-  const Half* rows[kGroup];
+  const search::Half* rows[kGroup];
   size_t index[kGroup];
   float dots[kGroup];
   size_t pending = 0;
   auto flush = [&] {
-    DotProductsOfRows(rows, static_cast<int64_t>(pending), dim_, q.g, dots);
+    search::DotProductsOfRows(rows, static_cast<int64_t>(pending), dim_, q.g, dots);
     for (size_t j = 0; j < pending; ++j) {
       Offer(*top, k, {index[j], std::max(0.0f, NormOf(index[j]) - 2.0f * dots[j] + q.gg)});
     }
@@ -436,22 +437,22 @@ void Memory::ScanExact(const Query& q, size_t begin, bool filter, size_t k,
 
 void Memory::ChunkDots(const Chunk& chunk, size_t offset, size_t rows, const float* g,
                        float* out) const {
-  const Half* a = chunk.features.data() + offset * static_cast<size_t>(dim_);
+  const search::Half* a = chunk.features.data() + offset * static_cast<size_t>(dim_);
   if (rows >= kSharedFrom) {
     scan_->DotProducts(a, static_cast<int64_t>(rows), dim_, g, out);
   } else {
-    DotProducts(a, static_cast<int64_t>(rows), dim_, g, out);
+    search::DotProducts(a, static_cast<int64_t>(rows), dim_, g, out);
   }
 }
 
-void Memory::Nearest(const Vector& g, int k, std::vector<Match>* out) const {
+void Memory::Nearest(const search::Vector& g, int k, std::vector<Match>* out) const {
   out->clear();
   if (size_ == 0 || k < 1) return;
   const size_t want = std::min(static_cast<size_t>(k), size_);
   out->reserve(want);
   size_t begin = 0;
   if (graphs_) {
-    Neighbours nb = graphs_->features->SearchOne(g.data(), static_cast<int>(want));
+    search::Neighbours nb = graphs_->features->SearchOne(g.data(), static_cast<int>(want));
     for (int i : nb.indices) {
       const size_t index = static_cast<size_t>(i);
       Offer(*out, want, {index, SquaredDistance(g, index)});
@@ -472,7 +473,7 @@ void Memory::Nearest(const Vector& g, int k, std::vector<Match>* out) const {
   ScanExact(q, begin, filter, want, out);
 }
 
-void Memory::NearestExact(const Vector& g, int k, std::vector<Match>* out) const {
+void Memory::NearestExact(const search::Vector& g, int k, std::vector<Match>* out) const {
   out->clear();
   if (size_ == 0 || k < 1) return;
   const size_t want = std::min(static_cast<size_t>(k), size_);
@@ -491,14 +492,14 @@ Memory::Overlap Memory::BestOverlap(const float* sqrt_v, const bool* competent) 
   auto wanted = [&](const Experience& e) { return !competent || e.competent == *competent; };
   size_t begin = 0;
   if (graphs_ && graphs_->overlap) {
-    Neighbours nb = graphs_->overlap->SearchOne(sqrt_v, 4);
+    search::Neighbours nb = graphs_->overlap->SearchOne(sqrt_v, 4);
     thread_local std::vector<float> gathered;
     gathered.resize(static_cast<size_t>(environments_));
     for (int i : nb.indices) {
       const size_t index = static_cast<size_t>(i);
       if (!wanted(entry(index))) continue;
       SqrtRelatedness(index, gathered.data());
-      offer(index, DotProduct(gathered.data(), sqrt_v, environments_));
+      offer(index, search::DotProduct(gathered.data(), sqrt_v, environments_));
     }
     begin = graphs_->rows;
   }
@@ -511,9 +512,9 @@ Memory::Overlap Memory::BestOverlap(const float* sqrt_v, const bool* competent) 
     const size_t end = std::min(size_, starts_[c] + chunk.capacity);
     if (first >= end) continue;
     scratch.resize(end - first);
-    WeightedSumOfRows(chunk.sqrt_relatedness.data() + (first - starts_[c]), environments_,
-                      static_cast<int64_t>(end - first), static_cast<int64_t>(chunk.capacity),
-                      sqrt_v, scratch.data());
+    search::WeightedSumOfRows(chunk.sqrt_relatedness.data() + (first - starts_[c]), environments_,
+                              static_cast<int64_t>(end - first),
+                              static_cast<int64_t>(chunk.capacity), sqrt_v, scratch.data());
     for (size_t i = first; i < end; ++i) {
       if (wanted(chunk.entries[i - starts_[c]])) offer(i, scratch[i - first]);
     }
@@ -521,4 +522,4 @@ Memory::Overlap Memory::BestOverlap(const float* sqrt_v, const bool* competent) 
   return best;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -14,7 +14,7 @@
 #include "search/half.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! Where a memory experience came from: the store's type, one for both layers.
 using ExperienceSource = ontology::ExperienceSource;
@@ -24,7 +24,7 @@ struct Experience {
   int64_t id = 0;
   bool competent = false;
   ExperienceSource source = ExperienceSource::kHuman;
-  Vector raw;  //!< the embedder's vector (d); not kept by Memory (entry().raw is empty)
+  search::Vector raw;  //!< the embedder's vector (d); not kept by Memory (entry().raw is empty)
 };
 
 //! CA-zero's memory H of one skill in a visual space's units: features,
@@ -66,7 +66,7 @@ class Memory {
   //! A copy with one experience appended whose features `g` and environment
   //! distribution `v` the caller computed already (VisualSpace::Features and
   //! Neighbourhood); `e.raw` may be empty then.
-  Memory WithFeatures(const VisualSpace& space, const Experience& e, const Vector& g,
+  Memory WithFeatures(const VisualSpace& space, const Experience& e, const search::Vector& g,
                       const std::vector<double>& v) const;
 
   size_t size() const { return size_; }
@@ -101,9 +101,9 @@ class Memory {
   //! features are bit-identical to the k rows right before it (a run of
   //! copies: only its first k can be among the nearest). Approximate above
   //! the threshold. `out` is reused (no allocation once it has grown).
-  void Nearest(const Vector& g, int k, std::vector<Match>* out) const;
+  void Nearest(const search::Vector& g, int k, std::vector<Match>* out) const;
   //! Always exact: a full scan (for measuring the approximate search).
-  void NearestExact(const Vector& g, int k, std::vector<Match>* out) const;
+  void NearestExact(const search::Vector& g, int k, std::vector<Match>* out) const;
 
   //! The experience whose environment distribution overlaps most with the
   //! frame's: the largest Bhattacharyya coefficient Σ_e sqrt_v[e]·sqrt(h_e),
@@ -118,7 +118,7 @@ class Memory {
   Overlap BestOverlap(const float* sqrt_v, const bool* competent = nullptr) const;
 
   //! ‖g − h_i‖² as Nearest scores it.
-  float SquaredDistance(const Vector& g, size_t i) const;
+  float SquaredDistance(const search::Vector& g, size_t i) const;
 
  private:
   struct Chunk;
@@ -129,7 +129,7 @@ class Memory {
   void AppendRow(const Experience& e, const float* g, const std::vector<double>& v,
                  const VisualSpace& space);
   size_t ChunkOf(size_t row) const;
-  const Half* Row(size_t i) const;
+  const search::Half* Row(size_t i) const;
   // Row i's square roots of its environment distribution (environments_).
   void SqrtRelatedness(size_t i, float* out) const;
   float NormOf(size_t i) const;
@@ -147,9 +147,9 @@ class Memory {
   std::shared_ptr<const Graphs> graphs_;  // over rows [0, graphs_->rows)
   // Concurrent frames' full scans of a chunk share passes. Every Memory
   // grown from one Build shares it (their chunks are mostly the same).
-  std::shared_ptr<BatchedScan> scan_ = std::make_shared<BatchedScan>();
+  std::shared_ptr<search::BatchedScan> scan_ = std::make_shared<search::BatchedScan>();
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_MEMORY_H_

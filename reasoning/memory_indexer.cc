@@ -1,6 +1,6 @@
 #include "reasoning/memory_indexer.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 MemoryIndexer::~MemoryIndexer() {
   {
@@ -47,4 +47,4 @@ MemoryIndexer::Counts MemoryIndexer::counts() const {
   return counts_;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -11,7 +11,7 @@
 #include <string>
 #include <thread>
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! One background thread that builds the HNSW graphs of skills' memories,
 //! never on a request: Schedule queues a skill (once, however often it is
@@ -51,6 +51,6 @@ class MemoryIndexer {
   std::thread thread_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_MEMORY_INDEXER_H_

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
-namespace kenning {
+namespace kenning::reasoning {
 
 MethodConfig PaperMethod() {
   MethodConfig m;
@@ -108,4 +108,4 @@ StatusOr<MethodConfig> MethodFromSpec(const std::string& spec) {
   return m;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -7,7 +7,7 @@
 
 #include "base/status_or.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! How a frame's visual embedding is compared with memory and references.
 enum class VisualFeatures {
@@ -182,6 +182,6 @@ std::vector<std::string> MethodNames();
 //! or a value that is not a number.
 StatusOr<MethodConfig> MethodFromSpec(const std::string& spec);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_METHOD_H_

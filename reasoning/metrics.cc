@@ -5,7 +5,7 @@
 #include <numeric>
 #include <string>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 Status CheckBinary(size_t n_scores, const std::vector<bool>& labels, bool need_both) {
@@ -96,4 +96,4 @@ StatusOr<double> ExpectedCalibrationError(const std::vector<double>& p,
   return ece;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -6,7 +6,7 @@
 
 #include "base/status_or.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! Area under the ROC curve of `scores` for separating positives (label true)
 //! from negatives: the probability that a random positive scores above a
@@ -25,6 +25,6 @@ StatusOr<double> FprAtTpr(const std::vector<double>& scores, const std::vector<b
 StatusOr<double> ExpectedCalibrationError(const std::vector<double>& p,
                                           const std::vector<bool>& outcome, int bins = 10);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_METRICS_H_

@@ -5,7 +5,7 @@
 
 #include "reasoning/competence_service_internal.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 ModelPublisher::ModelPublisher(ontology::Store& store, std::string embedder)
     : store_(store),
@@ -64,4 +64,4 @@ std::optional<bool> ModelPublisher::IndexSkill(const std::string& skill,
   return true;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

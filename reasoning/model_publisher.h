@@ -11,7 +11,7 @@
 #include "reasoning/memory_indexer.h"
 #include "reasoning/model_snapshot.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! The snapshot assessments read and its rebuilds: the writers publish a
 //! new immutable ModelSnapshot after each committed change, and a skill's
@@ -66,6 +66,6 @@ class ModelPublisher {
   MemoryIndexer indexer_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_MODEL_PUBLISHER_H_

@@ -12,7 +12,7 @@
 #include "reasoning/skill_policy.h"
 #include "reasoning/visual_space.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! What produced an answer; every assessment carries it.
 struct Versions {
@@ -60,6 +60,6 @@ struct ModelSnapshot {
   }
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_MODEL_SNAPSHOT_H_

@@ -7,7 +7,7 @@
 #include "reasoning/ca_zero.h"
 #include "reasoning/competence_service_internal.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 using service_internal::Key;
@@ -21,7 +21,7 @@ int64_t CreatedMillis(const std::string& created_at) {
 }
 
 OpenPrompts::Prompt MakePrompt(const VisualSpace& visual, int64_t id, std::string session,
-                               const Vector& g, const std::vector<double>& n,
+                               const search::Vector& g, const std::vector<double>& n,
                                const std::string& created_at) {
   return {id, std::move(session), Memory().WithFeatures(visual, {id, false}, g, n),
           CreatedMillis(created_at)};
@@ -32,7 +32,7 @@ OpenPrompts::Prompt MakePrompt(const VisualSpace& visual, int64_t id, std::strin
 std::optional<OpenPrompts::Prompt> OpenPrompts::FromStored(const VisualSpace& visual,
                                                            const ontology::FeedbackPrompt& p) {
   if (static_cast<int>(p.embedding.size()) != visual.dim()) return std::nullopt;
-  Vector g = visual.Features(service_internal::ToVector(p.embedding));
+  search::Vector g = visual.Features(service_internal::ToVector(p.embedding));
   return MakePrompt(visual, p.id, p.session, g, visual.Neighbourhood(g), p.created_at);
 }
 
@@ -43,7 +43,7 @@ void OpenPrompts::Add(const std::string& skill, const std::string& robot, Prompt
 
 std::optional<PromptRef> OpenPrompts::JoinOrRaise(const ModelSnapshot& snap,
                                                   const std::string& skill,
-                                                  const std::string& robot, const Vector& g,
+                                                  const std::string& robot, const search::Vector& g,
                                                   const std::vector<double>& n, const Join& join,
                                                   const Raise& raise, Status* status) {
   const SkillPolicy& policy = snap.Policy(skill);
@@ -90,4 +90,4 @@ std::optional<OpenPrompts::Prompt> OpenPrompts::Close(const std::string& skill,
   return closed;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

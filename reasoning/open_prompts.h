@@ -15,7 +15,7 @@
 #include "reasoning/model_snapshot.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! The human prompt a frame raised or joined.
 struct PromptRef {
@@ -61,7 +61,7 @@ class OpenPrompts {
   //! else `raise` stores a new prompt, which frames can join from then on.
   //! A write that fails sets `*status`; nullopt when no prompt was raised.
   std::optional<PromptRef> JoinOrRaise(const ModelSnapshot& snap, const std::string& skill,
-                                       const std::string& robot, const Vector& g,
+                                       const std::string& robot, const search::Vector& g,
                                        const std::vector<double>& n, const Join& join,
                                        const Raise& raise, Status* status);
 
@@ -74,6 +74,6 @@ class OpenPrompts {
   std::map<std::string, std::vector<Prompt>> open_;  // skill \x1f robot
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_OPEN_PROMPTS_H_

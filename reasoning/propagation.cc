@@ -2,16 +2,16 @@
 
 #include <cmath>
 
-namespace kenning {
+namespace kenning::reasoning {
 
-std::vector<std::optional<bool>> Propagate(const std::vector<Vector>& observations,
+std::vector<std::optional<bool>> Propagate(const std::vector<search::Vector>& observations,
                                            const std::optional<Endpoint>& previous,
                                            const Endpoint& current, double kernel_width,
                                            double known_threshold) {
   std::vector<std::optional<bool>> labels;
   labels.reserve(observations.size());
   const double s2 = kernel_width * kernel_width;
-  for (const Vector& o : observations) {
+  for (const search::Vector& o : observations) {
     const double to_current = (o - current.g).squaredNorm();
     if (previous.has_value()) {
       const double to_previous = (o - previous->g).squaredNorm();
@@ -25,4 +25,4 @@ std::vector<std::optional<bool>> Propagate(const std::vector<Vector>& observatio
   return labels;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

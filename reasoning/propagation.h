@@ -6,12 +6,12 @@
 
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! A frame whose label is known: an answered prompt, or a frame CA-zero knew
 //! confidently. Features in the visual space's units.
 struct Endpoint {
-  Vector g;
+  search::Vector g;
   bool competent = false;
 };
 
@@ -20,11 +20,11 @@ struct Endpoint {
 //! `current`, the newer answer). Without a `previous` endpoint only the
 //! observations that `current` itself would know (exp(−d²/S²) ≥
 //! `known_threshold`) are labelled; the rest stay nullopt.
-std::vector<std::optional<bool>> Propagate(const std::vector<Vector>& observations,
+std::vector<std::optional<bool>> Propagate(const std::vector<search::Vector>& observations,
                                            const std::optional<Endpoint>& previous,
                                            const Endpoint& current, double kernel_width,
                                            double known_threshold);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_PROPAGATION_H_

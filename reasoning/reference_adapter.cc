@@ -1,15 +1,15 @@
 #include "reasoning/reference_adapter.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
-std::vector<EnvironmentImages> ToEnvironments(const ReferenceSet& set) {
+std::vector<EnvironmentImages> ToEnvironments(const references::ReferenceSet& set) {
   std::vector<EnvironmentImages> out;
   out.reserve(set.environments.size());
   for (const auto& env : set.environments) out.push_back({env.name, env.embeddings, env.phrase});
   return out;
 }
 
-LabelledSet ToLabelled(const ReferenceSet& set) {
+LabelledSet ToLabelled(const references::ReferenceSet& set) {
   LabelledSet out;
   out.x = set.Stacked();
   out.label = set.RowEnvironments();
@@ -17,4 +17,4 @@ LabelledSet ToLabelled(const ReferenceSet& set) {
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

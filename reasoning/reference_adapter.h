@@ -7,14 +7,14 @@
 #include "reasoning/visual_space.h"
 #include "references/reference_set.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! The reference environments of a set, for VisualSpace and the service.
-std::vector<EnvironmentImages> ToEnvironments(const ReferenceSet& set);
+std::vector<EnvironmentImages> ToEnvironments(const references::ReferenceSet& set);
 
 //! The same images as one labelled matrix (for `kenning eval`).
-LabelledSet ToLabelled(const ReferenceSet& set);
+LabelledSet ToLabelled(const references::ReferenceSet& set);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_REFERENCE_ADAPTER_H_

@@ -7,7 +7,7 @@
 
 #include "search/knn.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 // Softmax of −d²/width² over the images other than `self`, summed per
@@ -36,7 +36,7 @@ std::vector<double> LeaveOneOutShare(const float* d2, Eigen::Index n, Eigen::Ind
 
 ReferenceFrames ReferenceFrames::Build(const VisualSpace& visual) {
   ReferenceFrames out;
-  const Matrix& images = visual.images();
+  const search::Matrix& images = visual.images();
   const std::vector<int>& env_of = visual.image_environment();
   const size_t envs = visual.environment_count();
   const Eigen::Index n = images.rows();
@@ -44,7 +44,7 @@ ReferenceFrames ReferenceFrames::Build(const VisualSpace& visual) {
   out.environment = env_of;
   out.images_per_environment.assign(envs, 0);
   for (int e : env_of) ++out.images_per_environment[static_cast<size_t>(e)];
-  Matrix prototypes = Matrix::Zero(static_cast<Eigen::Index>(envs), images.cols());
+  search::Matrix prototypes = search::Matrix::Zero(static_cast<Eigen::Index>(envs), images.cols());
   for (Eigen::Index i = 0; i < n; ++i)
     prototypes.row(env_of[static_cast<size_t>(i)]) += images.row(i);
   for (size_t e = 0; e < envs; ++e) {
@@ -54,9 +54,10 @@ ReferenceFrames ReferenceFrames::Build(const VisualSpace& visual) {
   constexpr Eigen::Index kBlock = 512;
   for (Eigen::Index start = 0; start < n; start += kBlock) {
     const Eigen::Index rows = std::min(kBlock, n - start);
-    const Matrix block = images.middleRows(start, rows);
-    const Matrix d2 = PairwiseSquaredDistances(block, images);  // rows × N, row-major
-    const Matrix to_prototypes = PairwiseSquaredDistances(block, prototypes);
+    const search::Matrix block = images.middleRows(start, rows);
+    const search::Matrix d2 =
+        search::PairwiseSquaredDistances(block, images);  // rows × N, row-major
+    const search::Matrix to_prototypes = search::PairwiseSquaredDistances(block, prototypes);
     for (Eigen::Index r = 0; r < rows; ++r) {
       const Eigen::Index self = start + r;
       if (method.visual == VisualRelatedness::kPrototypeKernel) {
@@ -90,4 +91,4 @@ std::shared_ptr<const ReferenceFrames> ReferenceFrames::For(
   return last_frames;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -6,7 +6,7 @@
 
 #include "reasoning/visual_space.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! Every reference image seen as a frame of its environment, with what
 //! CA-expert reads of a frame, each computed against the other reference
@@ -27,6 +27,6 @@ struct ReferenceFrames {
       const std::shared_ptr<const VisualSpace>& visual);
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_REFERENCE_FRAMES_H_

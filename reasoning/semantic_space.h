@@ -10,26 +10,26 @@
 #include "wordvec/phrase_embedder.h"
 #include "wordvec/word_vectors.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! A phrase in the word space, in both forms the methods use.
 struct PhraseVectors {
-  Vector raw;         //!< mean of the words' raw vectors (the paper's Euclidean space)
-  Vector unit;        //!< unit mean of unit word vectors (cosine)
-  std::string words;  //!< how the phrase was formed, for explanations
+  search::Vector raw;   //!< mean of the words' raw vectors (the paper's Euclidean space)
+  search::Vector unit;  //!< unit mean of unit word vectors (cosine)
+  std::string words;    //!< how the phrase was formed, for explanations
 };
 
 //! Embeds concept and environment names with a PhraseEmbedder. Holds
 //! references: the WordVectors must outlive it. Thread-safe (const).
 class SemanticSpace {
  public:
-  SemanticSpace(const WordVectors& vectors, PhraseOptions options = {});
+  SemanticSpace(const wordvec::WordVectors& vectors, wordvec::PhraseOptions options = {});
 
   //! NotFound / InvalidArgument from PhraseEmbedder (no known word, only fillers).
   StatusOr<PhraseVectors> Embed(std::string_view phrase) const;
 
   //! The form `method` compares (raw for the Euclidean kernel, unit for cosine).
-  static const Vector& For(const PhraseVectors& p, const MethodConfig& method) {
+  static const search::Vector& For(const PhraseVectors& p, const MethodConfig& method) {
     return method.semantic == SemanticRelatedness::kCosine ? p.unit : p.raw;
   }
 
@@ -37,10 +37,10 @@ class SemanticSpace {
   size_t dim() const { return vectors_.dim(); }
 
  private:
-  const WordVectors& vectors_;
-  PhraseEmbedder phrases_;
+  const wordvec::WordVectors& vectors_;
+  wordvec::PhraseEmbedder phrases_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_SEMANTIC_SPACE_H_

@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-namespace kenning {
+namespace kenning::reasoning {
 
 SessionStates::State& SessionStates::Touch(const std::string& key) {
   State* state = &states_[key];
@@ -55,4 +55,4 @@ size_t SessionStates::size() const {
   return states_.size();
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -11,7 +11,7 @@
 #include "reasoning/decision.h"
 #include "reasoning/propagation.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! What the competence service remembers of each robot session (key: skill,
 //! robot, session): its last endpoint, the previous answer or confidently
@@ -50,6 +50,6 @@ class SessionStates {
   uint64_t clock_ = 0;
 };
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_SESSION_STATES_H_

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-namespace kenning {
+namespace kenning::reasoning {
 
 SkillPolicy MakeSkillPolicy(const MethodConfig& method, const ontology::SkillSettings& settings,
                             int64_t version) {
@@ -26,4 +26,4 @@ SkillPolicy MakeSkillPolicy(const MethodConfig& method, const ontology::SkillSet
   return p;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

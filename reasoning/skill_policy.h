@@ -7,7 +7,7 @@
 #include "ontology/skill.h"
 #include "reasoning/method.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! A skill's settings (ontology::SkillSettings) applied to the service's
 //! method: what its frames are assessed with and what its robots are told
@@ -29,6 +29,6 @@ struct SkillPolicy {
 SkillPolicy MakeSkillPolicy(const MethodConfig& method, const ontology::SkillSettings& settings,
                             int64_t version);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_SKILL_POLICY_H_

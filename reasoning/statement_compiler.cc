@@ -1,6 +1,6 @@
 #include "reasoning/statement_compiler.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 std::string StatementText(const ontology::CompetenceStatement& s) {
   if (!s.source_text.empty()) return s.source_text;
@@ -30,7 +30,7 @@ StatusOr<ExpertStatement> CompileStatement(const ontology::KnowledgeGraph& graph
   } else if (concept_node == nullptr) {
     return p.status().WithContext("statement " + std::to_string(s.id) + " '" + out.text + "'");
   } else {
-    out.concept_vector = Vector::Zero(static_cast<Eigen::Index>(semantic.dim()));
+    out.concept_vector = search::Vector::Zero(static_cast<Eigen::Index>(semantic.dim()));
   }
   if (concept_node == nullptr) return out;
   for (size_t e = 0; e < environments.size(); ++e) {
@@ -57,4 +57,4 @@ StatusOr<ExpertStatement> CompileStatement(const ontology::KnowledgeGraph& graph
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -11,7 +11,7 @@
 #include "reasoning/method.h"
 #include "reasoning/semantic_space.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! "not competent in nature" when the statement has no source text.
 std::string StatementText(const ontology::CompetenceStatement& s);
@@ -32,6 +32,6 @@ StatusOr<ExpertStatement> CompileStatement(const ontology::KnowledgeGraph& graph
                                            const SemanticSpace& semantic,
                                            const MethodConfig& method);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_STATEMENT_COMPILER_H_

@@ -9,7 +9,7 @@
 #include "reasoning/ca_expert.h"
 #include "reasoning/statement_compiler.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 ontology::CompetenceStatement NotCompetentIn(const std::string& concept_text) {
@@ -34,7 +34,7 @@ StatusOr<ReferenceFrames> QueryFrames(const VisualSpace& visual, const LabelledS
       return InvalidArgumentError("query class '" + name + "' is no reference environment");
     }
     VisualSpace::Distributions d =
-        visual.Distribute(visual.Features(Vector(queries.x.row(i).transpose())), true);
+        visual.Distribute(visual.Features(search::Vector(queries.x.row(i).transpose())), true);
     out.environment.push_back(it->second);
     ++out.images_per_environment[static_cast<size_t>(it->second)];
     out.relatedness.push_back(std::move(d.relatedness));
@@ -144,4 +144,4 @@ StatusOr<WordCalibration> FitWordCalibration(const std::vector<std::string>& con
   return c;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

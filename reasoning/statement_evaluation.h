@@ -13,13 +13,13 @@
 #include "reasoning/semantic_space.h"
 #include "reasoning/visual_space.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! What a statement needs besides the graph: the reference environments'
 //! names and their phrases in the word space (E × D, the method's form).
 struct StatementWorld {
   std::vector<std::string> environments;
-  Matrix environment_words;
+  search::Matrix environment_words;
   const SemanticSpace* semantic = nullptr;
   MethodConfig method;
 };
@@ -61,6 +61,6 @@ StatusOr<WordCalibration> FitWordCalibration(const std::vector<std::string>& con
                                              const ontology::KnowledgeGraph& truth,
                                              const StatementWorld& world);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_STATEMENT_EVALUATION_H_

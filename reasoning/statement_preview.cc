@@ -2,7 +2,7 @@
 
 #include <unordered_map>
 
-namespace kenning {
+namespace kenning::reasoning {
 
 StatementPreview PreviewStatement(const ExpertModel& model, const ExpertStatement& statement,
                                   const ReferenceFrames& frames) {
@@ -33,4 +33,4 @@ StatementPreview PreviewStatement(const ExpertModel& model, const ExpertStatemen
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

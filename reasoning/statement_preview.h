@@ -8,7 +8,7 @@
 #include "reasoning/ca_expert.h"
 #include "reasoning/reference_frames.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! One reference environment in a statement's preview.
 struct EnvironmentPreview {
@@ -35,6 +35,6 @@ struct StatementPreview {
 StatementPreview PreviewStatement(const ExpertModel& model, const ExpertStatement& statement,
                                   const ReferenceFrames& frames);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_STATEMENT_PREVIEW_H_

@@ -18,12 +18,12 @@
 #include "search/smallest.h"
 #include "search/weighted_rows.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
-Vector TransformFeatures(const Vector& raw, VisualFeatures features) {
+search::Vector TransformFeatures(const search::Vector& raw, VisualFeatures features) {
   if (features == VisualFeatures::kRaw) return raw;
   float norm = raw.norm();
-  return norm > 0 ? Vector(raw / norm) : raw;
+  return norm > 0 ? search::Vector(raw / norm) : raw;
 }
 
 StatusOr<SpaceCalibration> CalibrateSpace(const std::vector<EnvironmentImages>& environments,
@@ -36,7 +36,7 @@ StatusOr<SpaceCalibration> CalibrateSpace(const std::vector<EnvironmentImages>& 
         "'kenning references build'");
   }
   const Eigen::Index dim = environments.front().embeddings.cols();
-  Matrix f(total, dim);
+  search::Matrix f(total, dim);
   Eigen::Index row = 0;
   for (const auto& env : environments) {
     if (env.embeddings.cols() != dim) {
@@ -46,16 +46,19 @@ StatusOr<SpaceCalibration> CalibrateSpace(const std::vector<EnvironmentImages>& 
     }
     for (Eigen::Index i = 0; i < env.embeddings.rows(); ++i) {
       f.row(row++) =
-          TransformFeatures(Vector(env.embeddings.row(i).transpose()), method.features).transpose();
+          TransformFeatures(search::Vector(env.embeddings.row(i).transpose()), method.features)
+              .transpose();
     }
   }
-  KENNING_ASSIGN_OR_RETURN(MeanDistanceEstimate scale, NormalizeToUnitMeanDistance(f));
-  KENNING_ASSIGN_OR_RETURN(std::vector<double> d, NearestOtherDistances(f));
-  KENNING_ASSIGN_OR_RETURN(KernelWidthSolution s, SolveKernelWidth(d));
+  KENNING_ASSIGN_OR_RETURN(search::MeanDistanceEstimate scale,
+                           search::NormalizeToUnitMeanDistance(f));
+  KENNING_ASSIGN_OR_RETURN(std::vector<double> d, search::NearestOtherDistances(f));
+  KENNING_ASSIGN_OR_RETURN(search::KernelWidthSolution s, search::SolveKernelWidth(d));
   return SpaceCalibration{scale.mean, s.s, total};
 }
 
-double FitShareWidth(const Matrix& images, const std::vector<int>& env_of, double kernel_width) {
+double FitShareWidth(const search::Matrix& images, const std::vector<int>& env_of,
+                     double kernel_width) {
   // Temperature scaling: the width w maximising the mean leave-one-out log
   // share of each image's own environment, over a log grid from S*/20 to
   // 2 S* (ratio 1.1 between steps). At most 600 images serve as queries
@@ -64,11 +67,11 @@ double FitShareWidth(const Matrix& images, const std::vector<int>& env_of, doubl
   const Eigen::Index step = std::max<Eigen::Index>(1, n / 600);
   std::vector<Eigen::Index> queries;
   for (Eigen::Index i = 0; i < n; i += step) queries.push_back(i);
-  Matrix q(static_cast<Eigen::Index>(queries.size()), images.cols());
+  search::Matrix q(static_cast<Eigen::Index>(queries.size()), images.cols());
   for (size_t j = 0; j < queries.size(); ++j)
     q.row(static_cast<Eigen::Index>(j)) = images.row(queries[j]);
-  const Vector norms = images.rowwise().squaredNorm();
-  Matrix d2 = (q * images.transpose() * -2.0f).eval();
+  const search::Vector norms = images.rowwise().squaredNorm();
+  search::Matrix d2 = (q * images.transpose() * -2.0f).eval();
   for (Eigen::Index r = 0; r < d2.rows(); ++r) {
     d2.row(r) += norms.transpose();
     d2.row(r).array() += norms[queries[static_cast<size_t>(r)]];
@@ -153,7 +156,7 @@ StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& e
     space.share_width_ = FitShareWidth(space.images_, space.env_of_, kernel_width);
   }
   space.projection_ = std::make_shared<const BoundProjection>(BoundProjection::Spanning(
-      space.prototypes_, Vector(space.images_.colwise().mean().transpose())));
+      space.prototypes_, search::Vector(space.images_.colwise().mean().transpose())));
   if (method.visual == VisualRelatedness::kKernelMassShare ||
       method.known == KnownMeasure::kEnvironmentOverlap) {
     space.sketch_ = BuildSketch(space.images_, method.reference_scan, method.overlap_k);
@@ -162,7 +165,7 @@ StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& e
 }
 
 std::shared_ptr<const VisualSpace::Sketch> VisualSpace::BuildSketch(
-    const Matrix& images, const ReferenceScanConfig& config, int overlap_k) {
+    const search::Matrix& images, const ReferenceScanConfig& config, int overlap_k) {
   const Eigen::Index n = images.rows(), d = images.cols(), r = config.components;
   const Eigen::Index rescore = std::max(config.rescore, overlap_k);
   if (r <= 0 || n <= 4 * rescore || d <= 2 * r) return nullptr;
@@ -209,7 +212,7 @@ template <typename Exact>
 VisualSpace::Scan VisualSpace::Rescore(float* d2, const Exact& exact) const {
   thread_local std::vector<Eigen::Index> order;
   thread_local std::vector<float> values;
-  const float floor = Smallest(d2, nullptr, images_.rows(), sketch_->rescore, &order);
+  const float floor = search::Smallest(d2, nullptr, images_.rows(), sketch_->rescore, &order);
   values.resize(order.size());
   exact(order.data(), static_cast<Eigen::Index>(order.size()), values.data());
   for (size_t j = 0; j < order.size(); ++j) d2[order[j]] = values[j];
@@ -220,12 +223,13 @@ VisualSpace::Scan VisualSpace::Rescore(float* d2, const Exact& exact) const {
 void VisualSpace::RoundToHalf(Eigen::Index first, Eigen::Index rows) {
   const Eigen::Index dim = images_.cols();
   float* features = images_.data() + first * dim;
-  Half* half = images_half_.data() + first * dim;
-  ToHalf(features, rows * dim, half);
-  ToFloat(half, rows * dim, features);
+  search::Half* half = images_half_.data() + first * dim;
+  search::ToHalf(features, rows * dim, half);
+  search::ToFloat(half, rows * dim, features);
 }
 
-BoundProjection BoundProjection::Spanning(const Matrix& prototypes, const Vector& mean) {
+BoundProjection BoundProjection::Spanning(const search::Matrix& prototypes,
+                                          const search::Vector& mean) {
   BoundProjection p;
   p.mean = mean;
   Eigen::MatrixXf centred = (prototypes.rowwise() - mean.transpose()).transpose();  // d × E
@@ -238,27 +242,27 @@ BoundProjection BoundProjection::Spanning(const Matrix& prototypes, const Vector
 
 float BoundProjection::Project(const float* x, float* projected) const {
   const Eigen::Index d = mean.size();
-  thread_local Vector rest;
-  rest = Eigen::Map<const Vector>(x, d) - mean;
-  DotProducts(basis.data(), basis.rows(), static_cast<int>(d), rest.data(), projected);
+  thread_local search::Vector rest;
+  rest = Eigen::Map<const search::Vector>(x, d) - mean;
+  search::DotProducts(basis.data(), basis.rows(), static_cast<int>(d), rest.data(), projected);
   // The rest explicitly (not sqrt(‖x−μ‖² − ‖P(x−μ)‖²), which cancels).
   for (Eigen::Index j = 0; j < basis.rows(); ++j) rest -= projected[j] * basis.row(j).transpose();
   return rest.norm();
 }
 
-Vector VisualSpace::Features(const Vector& raw) const {
+search::Vector VisualSpace::Features(const search::Vector& raw) const {
   return TransformFeatures(raw, method_.features) / static_cast<float>(scale_);
 }
 
-Matrix VisualSpace::Features(const Matrix& raw) const {
-  Matrix out(raw.rows(), raw.cols());
+search::Matrix VisualSpace::Features(const search::Matrix& raw) const {
+  search::Matrix out(raw.rows(), raw.cols());
   for (Eigen::Index i = 0; i < raw.rows(); ++i) {
-    out.row(i) = Features(Vector(raw.row(i).transpose())).transpose();
+    out.row(i) = Features(search::Vector(raw.row(i).transpose())).transpose();
   }
   return out;
 }
 
-std::vector<double> VisualSpace::PrototypeKernels(const Vector& g) const {
+std::vector<double> VisualSpace::PrototypeKernels(const search::Vector& g) const {
   std::vector<double> v(names_.size(), 0.0);
   for (size_t e = 0; e < names_.size(); ++e) {
     double d2 = (prototypes_.row(static_cast<Eigen::Index>(e)).transpose() - g).squaredNorm();
@@ -267,7 +271,7 @@ std::vector<double> VisualSpace::PrototypeKernels(const Vector& g) const {
   return v;
 }
 
-VisualSpace::Scan VisualSpace::SquaredDistances(const Vector& g) const {
+VisualSpace::Scan VisualSpace::SquaredDistances(const search::Vector& g) const {
   thread_local std::vector<float> d2;
   const Eigen::Index n = images_.rows();
   const int dim = static_cast<int>(images_.cols());
@@ -279,33 +283,34 @@ VisualSpace::Scan VisualSpace::SquaredDistances(const Vector& g) const {
       d2[static_cast<size_t>(i)] = FromDot(i, d2[static_cast<size_t>(i)], gg);
     return {d2.data()};
   }
-  thread_local Vector centred, projected;
+  thread_local search::Vector centred, projected;
   centred = g - sketch_->mean;
   const float cc = centred.squaredNorm();
   const Eigen::Index r = sketch_->basis.rows();
   projected.resize(r);
   scan_->DotProducts(sketch_->basis.data(), r, dim, centred.data(), projected.data());
-  WeightedSumOfRows(sketch_->projected.data(), r, n, projected.data(), d2.data());
+  search::WeightedSumOfRows(sketch_->projected.data(), r, n, projected.data(), d2.data());
   sketch_->Estimate(cc, d2.data());
-  thread_local std::vector<const Half*> rows;
+  thread_local std::vector<const search::Half*> rows;
   return Rescore(d2.data(), [&](const Eigen::Index* index, Eigen::Index count, float* out) {
     rows.resize(static_cast<size_t>(count));
     for (Eigen::Index j = 0; j < count; ++j)
       rows[static_cast<size_t>(j)] = images_half_.data() + index[j] * dim;
-    DotProductsOfRows(rows.data(), count, dim, g.data(), out);
+    search::DotProductsOfRows(rows.data(), count, dim, g.data(), out);
     for (Eigen::Index j = 0; j < count; ++j) out[j] = FromDot(index[j], out[j], gg);
   });
 }
 
-std::vector<double> VisualSpace::Relatedness(const Vector& g) const {
+std::vector<double> VisualSpace::Relatedness(const search::Vector& g) const {
   return Distribute(g, true).relatedness;
 }
 
-std::vector<double> VisualSpace::Neighbourhood(const Vector& g) const {
+std::vector<double> VisualSpace::Neighbourhood(const search::Vector& g) const {
   return KernelShare(SquaredDistances(g), method_.overlap_k, overlap_width(), true);
 }
 
-VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_relatedness) const {
+VisualSpace::Distributions VisualSpace::Distribute(const search::Vector& g,
+                                                   bool with_relatedness) const {
   Distributions out;
   const bool prototypes = method_.visual == VisualRelatedness::kPrototypeKernel;
   const bool overlap = method_.known == KnownMeasure::kEnvironmentOverlap;
@@ -320,14 +325,14 @@ VisualSpace::Distributions VisualSpace::Distribute(const Vector& g, bool with_re
   return out;
 }
 
-std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) const {
+std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const search::Matrix& g) const {
   constexpr Eigen::Index kBlock = 1024;
   std::vector<std::vector<double>> out;
   out.reserve(static_cast<size_t>(g.rows()));
   for (Eigen::Index start = 0; start < g.rows(); start += kBlock) {
     const Eigen::Index rows = std::min(kBlock, g.rows() - start);
-    const Matrix block = g.middleRows(start, rows);
-    const Matrix d2 = PairwiseSquaredDistances(block, images_);
+    const search::Matrix block = g.middleRows(start, rows);
+    const search::Matrix d2 = search::PairwiseSquaredDistances(block, images_);
     if (!sketch_) {
       for (Eigen::Index r = 0; r < rows; ++r) {
         out.push_back(KernelShare({d2.row(r).data()}, method_.overlap_k, overlap_width(), true));
@@ -335,8 +340,8 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const Matrix& g) co
       continue;
     }
     // The per-frame scan's estimates, with its exact rescores taken from d2.
-    const Matrix centred = block.rowwise() - sketch_->mean.transpose();
-    Matrix estimate = (centred * sketch_->basis.transpose()) * sketch_->projected;
+    const search::Matrix centred = block.rowwise() - sketch_->mean.transpose();
+    search::Matrix estimate = (centred * sketch_->basis.transpose()) * sketch_->projected;
     for (Eigen::Index r = 0; r < rows; ++r) {
       float* e = estimate.row(r).data();
       sketch_->Estimate(centred.row(r).squaredNorm(), e);
@@ -366,8 +371,8 @@ std::vector<double> VisualSpace::KernelShare(const Scan& scan, Eigen::Index k, d
     // The k nearest among the exact distances are the k nearest of all when
     // the k-th of them lies below every other estimate.
     if (scan.exact_count < k ||
-        !(Smallest(d2, scan.exact, scan.exact_count, k, &order) < scan.floor)) {
-      Smallest(d2, nullptr, n, k, &order);
+        !(search::Smallest(d2, scan.exact, scan.exact_count, k, &order) < scan.floor)) {
+      search::Smallest(d2, nullptr, n, k, &order);
     }
     min_d2 = std::numeric_limits<float>::infinity();
     for (Eigen::Index i : order) min_d2 = std::min(min_d2, d2[i]);
@@ -379,7 +384,7 @@ std::vector<double> VisualSpace::KernelShare(const Scan& scan, Eigen::Index k, d
   t.resize(count);
   w.resize(count);
   for (size_t j = 0; j < count; ++j) t[j] = (d2[image(j)] - min_d2) * inverse_s2;
-  NegativeExp(t.data(), static_cast<int64_t>(count), w.data());
+  search::NegativeExp(t.data(), static_cast<int64_t>(count), w.data());
   double total = 0;
   for (size_t j = 0; j < count; ++j) {
     v[static_cast<size_t>(env_of_[static_cast<size_t>(image(j))])] += w[j];
@@ -399,4 +404,4 @@ bool VisualSpace::Covered(const std::vector<double>& share, float nearest_d2) co
          *std::max_element(share.begin(), share.end()) >= method_.overlap_min_peak;
 }
 
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -11,7 +11,7 @@
 #include "search/half.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 
 //! An orthonormal basis P (r × d) of a subspace and a centre μ, for exact
 //! lower bounds on distances: Project stores P(x − μ) in `projected` (r
@@ -19,19 +19,19 @@ namespace kenning {
 //! ‖P(x−μ) − P(y−μ)‖² + (rest_x − rest_y)² ≤ ‖x − y‖² (Pythagoras and the
 //! triangle inequality), so a search may skip rows whose bound is too large.
 struct BoundProjection {
-  Vector mean;   //!< d
-  Matrix basis;  //!< r × d, orthonormal rows
+  search::Vector mean;   //!< d
+  search::Matrix basis;  //!< r × d, orthonormal rows
   int dim() const { return static_cast<int>(basis.rows()); }
   float Project(const float* x, float* projected) const;
   //! Spans the environment prototypes (E × d) around the mean image `mean`.
-  static BoundProjection Spanning(const Matrix& prototypes, const Vector& mean);
+  static BoundProjection Spanning(const search::Matrix& prototypes, const search::Vector& mean);
 };
 
 //! One reference environment as the reasoning layer sees it.
 struct EnvironmentImages {
   std::string name;
-  Matrix embeddings;   //!< n_e × d raw embedder output, one image per row
-  std::string phrase;  //!< words for the semantic space ("living room"); empty: the name
+  search::Matrix embeddings;  //!< n_e × d raw embedder output, one image per row
+  std::string phrase;         //!< words for the semantic space ("living room"); empty: the name
 };
 
 //! The reference environments in a method's visual feature space, scaled so
@@ -48,19 +48,19 @@ class VisualSpace {
                                      double kernel_width);
 
   //! The method's features of a raw embedding, in normalised units.
-  Vector Features(const Vector& raw) const;
+  search::Vector Features(const search::Vector& raw) const;
   //! The same for every row of `raw` (n × d).
-  Matrix Features(const Matrix& raw) const;
+  search::Matrix Features(const search::Matrix& raw) const;
 
   //! v_e(G) for every environment e (size environment_count()), from features
   //! `g` (see Features). Kernel-mass shares sum to 1; prototype kernels lie in (0, 1].
-  std::vector<double> Relatedness(const Vector& g) const;
+  std::vector<double> Relatedness(const search::Vector& g) const;
 
   //! The kernel-mass share of each environment among the method's overlap_k
   //! nearest reference images (all when 0): the distribution CA-zero's
   //! environment overlap compares. Sums to 1, or all zero for a frame the
   //! references do not cover (MethodConfig::overlap_min_coverage, overlap_min_peak).
-  std::vector<double> Neighbourhood(const Vector& g) const;
+  std::vector<double> Neighbourhood(const search::Vector& g) const;
 
   //! Both distributions from one pass over the reference images (the
   //! per-frame hot path): `relatedness` only when `with_relatedness`,
@@ -72,12 +72,12 @@ class VisualSpace {
     //! knowledge graph defines as sets of environments.
     std::vector<double> membership;
   };
-  Distributions Distribute(const Vector& g, bool with_relatedness) const;
+  Distributions Distribute(const search::Vector& g, bool with_relatedness) const;
 
   //! Neighbourhood of every row of `g` (n × d features), from blocked matrix
   //! products: for bulk memory builds. Equal to Neighbourhood row by row up to
   //! float rounding.
-  std::vector<std::vector<double>> Neighbourhoods(const Matrix& g) const;
+  std::vector<std::vector<double>> Neighbourhoods(const search::Matrix& g) const;
 
   //! The span of the environment prototypes, for Memory's distance bounds.
   const std::shared_ptr<const BoundProjection>& projection() const { return projection_; }
@@ -86,7 +86,7 @@ class VisualSpace {
 
   //! Passes over the reference images so far and the frames they served
   //! (concurrent frames share passes; see BatchedScan).
-  BatchedScan::Counts scan_counts() const { return scan_->counts(); }
+  search::BatchedScan::Counts scan_counts() const { return scan_->counts(); }
 
   size_t environment_count() const { return names_.size(); }
   const std::string& name(size_t e) const { return names_[e]; }
@@ -103,7 +103,7 @@ class VisualSpace {
   //! The principal components the per-frame scan estimates distances in
   //! (ReferenceScanConfig); 0 when every distance is exact.
   int sketch_components() const { return sketch_ ? static_cast<int>(sketch_->basis.rows()) : 0; }
-  const Matrix& images() const { return images_; }                       //!< N × d normalised
+  const search::Matrix& images() const { return images_; }               //!< N × d normalised
   const std::vector<int>& image_environment() const { return env_of_; }  //!< N
 
  private:
@@ -118,13 +118,13 @@ class VisualSpace {
     float floor = 0;
   };
   // Into per-thread buffers (valid until the thread's next call).
-  Scan SquaredDistances(const Vector& g) const;
+  Scan SquaredDistances(const search::Vector& g) const;
   // Stores rows [first, first + rows) of images_ as halves and puts the
   // halves' values back into images_, so that every use of the reference
   // images (the per-frame scan of the halves, bulk products, prototypes)
   // sees the same numbers.
   void RoundToHalf(Eigen::Index first, Eigen::Index rows);
-  std::vector<double> PrototypeKernels(const Vector& g) const;
+  std::vector<double> PrototypeKernels(const search::Vector& g) const;
   // With `neighbourhood`, all zero for a frame the references do not cover
   // (Covered).
   std::vector<double> KernelShare(const Scan& scan, Eigen::Index k, double width,
@@ -139,9 +139,9 @@ class VisualSpace {
   // P(y − μ) for every image as the columns of `projected` (r × N: a frame's
   // N estimates are one weighted sum of its r rows) and ‖y − μ‖² (N).
   struct Sketch {
-    Vector mean;
-    Matrix basis, projected;
-    Vector centred_norms;
+    search::Vector mean;
+    search::Matrix basis, projected;
+    search::Vector centred_norms;
     Eigen::Index rescore = 0;
     // dots[i] = P(x − μ)·P(y_i − μ) in, the estimated ‖x − y_i‖² out, for a
     // frame with ‖x − μ‖² = centred_norm.
@@ -149,7 +149,7 @@ class VisualSpace {
   };
   // ‖g − y_i‖² from g·y_i and ‖g‖² = gg (clamped at 0).
   float FromDot(Eigen::Index i, float dot, float gg) const;
-  static std::shared_ptr<const Sketch> BuildSketch(const Matrix& images,
+  static std::shared_ptr<const Sketch> BuildSketch(const search::Matrix& images,
                                                    const ReferenceScanConfig& config,
                                                    int overlap_k);
   // Replaces the sketch's estimates in d2 (N) by exact distances for the
@@ -161,16 +161,16 @@ class VisualSpace {
   MethodConfig method_;
   double share_width_ = 0;
   std::vector<std::string> names_;
-  Matrix images_;                  // N × d, features / scale_, rounded to half precision
-  std::vector<Half> images_half_;  // the same, N × d row-major, for the per-frame scan
-  Vector image_norms_;             // N, squared norms of images_ rows
+  search::Matrix images_;                  // N × d, features / scale_, rounded to half precision
+  std::vector<search::Half> images_half_;  // the same, N × d row-major, for the per-frame scan
+  search::Vector image_norms_;             // N, squared norms of images_ rows
   std::vector<int> env_of_;
-  Matrix prototypes_;  // E × d, class means of images_ rows
+  search::Matrix prototypes_;  // E × d, class means of images_ rows
   std::shared_ptr<const BoundProjection> projection_;
   std::shared_ptr<const Sketch> sketch_;  // null: exact distances
   // Concurrent frames' scans of images_ share passes (copies share it too;
   // it only groups scans of the same matrix).
-  std::shared_ptr<BatchedScan> scan_ = std::make_shared<BatchedScan>();
+  std::shared_ptr<search::BatchedScan> scan_ = std::make_shared<search::BatchedScan>();
   double scale_ = 1;
   double kernel_width_ = 1;
 };
@@ -186,14 +186,15 @@ StatusOr<SpaceCalibration> CalibrateSpace(const std::vector<EnvironmentImages>& 
                                           const MethodConfig& method);
 
 //! Applies the method's feature transform (L2 normalisation or none) to `raw`.
-Vector TransformFeatures(const Vector& raw, VisualFeatures features);
+search::Vector TransformFeatures(const search::Vector& raw, VisualFeatures features);
 
 //! The kernel width for kernel-mass shares that best predicts each reference
 //! image's own environment from the others (leave-one-out likelihood over a
 //! log grid from kernel_width/20 to 2·kernel_width). `images` are N × d
 //! normalised features, `env_of` their environments.
-double FitShareWidth(const Matrix& images, const std::vector<int>& env_of, double kernel_width);
+double FitShareWidth(const search::Matrix& images, const std::vector<int>& env_of,
+                     double kernel_width);
 
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
 #endif  // KENNING_REASONING_VISUAL_SPACE_H_

@@ -6,14 +6,14 @@
 #include <regex>
 #include <string>
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
 constexpr char kMagic[] = "\x93NUMPY";
 
 }  // namespace
 
-StatusOr<Matrix> ReadNpyFloat32(const std::filesystem::path& path) {
+StatusOr<search::Matrix> ReadNpyFloat32(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFoundError("cannot open " + path.string());
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -61,12 +61,12 @@ StatusOr<Matrix> ReadNpyFloat32(const std::filesystem::path& path) {
                          std::to_string(cols) + " floats need " + std::to_string(need) +
                          " bytes, the file has " + std::to_string(bytes.size() - data_at));
   }
-  Matrix out(rows, cols);
+  search::Matrix out(rows, cols);
   std::memcpy(out.data(), bytes.data() + data_at, need);
   return out;
 }
 
-Status WriteNpyFloat32(const Matrix& m, const std::filesystem::path& path) {
+Status WriteNpyFloat32(const search::Matrix& m, const std::filesystem::path& path) {
   std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" +
                        std::to_string(m.rows()) + ", " + std::to_string(m.cols()) + "), }";
   // Magic (6) + version (2) + length (2) + header + '\n' is a multiple of 64.
@@ -88,4 +88,4 @@ Status WriteNpyFloat32(const Matrix& m, const std::filesystem::path& path) {
   return Status::Ok();
 }
 
-}  // namespace kenning
+}  // namespace kenning::references

@@ -2,10 +2,10 @@
 
 #include "search/knn.h"
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
-void NormalizeRows(Matrix& x) {
+void NormalizeRows(search::Matrix& x) {
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
     float n = x.row(i).norm();
     if (n > 0) x.row(i) /= n;
@@ -34,13 +34,14 @@ StatusOr<NearestNeighbourAccuracy> EvaluateNearestNeighbour(const ReferenceSet& 
     }
     heldout_to_ref.push_back(found);
   }
-  Matrix base = references.Stacked(), queries = heldout.Stacked();
+  search::Matrix base = references.Stacked(), queries = heldout.Stacked();
   if (l2_normalize) {
     NormalizeRows(base);
     NormalizeRows(queries);
   }
-  KENNING_ASSIGN_OR_RETURN(ExactKnnIndex index, ExactKnnIndex::Create(std::move(base)));
-  KENNING_ASSIGN_OR_RETURN(KnnResult knn, index.Search(queries, KnnOptions{}));
+  KENNING_ASSIGN_OR_RETURN(search::ExactKnnIndex index,
+                           search::ExactKnnIndex::Create(std::move(base)));
+  KENNING_ASSIGN_OR_RETURN(search::KnnResult knn, index.Search(queries, search::KnnOptions{}));
   const std::vector<int> ref_env = references.RowEnvironments();
   const std::vector<int> query_env = heldout.RowEnvironments();
   NearestNeighbourAccuracy out;
@@ -57,4 +58,4 @@ StatusOr<NearestNeighbourAccuracy> EvaluateNearestNeighbour(const ReferenceSet& 
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::references

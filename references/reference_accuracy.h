@@ -7,7 +7,7 @@
 #include "base/status_or.h"
 #include "references/reference_set.h"
 
-namespace kenning {
+namespace kenning::references {
 
 //! 1-nearest-neighbour classification of held-out images against a reference
 //! set: a sanity check that a visual space separates the environments.
@@ -31,6 +31,6 @@ StatusOr<NearestNeighbourAccuracy> EvaluateNearestNeighbour(const ReferenceSet& 
                                                             const ReferenceSet& heldout,
                                                             bool l2_normalize);
 
-}  // namespace kenning
+}  // namespace kenning::references
 
 #endif  // KENNING_REFERENCES_REFERENCE_ACCURACY_H_

@@ -10,7 +10,7 @@
 #include "base/progress.h"
 #include "vision/image_decoder.h"
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
 struct Job {
@@ -22,7 +22,7 @@ struct Job {
 }  // namespace
 
 StatusOr<ReferenceSet> BuildReferenceSet(const std::filesystem::path& dir,
-                                         const VisualEmbedder& embedder,
+                                         const vision::VisualEmbedder& embedder,
                                          const ReferenceBuildOptions& options) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
@@ -43,7 +43,8 @@ StatusOr<ReferenceSet> BuildReferenceSet(const std::filesystem::path& dir,
   for (const auto& env_dir : env_dirs) {
     std::vector<std::filesystem::path> images;
     for (const auto& entry : std::filesystem::directory_iterator(env_dir, ec)) {
-      if (entry.is_regular_file() && IsImageFileName(entry.path())) images.push_back(entry.path());
+      if (entry.is_regular_file() && vision::IsImageFileName(entry.path()))
+        images.push_back(entry.path());
     }
     if (images.empty()) continue;
     std::sort(images.begin(), images.end());
@@ -76,9 +77,9 @@ StatusOr<ReferenceSet> BuildReferenceSet(const std::filesystem::path& dir,
   auto work = [&] {
     for (size_t j = next++; j < jobs.size() && !failed; j = next++) {
       const Job& job = jobs[j];
-      StatusOr<Vector> v = [&]() -> StatusOr<Vector> {
-        KENNING_ASSIGN_OR_RETURN(cv::Mat image, ReadImageFile(job.path, options.decode));
-        StatusOr<Vector> e = embedder.Embed(image);
+      StatusOr<search::Vector> v = [&]() -> StatusOr<search::Vector> {
+        KENNING_ASSIGN_OR_RETURN(cv::Mat image, vision::ReadImageFile(job.path, options.decode));
+        StatusOr<search::Vector> e = embedder.Embed(image);
         if (!e.ok()) return e.status().WithContext(job.path.string());
         return e;
       }();
@@ -113,4 +114,4 @@ StatusOr<ReferenceSet> BuildReferenceSet(const std::filesystem::path& dir,
   return set;
 }
 
-}  // namespace kenning
+}  // namespace kenning::references

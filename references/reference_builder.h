@@ -10,7 +10,7 @@
 #include "vision/image_decoder.h"
 #include "vision/visual_embedder.h"
 
-namespace kenning {
+namespace kenning::references {
 
 struct ReferenceBuildOptions {
   //! Worker threads (0 = all hardware threads). Each worker decodes and embeds
@@ -21,7 +21,7 @@ struct ReferenceBuildOptions {
   int max_per_environment = 0;
   std::string dataset;   //!< recorded in the set; default: the folder name
   bool progress = true;  //!< a progress bar on stderr
-  ImageDecodeOptions decode;
+  vision::ImageDecodeOptions decode;
   const Places365Labels* places = nullptr;  //!< tags environments when given
 };
 
@@ -31,9 +31,9 @@ struct ReferenceBuildOptions {
 //! NotFound for a missing folder, InvalidArgument when it has no environment
 //! folders with images, and the first image error (with its path).
 StatusOr<ReferenceSet> BuildReferenceSet(const std::filesystem::path& dir,
-                                         const VisualEmbedder& embedder,
+                                         const vision::VisualEmbedder& embedder,
                                          const ReferenceBuildOptions& options = {});
 
-}  // namespace kenning
+}  // namespace kenning::references
 
 #endif  // KENNING_REFERENCES_REFERENCE_BUILDER_H_

@@ -6,7 +6,7 @@
 
 #include "references/npy_reader.h"
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
 std::string_view Trim(std::string_view s) {
@@ -34,7 +34,7 @@ int ParseRow(std::string_view line, std::vector<float>& out) {
 
 }  // namespace
 
-StatusOr<Matrix> ReadCsvMatrix(const std::filesystem::path& path) {
+StatusOr<search::Matrix> ReadCsvMatrix(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) return NotFoundError("cannot open " + path.string());
   std::vector<std::vector<float>> rows;
@@ -58,7 +58,8 @@ StatusOr<Matrix> ReadCsvMatrix(const std::filesystem::path& path) {
     rows.push_back(row);
   }
   if (rows.empty()) return InvalidArgumentError(path.string() + " has no rows of numbers");
-  Matrix out(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows[0].size()));
+  search::Matrix out(static_cast<Eigen::Index>(rows.size()),
+                     static_cast<Eigen::Index>(rows[0].size()));
   for (size_t r = 0; r < rows.size(); ++r) {
     for (size_t c = 0; c < rows[r].size(); ++c) out(r, c) = rows[r][c];
   }
@@ -88,7 +89,7 @@ StatusOr<ReferenceSet> ImportReferenceSet(const std::filesystem::path& embedding
     return InvalidArgumentError(
         "imported embeddings need the embedder name and version that produced them");
   }
-  Matrix m;
+  search::Matrix m;
   if (embeddings.extension() == ".npy") {
     KENNING_ASSIGN_OR_RETURN(m, ReadNpyFloat32(embeddings));
   } else {
@@ -126,4 +127,4 @@ StatusOr<ReferenceSet> ImportReferenceSet(const std::filesystem::path& embedding
   return set;
 }
 
-}  // namespace kenning
+}  // namespace kenning::references

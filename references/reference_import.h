@@ -9,12 +9,12 @@
 #include "references/reference_places365.h"
 #include "references/reference_set.h"
 
-namespace kenning {
+namespace kenning::references {
 
 //! Reads a CSV of numbers, one embedding per line, comma-separated. A first
 //! line that does not parse as numbers is taken as a header and skipped.
 //! InvalidArgument (with line and column) for a bad number or a ragged row.
-StatusOr<Matrix> ReadCsvMatrix(const std::filesystem::path& path);
+StatusOr<search::Matrix> ReadCsvMatrix(const std::filesystem::path& path);
 
 //! One label per line (trailing whitespace trimmed; empty lines are errors).
 StatusOr<std::vector<std::string>> ReadLabels(const std::filesystem::path& path);
@@ -34,6 +34,6 @@ StatusOr<ReferenceSet> ImportReferenceSet(const std::filesystem::path& embedding
                                           const std::filesystem::path& labels,
                                           const ReferenceImportOptions& options);
 
-}  // namespace kenning
+}  // namespace kenning::references
 
 #endif  // KENNING_REFERENCES_REFERENCE_IMPORT_H_

@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
 struct TableEntry {
@@ -152,4 +152,4 @@ int Places365Labels::Tag(ReferenceSet& set) const {
   return matched;
 }
 
-}  // namespace kenning
+}  // namespace kenning::references

@@ -9,7 +9,7 @@
 #include "base/status_or.h"
 #include "references/reference_set.h"
 
-namespace kenning {
+namespace kenning::references {
 
 //! One Places365 scene category.
 struct Places365Category {
@@ -60,6 +60,6 @@ class Places365Labels {
 //! '_' and '-' become spaces ("dining_room" → "dining room").
 std::string DefaultPhrase(std::string_view name);
 
-}  // namespace kenning
+}  // namespace kenning::references
 
 #endif  // KENNING_REFERENCES_REFERENCE_PLACES365_H_

@@ -10,7 +10,7 @@
 
 #include "base/sha256.h"
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
 constexpr char kMagic[8] = {'K', 'N', 'R', 'E', 'F', 'S', 0x00, 0x01};
@@ -55,8 +55,8 @@ int64_t ReferenceSet::image_count() const {
   return n;
 }
 
-Matrix ReferenceSet::Stacked() const {
-  Matrix out(image_count(), dim);
+search::Matrix ReferenceSet::Stacked() const {
+  search::Matrix out(image_count(), dim);
   Eigen::Index row = 0;
   for (const auto& e : environments) {
     out.middleRows(row, e.embeddings.rows()) = e.embeddings;
@@ -197,4 +197,4 @@ StatusOr<ReferenceSet> LoadReferenceSet(const std::filesystem::path& path) {
   return set;
 }
 
-}  // namespace kenning
+}  // namespace kenning::references

@@ -9,7 +9,7 @@
 #include "base/status_or.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::references {
 
 //! Indoor/outdoor tag of an environment (Places365 IO labels: 1 indoor, 2 outdoor).
 enum class SceneKind { kUnknown = 0, kIndoor = 1, kOutdoor = 2 };
@@ -23,7 +23,7 @@ struct ReferenceEnvironment {
   std::string phrase;                //!< words for the semantic space, e.g. "living room"
   std::vector<std::string> aliases;  //!< other names, e.g. the Places365 "/l/living_room"
   SceneKind kind = SceneKind::kUnknown;
-  Matrix embeddings;                     //!< one row per image (images × dim)
+  search::Matrix embeddings;             //!< one row per image (images × dim)
   std::vector<std::string> image_paths;  //!< row order; empty for imported vectors
 };
 
@@ -38,7 +38,7 @@ struct ReferenceSet {
 
   int64_t image_count() const;
   //! Every image's embedding, environments in order (image_count() × dim).
-  Matrix Stacked() const;
+  search::Matrix Stacked() const;
   //! For each row of Stacked(), the index of its environment.
   std::vector<int> RowEnvironments() const;
   //! The environment with this name or alias, or nullptr.
@@ -60,6 +60,6 @@ Status SaveReferenceSet(const ReferenceSet& set, const std::filesystem::path& pa
 //! when truncated, corrupt (checksum mismatch) or not a reference file.
 StatusOr<ReferenceSet> LoadReferenceSet(const std::filesystem::path& path);
 
-}  // namespace kenning
+}  // namespace kenning::references
 
 #endif  // KENNING_REFERENCES_REFERENCE_SET_H_

@@ -4,7 +4,7 @@
 
 #include "search/dot_product.h"
 
-namespace kenning {
+namespace kenning::search {
 
 struct BatchedScan::Pass {
   Rows a{nullptr, false};
@@ -104,4 +104,4 @@ BatchedScan::Counts BatchedScan::counts() const {
   return counts_;
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

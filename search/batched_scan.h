@@ -10,7 +10,7 @@
 
 #include "search/half.h"
 
-namespace kenning {
+namespace kenning::search {
 
 //! Coalesces concurrent scans of the same matrix into shared passes that
 //! the threads of the pass's scans work on together.
@@ -83,6 +83,6 @@ class BatchedScan {
   Counts counts_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_BATCHED_SCAN_H_

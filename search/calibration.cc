@@ -11,7 +11,7 @@
 #include "base/utc_time.h"
 #include "search/knn.h"
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 double MeanKernel(std::span<const double> d, double s) {
@@ -211,4 +211,4 @@ std::string CalibrationReportJson(const CalibrationReport& r) {
   return j.dump(2);
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

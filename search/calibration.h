@@ -8,7 +8,7 @@
 #include "base/status_or.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::search {
 
 //! Quantiles use linear interpolation between order statistics (the
 //! "type 7" rule, numpy's default): q(p) = x[floor(h)] + (h − floor(h)) ·
@@ -77,6 +77,6 @@ std::string CalibrationReportText(const CalibrationReport& report);
 //! The report as a JSON object text (for --json and the page).
 std::string CalibrationReportJson(const CalibrationReport& report);
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_CALIBRATION_H_

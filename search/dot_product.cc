@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 // Both paths sum lane j of eight partial sums over elements j, j+8, ...,
@@ -474,4 +474,4 @@ void SquaredDistances(const float* a, int64_t rows, int cols, const float* x, fl
   }
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

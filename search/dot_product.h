@@ -5,7 +5,7 @@
 
 #include "search/half.h"
 
-namespace kenning {
+namespace kenning::search {
 
 //! x · y over `n` floats. Single-threaded; AVX-512 when the processor has
 //! it, else AVX2+FMA, else portable code (checked once at run time;
@@ -56,6 +56,6 @@ void DotProductsMany(const Half* a, int64_t rows, int cols, const float* const* 
 //! computed from the differences (no cancellation).
 void SquaredDistances(const float* a, int64_t rows, int cols, const float* x, float* out);
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_DOT_PRODUCT_H_

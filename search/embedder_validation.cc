@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 Status CheckDim(size_t got, int expected_dim) {
@@ -47,4 +47,4 @@ StatusOr<Vector> SuppliedEmbedding(std::span<const double> values, int expected_
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

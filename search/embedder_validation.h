@@ -6,7 +6,7 @@
 #include "base/status_or.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::search {
 
 //! Checks a robot-supplied embedding (computed by the robot's own CNN) before
 //! it is used as-is: exactly `expected_dim` values, every one finite.
@@ -18,6 +18,6 @@ Status ValidateEmbedding(std::span<const float> values, int expected_dim);
 //! the float range is rejected with its index. Returns the float vector.
 StatusOr<Vector> SuppliedEmbedding(std::span<const double> values, int expected_dim);
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_EMBEDDER_VALIDATION_H_

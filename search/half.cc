@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 uint32_t BitsOf(float x) {
@@ -62,4 +62,4 @@ void ToFloat(const Half* in, int64_t n, float* out) {
   for (int64_t i = 0; i < n; ++i) out[i] = ToFloat(in[i]);
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-namespace kenning {
+namespace kenning::search {
 
 //! An IEEE 754 binary16 number, stored as its bits. The reference images
 //! every frame is compared with are kept at this precision: a frame's scan
@@ -25,6 +25,6 @@ float ToFloat(Half h);
 void ToHalf(const float* in, int64_t n, Half* out);
 void ToFloat(const Half* in, int64_t n, float* out);
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_HALF_H_

@@ -25,7 +25,7 @@
 
 #include "search/dot_product.h"
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 // Squared L2 through kenning's kernels, which pick AVX-512 or AVX2 at run
@@ -172,4 +172,4 @@ Neighbours HnswIndex::SearchOne(const float* query, int k) const {
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

@@ -10,7 +10,7 @@
 #include "search/knn.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::search {
 
 struct HnswOptions {
   int m = 16;                 //!< graph degree (hnswlib M)
@@ -64,6 +64,6 @@ class HnswIndex {
   HnswOptions options_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_HNSW_INDEX_H_

@@ -10,7 +10,7 @@
 #include <cblas.h>
 #endif
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 constexpr int kQueryBlock = 1024;  // query rows per matrix product
@@ -222,4 +222,4 @@ StatusOr<Neighbours> ExactKnnIndex::SearchOne(const Vector& query, int k,
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

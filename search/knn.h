@@ -7,7 +7,7 @@
 #include "base/status_or.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::search {
 
 //! Row-major int matrix of neighbour indices (n_queries × k).
 using IndexMatrix = Eigen::Matrix<int, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -76,6 +76,6 @@ class ExactKnnIndex {
 //! product (OpenBLAS when linked), clamped at 0. For blocks the caller sizes.
 Matrix PairwiseSquaredDistances(const Matrix& a, const Matrix& b);
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_KNN_H_

@@ -1,6 +1,6 @@
 #include "search/knn_index.h"
 
-namespace kenning {
+namespace kenning::search {
 
 StatusOr<std::unique_ptr<KnnIndex>> KnnIndex::Create(Matrix base, const KnnIndexOptions& options) {
   std::unique_ptr<KnnIndex> index(new KnnIndex());
@@ -24,4 +24,4 @@ StatusOr<KnnResult> KnnIndex::Search(const Matrix& queries, int k, bool exclude_
   return exact_->Search(queries, options);
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

@@ -8,7 +8,7 @@
 #include "search/hnsw_index.h"
 #include "search/knn.h"
 
-namespace kenning {
+namespace kenning::search {
 
 struct KnnIndexOptions {
   //! Bases with more rows than this use the approximate HNSW graph; smaller
@@ -42,6 +42,6 @@ class KnnIndex {
   std::unique_ptr<HnswIndex> hnsw_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_KNN_INDEX_H_

@@ -7,7 +7,7 @@
 
 #include "search/dot_product.h"
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 constexpr float kLimit = 87.0f;
@@ -65,4 +65,4 @@ void NegativeExp(const float* t, int64_t n, float* out) {
   for (int64_t i = 0; i < n; ++i) out[i] = t[i] > kLimit ? 0.0f : std::exp(-t[i]);
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-namespace kenning {
+namespace kenning::search {
 
 //! out[i] = e^(−t[i]) for t[i] ≥ 0, in float: the Gaussian kernels of a
 //! kernel-mass share, n at a time. Past t = 87 (below the smallest normal
@@ -13,6 +13,6 @@ namespace kenning {
 //! polynomial: relative error below 4·10⁻⁷; the portable path calls std::exp.
 void NegativeExp(const float* t, int64_t n, float* out);
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_NEGATIVE_EXP_H_

@@ -7,7 +7,7 @@
 
 #include "search/knn.h"
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 constexpr Eigen::Index kBlock = 512;  // rows per distance block (512 × n floats)
@@ -71,4 +71,4 @@ StatusOr<MeanDistanceEstimate> NormalizeToUnitMeanDistance(Matrix& x,
   return e;
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

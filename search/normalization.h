@@ -6,7 +6,7 @@
 #include "base/status_or.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::search {
 
 //! The mean Euclidean distance over pairs of distinct rows.
 struct MeanDistanceEstimate {
@@ -37,6 +37,6 @@ StatusOr<MeanDistanceEstimate> MeanPairwiseDistance(const Matrix& x,
 StatusOr<MeanDistanceEstimate> NormalizeToUnitMeanDistance(Matrix& x,
                                                            const MeanDistanceOptions& options = {});
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_NORMALIZATION_H_

@@ -4,7 +4,7 @@
 #include <limits>
 #include <utility>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 using Entry = std::pair<float, Eigen::Index>;  // ordered by value, then index
@@ -65,4 +65,4 @@ float Smallest(const float* values, const Eigen::Index* candidates, Eigen::Index
   return candidates ? Select(values, n, k, listed, order) : Select(values, n, k, all, order);
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

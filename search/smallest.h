@@ -5,7 +5,7 @@
 
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::search {
 
 //! The k smallest of `values` over `candidates` (n indices into `values`;
 //! null: every index below n), ordered by value and then by index, so ties
@@ -20,6 +20,6 @@ namespace kenning {
 float Smallest(const float* values, const Eigen::Index* candidates, Eigen::Index n, Eigen::Index k,
                std::vector<Eigen::Index>* order);
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_SMALLEST_H_

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-namespace kenning {
+namespace kenning::search {
 
 //! Row-major float matrix: one embedding per row (n × d).
 using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -12,6 +12,6 @@ using Vector = Eigen::VectorXf;
 //! A read-only view of rows stored elsewhere (an mmap'ed file, a snapshot).
 using MatrixView = Eigen::Map<const Matrix>;
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_TYPES_H_

@@ -7,7 +7,7 @@
 
 #include "search/dot_product.h"
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 // Outputs per block: 4 KB of sums stay in L1 while every row passes over them.
@@ -80,4 +80,4 @@ void WeightedSumOfRows(const float* a, int64_t rows, int64_t cols, int64_t strid
   }
 }
 
-}  // namespace kenning
+}  // namespace kenning::search

@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-namespace kenning {
+namespace kenning::search {
 
 //! out[i] = Σ_j w[j] · a[j·cols + i] for i < cols: the rows of a row-major
 //! `a` (rows × cols) summed with weights w (rows), i.e. aᵀw. For a matrix
@@ -21,6 +21,6 @@ void WeightedSumOfRows(const float* a, int64_t rows, int64_t cols, const float* 
 void WeightedSumOfRows(const float* a, int64_t rows, int64_t cols, int64_t stride, const float* w,
                        float* out);
 
-}  // namespace kenning
+}  // namespace kenning::search
 
 #endif  // KENNING_SEARCH_WEIGHTED_ROWS_H_

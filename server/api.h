@@ -54,8 +54,8 @@ inline size_t DefaultMaxWaits(size_t http_threads) {
 //! What the handlers work with. Everything here outlives the Api.
 struct ApiDeps {
   ontology::Store* store = nullptr;
-  CompetenceService* service = nullptr;
-  VisualEmbedder* embedder = nullptr;  //!< null: image input answers 503
+  reasoning::CompetenceService* service = nullptr;
+  vision::VisualEmbedder* embedder = nullptr;  //!< null: image input answers 503
   std::string embedder_name;
   std::string vectors_info;  //!< the word-vector file's provenance
   std::string web_dir;       //!< static files for "/", empty: none

@@ -17,7 +17,8 @@ namespace {
 using nlohmann::json;
 
 // A robot token assesses only as its own robot.
-void CheckRobot(const Frame& frame, const RequestContext& ctx, const std::string& field) {
+void CheckRobot(const reasoning::Frame& frame, const RequestContext& ctx,
+                const std::string& field) {
   if (ctx.role == kRobot && frame.robot != ctx.actor.name) {
     throw Problem(403, "forbidden",
                   "a robot token may assess only as its own robot ('" + ctx.actor.name + "')",
@@ -27,7 +28,7 @@ void CheckRobot(const Frame& frame, const RequestContext& ctx, const std::string
 
 // A frame is assessed for a skill that exists: one an expert created, or
 // kDefaultSkill when it names none (every store has it).
-void CheckSkill(const Frame& frame, ApiState& state, const std::string& field) {
+void CheckSkill(const reasoning::Frame& frame, ApiState& state, const std::string& field) {
   const std::string name = frame.skill.empty() ? ontology::kDefaultSkill : frame.skill;
   if (state.deps.service->snapshot()->skills.contains(name)) return;  // the model knows it
   auto skill = state.deps.store->GetSkill(name);
@@ -42,7 +43,7 @@ void CheckSkill(const Frame& frame, ApiState& state, const std::string& field) {
 
 // Both checks, for every frame of a request before any image is decoded.
 FrameAdmission Admission(const RequestContext& ctx, ApiState& state) {
-  return [&ctx, &state](const Frame& frame, const std::string& at) {
+  return [&ctx, &state](const reasoning::Frame& frame, const std::string& at) {
     CheckRobot(frame, ctx, at + "robot");
     CheckSkill(frame, state, at + "skill");
   };
@@ -71,7 +72,7 @@ std::string Recorded(ApiState& state, const std::vector<AuditBatcher::Ticket>& a
 // Assesses one frame and tells everyone who follows: the audit batch (the
 // row's ticket into `audit`), the robot's timeline, the event stream (and the
 // inbox when it asked).
-json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state,
+json AssessOne(const reasoning::Frame& frame, const RequestContext& ctx, ApiState& state,
                std::vector<AuditBatcher::Ticket>* audit) {
   std::optional<FifoGate::Pass> pass;  // held for the assessment only
   if (state.assess_gate) pass.emplace(*state.assess_gate);
@@ -82,7 +83,7 @@ json AssessOne(const Frame& frame, const RequestContext& ctx, ApiState& state,
   json j = ToJson(*a, time);
 
   // the response's time, however late the row is written
-  audit->push_back(state.audit->Add(AssessmentAuditEntry(frame, *a, ctx.actor, time)));
+  audit->push_back(state.audit->Add(reasoning::AssessmentAuditEntry(frame, *a, ctx.actor, time)));
 
   TimelinePoint point = ToPoint(*a, time);
   json point_json = ToJson(point);
@@ -111,7 +112,7 @@ std::vector<Route> AssessRoutes(ApiState& state) {
       {"POST", "/v1/assess", kRobot,
        [&state](RequestContext& ctx) {
          const bool wait = WaitForAudit(ctx);
-         std::vector<Frame> frames =
+         std::vector<reasoning::Frame> frames =
              DecodeFrames(ctx.http, ctx, state, false, Admission(ctx, state));
          std::vector<AuditBatcher::Ticket> audit;
          json j = AssessOne(frames.front(), ctx, state, &audit);
@@ -121,7 +122,7 @@ std::vector<Route> AssessRoutes(ApiState& state) {
       {"POST", "/v1/assess/batch", kRobot,
        [&state](RequestContext& ctx) {
          const bool wait = WaitForAudit(ctx);
-         std::vector<Frame> frames =
+         std::vector<reasoning::Frame> frames =
              DecodeFrames(ctx.http, ctx, state, true, Admission(ctx, state));
          // Every frame is checked before any is assessed: a refused batch
          // records nothing, so the robot can fix it and send it again whole.
@@ -134,7 +135,7 @@ std::vector<Route> AssessRoutes(ApiState& state) {
          }
          json out = json::array();
          std::vector<AuditBatcher::Ticket> audit;
-         for (const Frame& f : frames) out.push_back(AssessOne(f, ctx, state, &audit));
+         for (const reasoning::Frame& f : frames) out.push_back(AssessOne(f, ctx, state, &audit));
          const std::string recorded = Recorded(state, audit, wait);  // one group commit
          for (json& a : out) a["audit"] = recorded;
          return JsonResponse({{"assessments", out}});

@@ -7,10 +7,10 @@ namespace kenning::server {
 
 using nlohmann::json;
 
-json ToJson(const Assessment& a, const std::string& time) {
+json ToJson(const reasoning::Assessment& a, const std::string& time) {
   json alternatives = json::array();
-  for (const ExpertEvidence& e : a.expert.alternatives) {
-    alternatives.push_back(EvidenceJson(e, true));
+  for (const reasoning::ExpertEvidence& e : a.expert.alternatives) {
+    alternatives.push_back(reasoning::EvidenceJson(e, true));
   }
   json j = {{"id", a.id},
             {"robot", a.robot},
@@ -20,22 +20,23 @@ json ToJson(const Assessment& a, const std::string& time) {
             {"known",
              {{"p", a.known.p_known},
               {"threshold", a.known_threshold},
-              {"nearest", NearestJson(a.known)}}},
+              {"nearest", reasoning::NearestJson(a.known)}}},
             {"competence",
              {{"p", a.decision.competence},
-              {"verdict", VerdictName(a.decision.verdict)},
+              {"verdict", reasoning::VerdictName(a.decision.verdict)},
               {"source", a.decision.source},
               {"held", a.decision.held}}},
             {"expert",
              {{"p_incompetent", a.expert.p_incompetent},
               {"p_competent", a.expert.p_competent},
               {"applies", a.expert.applies},
-              {"explanation",
-               a.expert.has_statements ? EvidenceJson(a.expert.explanation, true) : json(nullptr)},
+              {"explanation", a.expert.has_statements
+                                  ? reasoning::EvidenceJson(a.expert.explanation, true)
+                                  : json(nullptr)},
               {"alternatives", alternatives}}},
-            {"action", ActionName(a.decision.action)},
+            {"action", reasoning::ActionName(a.decision.action)},
             {"method", a.versions.method},
-            {"versions", VersionsJson(a.versions)}};
+            {"versions", reasoning::VersionsJson(a.versions)}};
   if (a.prompt) {
     j["prompt"] = {{"id", a.prompt->id},
                    {"status", "pending"},
@@ -45,7 +46,7 @@ json ToJson(const Assessment& a, const std::string& time) {
   return j;
 }
 
-TimelinePoint ToPoint(const Assessment& a, const std::string& time) {
+TimelinePoint ToPoint(const reasoning::Assessment& a, const std::string& time) {
   TimelinePoint p;
   p.time = time;
   p.assessment_id = a.id;
@@ -53,8 +54,8 @@ TimelinePoint ToPoint(const Assessment& a, const std::string& time) {
   p.session = a.session;
   p.p_known = a.known.p_known;
   p.competence = a.decision.competence;
-  p.verdict = VerdictName(a.decision.verdict);
-  p.action = ActionName(a.decision.action);
+  p.verdict = reasoning::VerdictName(a.decision.verdict);
+  p.action = reasoning::ActionName(a.decision.action);
   p.source = a.decision.source;
   if (a.prompt) {
     p.prompt_id = a.prompt->id;
@@ -81,7 +82,7 @@ json ToJson(const TimelinePoint& p) {
 }
 
 json PromptJson(const ontology::FeedbackPrompt& p, const json& assessment,
-                const std::optional<PromptDeadline>& deadline, int64_t now_ms) {
+                const std::optional<reasoning::PromptDeadline>& deadline, int64_t now_ms) {
   json answer = nullptr;
   if (p.answer) {
     answer = {{"competent", *p.answer},

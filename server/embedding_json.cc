@@ -178,7 +178,7 @@ std::optional<SplitBody> SplitEmbedding(std::string_view body, size_t max_number
   if (!found) return std::nullopt;
   SplitBody out;
   out.embedding =
-      Eigen::Map<const Vector>(numbers.data(), static_cast<Eigen::Index>(numbers.size()));
+      Eigen::Map<const search::Vector>(numbers.data(), static_cast<Eigen::Index>(numbers.size()));
   out.rest.reserve(body.size() - (array_end - array_start) + 4);
   out.rest.append(body.substr(0, array_start)).append("null").append(body.substr(array_end));
   return out;

@@ -12,8 +12,8 @@ namespace kenning::server {
 
 //! A JSON object body with its top-level "embedding" array taken out.
 struct SplitBody {
-  Vector embedding;  //!< the numbers, each rounded to float through double
-  std::string rest;  //!< the body with the array replaced by `null`
+  search::Vector embedding;  //!< the numbers, each rounded to float through double
+  std::string rest;          //!< the body with the array replaced by `null`
 };
 
 //! The fast path for the robot's per-frame body: a 1280-number array parsed

@@ -60,14 +60,14 @@ std::string SkillField(const std::optional<std::string>& value) {
 
 // A frame as read from the request, its image (if any) not decoded yet.
 struct PendingFrame {
-  Frame frame;
+  reasoning::Frame frame;
   std::optional<std::string_view> image;  // a view into the request or its parsed body
   bool base64 = false;                    // `image` is base64 text (JSON bodies)
 };
 
 // Decoding and embedding are the costliest work a request asks for, so they
 // take a slot of the assessment gate, as an assessment does.
-void EmbedImage(std::string_view bytes, ApiState& state, Frame* frame) {
+void EmbedImage(std::string_view bytes, ApiState& state, reasoning::Frame* frame) {
   const ApiLimits& limits = state.deps.limits;
   // The input is judged before the server's ability to embed it, so a bad
   // image answers 400/413 on every server, with or without an embedder.
@@ -80,9 +80,9 @@ void EmbedImage(std::string_view bytes, ApiState& state, Frame* frame) {
   }
   std::optional<FifoGate::Pass> pass;
   if (state.assess_gate) pass.emplace(*state.assess_gate);
-  ImageDecodeOptions options;
+  vision::ImageDecodeOptions options;
   options.max_pixels = static_cast<uint64_t>(limits.max_image_pixels);
-  auto image = DecodeImage(
+  auto image = vision::DecodeImage(
       std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()),
       options);
   Check(image.status(), "image");
@@ -95,11 +95,11 @@ void EmbedImage(std::string_view bytes, ApiState& state, Frame* frame) {
   auto embedding = state.deps.embedder->Embed(*image);
   Check(embedding.status(), "image");
   frame->embedding = *std::move(embedding);
-  auto thumb = EncodeThumbnail(*image);
+  auto thumb = vision::EncodeThumbnail(*image);
   if (thumb.ok()) frame->thumbnail_jpeg = *std::move(thumb);
 }
 
-Vector Embedding(const json& j, const ApiLimits& limits) {
+search::Vector Embedding(const json& j, const ApiLimits& limits) {
   if (!j.is_array() || j.empty()) {
     throw Problem(400, "invalid-input", "field 'embedding' must be a non-empty array of numbers",
                   "embedding");
@@ -110,7 +110,7 @@ Vector Embedding(const json& j, const ApiLimits& limits) {
                       std::to_string(limits.max_embedding_dim),
                   "embedding");
   }
-  Vector v(static_cast<Eigen::Index>(j.size()));
+  search::Vector v(static_cast<Eigen::Index>(j.size()));
   for (size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_number()) {
       throw Problem(
@@ -133,13 +133,13 @@ Vector Embedding(const json& j, const ApiLimits& limits) {
 // `embedding`, when given, was already taken out of the body (SplitEmbedding).
 // The image, if any, stays a view into `j`.
 PendingFrame FrameFromJson(const json& j, const json& outer, const ApiLimits& limits,
-                           Vector* embedding = nullptr) {
+                           search::Vector* embedding = nullptr) {
   auto field = [&](const char* name) {
     auto v = OptionalString(j, name);
     return v ? v : OptionalString(outer, name);
   };
   PendingFrame p;
-  Frame& f = p.frame;
+  reasoning::Frame& f = p.frame;
   f.robot = Identifier(field("robot"), "robot", true);
   f.skill = SkillField(field("skill"));
   f.session = Identifier(field("session"), "session", false);
@@ -269,8 +269,9 @@ Problem InBatch(size_t index, Problem problem) {
   return problem;
 }
 
-std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
-                                ApiState& state, bool batch, const FrameAdmission& admit) {
+std::vector<reasoning::Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
+                                           ApiState& state, bool batch,
+                                           const FrameAdmission& admit) {
   (void)ctx;
   json body;
   std::vector<PendingFrame> pending = ReadFrames(request, state.deps.limits, batch, &body);
@@ -324,7 +325,7 @@ std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext
       throw;
     }
   }
-  std::vector<Frame> frames;
+  std::vector<reasoning::Frame> frames;
   frames.reserve(pending.size());
   for (PendingFrame& p : pending) frames.push_back(std::move(p.frame));
   return frames;

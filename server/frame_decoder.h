@@ -22,7 +22,7 @@ inline constexpr size_t kMaxContextBytes = 4096;
 //! once its fields (robot, skill, session, context) are read and before any
 //! image of the request is decoded; `at` is the prefix of the frame's fields
 //! in a problem ("" or "frames[2].").
-using FrameAdmission = std::function<void(const Frame& frame, const std::string& at)>;
+using FrameAdmission = std::function<void(const reasoning::Frame& frame, const std::string& at)>;
 
 //! The frames of an assess request, in order, decoded from any of the
 //! accepted forms: a JSON body (`embedding` or base64 `image`; for a batch,
@@ -40,8 +40,9 @@ using FrameAdmission = std::function<void(const Frame& frame, const std::string&
 //! its field under "frames[index]" and its detail saying so.
 Problem InBatch(size_t index, Problem problem);
 
-std::vector<Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
-                                ApiState& state, bool batch, const FrameAdmission& admit = {});
+std::vector<reasoning::Frame> DecodeFrames(const HttpRequest& request, const RequestContext& ctx,
+                                           ApiState& state, bool batch,
+                                           const FrameAdmission& admit = {});
 
 }  // namespace kenning::server
 

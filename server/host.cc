@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string EmbedderId(const VisualEmbedder& e) { return e.name() + " " + e.version(); }
+std::string EmbedderId(const vision::VisualEmbedder& e) { return e.name() + " " + e.version(); }
 
 // `status` with what to do about it appended, unless its message says it.
 Status WithFix(const Status& status, const std::string& fix) {
@@ -28,14 +28,14 @@ Status WithFix(const Status& status, const std::string& fix) {
 
 // The store keeps reference sets in its own record type (and makes every
 // environment a concept); these convert between that and the embeddings'.
-ontology::ReferenceSetRecord ToStored(const ReferenceSet& set, const std::string& embedder,
-                                      const std::string& semantic) {
+ontology::ReferenceSetRecord ToStored(const references::ReferenceSet& set,
+                                      const std::string& embedder, const std::string& semantic) {
   ontology::ReferenceSetRecord out;
   out.dataset = set.dataset;
   out.visual_embedder = embedder;
   out.semantic_embedder = semantic;
   out.visual_dim = set.dim;
-  for (const ReferenceEnvironment& e : set.environments) {
+  for (const references::ReferenceEnvironment& e : set.environments) {
     ontology::ReferenceEnvironmentRecord r;
     r.name = e.name;
     r.phrase = e.phrase;
@@ -47,17 +47,18 @@ ontology::ReferenceSetRecord ToStored(const ReferenceSet& set, const std::string
   return out;
 }
 
-ReferenceSet FromStored(const ontology::ReferenceSetRecord& set, const VisualEmbedder& embedder) {
-  ReferenceSet out;
+references::ReferenceSet FromStored(const ontology::ReferenceSetRecord& set,
+                                    const vision::VisualEmbedder& embedder) {
+  references::ReferenceSet out;
   out.embedder_name = embedder.name();
   out.embedder_version = embedder.version();
   out.dataset = set.dataset;
   out.dim = static_cast<int>(set.visual_dim);
   for (const ontology::ReferenceEnvironmentRecord& r : set.environments) {
-    ReferenceEnvironment e;
+    references::ReferenceEnvironment e;
     e.name = r.name;
     e.phrase = r.phrase;
-    e.embeddings = MatrixView(r.visual.data(), r.image_count, set.visual_dim);
+    e.embeddings = search::MatrixView(r.visual.data(), r.image_count, set.visual_dim);
     e.image_paths = r.image_ids;
     out.environments.push_back(std::move(e));
   }
@@ -67,15 +68,15 @@ ReferenceSet FromStored(const ontology::ReferenceSetRecord& set, const VisualEmb
 // A --references file, read and checked before the store opens so that a
 // missing or damaged file leaves the store untouched; nullopt for a folder
 // or none.
-StatusOr<std::optional<ReferenceSet>> ReferenceFile(const HostOptions& o,
-                                                    const VisualEmbedder& embedder) {
+StatusOr<std::optional<references::ReferenceSet>> ReferenceFile(
+    const HostOptions& o, const vision::VisualEmbedder& embedder) {
   const std::string& source = o.references;
-  if (source.empty() || fs::is_directory(source)) return std::optional<ReferenceSet>();
+  if (source.empty() || fs::is_directory(source)) return std::optional<references::ReferenceSet>();
   if (!fs::is_regular_file(source)) {
     return NotFoundError("--references '" + source +
                          "' is neither a reference file nor an image folder; check the path");
   }
-  auto set = LoadReferenceSet(source);
+  auto set = references::LoadReferenceSet(source);
   if (!set.ok()) {
     return WithFix(set.status().WithContext("--references " + source),
                    "rebuild it ('kenning references build' or 'import') or pass another file");
@@ -85,15 +86,16 @@ StatusOr<std::optional<ReferenceSet>> ReferenceFile(const HostOptions& o,
                                 set->embedder_version + "', not with this --embedder ('" +
                                 embedder.version() + "'); rebuild it or pick that embedder");
   }
-  return std::optional<ReferenceSet>(*std::move(set));
+  return std::optional<references::ReferenceSet>(*std::move(set));
 }
 
 // The references to serve: the --references file (`file`, already read) or
 // folder when given (and then saved in the store), else the set the store
 // has, else the shared scene15 train split.
-StatusOr<ReferenceSet> OpenReferences(const HostOptions& o, ontology::Store& store,
-                                      const VisualEmbedder& embedder,
-                                      std::optional<ReferenceSet> file, bool* save) {
+StatusOr<references::ReferenceSet> OpenReferences(const HostOptions& o, ontology::Store& store,
+                                                  const vision::VisualEmbedder& embedder,
+                                                  std::optional<references::ReferenceSet> file,
+                                                  bool* save) {
   *save = file.has_value();
   if (file) return *std::move(file);
   std::string source = o.references;
@@ -126,10 +128,10 @@ StatusOr<ReferenceSet> OpenReferences(const HostOptions& o, ontology::Store& sto
   }
   if (o.log)
     std::fprintf(o.log, "kenning: embedding the reference images in %s (once)\n", source.c_str());
-  ReferenceBuildOptions build;
+  references::ReferenceBuildOptions build;
   build.dataset = dataset;
   build.progress = o.log != nullptr;
-  auto set = BuildReferenceSet(source, embedder, build);
+  auto set = references::BuildReferenceSet(source, embedder, build);
   if (!set.ok()) return set.status().WithContext("--references " + source);
   return set;
 }
@@ -138,10 +140,10 @@ StatusOr<ReferenceSet> OpenReferences(const HostOptions& o, ontology::Store& sto
 
 struct Host::Parts {
   std::unique_ptr<ontology::SqliteStore> store;
-  std::unique_ptr<WordVectors> vectors;
-  std::unique_ptr<SemanticSpace> semantic;
-  std::unique_ptr<VisualEmbedder> embedder;
-  std::unique_ptr<CompetenceService> service;
+  std::unique_ptr<wordvec::WordVectors> vectors;
+  std::unique_ptr<reasoning::SemanticSpace> semantic;
+  std::unique_ptr<vision::VisualEmbedder> embedder;
+  std::unique_ptr<reasoning::CompetenceService> service;
 };
 
 Host::Host() : parts_(std::make_unique<Parts>()) {}
@@ -157,16 +159,16 @@ ontology::Store& Host::store() { return *parts_->store; }
 StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
   std::unique_ptr<Host> host(new Host());
   Parts& p = *host->parts_;
-  auto method = MethodByName(o.method);
+  auto method = reasoning::MethodByName(o.method);
   if (!method.ok()) return method.status().WithContext("--method");
-  auto vectors = WordVectors::Load(o.vectors);
+  auto vectors = wordvec::WordVectors::Load(o.vectors);
   if (!vectors.ok()) {
     return vectors.status().WithContext("--vectors " + o.vectors +
                                         " (scripts/setup installs the default vectors)");
   }
-  p.vectors = std::make_unique<WordVectors>(*std::move(vectors));
-  p.semantic = std::make_unique<SemanticSpace>(*p.vectors);
-  auto embedder = MakeEmbedder(o.embedder);
+  p.vectors = std::make_unique<wordvec::WordVectors>(*std::move(vectors));
+  p.semantic = std::make_unique<reasoning::SemanticSpace>(*p.vectors);
+  auto embedder = vision::MakeEmbedder(o.embedder);
   if (!embedder.ok()) {
     const StatusCode code = embedder.status().code();
     return WithFix(embedder.status().WithContext("--embedder " + o.embedder),
@@ -192,7 +194,7 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
   // The default knowledge graph, once per store (ontology/default_graph.h).
   ontology::DefaultGraphSources seed_sources;
   seed_sources.places365 = FindSharedData("places365");
-  for (const ReferenceEnvironment& e : refs->environments)
+  for (const references::ReferenceEnvironment& e : refs->environments)
     seed_sources.environments.push_back(e.name);
   auto seeded = ontology::SeedDefaultGraphOnce(*p.store, seed_sources);
   if (!seeded.ok()) return seeded.status().WithContext("seeding the default knowledge graph");
@@ -202,15 +204,15 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
                  static_cast<long long>((*seeded)->concepts_added),
                  static_cast<long long>((*seeded)->relations_added));
   }
-  ServiceOptions so;
+  reasoning::ServiceOptions so;
   so.method = *method;
-  so.references = ToEnvironments(*refs);
+  so.references = reasoning::ToEnvironments(*refs);
   so.references_name = refs->dataset + " (" + std::to_string(refs->image_count()) + " images)";
   so.embedder = p.embedder->name() + " " + p.embedder->version();
   so.semantic = p.semantic.get();
   so.audit_assessments = false;  // the API batches them (server/audit_batcher.h)
   so.max_sessions = o.max_sessions;
-  auto service = CompetenceService::Create(*p.store, std::move(so));
+  auto service = reasoning::CompetenceService::Create(*p.store, std::move(so));
   if (!service.ok()) return service.status();
   p.service = *std::move(service);
 

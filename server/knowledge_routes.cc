@@ -64,7 +64,7 @@ HttpResponse DeleteRelation(RequestContext& ctx, ApiState& state) {
 }
 
 json Environments(ApiState& state) {
-  std::shared_ptr<const ModelSnapshot> snap = state.deps.service->snapshot();
+  std::shared_ptr<const reasoning::ModelSnapshot> snap = state.deps.service->snapshot();
   std::vector<int64_t> images(snap->visual->environment_count(), 0);
   for (int e : snap->visual->image_environment()) ++images.at(static_cast<size_t>(e));
   json out = json::array();

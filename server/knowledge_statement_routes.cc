@@ -61,8 +61,8 @@ HttpResponse Preview(RequestContext& ctx, ApiState& state) {
   }
   Check(preview.status(), field);
   json environments = json::array();
-  for (const EnvironmentPreview& p : preview->environments) {
-    const ExpertEvidence& e = p.evidence;
+  for (const reasoning::EnvironmentPreview& p : preview->environments) {
+    const reasoning::ExpertEvidence& e = p.evidence;
     environments.push_back({{"environment", e.environment},
                             {"visual", e.visual},
                             {"semantic", e.semantic},

@@ -2,8 +2,8 @@
 
 namespace kenning::server {
 
-void RobotLog::AddAssessment(const std::string& robot, TimelinePoint point, const Vector& embedding,
-                             std::string frame_jpeg) {
+void RobotLog::AddAssessment(const std::string& robot, TimelinePoint point,
+                             const search::Vector& embedding, std::string frame_jpeg) {
   std::lock_guard<std::mutex> lock(mu_);
   Robot& r = robots_[robot];
   point.seq = r.next_seq++;

@@ -41,7 +41,7 @@ struct RobotSummary {
 struct RecentFrame {
   std::string robot;
   std::string verdict;
-  Vector embedding;
+  search::Vector embedding;
 };
 
 //! The recent history of every robot, kept in memory (bounded per robot) for
@@ -52,7 +52,7 @@ class RobotLog {
   explicit RobotLog(size_t per_robot = 5000, size_t recent_frames = 300)
       : per_robot_(per_robot), recent_frames_(recent_frames) {}
 
-  void AddAssessment(const std::string& robot, TimelinePoint point, const Vector& embedding,
+  void AddAssessment(const std::string& robot, TimelinePoint point, const search::Vector& embedding,
                      std::string frame_jpeg);
   //! Marks an answer on the timeline of the robot that raised the prompt.
   void AddAnswer(const std::string& robot, int64_t prompt_id, bool competent, std::string time);

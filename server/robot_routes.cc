@@ -19,18 +19,18 @@ using nlohmann::json;
 // with deflation: cheap for N × 1280 where a full eigen-decomposition of the
 // 1280 × 1280 covariance is not.
 struct Projection {
-  Vector mean;
-  Vector axis[2];
+  search::Vector mean;
+  search::Vector axis[2];
 };
 
-Projection Principal(const Matrix& x) {
+Projection Principal(const search::Matrix& x) {
   Projection p;
   p.mean = x.colwise().mean().transpose();
-  const Matrix c = x.rowwise() - p.mean.transpose();
+  const search::Matrix c = x.rowwise() - p.mean.transpose();
   for (int k = 0; k < 2; ++k) {
-    Vector v = Vector::Ones(x.cols()).normalized();
+    search::Vector v = search::Vector::Ones(x.cols()).normalized();
     for (int it = 0; it < 60; ++it) {
-      Vector w = c.transpose() * (c * v);
+      search::Vector w = c.transpose() * (c * v);
       if (k == 1) w -= p.axis[0] * p.axis[0].dot(w);
       const float n = w.norm();
       if (n == 0) break;
@@ -43,9 +43,9 @@ Projection Principal(const Matrix& x) {
 
 json Map(ApiState& state) {
   auto snap = state.deps.service->snapshot();
-  const VisualSpace& visual = *snap->visual;
+  const reasoning::VisualSpace& visual = *snap->visual;
   static std::mutex mu;
-  static std::map<const VisualSpace*, Projection> cache;
+  static std::map<const reasoning::VisualSpace*, Projection> cache;
   Projection proj;
   {
     std::lock_guard<std::mutex> lock(mu);
@@ -53,13 +53,13 @@ json Map(ApiState& state) {
     if (it == cache.end()) it = cache.emplace(&visual, Principal(visual.images())).first;
     proj = it->second;
   }
-  auto project = [&](const Vector& g) {
-    const Vector c = g - proj.mean;
+  auto project = [&](const search::Vector& g) {
+    const search::Vector c = g - proj.mean;
     return std::pair<double, double>(proj.axis[0].dot(c), proj.axis[1].dot(c));
   };
   json refs = json::array();
   std::map<int, int> shown;
-  const Matrix& images = visual.images();
+  const search::Matrix& images = visual.images();
   for (Eigen::Index i = 0; i < images.rows(); ++i) {
     const int env = visual.image_environment()[static_cast<size_t>(i)];
     if (shown[env]++ >= 40) continue;  // a readable sample per environment

@@ -17,8 +17,8 @@ using nlohmann::json;
 // none, as answers name it in versions.settings.
 json SkillJson(const ontology::Skill& s, ApiState& state) {
   // The snapshot is held while its policy is read (a publish may replace it).
-  const std::shared_ptr<const ModelSnapshot> snap = state.deps.service->snapshot();
-  const SkillPolicy& policy = snap->Policy(s.name);
+  const std::shared_ptr<const reasoning::ModelSnapshot> snap = state.deps.service->snapshot();
+  const reasoning::SkillPolicy& policy = snap->Policy(s.name);
   json j = ontology::ToJson(s);
   j["effective"] = {{"known_threshold", policy.method.known_threshold},
                     {"expert_threshold", policy.method.expert_threshold},

@@ -44,11 +44,11 @@ HttpResponse StaticFile(const ApiState& state, const std::string& relative) {
 
 // The histogram of nearest-other-reference distances, with S* (info's
 // calibration report; the page marks S* on it).
-json CalibrationHistogram(const VisualSpace& visual) {
+json CalibrationHistogram(const reasoning::VisualSpace& visual) {
   json j = {{"edges", json::array()}, {"counts", json::array()}};
-  auto distances = NearestOtherDistances(visual.images(), 1);
+  auto distances = search::NearestOtherDistances(visual.images(), 1);
   if (!distances.ok() || distances->empty()) return j;
-  const Histogram h = MakeHistogram(*distances, 30);
+  const search::Histogram h = search::MakeHistogram(*distances, 30);
   const size_t bins = h.counts.size();
   for (size_t i = 0; i <= bins; ++i) j["edges"].push_back(h.lo + (h.hi - h.lo) * i / bins);
   j["counts"] = h.counts;
@@ -57,14 +57,14 @@ json CalibrationHistogram(const VisualSpace& visual) {
 
 json Info(ApiState& state) {
   auto snap = state.deps.service->snapshot();
-  const VisualSpace& visual = *snap->visual;
+  const reasoning::VisualSpace& visual = *snap->visual;
   int64_t memory = 0;
   for (const auto& [name, skill] : snap->skills)
     memory += static_cast<int64_t>(skill.memory->size());
   auto statements = state.deps.store->ListStatements({});
   auto prompts_open = state.deps.store->CountPrompts(ontology::PromptStatus::kPending);
   static std::mutex mu;
-  static std::map<const VisualSpace*, json> histograms;  // one per calibrated space
+  static std::map<const reasoning::VisualSpace*, json> histograms;  // one per calibrated space
   json histogram;
   {
     std::lock_guard<std::mutex> lock(mu);
@@ -107,9 +107,9 @@ json Info(ApiState& state) {
 // How well concurrent frames share passes over the reference images (read
 // from the current snapshot at scrape time) and the sessions kept.
 void AddServiceMetrics(ApiState& state) {
-  auto counts = [&state]() -> BatchedScan::Counts {
+  auto counts = [&state]() -> search::BatchedScan::Counts {
     auto snap = state.deps.service ? state.deps.service->snapshot() : nullptr;
-    return snap && snap->visual ? snap->visual->scan_counts() : BatchedScan::Counts{};
+    return snap && snap->visual ? snap->visual->scan_counts() : search::BatchedScan::Counts{};
   };
   state.metrics.AddCounter("kenning_reference_scan_passes_total",
                            "Passes over the reference images.",
@@ -124,7 +124,7 @@ void AddServiceMetrics(ApiState& state) {
       });
   auto index = [&state] {
     return state.deps.service ? state.deps.service->index_counts()
-                              : CompetenceService::IndexCounts{};
+                              : reasoning::CompetenceService::IndexCounts{};
   };
   state.metrics.AddCounter("kenning_memory_index_builds_total",
                            "HNSW graph builds of large memories published (background thread).",

@@ -5,7 +5,7 @@
 #include <random>
 #include <string>
 
-namespace kenning {
+namespace kenning::vision {
 
 StatusOr<std::vector<cv::Mat>> SimulateCameraSweep(const cv::Mat& photo, uint64_t seed,
                                                    const CameraSweepOptions& options) {
@@ -42,4 +42,4 @@ StatusOr<std::vector<cv::Mat>> SimulateCameraSweep(const cv::Mat& photo, uint64_
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::vision

@@ -8,7 +8,7 @@
 
 #include "base/status_or.h"
 
-namespace kenning {
+namespace kenning::vision {
 
 //! A slowly moving camera over one still photo: a window of `window` × the
 //! photo's width and height pans in a straight line between two random
@@ -28,6 +28,6 @@ struct CameraSweepOptions {
 StatusOr<std::vector<cv::Mat>> SimulateCameraSweep(const cv::Mat& photo, uint64_t seed,
                                                    const CameraSweepOptions& options = {});
 
-}  // namespace kenning
+}  // namespace kenning::vision
 
 #endif  // KENNING_VISION_CAMERA_SWEEP_H_

@@ -5,7 +5,7 @@
 #include "vision/gist_embedder.h"
 #include "vision/onnx_embedder.h"
 
-namespace kenning {
+namespace kenning::vision {
 namespace {
 
 StatusOr<std::unique_ptr<VisualEmbedder>> FromConfig(StatusOr<OnnxEmbedderConfig> config) {
@@ -26,4 +26,4 @@ StatusOr<std::unique_ptr<VisualEmbedder>> MakeEmbedder(std::string_view spec,
                               "'; use mobilenetv2, gist or a path to an embedder .json config");
 }
 
-}  // namespace kenning
+}  // namespace kenning::vision

@@ -8,7 +8,7 @@
 #include "base/status_or.h"
 #include "vision/visual_embedder.h"
 
-namespace kenning {
+namespace kenning::vision {
 
 //! Builds a visual embedder from a CLI/config name:
 //!   "mobilenetv2"  the shared MobileNetV2 int8 model (models/mobilenetv2-12-int8.onnx
@@ -19,6 +19,6 @@ namespace kenning {
 StatusOr<std::unique_ptr<VisualEmbedder>> MakeEmbedder(
     std::string_view spec, const std::filesystem::path& model_path = {});
 
-}  // namespace kenning
+}  // namespace kenning::vision
 
 #endif  // KENNING_VISION_EMBEDDER_FACTORY_H_

@@ -11,7 +11,7 @@
 
 #include "vision/image_decoder.h"
 
-namespace kenning {
+namespace kenning::vision {
 namespace {
 
 // JPEG quality of video frames sent on: what a robot's camera pipeline
@@ -121,4 +121,4 @@ StatusOr<std::unique_ptr<FrameSource>> FrameSource::Open(const std::filesystem::
       new VideoSource(std::move(capture), input.filename().string(), fps));
 }
 
-}  // namespace kenning
+}  // namespace kenning::vision

@@ -9,7 +9,7 @@
 
 #include "base/status_or.h"
 
-namespace kenning {
+namespace kenning::vision {
 
 //! One frame of a recording, as a robot would send it.
 struct RecordedFrame {
@@ -39,6 +39,6 @@ class FrameSource {
   virtual StatusOr<std::optional<RecordedFrame>> Next() = 0;
 };
 
-}  // namespace kenning
+}  // namespace kenning::vision
 
 #endif  // KENNING_VISION_FRAME_SOURCE_H_

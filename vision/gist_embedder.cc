@@ -9,7 +9,7 @@
 #include "vision/image_decoder.h"
 #include "vision/image_resize.h"
 
-namespace kenning {
+namespace kenning::vision {
 namespace {
 
 constexpr int kN = GistEmbedder::kImageSize + 2 * GistEmbedder::kPadding;  // 192
@@ -84,7 +84,7 @@ cv::Mat GistEmbedder::Prefilter(const cv::Mat& img) const {
   return high / (0.2 + local);
 }
 
-StatusOr<Vector> GistEmbedder::Embed(const cv::Mat& image) const {
+StatusOr<search::Vector> GistEmbedder::Embed(const cv::Mat& image) const {
   KENNING_ASSIGN_OR_RETURN(cv::Mat bgr, AsBgr8(image));
   cv::Mat square = ResizeAndCenterCrop(bgr, cv::Size(kImageSize, kImageSize));
 
@@ -96,7 +96,7 @@ StatusOr<Vector> GistEmbedder::Embed(const cv::Mat& image) const {
   cv::Mat spectrum;
   cv::dft(Prefilter(padded), spectrum, cv::DFT_COMPLEX_OUTPUT);
 
-  Vector out(dim());
+  search::Vector out(dim());
   const cv::Rect centre(kPadding, kPadding, kImageSize, kImageSize);
   // Buffers are reused across the 32 filters: each is ~300 KB, and fresh
   // allocations of that size cost a page-fault storm per filter.
@@ -124,4 +124,4 @@ StatusOr<Vector> GistEmbedder::Embed(const cv::Mat& image) const {
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::vision

@@ -8,7 +8,7 @@
 
 #include "vision/visual_embedder.h"
 
-namespace kenning {
+namespace kenning::vision {
 
 //! A built-in global scene descriptor that needs no model file: a GIST-like
 //! "spatial envelope" (after Oliva & Torralba, 2001) plus coarse colour.
@@ -50,7 +50,7 @@ class GistEmbedder final : public VisualEmbedder {
   std::string name() const override { return "gist"; }
   int dim() const override { return kGistDim + kColourDim; }
   std::string version() const override;
-  StatusOr<Vector> Embed(const cv::Mat& bgr) const override;
+  StatusOr<search::Vector> Embed(const cv::Mat& bgr) const override;
 
  private:
   cv::Mat Prefilter(const cv::Mat& log_grey_padded) const;
@@ -60,6 +60,6 @@ class GistEmbedder final : public VisualEmbedder {
   std::vector<cv::Mat> filters_;  //!< 32 Gabor filters, index s * 8 + j
 };
 
-}  // namespace kenning
+}  // namespace kenning::vision
 
 #endif  // KENNING_VISION_GIST_EMBEDDER_H_

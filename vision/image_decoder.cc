@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace kenning {
+namespace kenning::vision {
 namespace {
 
 uint32_t BigEndian(std::span<const uint8_t> b, size_t at, int bytes) {
@@ -128,4 +128,4 @@ bool IsImageFileName(const std::filesystem::path& path) {
   return ext == ".jpg" || ext == ".jpeg" || ext == ".png";
 }
 
-}  // namespace kenning
+}  // namespace kenning::vision

@@ -11,7 +11,7 @@
 
 #include "base/status_or.h"
 
-namespace kenning {
+namespace kenning::vision {
 
 //! Limits applied while decoding untrusted image bytes (robot uploads).
 struct ImageDecodeOptions {
@@ -49,6 +49,6 @@ bool IsImageFileName(const std::filesystem::path& path);
 //! 16-bit) is InvalidArgument. Used by embedders to accept decoded frames.
 StatusOr<cv::Mat> AsBgr8(const cv::Mat& image);
 
-}  // namespace kenning
+}  // namespace kenning::vision
 
 #endif  // KENNING_VISION_IMAGE_DECODER_H_

@@ -5,7 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-namespace kenning {
+namespace kenning::vision {
 
 cv::Mat ResizeAndCenterCrop(const cv::Mat& image, cv::Size size) {
   double factor = std::max(static_cast<double>(size.width) / image.cols,
@@ -18,4 +18,4 @@ cv::Mat ResizeAndCenterCrop(const cv::Mat& image, cv::Size size) {
       .clone();
 }
 
-}  // namespace kenning
+}  // namespace kenning::vision

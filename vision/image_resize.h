@@ -3,7 +3,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace kenning {
+namespace kenning::vision {
 
 //! The embedders' resize policy: scales `image` (keeping its aspect ratio) so
 //! that it just covers `size` — the shorter side matches — then crops the
@@ -11,6 +11,6 @@ namespace kenning {
 //! Returns a new continuous image of the same type.
 cv::Mat ResizeAndCenterCrop(const cv::Mat& image, cv::Size size);
 
-}  // namespace kenning
+}  // namespace kenning::vision
 
 #endif  // KENNING_VISION_IMAGE_RESIZE_H_

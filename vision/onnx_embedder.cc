@@ -12,7 +12,7 @@
 #include "vision/image_decoder.h"
 #include "vision/image_resize.h"
 
-namespace kenning {
+namespace kenning::vision {
 
 OnnxEmbedder::OnnxEmbedder(OnnxEmbedderConfig config, std::vector<uchar> model_bytes)
     : config_(std::move(config)), model_bytes_(std::move(model_bytes)) {}
@@ -97,9 +97,9 @@ void OnnxEmbedder::ReleaseNet(std::unique_ptr<cv::dnn::Net> net) const {
   idle_nets_.push_back(std::move(net));
 }
 
-StatusOr<Vector> OnnxEmbedder::ToVector(const cv::Mat& out, bool dequantize) const {
+StatusOr<search::Vector> OnnxEmbedder::ToVector(const cv::Mat& out, bool dequantize) const {
   const int n = static_cast<int>(out.total());
-  Vector v(n);
+  search::Vector v(n);
   if (out.depth() == CV_8S && dequantize && config_.dequantize) {
     const auto* p = out.ptr<int8_t>();
     const double offset = config_.dequantize->offset, scale = config_.dequantize->scale;
@@ -145,7 +145,7 @@ StatusOr<OnnxEmbedder::Outputs> OnnxEmbedder::Run(const cv::Mat& bgr, bool with_
   return result;
 }
 
-StatusOr<Vector> OnnxEmbedder::Embed(const cv::Mat& bgr) const {
+StatusOr<search::Vector> OnnxEmbedder::Embed(const cv::Mat& bgr) const {
   KENNING_ASSIGN_OR_RETURN(Outputs out, Run(bgr, false));
   return std::move(out.embedding);
 }
@@ -157,4 +157,4 @@ StatusOr<OnnxEmbedder::Outputs> OnnxEmbedder::EmbedWithLogits(const cv::Mat& bgr
   return Run(bgr, true);
 }
 
-}  // namespace kenning
+}  // namespace kenning::vision

@@ -11,7 +11,7 @@
 #include "vision/onnx_embedder_config.h"
 #include "vision/visual_embedder.h"
 
-namespace kenning {
+namespace kenning::vision {
 
 //! A CNN embedder: an ONNX model run by OpenCV DNN (cv::dnn), preprocessed and
 //! read out as its OnnxEmbedderConfig says.
@@ -34,8 +34,8 @@ class OnnxEmbedder final : public VisualEmbedder {
  public:
   //! The embedding and, when the config names a logits layer, the class scores.
   struct Outputs {
-    Vector embedding;
-    Vector logits;  //!< empty without a logits layer
+    search::Vector embedding;
+    search::Vector logits;  //!< empty without a logits layer
   };
 
   //! Loads the model, runs one probe forward pass to check the layers and the
@@ -51,7 +51,7 @@ class OnnxEmbedder final : public VisualEmbedder {
   //! sha256 of config.Canonical()>", e.g. "mobilenetv2/onnx:83530ad8c1e2/cfg:1a2b3c4d".
   std::string version() const override { return version_; }
 
-  StatusOr<Vector> Embed(const cv::Mat& bgr) const override;
+  StatusOr<search::Vector> Embed(const cv::Mat& bgr) const override;
 
   //! Embedding plus logits (FailedPrecondition without a logits layer).
   StatusOr<Outputs> EmbedWithLogits(const cv::Mat& bgr) const;
@@ -69,7 +69,7 @@ class OnnxEmbedder final : public VisualEmbedder {
   StatusOr<std::unique_ptr<cv::dnn::Net>> AcquireNet() const;
   void ReleaseNet(std::unique_ptr<cv::dnn::Net> net) const;
   StatusOr<Outputs> Run(const cv::Mat& bgr, bool with_logits) const;
-  StatusOr<Vector> ToVector(const cv::Mat& out, bool dequantize) const;
+  StatusOr<search::Vector> ToVector(const cv::Mat& out, bool dequantize) const;
 
   OnnxEmbedderConfig config_;
   std::vector<uchar> model_bytes_;
@@ -79,6 +79,6 @@ class OnnxEmbedder final : public VisualEmbedder {
   mutable std::vector<std::unique_ptr<cv::dnn::Net>> idle_nets_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::vision
 
 #endif  // KENNING_VISION_ONNX_EMBEDDER_H_

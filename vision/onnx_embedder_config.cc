@@ -8,7 +8,7 @@
 
 #include "base/paths.h"
 
-namespace kenning {
+namespace kenning::vision {
 namespace {
 
 // Must stay identical in meaning to vision/models/mobilenetv2.json (a test
@@ -149,4 +149,4 @@ StatusOr<OnnxEmbedderConfig> MobileNetV2Config(const std::filesystem::path& mode
   return FromJson(j, {});
 }
 
-}  // namespace kenning
+}  // namespace kenning::vision

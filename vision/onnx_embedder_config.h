@@ -9,7 +9,7 @@
 
 #include "base/status_or.h"
 
-namespace kenning {
+namespace kenning::vision {
 
 //! How an ONNX CNN turns an image into an embedding. Loaded from a small JSON
 //! file (vision/models/mobilenetv2.json is the shipped example):
@@ -70,6 +70,6 @@ StatusOr<OnnxEmbedderConfig> MobileNetV2Config(const std::filesystem::path& mode
 //! The JSON text of the built-in MobileNetV2 config.
 std::string_view MobileNetV2ConfigJson();
 
-}  // namespace kenning
+}  // namespace kenning::vision
 
 #endif  // KENNING_VISION_ONNX_EMBEDDER_CONFIG_H_

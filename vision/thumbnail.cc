@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace kenning {
+namespace kenning::vision {
 
 StatusOr<std::string> EncodeThumbnail(const cv::Mat& bgr, int max_side) {
   if (bgr.empty()) return InvalidArgumentError("cannot make a thumbnail of an empty image");
@@ -23,4 +23,4 @@ StatusOr<std::string> EncodeThumbnail(const cv::Mat& bgr, int max_side) {
   return std::string(jpeg.begin(), jpeg.end());
 }
 
-}  // namespace kenning
+}  // namespace kenning::vision

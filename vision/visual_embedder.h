@@ -9,7 +9,7 @@
 #include "base/status_or.h"
 #include "search/types.h"
 
-namespace kenning {
+namespace kenning::vision {
 
 //! Maps an image to a fixed-length embedding (the visual space of the paper).
 //! Implementations: OnnxEmbedder (a CNN such as MobileNetV2) and GistEmbedder
@@ -31,13 +31,13 @@ class VisualEmbedder {
   //! Embeds one 8-bit image: BGR (CV_8UC3) preferred, greyscale (CV_8UC1) and
   //! BGRA accepted. Any size; each embedder documents its resize policy.
   //! InvalidArgument for an empty or non-8-bit image.
-  virtual StatusOr<Vector> Embed(const cv::Mat& bgr) const = 0;
+  virtual StatusOr<search::Vector> Embed(const cv::Mat& bgr) const = 0;
 
   //! Embeds several images: row i of the result (images.size() × dim()) is
   //! Embed(images[i]). The first failure is returned with the image index.
-  virtual StatusOr<Matrix> EmbedBatch(std::span<const cv::Mat> images) const;
+  virtual StatusOr<search::Matrix> EmbedBatch(std::span<const cv::Mat> images) const;
 };
 
-}  // namespace kenning
+}  // namespace kenning::vision
 
 #endif  // KENNING_VISION_VISUAL_EMBEDDER_H_

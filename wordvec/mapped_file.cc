@@ -10,7 +10,7 @@
 #include <cstring>
 #include <utility>
 
-namespace kenning {
+namespace kenning::wordvec {
 
 StatusOr<MappedFile> MappedFile::Open(const std::filesystem::path& path) {
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -75,4 +75,4 @@ void MappedFile::Release() {
   size_ = 0;
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

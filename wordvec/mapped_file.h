@@ -8,7 +8,7 @@
 
 #include "base/status_or.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! A whole file mapped read-only into memory (mmap, MAP_SHARED). Opening costs
 //! a few system calls whatever the size; only the pages that are read become
@@ -42,6 +42,6 @@ class MappedFile {
   std::filesystem::path path_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::wordvec
 
 #endif  // KENNING_WORDVEC_MAPPED_FILE_H_

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 bool IsSeparator(char c) {
@@ -110,7 +110,7 @@ StatusOr<PhraseEmbedding> PhraseEmbedder::Embed(std::string_view phrase) const {
     return InvalidArgumentError("the phrase '" + std::string(phrase) + "' has no words");
   }
   PhraseEmbedding out;
-  out.vector = Vector::Zero(static_cast<Eigen::Index>(vectors_.dim()));
+  out.vector = search::Vector::Zero(static_cast<Eigen::Index>(vectors_.dim()));
   for (const std::string& token : tokens) {
     if (IsFiller(AsciiLower(token))) {
       out.dropped.push_back(token);
@@ -164,4 +164,4 @@ std::string DescribeWords(const PhraseEmbedding& phrase, const WordVectors& vect
   return out;
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -10,7 +10,7 @@
 #include "search/types.h"
 #include "wordvec/word_vectors.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! How phrases are cut into words. Ranks are word indices, i.e. frequency
 //! ranks in the usual (frequency-sorted) vector files; 0 is the most common.
@@ -40,7 +40,7 @@ struct PhraseWord {
 
 //! A phrase's semantic embedding and how it was formed.
 struct PhraseEmbedding {
-  Vector vector;                     //!< unit L2 norm, dim() floats
+  search::Vector vector;             //!< unit L2 norm, dim() floats
   std::vector<PhraseWord> used;      //!< words combined, in phrase order
   std::vector<size_t> word_indices;  //!< used[i].index, e.g. to exclude from Nearest
   std::vector<std::string> unknown;  //!< tokens with no vector (skipped)
@@ -87,6 +87,6 @@ class PhraseEmbedder {
   PhraseOptions options_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::wordvec
 
 #endif  // KENNING_WORDVEC_PHRASE_EMBEDDER_H_

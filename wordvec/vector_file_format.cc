@@ -4,7 +4,7 @@
 #include <array>
 #include <cstring>
 
-namespace kenning::kvec {
+namespace kenning::wordvec::kvec {
 namespace {
 
 Status Corrupt(std::string_view name, const std::string& what) {
@@ -144,4 +144,4 @@ StatusOr<FileView> ParseFile(const uint8_t* data, size_t size, std::string_view 
   return view;
 }
 
-}  // namespace kenning::kvec
+}  // namespace kenning::wordvec::kvec

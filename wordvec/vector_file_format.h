@@ -27,7 +27,7 @@
 
 #include "base/status_or.h"
 
-namespace kenning::kvec {
+namespace kenning::wordvec::kvec {
 
 static_assert(std::endian::native == std::endian::little, "the .kvec layout is little-endian");
 
@@ -108,6 +108,6 @@ struct FileView {
 //! matrix and the per-word sections are not read.
 StatusOr<FileView> ParseFile(const uint8_t* data, size_t size, std::string_view name);
 
-}  // namespace kenning::kvec
+}  // namespace kenning::wordvec::kvec
 
 #endif  // KENNING_WORDVEC_VECTOR_FILE_FORMAT_H_

@@ -2,7 +2,7 @@
 
 #include "wordvec/vector_file_writer.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 StatusOr<VectorSourceInfo> WriteVectorSource(const std::filesystem::path& source,
                                              VectorFormat format, VectorFileWriter& writer,
@@ -42,4 +42,4 @@ StatusOr<VectorImportResult> ImportVectorFile(const std::filesystem::path& sourc
   return result;
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -10,7 +10,7 @@
 #include "wordvec/vector_file_writer.h"
 #include "wordvec/vector_readers.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! What ImportVectorFile wrote.
 struct VectorImportResult {
@@ -37,6 +37,6 @@ StatusOr<VectorImportResult> ImportVectorFile(const std::filesystem::path& sourc
                                               VectorFormat format, Progress* progress,
                                               bool sync_to_disk = false);
 
-}  // namespace kenning
+}  // namespace kenning::wordvec
 
 #endif  // KENNING_WORDVEC_VECTOR_FILE_IMPORT_H_

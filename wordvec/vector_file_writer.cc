@@ -18,7 +18,7 @@
 
 #include "base/utc_time.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! Where the image bytes go: positioned writes, then Commit().
 class VectorFileWriter::Sink {
@@ -351,4 +351,4 @@ Status VectorFileWriter::WriteSections(const VectorFileMetadata& metadata) {
 
 std::vector<uint8_t> VectorFileWriter::TakeImage() { return sink_->TakeImage(); }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -13,7 +13,7 @@
 #include "base/status_or.h"
 #include "wordvec/vector_file_format.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! Provenance recorded in a .kvec file's metadata section.
 struct VectorFileMetadata {
@@ -109,6 +109,6 @@ class VectorFileWriter {
   bool finished_ = false;
 };
 
-}  // namespace kenning
+}  // namespace kenning::wordvec
 
 #endif  // KENNING_WORDVEC_VECTOR_FILE_WRITER_H_

@@ -8,7 +8,7 @@
 #include "wordvec/vector_readers_input.h"
 #include "wordvec/wink_json_reader.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 constexpr size_t kSniffBytes = 64 << 10;
@@ -126,4 +126,4 @@ StatusOr<VectorSourceInfo> ReadVectorSource(const std::filesystem::path& path, V
   return info;
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -10,7 +10,7 @@
 #include "base/status_or.h"
 #include "wordvec/vector_file_writer.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! Word-vector file formats kenning reads.
 enum class VectorFormat {
@@ -51,6 +51,6 @@ struct VectorSourceInfo {
 StatusOr<VectorSourceInfo> ReadVectorSource(const std::filesystem::path& path, VectorFormat format,
                                             VectorFileWriter& writer, Progress* progress);
 
-}  // namespace kenning
+}  // namespace kenning::wordvec
 
 #endif  // KENNING_WORDVEC_VECTOR_READERS_H_

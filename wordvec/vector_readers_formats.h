@@ -14,7 +14,7 @@
 #include "wordvec/vector_file_writer.h"
 #include "wordvec/vector_readers_input.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! word2vec binary (GoogleNews-vectors-negative300.bin).
 Status ReadWord2VecBinary(VectorInput& input, VectorFileWriter& writer);
@@ -34,6 +34,6 @@ inline uint64_t ReserveHint(uint64_t announced, const VectorInput& input) {
   return std::min<uint64_t>(announced, input.file_size() / 2);
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec
 
 #endif  // KENNING_WORDVEC_VECTOR_READERS_FORMATS_H_

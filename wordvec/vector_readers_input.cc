@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 constexpr size_t kWindowBytes = 4 << 20;
 }  // namespace
@@ -131,4 +131,4 @@ Status VectorInput::ErrorAtLine(uint64_t line, const std::string& message) const
   return InvalidArgumentError("'" + name_ + "' line " + std::to_string(line) + ": " + message);
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

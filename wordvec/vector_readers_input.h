@@ -13,7 +13,7 @@
 #include "base/sha256.h"
 #include "base/status_or.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! Sequential, chunked reading of a vector source file for the format
 //! readers: a 4 MiB window (grown only for longer lines), the byte offset of
@@ -83,6 +83,6 @@ class VectorInput {
   std::future<void> hashing_;  // hashes the newest chunk of buffer_
 };
 
-}  // namespace kenning
+}  // namespace kenning::wordvec
 
 #endif  // KENNING_WORDVEC_VECTOR_READERS_INPUT_H_

@@ -7,7 +7,7 @@
 
 #include "wordvec/vector_readers_formats.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 bool IsBlank(char c) { return c == ' ' || c == '\t'; }
@@ -118,4 +118,4 @@ Status ReadTextVectors(VectorInput& input, bool has_header, VectorFileWriter& wr
   return Status::Ok();
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -5,7 +5,7 @@
 
 #include "wordvec/vector_readers_formats.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 constexpr size_t kMaxWordBytes = 4096;
 }  // namespace
@@ -64,4 +64,4 @@ Status ReadWord2VecBinary(VectorInput& input, VectorFileWriter& writer) {
   return input.status();
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -11,7 +11,7 @@
 #include "wordvec/vector_readers_formats.h"
 #include "wordvec/wink_json_tokenizer.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 constexpr double kNormTolerance = 1e-5;
@@ -252,4 +252,4 @@ StatusOr<std::string> ReadWinkJson(VectorInput& input, VectorFileWriter& writer)
   return WinkReader(input, writer).Read();
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -1,6 +1,6 @@
 #include "wordvec/wink_json_tokenizer.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 constexpr size_t kMaxStringBytes = 1 << 20;
@@ -252,4 +252,4 @@ Status JsonPullParser::SkipValue() {
   return Status::Ok();
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -9,7 +9,7 @@
 #include "base/status_or.h"
 #include "wordvec/vector_readers_input.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! What JsonPullParser::Next() found.
 enum class JsonEvent {
@@ -77,6 +77,6 @@ class JsonPullParser {
   uint64_t offset_ = 0;
 };
 
-}  // namespace kenning
+}  // namespace kenning::wordvec
 
 #endif  // KENNING_WORDVEC_WINK_JSON_TOKENIZER_H_

@@ -9,7 +9,7 @@
 #include "wordvec/vector_file_import.h"
 #include "wordvec/vector_file_writer.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 struct WordVectors::Storage {
   MappedFile file;
@@ -145,4 +145,4 @@ Status WordVectors::Verify() const {
   return Status::Ok();
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -17,7 +17,7 @@
 #include "wordvec/vector_file_format.h"
 #include "wordvec/vector_readers.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 
 //! Provenance of a vector file (the .kvec metadata section).
 struct VectorFileInfo {
@@ -76,15 +76,16 @@ class WordVectors {
   StatusOr<size_t> Find(std::string_view word) const;
 
   //! Row `index` (dim() floats, not normalised), a view into the file.
-  Eigen::Map<const Vector> vector(size_t index) const {
-    return Eigen::Map<const Vector>(view_.matrix + index * dim(), static_cast<Eigen::Index>(dim()));
+  Eigen::Map<const search::Vector> vector(size_t index) const {
+    return Eigen::Map<const search::Vector>(view_.matrix + index * dim(),
+                                            static_cast<Eigen::Index>(dim()));
   }
   //! The L2 norm of row `index` (stored, not recomputed).
   float norm(size_t index) const { return view_.norms[index]; }
   //! All rows (size() x dim()).
-  MatrixView matrix() const {
-    return MatrixView(view_.matrix, static_cast<Eigen::Index>(size()),
-                      static_cast<Eigen::Index>(dim()));
+  search::MatrixView matrix() const {
+    return search::MatrixView(view_.matrix, static_cast<Eigen::Index>(size()),
+                              static_cast<Eigen::Index>(dim()));
   }
 
   //! The `k` words of highest cosine similarity to `query` (dim() floats),
@@ -92,7 +93,7 @@ class WordVectors {
   //! InvalidArgument for a wrong dimension or a zero/non-finite query. Scans
   //! in blocks of rows (one matrix-vector product each) with the stored norms;
   //! a large vocabulary is split over up to 4 threads (one per core).
-  StatusOr<std::vector<Neighbor>> Nearest(const Vector& query, size_t k,
+  StatusOr<std::vector<Neighbor>> Nearest(const search::Vector& query, size_t k,
                                           std::span<const size_t> exclude = {}) const;
 
   const VectorFileInfo& info() const { return info_; }
@@ -113,6 +114,6 @@ class WordVectors {
   VectorFileInfo info_;
 };
 
-}  // namespace kenning
+}  // namespace kenning::wordvec
 
 #endif  // KENNING_WORDVEC_WORD_VECTORS_H_

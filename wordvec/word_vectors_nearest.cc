@@ -8,7 +8,7 @@
 
 #include "wordvec/word_vectors.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 // Rows per matrix-vector product: 4096 x 300 floats = 4.7 MiB, a few blocks
@@ -27,15 +27,15 @@ struct WorseFirst {
 
 // The best `k` of rows [begin, end), best first (ties: lower index first).
 std::vector<Neighbor> ScanRows(const float* matrix, const float* norms, size_t dim, size_t begin,
-                               size_t end, const Vector& unit, size_t k,
+                               size_t end, const search::Vector& unit, size_t k,
                                std::span<const size_t> exclude) {
   // A min-heap of the best k so far: top() is the worst kept.
   std::priority_queue<Neighbor, std::vector<Neighbor>, WorseFirst> best;
   Eigen::VectorXf scores(static_cast<Eigen::Index>(kBlockRows));
   for (size_t start = begin; start < end && k > 0; start += kBlockRows) {
     const size_t rows = std::min(kBlockRows, end - start);
-    MatrixView block(matrix + start * dim, static_cast<Eigen::Index>(rows),
-                     static_cast<Eigen::Index>(dim));
+    search::MatrixView block(matrix + start * dim, static_cast<Eigen::Index>(rows),
+                             static_cast<Eigen::Index>(dim));
     scores.head(static_cast<Eigen::Index>(rows)).noalias() = block * unit;
     for (size_t r = 0; r < rows; ++r) {
       const float n = norms[start + r];
@@ -58,7 +58,7 @@ std::vector<Neighbor> ScanRows(const float* matrix, const float* norms, size_t d
 
 }  // namespace
 
-StatusOr<std::vector<Neighbor>> WordVectors::Nearest(const Vector& query, size_t k,
+StatusOr<std::vector<Neighbor>> WordVectors::Nearest(const search::Vector& query, size_t k,
                                                      std::span<const size_t> exclude) const {
   if (static_cast<size_t>(query.size()) != dim()) {
     return InvalidArgumentError("query has " + std::to_string(query.size()) +
@@ -68,7 +68,7 @@ StatusOr<std::vector<Neighbor>> WordVectors::Nearest(const Vector& query, size_t
   if (!std::isfinite(query_norm) || query_norm == 0.0f) {
     return InvalidArgumentError("the query vector is zero or not finite; cosine is undefined");
   }
-  const Vector unit = query / query_norm;
+  const search::Vector unit = query / query_norm;
   k = std::min(k, size());
   size_t parts = 1;
   if (size() * dim() >= kParallelFloats) {
@@ -101,4 +101,4 @@ StatusOr<std::vector<Neighbor>> WordVectors::Nearest(const Vector& query, size_t
   return merged;
 }
 
-}  // namespace kenning
+}  // namespace kenning::wordvec

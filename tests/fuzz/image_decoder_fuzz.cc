@@ -14,10 +14,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace kenning;
-  ImageDecodeOptions options;
+  kenning::vision::ImageDecodeOptions options;
   options.max_pixels = 1 << 16;
   const std::span<const uint8_t> bytes(data, size);
-  auto image = DecodeImage(bytes, options);
+  auto image = kenning::vision::DecodeImage(bytes, options);
   if (!image.ok()) {
     const StatusCode code = image.status().code();
     fuzz::Require(code == StatusCode::kInvalidArgument || code == StatusCode::kResourceExhausted,
@@ -27,7 +27,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   fuzz::Require(image->type() == CV_8UC3, "a decoded image is 8-bit BGR");
   const uint64_t pixels = static_cast<uint64_t>(image->cols) * static_cast<uint64_t>(image->rows);
   fuzz::Require(pixels > 0 && pixels <= options.max_pixels, "a decoded image is within the limit");
-  fuzz::Require(PeekImageSize(bytes).has_value(), "a decoded image has a readable header");
-  fuzz::Require(AsBgr8(*image).ok(), "a decoded image is accepted by the embedders");
+  fuzz::Require(kenning::vision::PeekImageSize(bytes).has_value(),
+                "a decoded image has a readable header");
+  fuzz::Require(kenning::vision::AsBgr8(*image).ok(),
+                "a decoded image is accepted by the embedders");
   return 0;
 }

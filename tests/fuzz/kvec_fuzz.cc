@@ -19,14 +19,14 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace kenning;
   std::vector<uint8_t> image(data, data + size);
-  if (image.size() >= sizeof(kvec::Header)) {
-    kvec::Header header;
+  if (image.size() >= sizeof(kenning::wordvec::kvec::Header)) {
+    kenning::wordvec::kvec::Header header;
     std::memcpy(&header, image.data(), sizeof(header));
     header.header_hash = 0;
-    header.header_hash = kvec::HashBytes(&header, sizeof(header));
+    header.header_hash = kenning::wordvec::kvec::HashBytes(&header, sizeof(header));
     std::memcpy(image.data(), &header, sizeof(header));
   }
-  auto vectors = WordVectors::FromImage(std::move(image), "fuzz.kvec");
+  auto vectors = kenning::wordvec::WordVectors::FromImage(std::move(image), "fuzz.kvec");
   if (!vectors.ok()) {
     fuzz::Require(vectors.status().code() == StatusCode::kDataLoss, "a damaged image is DataLoss");
     return 0;

@@ -67,9 +67,9 @@ const ontology::KnowledgeGraph& Graph() {
   return *graph;
 }
 
-void CheckFrames(const std::vector<Frame>& frames, const server::ApiLimits& limits) {
+void CheckFrames(const std::vector<reasoning::Frame>& frames, const server::ApiLimits& limits) {
   Require(!frames.empty(), "a decoded request has a frame");
-  for (const Frame& f : frames) {
+  for (const reasoning::Frame& f : frames) {
     Require(!f.robot.empty() && f.robot.size() <= 128, "robot is required and bounded");
     Require(f.embedding.size() > 0 &&
                 static_cast<size_t>(f.embedding.size()) <= limits.max_embedding_dim,

@@ -20,14 +20,17 @@ namespace kenning::fuzz {
 namespace {
 
 struct Source {
-  VectorFormat format;
+  wordvec::VectorFormat format;
   const char* file_name;  //!< the extension tells fastText from word2vec text
 };
 
 constexpr Source kSources[] = {
-    {VectorFormat::kAuto, "auto.vec"},         {VectorFormat::kWord2VecBinary, "w2v.bin"},
-    {VectorFormat::kWord2VecText, "w2v.txt"},  {VectorFormat::kGlove, "glove.txt"},
-    {VectorFormat::kFastText, "fasttext.vec"}, {VectorFormat::kWinkJson, "wink.json"},
+    {wordvec::VectorFormat::kAuto, "auto.vec"},
+    {wordvec::VectorFormat::kWord2VecBinary, "w2v.bin"},
+    {wordvec::VectorFormat::kWord2VecText, "w2v.txt"},
+    {wordvec::VectorFormat::kGlove, "glove.txt"},
+    {wordvec::VectorFormat::kFastText, "fasttext.vec"},
+    {wordvec::VectorFormat::kWinkJson, "wink.json"},
 };
 
 }  // namespace
@@ -38,11 +41,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   const fuzz::Source& source = fuzz::kSources[data[0] % std::size(fuzz::kSources)];
   auto path = fuzz::WriteTempFile(source.file_name, data + 1, size - 1);
-  auto vectors = WordVectors::Load(path, source.format);
+  auto vectors = wordvec::WordVectors::Load(path, source.format);
   if (!vectors.ok()) return 0;
   // Auto-detection opens a .kvec file as it is, unverified (kvec_fuzz's part).
-  const bool native = size - 1 >= sizeof(kvec::kMagic) &&
-                      std::memcmp(data + 1, kvec::kMagic, sizeof(kvec::kMagic)) == 0;
+  const bool native =
+      size - 1 >= sizeof(wordvec::kvec::kMagic) &&
+      std::memcmp(data + 1, wordvec::kvec::kMagic, sizeof(wordvec::kvec::kMagic)) == 0;
   if (native) return 0;
   fuzz::Require(vectors->size() > 0 && vectors->dim() > 0, "a loaded file has words");
   fuzz::Require(vectors->Verify().ok(), "an image the writer built verifies");

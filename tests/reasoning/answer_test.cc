@@ -13,7 +13,7 @@
 #include "tests/ontology/temp_dir.h"
 #include "tests/reasoning/toy_words.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 namespace fs = std::filesystem;
@@ -50,15 +50,15 @@ class AnswerTest : public ::testing::Test {
     service_.reset();
     store_.reset();
   }
-  static Matrix Cluster(float x, float y) {
-    return (Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
+  static search::Matrix Cluster(float x, float y) {
+    return (search::Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
   }
   //! Assesses (x, y) in session "drive"; the prompt it raised or joined.
   PromptRef At(float x, float y) {
     Frame f;
     f.robot = "r1";
     f.session = "drive";
-    f.embedding = (Vector(2) << x, y).finished();
+    f.embedding = (search::Vector(2) << x, y).finished();
     auto a = service_->Assess(f, {"r1", "robot"});
     EXPECT_TRUE(a.ok()) << a.status().ToString();
     EXPECT_TRUE(a.ok() && a->prompt.has_value()) << "(" << x << ", " << y << ") raised nothing";
@@ -118,7 +118,7 @@ class AnswerTest : public ::testing::Test {
 
   ontology::TempDir tmp_;  // removed after every member below
   fs::path dir_ = tmp_.path();
-  std::unique_ptr<WordVectors> vectors_;
+  std::unique_ptr<wordvec::WordVectors> vectors_;
   std::unique_ptr<SemanticSpace> semantic_;
   std::unique_ptr<ontology::SqliteStore> store_;
   std::unique_ptr<CompetenceService> service_;
@@ -144,4 +144,4 @@ TEST_F(AnswerTest, AFrameNearTwoOpenPromptsJoinsTheNearer) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

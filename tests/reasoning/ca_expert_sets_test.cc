@@ -9,15 +9,17 @@
 #include "reasoning/statement_compiler.h"
 #include "wordvec/word_vectors.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
-Vector V2(float x, float y) { return (Vector(2) << x, y).finished(); }
+search::Vector V2(float x, float y) { return (search::Vector(2) << x, y).finished(); }
 
 const std::vector<std::string> kEnvs = {"office", "park", "forest"};
 
 // Word vectors at cosines 0, 0.6 and 0.8 with the concept (1, 0).
-Matrix EnvWords() { return (Matrix(3, 2) << 0, 1, 0.6f, 0.8f, 0.8f, 0.6f).finished(); }
+search::Matrix EnvWords() {
+  return (search::Matrix(3, 2) << 0, 1, 0.6f, 0.8f, 0.8f, 0.6f).finished();
+}
 
 TEST(CaExpertSetsTest, AGraphConceptsExplanationMultipliesToItsProbability) {
   ExpertStatement nature{1, false, "not competent in nature", "nature", V2(1, 0), {}};
@@ -85,7 +87,7 @@ TEST(CaExpertSetsTest, CalibratedWordsScoreTheProbabilityOfTheSet) {
 }
 
 TEST(CaExpertSetsTest, TheCompilerTakesEachEnvironmentsBestPath) {
-  auto vectors = WordVectors::Load(KENNING_TEST_DATA "/vectors/small.glove.txt");
+  auto vectors = wordvec::WordVectors::Load(KENNING_TEST_DATA "/vectors/small.glove.txt");
   ASSERT_TRUE(vectors.ok()) << vectors.status().ToString();
   SemanticSpace semantic(*vectors);
   auto concept_of = [](int64_t id, std::string name) {
@@ -117,4 +119,4 @@ TEST(CaExpertSetsTest, TheCompilerTakesEachEnvironmentsBestPath) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

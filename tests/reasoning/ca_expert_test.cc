@@ -6,11 +6,11 @@
 
 #include "reasoning/visual_space.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
-Matrix Row2(float x, float y) { return (Matrix(1, 2) << x, y).finished(); }
-Vector V2(float x, float y) { return (Vector(2) << x, y).finished(); }
+search::Matrix Row2(float x, float y) { return (search::Matrix(1, 2) << x, y).finished(); }
+search::Vector V2(float x, float y) { return (search::Vector(2) << x, y).finished(); }
 
 MethodConfig Default() {
   MethodConfig m = DefaultMethod();
@@ -30,9 +30,9 @@ class CaExpertTest : public ::testing::Test {
                            Default(), 1.0, 1.0);
     ASSERT_TRUE(space.ok());
     space_ = *space;
-    env_words_ = (Matrix(3, 2) << 0, 1,  // office: orthogonal to nature
-                  0, 1,                  // park: word vector gets it wrong
-                  1, 0)                  // forest: nature
+    env_words_ = (search::Matrix(3, 2) << 0, 1,  // office: orthogonal to nature
+                  0, 1,                          // park: word vector gets it wrong
+                  1, 0)                          // forest: nature
                      .finished();
     ExpertStatement nature;
     nature.id = 1;
@@ -47,7 +47,7 @@ class CaExpertTest : public ::testing::Test {
     return model_.Assess(space_.Relatedness(space_.Features(V2(x, y))));
   }
   VisualSpace space_;
-  Matrix env_words_;
+  search::Matrix env_words_;
   ExpertModel model_;
 };
 
@@ -129,7 +129,8 @@ TEST_F(CaExpertTest, UnrelatedStatementsOfOnePolarityExplainWithProbabilityZero)
 
 TEST_F(CaExpertTest, PaperSemanticKernelUsesNormalisedEuclideanDistance) {
   MethodConfig paper = PaperMethod();
-  Matrix words = (Matrix(2, 2) << 0, 0, 2, 0).finished();  // mean pairwise distance 2
+  search::Matrix words =
+      (search::Matrix(2, 2) << 0, 0, 2, 0).finished();  // mean pairwise distance 2
   auto model = ExpertModel::Build(words, {"x", "y"}, {}, paper);
   ASSERT_TRUE(model.ok());
   EXPECT_DOUBLE_EQ(model->semantic_scale(), 2.0);
@@ -140,8 +141,8 @@ TEST_F(CaExpertTest, PaperSemanticKernelUsesNormalisedEuclideanDistance) {
 }
 
 TEST_F(CaExpertTest, PaperVisualKernelUsesTheClassMeanPrototype) {
-  auto space =
-      VisualSpace::Build({{"e", (Matrix(2, 2) << 0, 0, 2, 0).finished()}}, PaperMethod(), 1.0, 1.0);
+  auto space = VisualSpace::Build({{"e", (search::Matrix(2, 2) << 0, 0, 2, 0).finished()}},
+                                  PaperMethod(), 1.0, 1.0);
   ASSERT_TRUE(space.ok());
   // Prototype (1, 0); the frame (1, 1) is 1 away → exp(−1).
   std::vector<double> v = space->Relatedness(space->Features(V2(1, 1)));
@@ -157,7 +158,7 @@ TEST_F(CaExpertTest, PreviewRanksEnvironmentsBySemanticRelatedness) {
 }
 
 TEST_F(CaExpertTest, RejectsMismatchedDimensions) {
-  ExpertStatement bad{1, false, "not competent in nature", "nature", Vector::Zero(3), {}};
+  ExpertStatement bad{1, false, "not competent in nature", "nature", search::Vector::Zero(3), {}};
   EXPECT_EQ(ExpertModel::Build(env_words_, space_.names(), {bad}, Default()).status().code(),
             StatusCode::kInvalidArgument);
   EXPECT_EQ(ExpertModel::Build(env_words_, {"a"}, {}, Default()).status().code(),
@@ -165,4 +166,4 @@ TEST_F(CaExpertTest, RejectsMismatchedDimensions) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

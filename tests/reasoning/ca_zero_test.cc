@@ -4,11 +4,11 @@
 
 #include <cmath>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
-Matrix Rows(std::initializer_list<std::pair<float, float>> points) {
-  Matrix m(static_cast<Eigen::Index>(points.size()), 2);
+search::Matrix Rows(std::initializer_list<std::pair<float, float>> points) {
+  search::Matrix m(static_cast<Eigen::Index>(points.size()), 2);
   Eigen::Index i = 0;
   for (auto [x, y] : points) {
     m(i, 0) = x;
@@ -18,7 +18,7 @@ Matrix Rows(std::initializer_list<std::pair<float, float>> points) {
   return m;
 }
 
-Vector V2(float x, float y) { return (Vector(2) << x, y).finished(); }
+search::Vector V2(float x, float y) { return (search::Vector(2) << x, y).finished(); }
 
 MethodConfig RawNearest() {
   MethodConfig m = PaperMethod();
@@ -41,7 +41,7 @@ class CaZeroTest : public ::testing::Test {
     memory_ = *memory;
   }
   CaZeroResult At(float x, float y, const MethodConfig& m) {
-    Vector g = space_.Features(V2(x, y));
+    search::Vector g = space_.Features(V2(x, y));
     return AssessCaZero(memory_, g, space_.Neighbourhood(g), 1.0, m);
   }
   VisualSpace space_;
@@ -100,28 +100,28 @@ TEST_F(CaZeroTest, EnvironmentOverlapGeneralisesAnAnswerToItsEnvironment) {
   // frame and the memory both sit in environment a. Their distributions over
   // {a, b}: memory weights 1+e⁻¹ vs e⁻³⁶+e⁻³⁷ (≈ 1, 0); the frame weights
   // e⁻⁶·²⁵+e⁻²·²⁵ vs ≈ e⁻⁴² (≈ 1, 0), so the overlap is ≈ 1.
-  Vector g = space->Features(V2(0, 2.5));
+  search::Vector g = space->Features(V2(0, 2.5));
   CaZeroResult r = AssessCaZero(*memory, g, space->Neighbourhood(g), 1.0, m);
   EXPECT_GT(r.p_known, 0.999);
   EXPECT_EQ(r.source, "environment");
   EXPECT_EQ(r.verdict, Verdict::kCompetent);
   // Halfway between a and b the distributions are (0.5, 0.5) and (1, 0):
   // overlap sqrt(0.5) ≈ 0.707, still above the 0.5 threshold.
-  Vector mid = space->Features(V2(3, 0.5));
+  search::Vector mid = space->Features(V2(3, 0.5));
   CaZeroResult half = AssessCaZero(*memory, mid, space->Neighbourhood(mid), 1.0, m);
   EXPECT_NEAR(half.p_known, std::sqrt(0.5), 1e-4);
 }
 
 TEST_F(CaZeroTest, MemoryRejectsWrongDimension) {
-  Vector three = Vector::Zero(3);
+  search::Vector three = search::Vector::Zero(3);
   auto bad = Memory::Build(space_, {{9, true, ExperienceSource::kHuman, three}});
   EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 // The frames of CaZeroTest's picture at P(known) = exp(−0.25) ≈ 0.779 and
@@ -155,4 +155,4 @@ TEST(MethodFromSpecTest, ChangesTheNamedSettings) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

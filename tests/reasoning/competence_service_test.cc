@@ -15,7 +15,7 @@
 #include "ontology/sqlite_store.h"
 #include "tests/reasoning/toy_words.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 namespace fs = std::filesystem;
@@ -61,8 +61,8 @@ class CompetenceServiceTest : public ::testing::Test {
     ASSERT_TRUE(service.ok()) << service.status().ToString();
     service_ = *std::move(service);
   }
-  static Matrix Cluster(float x, float y) {
-    return (Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
+  static search::Matrix Cluster(float x, float y) {
+    return (search::Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
   }
   Assessment At(float x, float y, const std::string& session = "drive-1",
                 const std::string& skill = "") {
@@ -70,14 +70,14 @@ class CompetenceServiceTest : public ::testing::Test {
     f.robot = "r1";
     f.session = session;
     f.skill = skill;
-    f.embedding = (Vector(2) << x, y).finished();
+    f.embedding = (search::Vector(2) << x, y).finished();
     auto a = service_->Assess(f, actor_);
     EXPECT_TRUE(a.ok()) << a.status().ToString();
     return a.ok() ? *a : Assessment{};
   }
 
   fs::path dir_;
-  std::unique_ptr<WordVectors> vectors_;
+  std::unique_ptr<wordvec::WordVectors> vectors_;
   std::unique_ptr<SemanticSpace> semantic_;
   std::unique_ptr<ontology::SqliteStore> store_;
   std::unique_ptr<CompetenceService> service_;
@@ -228,11 +228,11 @@ TEST_F(CompetenceServiceTest, ExpertStatementExplainsWithForestAndNature) {
 TEST_F(CompetenceServiceTest, RejectsBadFrames) {
   Frame f;
   f.robot = "r1";
-  f.embedding = Vector::Zero(3);
+  f.embedding = search::Vector::Zero(3);
   EXPECT_EQ(service_->Assess(f, actor_).status().code(), StatusCode::kInvalidArgument);
-  f.embedding = (Vector(2) << std::nanf(""), 0).finished();
+  f.embedding = (search::Vector(2) << std::nanf(""), 0).finished();
   EXPECT_EQ(service_->Assess(f, actor_).status().code(), StatusCode::kInvalidArgument);
-  f.embedding = Vector::Zero(2);
+  f.embedding = search::Vector::Zero(2);
   f.robot = "";
   EXPECT_EQ(service_->Assess(f, actor_).status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(service_->Answer(12345, true, "", expert_).status().code(), StatusCode::kNotFound);
@@ -279,9 +279,9 @@ TEST_F(CompetenceServiceTest, GraphMembershipDefinesTheConcept) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 // Readers never wait for writers and never see a half-applied update: three
@@ -298,7 +298,7 @@ TEST_F(CompetenceServiceTest, AssessmentsRunWhileAnswersAndEditsArrive) {
       int i = 0;
       while (!stop.load()) {
         float x = (i++ % 2 == 0) ? 6.2f : 0.2f;
-        f.embedding = (Vector(2) << x, 0.25f).finished();
+        f.embedding = (search::Vector(2) << x, 0.25f).finished();
         auto a = service_->Assess(f, actor_);
         if (!a.ok() || a->known.p_known < 0 || a->known.p_known > 1 ||
             std::abs(a->decision.competence) > 1) {
@@ -329,4 +329,4 @@ TEST_F(CompetenceServiceTest, AssessmentsRunWhileAnswersAndEditsArrive) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 CaZeroResult Known(double p, bool competent) {
@@ -111,4 +111,4 @@ TEST(DecisionTest, AStopHoldsOnWeakerEvidenceOfTheSameKind) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -6,7 +6,7 @@
 
 #include "reasoning/evaluation_splits.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 Decision Act(Action action, Verdict verdict) {
@@ -178,7 +178,7 @@ TEST(EvaluateSplitsTest, SplitsAreSeededAndLeaveRouteClasses) {
 TEST(HalfOfTest, AlternatesWithinEachClass) {
   LabelledSet s;
   s.classes = {"a", "b"};
-  s.x = (Matrix(5, 1) << 0, 1, 2, 3, 4).finished();
+  s.x = (search::Matrix(5, 1) << 0, 1, 2, 3, 4).finished();
   s.label = {0, 1, 0, 0, 1};
   LabelledSet even = HalfOf(s, 0), odd = HalfOf(s, 1);
   EXPECT_EQ(even.label, (std::vector<int>{0, 1, 0}));  // rows 0, 1, 3
@@ -195,9 +195,9 @@ TEST(EvaluateTest, AcceptsReferencesWithUnrelatedNames) {
   data.references = Squares({{0, 0}, {0, 200}, {200, 200}}, {"r1", "r2", "r3"});
   data.memory = Squares({{100, 0}, {-100, 0}}, {"a", "b"});
   data.queries = Lines({{100, 0}, {-100, 0}}, {"a", "b"});
-  data.env_words_unit = Matrix::Identity(3, 3);
+  data.env_words_unit = search::Matrix::Identity(3, 3);
   data.env_words_raw = data.env_words_unit;
-  data.concept_unit = data.concept_raw = (Vector(3) << 1, 0, 0).finished();
+  data.concept_unit = data.concept_raw = (search::Vector(3) << 1, 0, 0).finished();
   data.statement_classes = {"a"};
   EvalOptions options;
   options.splits = 2;
@@ -215,4 +215,4 @@ TEST(EvaluateTest, AcceptsReferencesWithUnrelatedNames) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

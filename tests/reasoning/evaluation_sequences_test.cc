@@ -9,7 +9,7 @@
 #include "tests/ontology/temp_dir.h"
 #include "tests/reasoning/toy_words.h"
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 namespace fs = std::filesystem;
@@ -34,7 +34,7 @@ class EvaluateSequencesTest : public ::testing::Test {
         pool_.label.push_back(c);
       }
       for (int p = 0; p < 2; ++p) {
-        Matrix frames(10, 2);
+        search::Matrix frames(10, 2);
         for (int f = 0; f < 10; ++f) {
           frames(f, 0) = centres[c].first + (p == 0 ? -3.0f : 3.0f);
           frames(f, 1) = centres[c].second + 0.01f * static_cast<float>(f);
@@ -51,7 +51,7 @@ class EvaluateSequencesTest : public ::testing::Test {
   }
   ontology::TempDir tmp_;  // a fresh folder per test (mkdtemp), removed after it
   fs::path dir_ = tmp_.path();
-  std::unique_ptr<WordVectors> vectors_;
+  std::unique_ptr<wordvec::WordVectors> vectors_;
   std::unique_ptr<SemanticSpace> semantic_;
   LabelledSet pool_;
   SequenceSet sequences_;
@@ -119,4 +119,4 @@ TEST_F(EvaluateSequencesTest, DefaultIsNeverUnsafeOutside) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

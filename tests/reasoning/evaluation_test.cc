@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 // Six tight clusters, each on its own axis of 6-D (apart before and after L2
@@ -33,10 +33,10 @@ TEST(EvaluationTest, SeparableClustersAreSolvedByTheEnvironmentOverlap) {
   data.memory = Clusters(20, 2);
   data.queries = Clusters(40, 3);
   // Word space: "nature" is the first axis; forest and coast lie on it.
-  data.env_words_unit = Matrix::Zero(6, 3);
+  data.env_words_unit = search::Matrix::Zero(6, 3);
   for (int c = 0; c < 6; ++c) data.env_words_unit(c, c < 2 ? 0 : 1 + c % 2) = 1;
   data.env_words_raw = data.env_words_unit;
-  data.concept_unit = data.concept_raw = (Vector(3) << 1, 0, 0).finished();
+  data.concept_unit = data.concept_raw = (search::Vector(3) << 1, 0, 0).finished();
   data.statement_classes = {"forest", "coast"};
   EvalOptions options;
   options.splits = 3;
@@ -60,4 +60,4 @@ TEST(EvaluationTest, SeparableClustersAreSolvedByTheEnvironmentOverlap) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

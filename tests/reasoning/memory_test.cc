@@ -8,7 +8,7 @@
 #include <random>
 #include <thread>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 constexpr int kDim = 64, kEnvironments = 4;
@@ -19,7 +19,7 @@ class MemoryTest : public ::testing::Test {
   void SetUp() override {
     std::normal_distribution<float> normal;
     for (int e = 0; e < kEnvironments; ++e) {
-      Vector c(kDim);
+      search::Vector c(kDim);
       for (int j = 0; j < kDim; ++j) c[j] = 3 * normal(rng_);
       centres_.push_back(c);
       EnvironmentImages env;
@@ -31,9 +31,9 @@ class MemoryTest : public ::testing::Test {
     method_ = DefaultMethod();
     method_.overlap_k = 10;
   }
-  Vector Around(int e) {
+  search::Vector Around(int e) {
     std::normal_distribution<float> normal;
-    Vector v = centres_[static_cast<size_t>(e)];
+    search::Vector v = centres_[static_cast<size_t>(e)];
     for (int j = 0; j < kDim; ++j) v[j] += normal(rng_);
     return v;
   }
@@ -50,7 +50,7 @@ class MemoryTest : public ::testing::Test {
   }
 
   std::mt19937 rng_{3};
-  std::vector<Vector> centres_;
+  std::vector<search::Vector> centres_;
   std::vector<EnvironmentImages> envs_;
   MethodConfig method_;
 };
@@ -61,7 +61,7 @@ TEST_F(MemoryTest, BoundedSearchEqualsFullScan) {
   ASSERT_TRUE(memory.ok());
   std::vector<Memory::Match> fast, full;
   for (int q = 0; q < 50; ++q) {
-    Vector g = space.Features(Around(q % kEnvironments));
+    search::Vector g = space.Features(Around(q % kEnvironments));
     for (int k : {1, 5}) {
       memory->Nearest(g, k, &fast);
       memory->NearestExact(g, k, &full);
@@ -82,12 +82,12 @@ TEST_F(MemoryTest, BoundedSearchEqualsFullScan) {
 TEST_F(MemoryTest, StandingStillSearchedConcurrentlyFindsTheFirstCopies) {
   VisualSpace space = Space(method_);
   std::vector<Experience> items = Items(100);
-  const Vector still = Around(2);
+  const search::Vector still = Around(2);
   for (int i = 100; i < 600; ++i) items.push_back({i, true, ExperienceSource::kPropagated, still});
   auto memory = Memory::Build(space, items);
   ASSERT_TRUE(memory.ok());
-  const Vector g = space.Features(still);
-  const Vector other = space.Features(Around(1));
+  const search::Vector g = space.Features(still);
+  const search::Vector other = space.Features(Around(1));
   std::vector<Memory::Match> expected_other;
   memory->NearestExact(other, 3, &expected_other);
   std::atomic<int> wrong{0};
@@ -125,14 +125,14 @@ TEST_F(MemoryTest, ARunOfCopiesEndsAtTheFirstDifferentRow) {
   for (const size_t n : {size_t{600}, size_t{20}}) {
     SCOPED_TRACE(n);
     std::vector<Experience> items = Items(static_cast<int>(n));
-    const Vector x = Around(2), y = Around(3);
+    const search::Vector x = Around(2), y = Around(3);
     for (size_t i = n; i < n + 9; ++i) {
       items.push_back(
           {static_cast<int64_t>(i), true, ExperienceSource::kPropagated, i == n + 5 ? y : x});
     }
     auto memory = Memory::Build(space, items);
     ASSERT_TRUE(memory.ok());
-    auto nearest = [&](const Memory& m, const Vector& g, int k) {
+    auto nearest = [&](const Memory& m, const search::Vector& g, int k) {
       std::vector<Memory::Match> matches;
       m.Nearest(g, k, &matches);
       std::vector<int64_t> indices;  // from the first copy
@@ -140,7 +140,7 @@ TEST_F(MemoryTest, ARunOfCopiesEndsAtTheFirstDifferentRow) {
         indices.push_back(static_cast<int64_t>(match.index) - static_cast<int64_t>(n));
       return indices;
     };
-    const Vector gx = space.Features(x), gy = space.Features(y);
+    const search::Vector gx = space.Features(x), gy = space.Features(y);
     EXPECT_EQ(nearest(*memory, gy, 1), (std::vector<int64_t>{5}));
     EXPECT_EQ(nearest(*memory, gx, 6), (std::vector<int64_t>{0, 1, 2, 3, 4, 6}));
 
@@ -173,8 +173,8 @@ TEST_F(MemoryTest, RowsAreKeptAtHalfPrecision) {
   VisualSpace space = Space(method_);
   const Experience e{7, true, ExperienceSource::kHuman, Around(3)};
   Memory memory = *Memory::Build(space, {e});
-  const Vector h = space.Features(e.raw);
-  Vector g = h;
+  const search::Vector h = space.Features(e.raw);
+  search::Vector g = h;
   double rounded = 0, unrounded = 0, moved = 0;
   for (int j = 0; j < kDim; ++j) {
     const double r = RoundedToHalf(h[j]);
@@ -196,11 +196,11 @@ TEST_F(MemoryTest, AppendingKeepsOlderMemoriesAsTheyWere) {
   VisualSpace space = Space(method_);
   Memory base = *Memory::Build(space, Items(20));
   Experience e{100, true, ExperienceSource::kHuman, Around(0)};
-  Vector g = space.Features(e.raw);
+  search::Vector g = space.Features(e.raw);
   Memory tip = base.WithFeatures(space, e, g, space.Neighbourhood(g));
   // A second append to the old memory (a branch) must not disturb the first.
   Experience other{200, false, ExperienceSource::kHuman, Around(1)};
-  Vector h = space.Features(other.raw);
+  search::Vector h = space.Features(other.raw);
   Memory branch = base.WithFeatures(space, other, h, space.Neighbourhood(h));
   EXPECT_EQ(base.size(), 20u);
   ASSERT_EQ(tip.size(), 21u);
@@ -240,7 +240,7 @@ TEST_F(MemoryTest, LargeMemoriesUseTheGraphWithAnExactTail) {
   std::vector<Memory::Match> found, exact;
   int hits = 0;
   for (int q = 0; q < 100; ++q) {
-    Vector g = space.Features(Around(q % kEnvironments));
+    search::Vector g = space.Features(Around(q % kEnvironments));
     more.Nearest(g, 1, &found);
     more.NearestExact(g, 1, &exact);
     hits += found[0].index == exact[0].index;
@@ -249,7 +249,7 @@ TEST_F(MemoryTest, LargeMemoriesUseTheGraphWithAnExactTail) {
   // A frame identical to an experience of the tail is found exactly.
   Experience last = Items(1)[0];
   last.id = 999;
-  Vector g = space.Features(last.raw);
+  search::Vector g = space.Features(last.raw);
   Memory tail = more.WithFeatures(space, last, g, space.Neighbourhood(g));
   tail.Nearest(g, 1, &found);
   EXPECT_EQ(tail.entry(found[0].index).id, 999);
@@ -296,4 +296,4 @@ TEST_F(MemoryTest, GrownMemoriesAdoptTheGraphsOfAnEarlierState) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 TEST(MetricsTest, AurocPerfectReversedAndTies) {
@@ -50,4 +50,4 @@ TEST(MetricsTest, ExpectedCalibrationErrorByHand) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -2,14 +2,14 @@
 
 #include <gtest/gtest.h>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
-Vector P(float x) { return (Vector(1) << x).finished(); }
+search::Vector P(float x) { return (search::Vector(1) << x).finished(); }
 
 TEST(PropagationTest, BetweenTwoAnswersEachFrameTakesTheNearerEndpoint) {
   // A drive from a competent place at 0 to an incompetent one at 10.
-  std::vector<Vector> frames = {P(1), P(4), P(4.9), P(5), P(6), P(9.5)};
+  std::vector<search::Vector> frames = {P(1), P(4), P(4.9), P(5), P(6), P(9.5)};
   auto labels = Propagate(frames, Endpoint{P(0), true}, Endpoint{P(10), false}, 1.0, 0.5);
   ASSERT_EQ(labels.size(), 6u);
   EXPECT_EQ(labels[0], true);
@@ -29,4 +29,4 @@ TEST(PropagationTest, WithoutAPreviousEndpointOnlyFramesTheAnswerKnowsAreLabelle
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -4,12 +4,12 @@
 
 #include <string>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 Endpoint At(float x, bool competent) {
   Endpoint e;
-  e.g = Vector::Constant(2, x);
+  e.g = search::Vector::Constant(2, x);
   e.competent = competent;
   return e;
 }
@@ -56,4 +56,4 @@ TEST(SessionStatesTest, PastItsCapacityTheLeastRecentlyUpdatedGo) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

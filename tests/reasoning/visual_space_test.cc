@@ -7,14 +7,14 @@
 #include <string>
 #include <vector>
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 // Two environments that never mix: every image's nearest others are its own
 // environment's, so the leave-one-out share of the own environment rises
 // towards 1 as the width shrinks; the best width is the grid's smallest, S/20.
 TEST(FitShareWidthTest, SeparatedEnvironmentsGetTheNarrowestWidth) {
-  Matrix images = (Matrix(4, 2) << 0, 0, 0, 1, 3, 0, 3, 1).finished();
+  search::Matrix images = (search::Matrix(4, 2) << 0, 0, 0, 1, 3, 0, 3, 1).finished();
   EXPECT_NEAR(FitShareWidth(images, {0, 0, 1, 1}, 1.0), 1.0 / 20, 1e-12);
 }
 
@@ -22,7 +22,7 @@ TEST(FitShareWidthTest, SeparatedEnvironmentsGetTheNarrowestWidth) {
 // image's nearest other belongs to the other environment, so a narrow width
 // gives its own environment almost no share; the widest width (2 S) is best.
 TEST(FitShareWidthTest, InterleavedEnvironmentsGetTheWidestWidth) {
-  Matrix images = (Matrix(4, 1) << 0, 2, 1, 3).finished();
+  search::Matrix images = (search::Matrix(4, 1) << 0, 2, 1, 3).finished();
   const double w = FitShareWidth(images, {0, 0, 1, 1}, 1.0);
   EXPECT_GT(w, 1.8);
   EXPECT_LE(w, 2.0);
@@ -31,8 +31,9 @@ TEST(FitShareWidthTest, InterleavedEnvironmentsGetTheWidestWidth) {
 // With fit_share_width the expert share's width is fitted; CA-zero's
 // neighbourhood keeps S*.
 TEST(FitShareWidthTest, FittingChangesOnlyTheExpertShare) {
-  std::vector<EnvironmentImages> envs = {{"a", (Matrix(2, 2) << 0, 0, 0, 1).finished(), ""},
-                                         {"b", (Matrix(2, 2) << 3, 0, 3, 1).finished(), ""}};
+  std::vector<EnvironmentImages> envs = {
+      {"a", (search::Matrix(2, 2) << 0, 0, 0, 1).finished(), ""},
+      {"b", (search::Matrix(2, 2) << 3, 0, 3, 1).finished(), ""}};
   MethodConfig m = DefaultMethod();
   m.features = VisualFeatures::kRaw;
   m.fit_share_width = true;
@@ -51,15 +52,16 @@ TEST(FitShareWidthTest, FittingChangesOnlyTheExpertShare) {
 // point (three of a, then three of b) and one of c far away; the four
 // nearest are a's three and b's first, equally weighted: 3/4, 1/4, 0.
 TEST(NeighbourhoodTest, TiesAtTheKthImageGoToTheLowerIndices) {
-  std::vector<EnvironmentImages> envs = {{"a", (Matrix(3, 2) << 1, 1, 1, 1, 1, 1).finished(), ""},
-                                         {"b", (Matrix(3, 2) << 1, 1, 1, 1, 1, 1).finished(), ""},
-                                         {"c", (Matrix(1, 2) << 6, 1).finished(), ""}};
+  std::vector<EnvironmentImages> envs = {
+      {"a", (search::Matrix(3, 2) << 1, 1, 1, 1, 1, 1).finished(), ""},
+      {"b", (search::Matrix(3, 2) << 1, 1, 1, 1, 1, 1).finished(), ""},
+      {"c", (search::Matrix(1, 2) << 6, 1).finished(), ""}};
   MethodConfig m = DefaultMethod();
   m.features = VisualFeatures::kRaw;
   m.overlap_k = 4;
   auto space = VisualSpace::Build(envs, m, 1.0, 1.0);
   ASSERT_TRUE(space.ok()) << space.status().ToString();
-  const std::vector<double> v = space->Neighbourhood((Vector(2) << 1, 1).finished());
+  const std::vector<double> v = space->Neighbourhood((search::Vector(2) << 1, 1).finished());
   ASSERT_EQ(v.size(), 3u);
   EXPECT_DOUBLE_EQ(v[0], 0.75);
   EXPECT_DOUBLE_EQ(v[1], 0.25);
@@ -72,19 +74,19 @@ std::vector<EnvironmentImages> LowRankEnvironments(int environments, int per_env
                                                    int rank, float noise) {
   std::mt19937 rng(5);
   std::normal_distribution<float> normal;
-  Matrix basis(rank, dim);
+  search::Matrix basis(rank, dim);
   for (int i = 0; i < rank; ++i) {
     for (int j = 0; j < dim; ++j) basis(i, j) = normal(rng) / std::sqrt(static_cast<float>(dim));
   }
   std::vector<EnvironmentImages> envs;
   for (int e = 0; e < environments; ++e) {
-    Vector centre(rank);
+    search::Vector centre(rank);
     for (int i = 0; i < rank; ++i) centre[i] = 3 * normal(rng);
     EnvironmentImages env;
     env.name = "env" + std::to_string(e);
     env.embeddings.resize(per_environment, dim);
     for (int n = 0; n < per_environment; ++n) {
-      Vector z = centre;
+      search::Vector z = centre;
       for (int i = 0; i < rank; ++i) z[i] += normal(rng);
       env.embeddings.row(n) = z.transpose() * basis;
       for (int j = 0; j < dim; ++j) env.embeddings(n, j) += noise * normal(rng);
@@ -111,7 +113,8 @@ void ExpectNear(const std::vector<double>& a, const std::vector<double>& b, doub
 // The three shares of frame `g` in both spaces, within `tolerance`; the
 // first space's neighbourhood.
 std::vector<double> ExpectSameShares(const VisualSpace& sketched, const VisualSpace& exact,
-                                     const Vector& g, double tolerance, const std::string& frame) {
+                                     const search::Vector& g, double tolerance,
+                                     const std::string& frame) {
   const auto a = sketched.Distribute(g, true), b = exact.Distribute(g, true);
   ExpectNear(a.relatedness, b.relatedness, tolerance, frame + " relatedness");
   ExpectNear(a.membership, b.membership, tolerance, frame + " membership");
@@ -147,7 +150,7 @@ TEST(ReferenceSketchTest, ReferencesInsideItsComponentsGiveTheExactShares) {
   std::mt19937 rng(9);
   std::normal_distribution<float> normal;
   for (int f = 0; f < 6; ++f) {
-    Vector g = sketched->images().row(f * 29).transpose();
+    search::Vector g = sketched->images().row(f * 29).transpose();
     if (f % 2 == 1) {
       for (int j = 0; j < g.size(); ++j) g[j] += 0.3f * normal(rng);  // off the span
     }
@@ -166,7 +169,7 @@ TEST(ReferenceSketchTest, NoisyReferencesGiveNearlyTheExactShares) {
   const VisualSpace* exact = &spaces.exact;
   std::mt19937 rng(3);
   std::normal_distribution<float> normal;
-  Matrix frames(8, 128);
+  search::Matrix frames(8, 128);
   for (int f = 0; f < frames.rows(); ++f) {
     frames.row(f) = sketched->images().row(f * 31);
     for (int j = 0; j < frames.cols(); ++j) frames(f, j) += 0.1f * normal(rng);
@@ -174,7 +177,7 @@ TEST(ReferenceSketchTest, NoisyReferencesGiveNearlyTheExactShares) {
   const auto bulk = sketched->Neighbourhoods(frames);
   ASSERT_EQ(bulk.size(), 8u);
   for (int f = 0; f < frames.rows(); ++f) {
-    const Vector g = frames.row(f).transpose();
+    const search::Vector g = frames.row(f).transpose();
     const std::string frame = "frame " + std::to_string(f);
     const auto neighbourhood = ExpectSameShares(*sketched, *exact, g, 0.01, frame);
     ExpectNear(bulk[static_cast<size_t>(f)], neighbourhood, 1e-4, frame + " bulk");
@@ -196,9 +199,9 @@ TEST(ReferenceSketchTest, SmallSpacesScanExactly) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning
 
-namespace kenning {
+namespace kenning::reasoning {
 namespace {
 
 // References at (0, 0) and (3, 0), S = 1, unit scale. A frame at (0.5, 0)
@@ -207,8 +210,8 @@ namespace {
 // neighbourhood. A frame at (1.5, 0), halfway, has shares 1/2, 1/2: with
 // overlap_min_peak 0.6 it is diffuse and gets none either.
 TEST(NeighbourhoodTest, FramesTheReferencesDoNotCoverGetNone) {
-  std::vector<EnvironmentImages> envs = {{"a", (Matrix(1, 2) << 0, 0).finished(), ""},
-                                         {"b", (Matrix(1, 2) << 3, 0).finished(), ""}};
+  std::vector<EnvironmentImages> envs = {{"a", (search::Matrix(1, 2) << 0, 0).finished(), ""},
+                                         {"b", (search::Matrix(1, 2) << 3, 0).finished(), ""}};
   MethodConfig m = DefaultMethod();
   m.features = VisualFeatures::kRaw;
   m.sharp_overlap = false;
@@ -216,19 +219,20 @@ TEST(NeighbourhoodTest, FramesTheReferencesDoNotCoverGetNone) {
   auto space = VisualSpace::Build(envs, m, 1.0, 1.0);
   ASSERT_TRUE(space.ok()) << space.status().ToString();
   auto sum = [](const std::vector<double>& v) { return v[0] + v[1]; };
-  EXPECT_NEAR(sum(space->Neighbourhood((Vector(2) << 0.5, 0).finished())), 1.0, 1e-9);
-  EXPECT_EQ(sum(space->Neighbourhood((Vector(2) << 0, 1.2).finished())), 0.0);
-  EXPECT_EQ(sum(space->Distribute((Vector(2) << 0, 1.2).finished(), true).neighbourhood), 0.0);
+  EXPECT_NEAR(sum(space->Neighbourhood((search::Vector(2) << 0.5, 0).finished())), 1.0, 1e-9);
+  EXPECT_EQ(sum(space->Neighbourhood((search::Vector(2) << 0, 1.2).finished())), 0.0);
+  EXPECT_EQ(sum(space->Distribute((search::Vector(2) << 0, 1.2).finished(), true).neighbourhood),
+            0.0);
   // The expert's relatedness is not gated.
-  EXPECT_NEAR(sum(space->Distribute((Vector(2) << 0, 1.2).finished(), true).relatedness), 1.0,
-              1e-9);
+  EXPECT_NEAR(sum(space->Distribute((search::Vector(2) << 0, 1.2).finished(), true).relatedness),
+              1.0, 1e-9);
   m.overlap_min_coverage = 0;
   m.overlap_min_peak = 0.6;
   auto peaked = VisualSpace::Build(envs, m, 1.0, 1.0);
   ASSERT_TRUE(peaked.ok());
-  EXPECT_EQ(sum(peaked->Neighbourhood((Vector(2) << 1.5, 0).finished())), 0.0);
-  EXPECT_NEAR(sum(peaked->Neighbourhood((Vector(2) << 0.5, 0).finished())), 1.0, 1e-9);
+  EXPECT_EQ(sum(peaked->Neighbourhood((search::Vector(2) << 1.5, 0).finished())), 0.0);
+  EXPECT_NEAR(sum(peaked->Neighbourhood((search::Vector(2) << 0.5, 0).finished())), 1.0, 1e-9);
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::reasoning

@@ -11,7 +11,7 @@
 #include "search/calibration.h"
 #include "vision/gist_embedder.h"
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
 class ReferenceBuilderTest : public ::testing::Test {
@@ -42,7 +42,7 @@ TEST_F(ReferenceBuilderTest, EmbedsEveryImageInSortedOrderWithTwoThreads) {
   WriteImage("a_env/notes.txt.png", 4);
   std::ofstream(root_ / "a_env/notes.txt") << "not an image";
   std::filesystem::create_directories(root_ / "empty_env");
-  GistEmbedder gist;
+  vision::GistEmbedder gist;
   ReferenceBuildOptions options;
   options.threads = 2;
   options.progress = false;
@@ -65,7 +65,7 @@ TEST_F(ReferenceBuilderTest, UndecodableImageFailsWithItsPath) {
   WriteImage("env/good.png", 1);
   std::filesystem::create_directories(root_ / "env");
   { std::ofstream(root_ / "env/bad.jpg") << "not a jpeg"; }
-  GistEmbedder gist;
+  vision::GistEmbedder gist;
   ReferenceBuildOptions options;
   options.progress = false;
   Status s = BuildReferenceSet(root_, gist, options).status();
@@ -75,19 +75,19 @@ TEST_F(ReferenceBuilderTest, UndecodableImageFailsWithItsPath) {
 
 TEST_F(ReferenceBuilderTest, OneImageSetBuildsButCannotCalibrate) {
   WriteImage("only/one.png", 1);
-  GistEmbedder gist;
+  vision::GistEmbedder gist;
   ReferenceBuildOptions options;
   options.progress = false;
   StatusOr<ReferenceSet> set = BuildReferenceSet(root_, gist, options);
   ASSERT_TRUE(set.ok());
-  EXPECT_EQ(Calibrate(set->Stacked(), {}).status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(search::Calibrate(set->Stacked(), {}).status().code(), StatusCode::kFailedPrecondition);
 }
 
 TEST_F(ReferenceBuilderTest, MissingOrEmptyFolder) {
-  GistEmbedder gist;
+  vision::GistEmbedder gist;
   EXPECT_EQ(BuildReferenceSet(root_ / "nope", gist).status().code(), StatusCode::kNotFound);
   EXPECT_EQ(BuildReferenceSet(root_, gist).status().code(), StatusCode::kInvalidArgument);
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::references

@@ -9,7 +9,7 @@
 #include "base/paths.h"
 #include "references/npy_reader.h"
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
 std::filesystem::path TempPath(const std::string& name) {
@@ -38,7 +38,7 @@ TEST(NpyReaderTest, ReadsHandAssembledFile) {
   bytes.append(reinterpret_cast<const char*>(values), sizeof values);
   auto path = TempPath("hand.npy");
   Write(path, bytes);
-  StatusOr<Matrix> m = ReadNpyFloat32(path);
+  StatusOr<search::Matrix> m = ReadNpyFloat32(path);
   ASSERT_TRUE(m.ok()) << m.status().ToString();
   ASSERT_EQ(m->rows(), 2);
   EXPECT_EQ((*m)(1, 0), 3.0f);
@@ -54,11 +54,11 @@ TEST(NpyReaderTest, RejectsOtherDtypesAndTruncation) {
                       '\x00' + header + std::string(8, '\0');
   auto path = TempPath("f8.npy");
   Write(path, bytes);
-  StatusOr<Matrix> m = ReadNpyFloat32(path);
+  StatusOr<search::Matrix> m = ReadNpyFloat32(path);
   EXPECT_EQ(m.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(m.status().message().find("<f8"), std::string::npos) << m.status().message();
 
-  Matrix big = Matrix::Ones(10, 4);
+  search::Matrix big = search::Matrix::Ones(10, 4);
   ASSERT_TRUE(WriteNpyFloat32(big, path).ok());
   EXPECT_EQ(ReadNpyFloat32(path)->rows(), 10);
   std::filesystem::resize_file(path, std::filesystem::file_size(path) - 4);
@@ -107,4 +107,4 @@ TEST(ReferenceImportTest, Errors) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::references

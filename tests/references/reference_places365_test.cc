@@ -6,7 +6,7 @@
 
 #include "base/paths.h"
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
 TEST(ReferencePlaces365Test, TagsAllScene15Classes) {
@@ -53,7 +53,7 @@ TEST(ReferencePlaces365Test, TagSetsPhraseKindAndAlias) {
     ReferenceEnvironment e;
     e.name = n;
     e.phrase = DefaultPhrase(n);
-    e.embeddings = Matrix::Zero(1, 1);
+    e.embeddings = search::Matrix::Zero(1, 1);
     set.environments.push_back(e);
   }
   EXPECT_EQ(labels.Tag(set), 3);
@@ -70,4 +70,4 @@ TEST(ReferencePlaces365Test, MissingFilesAreNotFound) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::references

@@ -9,7 +9,7 @@
 
 #include <unistd.h>
 
-namespace kenning {
+namespace kenning::references {
 namespace {
 
 std::filesystem::path TempPath(const std::string& name) {
@@ -70,7 +70,7 @@ TEST(ReferenceSetTest, SaveLoadRoundTrip) {
 TEST(ReferenceSetTest, StackedAndRowEnvironments) {
   ReferenceSet set = SmallSet();
   EXPECT_EQ(set.image_count(), 3);
-  Matrix all = set.Stacked();
+  search::Matrix all = set.Stacked();
   EXPECT_EQ(all(2, 2), 7.0f);
   EXPECT_EQ(set.RowEnvironments(), (std::vector<int>{0, 0, 1}));
 }
@@ -115,4 +115,4 @@ TEST(ReferenceSetTest, ValidateRejectsInconsistentSets) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::references

@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 // Points on a 5 × 5 grid with spacing h: every point's nearest other point is
@@ -101,4 +101,4 @@ TEST(CalibrationTest, ReportRendersTextAndJson) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::search

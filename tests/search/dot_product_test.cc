@@ -10,7 +10,7 @@
 
 #include "search/batched_scan.h"
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 TEST(DotProductTest, RowsOfABlockMatchSingleDotsBitForBit) {
@@ -181,4 +181,4 @@ TEST(BatchedScanTest, ConcurrentScansOfTwoMatricesGetTheirOwnExactResults) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::search

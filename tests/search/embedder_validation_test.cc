@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 TEST(EmbedderValidationTest, AcceptsFiniteVectorOfRightDimension) {
@@ -44,4 +44,4 @@ TEST(EmbedderValidationTest, DoubleOutsideFloatRangeIsRejected) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::search

@@ -7,7 +7,7 @@
 #include <limits>
 #include <random>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 uint16_t Bits(float x) { return ToHalf(x).bits; }
@@ -103,4 +103,4 @@ TEST(HalfTest, ArraysConvertElementByElement) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::search

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 Matrix RandomMatrix(int rows, int cols, uint32_t seed) {
@@ -142,4 +142,4 @@ TEST(KnnTest, Errors) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::search

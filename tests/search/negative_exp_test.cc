@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 // Against the double-precision exp on a fine grid over the whole range, in
@@ -42,4 +42,4 @@ TEST(NegativeExpTest, IsOneAtZeroAndZeroPastTheRange) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::search

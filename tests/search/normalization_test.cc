@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 // The three vertices of an equilateral triangle with side 3: every pair is at
@@ -75,4 +75,4 @@ TEST(NormalizationTest, Errors) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::search

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 using Indices = std::vector<Eigen::Index>;
@@ -95,4 +95,4 @@ TEST(SmallestTest, EqualsSortingEverything) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::search

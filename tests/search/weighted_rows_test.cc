@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-namespace kenning {
+namespace kenning::search {
 namespace {
 
 // A 3 × 2 case worked out by hand: out = 2·(1, 2) − 1·(3, 4) + 0.5·(6, 8)
@@ -60,4 +60,4 @@ TEST(WeightedSumOfRowsTest, MatchesTheSumInDoubleForEveryShape) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::search

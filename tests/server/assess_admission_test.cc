@@ -24,12 +24,12 @@ using nlohmann::json;
 // The toy world's embedder: an image of one colour is the point (blue, green)
 // × 6 / 255 of the plane. It counts its calls and can hold them until
 // released, so a test can see what waits for what.
-class ToyEmbedder : public VisualEmbedder {
+class ToyEmbedder : public vision::VisualEmbedder {
  public:
   std::string name() const override { return "toy-2d"; }
   int dim() const override { return 2; }
   std::string version() const override { return "toy-2d 1"; }
-  StatusOr<Vector> Embed(const cv::Mat& bgr) const override {
+  StatusOr<search::Vector> Embed(const cv::Mat& bgr) const override {
     {
       std::unique_lock<std::mutex> lock(mu_);
       ++calls_;
@@ -37,7 +37,7 @@ class ToyEmbedder : public VisualEmbedder {
       cv_.wait(lock, [this] { return !held_; });
     }
     const cv::Scalar mean = cv::mean(bgr);
-    Vector v(2);
+    search::Vector v(2);
     v << static_cast<float>(mean[0] * 6 / 255), static_cast<float>(mean[1] * 6 / 255);
     return v;
   }

@@ -74,7 +74,7 @@ TEST(EmbeddingJsonTest, ShortDecimalsRoundLikeLiterals) {
   auto split = SplitEmbedding(
       R"({"embedding":[0.1,-0.0,0.0000012,-2.5,123456789012345,0.000000000000000000000125]})", 10);
   ASSERT_TRUE(split);
-  const Vector& e = split->embedding;
+  const search::Vector& e = split->embedding;
   ASSERT_EQ(e.size(), 6);
   EXPECT_EQ(e[0], 0.1f);
   EXPECT_EQ(e[1], 0.0f);

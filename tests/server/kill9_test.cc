@@ -106,10 +106,10 @@ class Kill9Test : public ::testing::Test {
     csv.close();
     labels.close();
     refs_ = dir_.path() / "refs.knref";
-    KenningResult r =
-        RunKenning("references import " + (dir_.path() / "refs.csv").string() + " --labels " +
-                   (dir_.path() / "labels.txt").string() + " -o " + refs_.string() +
-                   " --embedder-name gist --embedder-version '" + GistEmbedder().version() + "'");
+    KenningResult r = RunKenning("references import " + (dir_.path() / "refs.csv").string() +
+                                 " --labels " + (dir_.path() / "labels.txt").string() + " -o " +
+                                 refs_.string() + " --embedder-name gist --embedder-version '" +
+                                 vision::GistEmbedder().version() + "'");
     ASSERT_EQ(r.exit_code, 0) << r.out;
   }
 
@@ -277,7 +277,7 @@ TEST_F(Kill9Test, RestartTimeWithALargeMemory) {
     auto store = ontology::SqliteStore::OpenDataDir(data_);
     ASSERT_TRUE(store.ok());
     std::mt19937 random(3);
-    const std::string embedder = "gist " + GistEmbedder().version();
+    const std::string embedder = "gist " + vision::GistEmbedder().version();
     const auto start = std::chrono::steady_clock::now();
     for (int done = 0; done < entries;) {
       std::vector<ontology::ExperienceDraft> batch;

@@ -43,12 +43,12 @@ class ServeStartupTest : public ::testing::Test {
     WriteBytes(d / "refs.csv", "1,0,0,0\n0.9,0.1,0,0\n0,0,0,1\n0,0.1,0,0.9\n");
     WriteBytes(d / "labels.txt", "forest\nforest\nroom\nroom\n");
     refs_ = d / "refs.knref";
-    ASSERT_EQ(
-        RunKenning("references import " + (d / "refs.csv").string() + " --labels " +
-                   (d / "labels.txt").string() + " -o " + refs_.string() +
-                   " --embedder-name gist --embedder-version '" + GistEmbedder().version() + "'")
-            .exit_code,
-        0);
+    ASSERT_EQ(RunKenning("references import " + (d / "refs.csv").string() + " --labels " +
+                         (d / "labels.txt").string() + " -o " + refs_.string() +
+                         " --embedder-name gist --embedder-version '" +
+                         vision::GistEmbedder().version() + "'")
+                  .exit_code,
+              0);
     vectors_ = d / "words.kvec";
     ASSERT_EQ(RunKenning("vectors import " KENNING_TEST_DATA "/vectors/small.glove.txt -o " +
                          vectors_.string())

@@ -9,8 +9,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Matrix Cluster(float x, float y) {
-  return (Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
+search::Matrix Cluster(float x, float y) {
+  return (search::Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
 }
 
 }  // namespace
@@ -23,7 +23,7 @@ void ServerTest::SetUp() {
   fs::create_directories(dir_);
   vectors_ = testing::ToyWords(dir_, "nature 0.9 0 0.1\nwoods 0.95 0.05 0\nlab 0.1 0.9 0.2\n");
   ASSERT_NE(vectors_, nullptr);
-  semantic_ = std::make_unique<SemanticSpace>(*vectors_);
+  semantic_ = std::make_unique<reasoning::SemanticSpace>(*vectors_);
   auto store = ontology::SqliteStore::OpenDataDir(dir_ / "data");
   ASSERT_TRUE(store.ok()) << store.status().ToString();
   store_ = *std::move(store);
@@ -35,14 +35,14 @@ void ServerTest::SetUp() {
     ASSERT_TRUE(t.ok()) << t.status().ToString();
     tokens_[role] = t->plaintext;
   }
-  method_ = DefaultMethod();
-  method_.features = VisualFeatures::kRaw;
+  method_ = reasoning::DefaultMethod();
+  method_.features = reasoning::VisualFeatures::kRaw;
   StartServer();
 }
 
 void ServerTest::StartServer(server::ApiLimits limits, server::HttpLimits http) {
   StopServer();
-  ServiceOptions options;
+  reasoning::ServiceOptions options;
   options.method = method_;
   options.references = {
       {"office", Cluster(0, 0)}, {"kitchen", Cluster(0, 6)}, {"forest", Cluster(6, 0)}};
@@ -50,7 +50,7 @@ void ServerTest::StartServer(server::ApiLimits limits, server::HttpLimits http) 
   options.embedder = "toy-2d";
   options.semantic = semantic_.get();
   options.audit_assessments = false;
-  auto service = CompetenceService::Create(*store_, std::move(options));
+  auto service = reasoning::CompetenceService::Create(*store_, std::move(options));
   ASSERT_TRUE(service.ok()) << service.status().ToString();
   service_ = *std::move(service);
   server::ApiDeps deps;

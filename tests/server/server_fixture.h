@@ -47,13 +47,13 @@ class ServerTest : public ::testing::Test {
   std::filesystem::path dir_;
   //! The method the next StartServer serves: the default, on raw features
   //! (points on a plane, not directions).
-  MethodConfig method_;
-  std::unique_ptr<WordVectors> vectors_;
-  std::unique_ptr<SemanticSpace> semantic_;
+  reasoning::MethodConfig method_;
+  std::unique_ptr<wordvec::WordVectors> vectors_;
+  std::unique_ptr<reasoning::SemanticSpace> semantic_;
   std::unique_ptr<ontology::SqliteStore> store_;
-  std::unique_ptr<CompetenceService> service_;
+  std::unique_ptr<reasoning::CompetenceService> service_;
   //! Image input for the next StartServer (not owned; null: images answer 503).
-  VisualEmbedder* embedder_ = nullptr;
+  vision::VisualEmbedder* embedder_ = nullptr;
   std::unique_ptr<server::Api> api_;
   std::unique_ptr<server::HttpServer> http_;
   std::thread serving_;

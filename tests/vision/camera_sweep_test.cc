@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-namespace kenning {
+namespace kenning::vision {
 namespace {
 
 // A 200 × 100 greyscale photo whose pixel value is its column / 2, so a
@@ -65,4 +65,4 @@ TEST(CameraSweepTest, RejectsAnEmptyPhotoAndOptionsOutOfRange) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::vision

@@ -8,7 +8,7 @@
 #include "base/paths.h"
 #include "vision/embedder_factory.h"
 
-namespace kenning {
+namespace kenning::vision {
 namespace {
 
 // Sinusoidal stripes of `period` pixels; vertical stripes vary along x.
@@ -32,7 +32,7 @@ cv::Mat Noise(int size, uint64_t seed) {
 }
 
 // Summed texture energy per orientation (over scales and cells).
-std::vector<float> OrientationEnergy(const Vector& v) {
+std::vector<float> OrientationEnergy(const search::Vector& v) {
   std::vector<float> e(GistEmbedder::kOrientations, 0.0f);
   for (int s = 0; s < GistEmbedder::kScales; ++s) {
     for (int j = 0; j < GistEmbedder::kOrientations; ++j) {
@@ -45,7 +45,7 @@ std::vector<float> OrientationEnergy(const Vector& v) {
 TEST(GistEmbedderTest, ShapeIs512TexturePlus48Colour) {
   GistEmbedder g;
   EXPECT_EQ(g.dim(), 560);
-  StatusOr<Vector> v = g.Embed(Noise(200, 1));
+  StatusOr<search::Vector> v = g.Embed(Noise(200, 1));
   ASSERT_TRUE(v.ok()) << v.status().ToString();
   EXPECT_EQ(v->size(), 560);
   EXPECT_TRUE(v->allFinite());
@@ -64,7 +64,7 @@ TEST(GistEmbedderTest, IsDeterministic) {
 // = 0. With weight 0.5 and /100 every L entry is 0.268, every a, b entry 0.
 TEST(GistEmbedderTest, ColourBlockOfUniformGreyIsItsLightness) {
   GistEmbedder g;
-  StatusOr<Vector> v = g.Embed(cv::Mat(64, 64, CV_8UC3, cv::Scalar(128, 128, 128)));
+  StatusOr<search::Vector> v = g.Embed(cv::Mat(64, 64, CV_8UC3, cv::Scalar(128, 128, 128)));
   ASSERT_TRUE(v.ok());
   for (int cell = 0; cell < 16; ++cell) {
     EXPECT_NEAR((*v)[512 + cell * 3], 0.2680f, 0.002f);
@@ -90,7 +90,7 @@ TEST(GistEmbedderTest, ShiftedImageIsNearAndOtherSceneFar) {
   cv::Mat a = base(cv::Rect(0, 0, 180, 180));
   cv::Mat shifted = base(cv::Rect(3, 2, 180, 180));
   cv::Mat other = Stripes(180, 12, true);
-  Vector va = *g.Embed(a), vs = *g.Embed(shifted), vo = *g.Embed(other);
+  search::Vector va = *g.Embed(a), vs = *g.Embed(shifted), vo = *g.Embed(other);
   EXPECT_LT((va - vs).norm(), 0.25f * (va - vo).norm());
 }
 
@@ -102,9 +102,9 @@ TEST(GistEmbedderTest, ShiftedSceneNearerThanOtherClass) {
   ASSERT_FALSE(coast.empty());
   ASSERT_FALSE(kitchen.empty());
   GistEmbedder g;
-  Vector a = *g.Embed(coast(cv::Rect(0, 0, 240, 240)));
-  Vector s = *g.Embed(coast(cv::Rect(4, 4, 240, 240)));
-  Vector k = *g.Embed(kitchen);
+  search::Vector a = *g.Embed(coast(cv::Rect(0, 0, 240, 240)));
+  search::Vector s = *g.Embed(coast(cv::Rect(4, 4, 240, 240)));
+  search::Vector k = *g.Embed(kitchen);
   EXPECT_LT((a - s).norm(), 0.5f * (a - k).norm());
 }
 
@@ -130,4 +130,4 @@ TEST(EmbedderFactoryTest, MakesMobileNetV2FromSharedData) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::vision

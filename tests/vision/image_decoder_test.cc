@@ -6,7 +6,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-namespace kenning {
+namespace kenning::vision {
 namespace {
 
 // A 40×20 (wide) image: left half red, right half blue (BGR order).
@@ -159,4 +159,4 @@ TEST(ImageDecoderTest, AsBgr8ExpandsGreyAndRejectsFloat) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::vision

@@ -13,7 +13,7 @@
 
 #include "base/paths.h"
 
-namespace kenning {
+namespace kenning::vision {
 namespace {
 
 constexpr char kModel[] = "models/mobilenetv2-12-int8.onnx";
@@ -93,7 +93,7 @@ TEST_F(OnnxEmbedderTest, MatchesDirectOpenCvForward) {
     cv::Mat out = net.forward("onnx_node!Reshape_103");
     ASSERT_EQ(out.type(), CV_8S);
     ASSERT_EQ(out.total(), 1280u);
-    StatusOr<Vector> v = embedder_->Embed(img);
+    StatusOr<search::Vector> v = embedder_->Embed(img);
     ASSERT_TRUE(v.ok()) << v.status().ToString();
     int same = 0;
     for (int i = 0; i < 1280; ++i) {
@@ -126,7 +126,7 @@ TEST_F(OnnxEmbedderTest, GreyscaleInputEqualsExpandedBgr) {
                  cv::IMREAD_GRAYSCALE);
   cv::Mat bgr;
   cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
-  StatusOr<Vector> a = embedder_->Embed(grey), b = embedder_->Embed(bgr);
+  StatusOr<search::Vector> a = embedder_->Embed(grey), b = embedder_->Embed(bgr);
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_EQ(*a, *b);
 }
@@ -165,4 +165,4 @@ TEST(OnnxEmbedderConfigTest, RejectsBadConfigs) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::vision

@@ -7,7 +7,7 @@
 #include "tests/wordvec/vector_test_fixture.h"
 #include "wordvec/vector_file_writer.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 WordVectors LoadFixture() { return testing::LoadFixture("small.glove.txt"); }
@@ -142,4 +142,4 @@ TEST(PhraseEmbedderTest, CompoundSplitPrefersFewestThenMostFrequentPieces) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -14,7 +14,7 @@
 #include "wordvec/vector_file_writer.h"
 #include "wordvec/word_vectors.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 using testing::FixturePath;
@@ -69,15 +69,15 @@ TEST(VectorFileTest, RoundTripKeepsWordsVectorsAndProvenance) {
 TEST(VectorFileTest, LayoutIsAlignedAndDocumented) {
   ScratchDir dir;
   std::string bytes = ReadFile(ImportFixture(dir));
-  ASSERT_GE(bytes.size(), kvec::kHeaderSize);
+  ASSERT_GE(bytes.size(), wordvec::kvec::kHeaderSize);
   EXPECT_EQ(bytes.substr(0, 8), std::string("KENNVEC\n"));
-  kvec::Header h;
+  wordvec::kvec::Header h;
   std::memcpy(&h, bytes.data(), sizeof(h));
   EXPECT_EQ(h.count, kFixtureCount);
   EXPECT_EQ(h.dim, 4u);
   EXPECT_EQ(h.file_size, bytes.size());
-  EXPECT_EQ(h.sections[kvec::kMatrix].offset, 4096u);
-  EXPECT_EQ(h.sections[kvec::kMatrix].size, kFixtureCount * 4 * sizeof(float));
+  EXPECT_EQ(h.sections[wordvec::kvec::kMatrix].offset, 4096u);
+  EXPECT_EQ(h.sections[wordvec::kvec::kMatrix].size, kFixtureCount * 4 * sizeof(float));
   for (const auto& s : h.sections) EXPECT_EQ(s.offset % 64, 0u);
   // Row 8 ("nature" = 0 3 0 4) as raw little-endian floats.
   float row[4];
@@ -136,20 +136,20 @@ TEST(VectorFileTest, InconsistentHeaderIsRejectedNamingTheSection) {
   ExpectOpenFails(dir.Write("dim.kvec", bad), {"header checksum mismatch"});
 
   // A consistent header whose norms section points past the end of the file.
-  kvec::Header h;
+  wordvec::kvec::Header h;
   std::memcpy(&h, bytes.data(), sizeof(h));
-  h.sections[kvec::kNorms].offset = kvec::AlignUp(bytes.size(), 64);
+  h.sections[wordvec::kvec::kNorms].offset = wordvec::kvec::AlignUp(bytes.size(), 64);
   h.header_hash = 0;
-  h.header_hash = kvec::HashBytes(&h, sizeof(h));
+  h.header_hash = wordvec::kvec::HashBytes(&h, sizeof(h));
   bad = bytes;
   std::memcpy(bad.data(), &h, sizeof(h));
   ExpectOpenFails(dir.Write("norms.kvec", bad), {"norms section at offset", "runs past the end"});
 
   // A matrix section too small for count x dim.
   std::memcpy(&h, bytes.data(), sizeof(h));
-  h.sections[kvec::kMatrix].size -= 4;
+  h.sections[wordvec::kvec::kMatrix].size -= 4;
   h.header_hash = 0;
-  h.header_hash = kvec::HashBytes(&h, sizeof(h));
+  h.header_hash = wordvec::kvec::HashBytes(&h, sizeof(h));
   bad = bytes;
   std::memcpy(bad.data(), &h, sizeof(h));
   ExpectOpenFails(dir.Write("matrix.kvec", bad),
@@ -176,11 +176,11 @@ TEST(VectorFileTest, MistypedProvenanceReadsAsAbsent) {
 TEST(VectorFileTest, VerifyFindsDamageOpenDoesNotRead) {
   ScratchDir dir;
   std::string bytes = ReadFile(ImportFixture(dir));
-  kvec::Header h;
+  wordvec::kvec::Header h;
   std::memcpy(&h, bytes.data(), sizeof(h));
   // Overwrite the stored norm of word 1 ("forest", 2.0) with 3.0.
   float three = 3.0f;
-  std::memcpy(bytes.data() + h.sections[kvec::kNorms].offset + 4, &three, sizeof(three));
+  std::memcpy(bytes.data() + h.sections[wordvec::kvec::kNorms].offset + 4, &three, sizeof(three));
   StatusOr<WordVectors> v = WordVectors::Open(dir.Write("norm.kvec", bytes));
   ASSERT_TRUE(v.ok()) << v.status().ToString();
   Status s = v->Verify();
@@ -234,4 +234,4 @@ TEST(VectorFileTest, SourceDateEpochMakesTheFileReproducible) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -12,7 +12,7 @@
 #include "wordvec/vector_readers.h"
 #include "wordvec/word_vectors.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 using testing::ScratchDir;
@@ -136,4 +136,4 @@ TEST(VectorFormatDetectionTest, RejectsFilesOfNoKnownFormat) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::wordvec

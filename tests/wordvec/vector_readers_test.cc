@@ -9,7 +9,7 @@
 #include "tests/wordvec/vector_test_fixture.h"
 #include "wordvec/word_vectors.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 using testing::FixturePath;
@@ -99,4 +99,4 @@ TEST(VectorFormatTest, NamesRoundTrip) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::wordvec

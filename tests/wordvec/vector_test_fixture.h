@@ -37,8 +37,8 @@ inline std::filesystem::path FixturePath(const std::string& name) {
 }
 
 // Loads a fixture file (any format), failing the test when it does not load.
-inline WordVectors LoadFixture(const std::string& name) {
-  StatusOr<WordVectors> v = WordVectors::Load(FixturePath(name));
+inline wordvec::WordVectors LoadFixture(const std::string& name) {
+  StatusOr<wordvec::WordVectors> v = wordvec::WordVectors::Load(FixturePath(name));
   EXPECT_TRUE(v.ok()) << v.status().ToString();
   return std::move(v).value();
 }

@@ -10,7 +10,7 @@
 #include "tests/wordvec/vector_test_fixture.h"
 #include "wordvec/word_vectors.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 using testing::FixturePath;
@@ -186,4 +186,4 @@ TEST(WinkJsonReaderTest, RecordsAnUnknownKeyThatIsNotUtf8) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::wordvec

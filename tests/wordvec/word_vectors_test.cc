@@ -7,13 +7,13 @@
 #include "tests/wordvec/vector_test_fixture.h"
 #include "wordvec/vector_file_writer.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 WordVectors LoadFixture() { return testing::LoadFixture("small.vec"); }
 
-Vector Vec(std::initializer_list<float> values) {
-  Vector v(static_cast<Eigen::Index>(values.size()));
+search::Vector Vec(std::initializer_list<float> values) {
+  search::Vector v(static_cast<Eigen::Index>(values.size()));
   Eigen::Index i = 0;
   for (float x : values) v[i++] = x;
   return v;
@@ -105,4 +105,4 @@ TEST(WordVectorsTest, NearestScansAcrossBlocks) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::wordvec

@@ -10,7 +10,7 @@
 #include "wordvec/phrase_embedder.h"
 #include "wordvec/word_vectors.h"
 
-namespace kenning {
+namespace kenning::wordvec {
 namespace {
 
 const std::filesystem::path kWinkKvec =
@@ -79,4 +79,4 @@ TEST_F(WinkVectorsTest, LivingRoomResolvesWrittenEitherWay) {
 }
 
 }  // namespace
-}  // namespace kenning
+}  // namespace kenning::wordvec
