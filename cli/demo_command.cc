@@ -14,6 +14,7 @@
 #include "cli/command_table.h"
 #include "cli/demo_route.h"
 #include "cli/demo_svg.h"
+#include "cli/host_defaults.h"
 #include "cli/self_started.h"
 #include "server/host.h"
 
@@ -25,7 +26,7 @@ struct DemoArgs {
   std::string token;
   std::string expert_token;
   bool self_start = false;
-  server::HostOptions host;
+  server::HostOptions host = BuiltHostOptions();
   bool data_given = false;
   std::string route_file;
   std::string images;
@@ -100,8 +101,6 @@ void Run(DemoArgs& a) {
 const CommandRegistration kDemo(Command("demo").order, [](CLI::App& root) {
   auto args = std::make_shared<DemoArgs>();
   server::HostOptions& h = args->host;
-  h.web_dir = KENNING_WEB_DIR;
-  h.openapi_path = KENNING_OPENAPI_PATH;
   CLI::App* cmd = AddCommand(root, "demo");
   cmd->add_option("--url", args->url, "A running kenning")->capture_default_str();
   cmd->add_option("--token", args->token, "Robot token (with --url)")->envname("KENNING_TOKEN");

@@ -15,9 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "base/paths.h"
-#include "base/sha256.h"
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
+#include "cli/eval_inputs.h"
 #include "cli/eval_report.h"
 #include "cli/eval_sequences.h"
 #include "reasoning/evaluation.h"
@@ -25,7 +25,6 @@
 #include "reasoning/evaluation_splits.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/semantic_space.h"
-#include "references/reference_builder.h"
 #include "references/reference_set.h"
 #include "vision/embedder_factory.h"
 #include "wordvec/word_vectors.h"
@@ -36,8 +35,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct EvalArgs {
-  std::string dataset, references, memory, queries, vectors = "var/vectors/wink-100d.kvec";
-  std::string embedder = "mobilenetv2", cache = "var/cache", json;
+  std::string dataset, references, memory, queries, json;
+  EvalInputs inputs;
   std::string statement = "nature";
   std::vector<std::string> classes = {"coast", "forest", "mountain", "opencountry"};
   std::vector<std::string> methods = {"paper", "default"};
@@ -67,23 +66,9 @@ references::ReferenceSet LoadOrEmbed(const std::string& source, const EvalArgs& 
   if (!fs::is_directory(source)) {
     Fail(NotFoundError("'" + source + "' is neither a reference file nor an image folder"));
   }
-  std::string key =
-      Sha256Hex(fs::absolute(source).lexically_normal().string() + "|" + embedder->version())
-          .substr(0, 16);
-  fs::path cached = fs::path(args.cache) / (key + ".refs");
-  if (fs::exists(cached)) {
-    StatusOr<references::ReferenceSet> set = references::LoadReferenceSet(cached);
-    if (set.ok()) return *std::move(set);
-  }
-  references::ReferenceBuildOptions options;
-  options.dataset = source;
   StatusOr<references::ReferenceSet> set =
-      references::BuildReferenceSet(source, *embedder, options);
+      EmbeddedFolder(source, *embedder, args.inputs.cache, /*prefix=*/"");
   if (!set.ok()) Fail(set.status());
-  std::error_code ec;
-  fs::create_directories(args.cache, ec);
-  if (!ec)
-    (void)references::SaveReferenceSet(*set, cached);  // a cache: failing to write only costs time
   return *std::move(set);
 }
 
@@ -193,7 +178,7 @@ void Run(EvalArgs args) {
     if (args.exact_references) m->reference_scan.components = 0;
     methods.push_back(*m);
   }
-  StatusOr<wordvec::WordVectors> vectors = wordvec::WordVectors::Open(args.vectors);
+  StatusOr<wordvec::WordVectors> vectors = wordvec::WordVectors::Open(args.inputs.vectors);
   if (!vectors.ok()) {
     Fail(vectors.status().WithContext("--vectors (run scripts/setup to convert the defaults)"));
   }
@@ -201,7 +186,7 @@ void Run(EvalArgs args) {
   std::unique_ptr<vision::VisualEmbedder> embedder;
   auto embedder_for = [&]() -> const vision::VisualEmbedder* {
     if (!embedder) {
-      auto made = vision::MakeEmbedder(args.embedder);
+      auto made = vision::MakeEmbedder(args.inputs.embedder);
       if (!made.ok()) Fail(made.status());
       embedder = *std::move(made);
     }
@@ -293,7 +278,7 @@ void Run(EvalArgs args) {
   if (!args.sequences.empty()) {
     StatusOr<reasoning::SequenceSet> seqs =
         LoadOrEmbedSequences(args.sequences, args.sequence_photos, args.sweep, args.options.seed,
-                             *embedder_for(), args.cache);
+                             *embedder_for(), args.inputs.cache);
     if (!seqs.ok()) Fail(seqs.status().WithContext("--sequences"));
     if (seqs->frames.empty() || seqs->frames.front().cols() != data.memory.x.cols()) {
       Fail(InvalidArgumentError("--sequences were embedded in another dimension than the memory"));
@@ -341,11 +326,7 @@ CommandRegistration reg(Command("eval").order, [](CLI::App& root) {
   sub->add_option("--references", args->references, "Reference image folder or .refs file");
   sub->add_option("--memory", args->memory, "Memory pool (default: the references)");
   sub->add_option("--queries", args->queries, "Held-out frames: image folder or .refs file");
-  sub->add_option("--vectors", args->vectors, "Word vectors (.kvec)")->capture_default_str();
-  sub->add_option("--embedder", args->embedder, "mobilenetv2, gist or an ONNX config")
-      ->capture_default_str();
-  sub->add_option("--cache", args->cache, "Where embedded folders are cached")
-      ->capture_default_str();
+  AddEvalInputOptions(sub, &args->inputs, "Where embedded folders are cached");
   sub->add_option("--statement", args->statement, "Concept of the 'not competent in' statement")
       ->capture_default_str();
   sub->add_option("--classes", args->classes, "Query classes that fall under the statement")

@@ -17,15 +17,14 @@
 #include <nlohmann/json.hpp>
 
 #include "base/paths.h"
-#include "base/sha256.h"
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
+#include "cli/eval_inputs.h"
 #include "ontology/default_graph.h"
 #include "ontology/sqlite_store.h"
 #include "reasoning/ca_expert.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/statement_evaluation.h"
-#include "references/reference_builder.h"
 #include "references/reference_set.h"
 #include "vision/embedder_factory.h"
 #include "wordvec/word_vectors.h"
@@ -36,8 +35,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Args {
-  std::string dataset, vectors = "var/vectors/wink-100d.kvec", embedder = "mobilenetv2";
-  std::string cache = "var/cache", places365, json;
+  std::string dataset, places365, json;
+  EvalInputs inputs;
   bool similarities = false;
   std::vector<std::string> statements = {"nature", "indoors",   "streets", "kitchens",
                                          "water",  "buildings", "home",    "traffic"};
@@ -49,21 +48,8 @@ struct Args {
 // The split's embeddings, cached under --cache by folder and embedder.
 references::ReferenceSet Embedded(const fs::path& folder, const Args& args,
                                   const vision::VisualEmbedder& embedder) {
-  const std::string key =
-      Sha256Hex(fs::absolute(folder).lexically_normal().string() + "|" + embedder.version());
-  const fs::path cached = fs::path(args.cache) / ("split-" + key.substr(0, 16) + ".refs");
-  if (auto set = references::LoadReferenceSet(cached); set.ok()) return *std::move(set);
-  std::fprintf(stderr, "kenning: embedding %s (once; cached in %s)\n", folder.c_str(),
-               cached.c_str());
-  references::ReferenceBuildOptions options;
-  options.dataset = folder.string();
-  options.progress = true;
-  auto set = references::BuildReferenceSet(folder, embedder, options);
+  auto set = EmbeddedFolder(folder, embedder, args.inputs.cache, "split-");
   if (!set.ok()) Fail(set.status());
-  std::error_code ec;
-  fs::create_directories(args.cache, ec);
-  if (!ec)
-    (void)references::SaveReferenceSet(*set, cached);  // a cache: failing to write only costs time
   return *std::move(set);
 }
 
@@ -148,12 +134,12 @@ void PrintSimilarities(const Args& args, const reasoning::StatementWorld& world,
 
 void Run(const Args& args) {
   if (args.dataset.empty()) Fail(InvalidArgumentError("give --dataset DIR (with train/, test/)"));
-  auto vectors = wordvec::WordVectors::Open(args.vectors);
+  auto vectors = wordvec::WordVectors::Open(args.inputs.vectors);
   if (!vectors.ok()) {
     Fail(vectors.status().WithContext("--vectors (run scripts/setup to convert the defaults)"));
   }
   reasoning::SemanticSpace semantic(*vectors);
-  auto embedder = vision::MakeEmbedder(args.embedder);
+  auto embedder = vision::MakeEmbedder(args.inputs.embedder);
   if (!embedder.ok()) Fail(embedder.status());
   const references::ReferenceSet train =
       Embedded(fs::path(args.dataset) / "train", args, **embedder);
@@ -260,11 +246,7 @@ CommandRegistration reg(Command("eval-statements").order, [](CLI::App& root) {
   sub->add_option("--dataset", args->dataset,
                   "Image folder with train/ (references, validation) and test/ (the table)")
       ->required();
-  sub->add_option("--vectors", args->vectors, "Word vectors (.kvec)")->capture_default_str();
-  sub->add_option("--embedder", args->embedder, "mobilenetv2, gist or an ONNX config")
-      ->capture_default_str();
-  sub->add_option("--cache", args->cache, "Where embedded splits are cached")
-      ->capture_default_str();
+  AddEvalInputOptions(sub, &args->inputs, "Where embedded splits are cached");
   sub->add_option("--places365", args->places365, "Places365 label folder for the default graph")
       ->capture_default_str();
   sub->add_option("--statements", args->statements, "Concepts of the table's statements")

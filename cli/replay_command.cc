@@ -22,6 +22,7 @@
 #include "cli/command_table.h"
 #include "cli/demo_route.h"
 #include "cli/demo_svg.h"
+#include "cli/host_defaults.h"
 #include "cli/self_started.h"
 #include "server/host.h"
 #include "vision/frame_source.h"
@@ -40,7 +41,7 @@ struct ReplayArgs {
   std::string token;
   std::string robot, skill, session;
   bool self_start = false;
-  server::HostOptions host;
+  server::HostOptions host = BuiltHostOptions();
   bool data_given = false;
   std::string csv, json, svg;
 };
@@ -243,8 +244,6 @@ void Run(ReplayArgs& a) {
 const CommandRegistration kReplay(Command("replay").order, [](CLI::App& root) {
   auto args = std::make_shared<ReplayArgs>();
   server::HostOptions& h = args->host;
-  h.web_dir = KENNING_WEB_DIR;
-  h.openapi_path = KENNING_OPENAPI_PATH;
   CLI::App* cmd = AddCommand(root, "replay");
   cmd->add_option("input", args->input, "A video file (MP4, AVI, MKV, ...) or a folder of images")
       ->required();

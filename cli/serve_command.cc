@@ -9,13 +9,14 @@
 
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
+#include "cli/host_defaults.h"
 #include "server/host.h"
 
 namespace kenning::cli {
 namespace {
 
 struct ServeArgs {
-  server::HostOptions host;
+  server::HostOptions host = BuiltHostOptions();
   std::string listen = "127.0.0.1:8080";
 };
 
@@ -94,8 +95,6 @@ void Run(ServeArgs& args) {
 const CommandRegistration kServe(Command("serve").order, [](CLI::App& root) {
   auto args = std::make_shared<ServeArgs>();
   server::HostOptions& o = args->host;
-  o.web_dir = KENNING_WEB_DIR;
-  o.openapi_path = KENNING_OPENAPI_PATH;
   CLI::App* cmd = AddCommand(root, "serve");
   cmd->set_config("--config", "",
                   "A TOML/INI file with any of these options (e.g. listen = \"...\")");

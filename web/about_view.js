@@ -65,42 +65,37 @@ function skillsTable(skills) {
           cols.map(([key]) => cell(s, key))))));
 }
 
-export default {
-  id: 'about',
-  title: 'About',
-  roles: ['robot', 'expert', 'auditor', 'admin'],
-  mount(root) {
-    const status = statusBox();
-    const body = el('div', {id: 'about-body'});
-    root.append(status, body);
-    (async () => {
-      try {
-        const info = await api.get('/v1/info');
-        const cal = info.calibration || {};
-        replace(body,
-            el('div', {class: 'columns'},
-                el('div', {}, el('h3', {}, 'Service'), facts({version: info.version,
-                  method: info.method, embedder: info.embedder, vectors: info.vectors,
-                  'started at': fmtTime(info.started_at)}),
-                el('h3', {}, 'Versions'), facts(info.versions)),
-                el('div', {}, el('h3', {}, 'Reference set'), facts(info.references),
-                    el('h3', {}, 'Counts'), facts(info.counts))),
-            el('h3', {}, 'Calibration'),
-            facts({'S*': cal.s_star, scale: cal.scale, 'kernel width': cal.kernel_width}),
-            histogram(cal.histogram || {}, cal.s_star),
-            cal.report ? [el('h4', {}, 'Report'), typeof cal.report === 'object' ?
-              facts(cal.report) : el('pre', {}, text(cal.report))] : null);
-        if (session.role !== 'robot') {
-          const res = await api.get('/v1/skills');
-          body.append(el('h3', {}, 'Skills'),
-              el('p', {class: 'hint'}, 'An admin changes these with PATCH ' +
-                '/v1/skills/{name}/settings; every answer names them in versions.settings.'),
-              skillsTable(res.skills || []));
-        }
-      } catch (err) {
-        showError(status, err);
+export function mount(root) {
+  const status = statusBox();
+  const body = el('div', {id: 'about-body'});
+  root.append(status, body);
+  (async () => {
+    try {
+      const info = await api.get('/v1/info');
+      const cal = info.calibration || {};
+      replace(body,
+          el('div', {class: 'columns'},
+              el('div', {}, el('h3', {}, 'Service'), facts({version: info.version,
+                method: info.method, embedder: info.embedder, vectors: info.vectors,
+                'started at': fmtTime(info.started_at)}),
+              el('h3', {}, 'Versions'), facts(info.versions)),
+              el('div', {}, el('h3', {}, 'Reference set'), facts(info.references),
+                  el('h3', {}, 'Counts'), facts(info.counts))),
+          el('h3', {}, 'Calibration'),
+          facts({'S*': cal.s_star, scale: cal.scale, 'kernel width': cal.kernel_width}),
+          histogram(cal.histogram || {}, cal.s_star),
+          cal.report ? [el('h4', {}, 'Report'), typeof cal.report === 'object' ?
+            facts(cal.report) : el('pre', {}, text(cal.report))] : null);
+      if (session.role !== 'robot') {
+        const res = await api.get('/v1/skills');
+        body.append(el('h3', {}, 'Skills'),
+            el('p', {class: 'hint'}, 'An admin changes these with PATCH ' +
+              '/v1/skills/{name}/settings; every answer names them in versions.settings.'),
+            skillsTable(res.skills || []));
       }
-    })();
-    return () => {};
-  },
-};
+    } catch (err) {
+      showError(status, err);
+    }
+  })();
+  return () => {};
+}

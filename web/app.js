@@ -3,17 +3,28 @@
 import * as api from './api.js';
 import {el, replace} from './dom.js';
 import {session, emit, showError} from './ui.js';
-import inbox from './inbox_view.js';
-import statements from './statements_view.js';
-import graph from './graph_view.js';
-import robots from './robots_view.js';
-import map from './map_view.js';
-import audit from './audit_view.js';
-import about from './about_view.js';
+import * as inbox from './inbox_view.js';
+import * as statements from './statements_view.js';
+import * as graph from './graph_view.js';
+import * as robots from './robots_view.js';
+import * as map from './map_view.js';
+import * as audit from './audit_view.js';
+import * as about from './about_view.js';
 
-// Each view: {id, title, roles, mount(container) -> unmount()}.
-const VIEWS = [inbox, statements, graph, robots, map, audit, about];
-const EVENT_ROLES = ['expert', 'auditor', 'admin'];
+// Who sees what: the roles of each view, in one place (the server checks
+// the same roles on every call). A view module exports
+// mount(container) -> unmount().
+const READERS = ['expert', 'auditor', 'admin'];
+const VIEWS = [
+  {id: 'inbox', title: 'Feedback inbox', roles: READERS, module: inbox},
+  {id: 'statements', title: 'Statements', roles: READERS, module: statements},
+  {id: 'graph', title: 'Knowledge graph', roles: READERS, module: graph},
+  {id: 'robots', title: 'Robots', roles: READERS, module: robots},
+  {id: 'map', title: 'Embedding map', roles: READERS, module: map},
+  {id: 'audit', title: 'Audit', roles: ['auditor', 'admin'], module: audit},
+  {id: 'about', title: 'About', roles: ['robot', ...READERS], module: about},
+];
+const EVENT_ROLES = READERS;
 
 const $ = (id) => document.getElementById(id);
 let current = null;
@@ -47,7 +58,7 @@ function show(id) {
     'aria-labelledby': `title-${view.id}`},
   el('h2', {id: `title-${view.id}`}, view.title));
   container.appendChild(section);
-  current = {view, unmount: view.mount(section)};
+  current = {view, unmount: view.module.mount(section)};
   document.title = `kenning — ${view.title}`;
 }
 

@@ -68,154 +68,149 @@ function drawing(center, graph) {
     'aria-label': `knowledge graph around concept ${center}`}, defs, lines, dots);
 }
 
-export default {
-  id: 'graph',
-  title: 'Knowledge graph',
-  roles: ['expert', 'auditor', 'admin'],
-  mount(root) {
-    const write = canWrite();
-    const status = statusBox();
-    const conceptTable = el('table', {class: 'list', id: 'concept-list'});
-    const relationTable = el('table', {class: 'list', id: 'relation-list'});
-    const around = el('select', {name: 'around', id: 'graph-center'});
-    const depth = el('select', {name: 'depth'}, [1, 2, 3].map((d) =>
-      el('option', {value: d, selected: d === 2}, d)));
-    const picture = el('div', {class: 'drawing', id: 'graph-drawing'});
-    let concepts = [];
-    let relations = [];
+export function mount(root) {
+  const write = canWrite();
+  const status = statusBox();
+  const conceptTable = el('table', {class: 'list', id: 'concept-list'});
+  const relationTable = el('table', {class: 'list', id: 'relation-list'});
+  const around = el('select', {name: 'around', id: 'graph-center'});
+  const depth = el('select', {name: 'depth'}, [1, 2, 3].map((d) =>
+    el('option', {value: d, selected: d === 2}, d)));
+  const picture = el('div', {class: 'drawing', id: 'graph-drawing'});
+  let concepts = [];
+  let relations = [];
 
-    const name = el('input', {type: 'text', name: 'name', required: true, autocomplete: 'off'});
-    const phrase = el('input', {type: 'text', name: 'phrase', autocomplete: 'off'});
-    const aliases = el('input', {type: 'text', name: 'aliases', autocomplete: 'off'});
-    const kind = el('input', {type: 'text', name: 'kind', autocomplete: 'off',
-      placeholder: 'environment'});
-    const conceptStatus = statusBox();
-    const conceptForm = el('form', {class: 'inline-form', id: 'concept-form'},
-        el('h3', {}, 'Add a concept'), field('Name', name), field('Phrase', phrase,
-            'words looked up in the vectors, default: the name'),
-        field('Aliases', aliases, 'comma-separated'), field('Kind', kind),
-        el('div', {class: 'buttons'}, el('button', {type: 'submit'}, 'Add concept')), conceptStatus);
+  const name = el('input', {type: 'text', name: 'name', required: true, autocomplete: 'off'});
+  const phrase = el('input', {type: 'text', name: 'phrase', autocomplete: 'off'});
+  const aliases = el('input', {type: 'text', name: 'aliases', autocomplete: 'off'});
+  const kind = el('input', {type: 'text', name: 'kind', autocomplete: 'off',
+    placeholder: 'environment'});
+  const conceptStatus = statusBox();
+  const conceptForm = el('form', {class: 'inline-form', id: 'concept-form'},
+      el('h3', {}, 'Add a concept'), field('Name', name), field('Phrase', phrase,
+          'words looked up in the vectors, default: the name'),
+      field('Aliases', aliases, 'comma-separated'), field('Kind', kind),
+      el('div', {class: 'buttons'}, el('button', {type: 'submit'}, 'Add concept')), conceptStatus);
 
-    const from = el('select', {name: 'from', required: true});
-    const type = el('select', {name: 'type'}, el('option', {value: 'is_a'}, 'is_a'),
-        el('option', {value: 'related_to'}, 'related_to'));
-    const to = el('select', {name: 'to', required: true});
-    const weight = el('input', {type: 'number', name: 'weight', min: 0, max: 1, step: 0.05});
-    const relationStatus = statusBox();
-    const relationForm = el('form', {class: 'inline-form', id: 'relation-form'},
-        el('h3', {}, 'Add a relation'), field('From', from), field('Type', type), field('To', to),
-        field('Weight (optional)', weight),
-        el('div', {class: 'buttons'}, el('button', {type: 'submit'}, 'Add relation')),
-        relationStatus);
+  const from = el('select', {name: 'from', required: true});
+  const type = el('select', {name: 'type'}, el('option', {value: 'is_a'}, 'is_a'),
+      el('option', {value: 'related_to'}, 'related_to'));
+  const to = el('select', {name: 'to', required: true});
+  const weight = el('input', {type: 'number', name: 'weight', min: 0, max: 1, step: 0.05});
+  const relationStatus = statusBox();
+  const relationForm = el('form', {class: 'inline-form', id: 'relation-form'},
+      el('h3', {}, 'Add a relation'), field('From', from), field('Type', type), field('To', to),
+      field('Weight (optional)', weight),
+      el('div', {class: 'buttons'}, el('button', {type: 'submit'}, 'Add relation')),
+      relationStatus);
 
-    root.append(el('p', {class: 'lead'}, 'Explicit relations fix what the word vectors get wrong ' +
-      '(“park is_a nature”); explanations then name the path.'), status,
-    el('div', {class: 'columns'},
-        el('div', {}, el('h3', {}, 'Around a concept'),
-            el('div', {class: 'row'}, field('Concept', around), field('Depth', depth)), picture),
-        write ? el('div', {}, conceptForm, relationForm) : null),
-    el('h3', {}, 'Concepts'), conceptTable, el('h3', {}, 'Relations'), relationTable);
+  root.append(el('p', {class: 'lead'}, 'Explicit relations fix what the word vectors get wrong ' +
+    '(“park is_a nature”); explanations then name the path.'), status,
+  el('div', {class: 'columns'},
+      el('div', {}, el('h3', {}, 'Around a concept'),
+          el('div', {class: 'row'}, field('Concept', around), field('Depth', depth)), picture),
+      write ? el('div', {}, conceptForm, relationForm) : null),
+  el('h3', {}, 'Concepts'), conceptTable, el('h3', {}, 'Relations'), relationTable);
 
-    const nameOf = (id) => (concepts.find((c) => c.id === id) || {name: `#${id}`}).name;
+  const nameOf = (id) => (concepts.find((c) => c.id === id) || {name: `#${id}`}).name;
 
-    function options(select, chosen) {
-      replace(select, concepts.map((c) => el('option', {value: c.id,
-        selected: String(c.id) === String(chosen)}, c.name)));
+  function options(select, chosen) {
+    replace(select, concepts.map((c) => el('option', {value: c.id,
+      selected: String(c.id) === String(chosen)}, c.name)));
+  }
+
+  function render() {
+    replace(conceptTable,
+        el('thead', {}, el('tr', {}, ['Name', 'Phrase', 'Aliases', 'Kind', write ? '' : null]
+            .filter((h) => h !== null).map((h) => el('th', {scope: 'col'}, h)))),
+        el('tbody', {}, concepts.map((c) => el('tr', {dataset: {conceptId: c.id}},
+            el('td', {}, c.name), el('td', {}, c.phrase || ''),
+            el('td', {}, (c.aliases || []).join(', ')), el('td', {}, c.kind || ''),
+            write ? el('td', {}, el('button', {type: 'button', class: 'bad', name: 'delete-concept',
+              'aria-label': `Delete concept ${c.name}`,
+              onclick: () => removeConcept(c)}, 'Delete')) : null))));
+    replace(relationTable,
+        el('thead', {}, el('tr', {}, ['From', 'Type', 'To', 'Weight', write ? '' : null]
+            .filter((h) => h !== null).map((h) => el('th', {scope: 'col'}, h)))),
+        el('tbody', {}, relations.map((r) => el('tr', {dataset: {relationId: r.id}},
+            el('td', {}, nameOf(r.from)), el('td', {}, r.type), el('td', {}, nameOf(r.to)),
+            el('td', {class: 'num'}, r.weight === undefined ? '' : r.weight),
+            write ? el('td', {}, el('button', {type: 'button', class: 'bad', name: 'delete-relation',
+              'aria-label': `Delete relation ${nameOf(r.from)} ${r.type} ${nameOf(r.to)}`,
+              onclick: () => removeRelation(r)}, 'Delete')) : null))));
+    const chosen = around.value;
+    options(around, chosen || (concepts.find((c) => c.name === 'nature') || concepts[0] || {}).id);
+    options(from, from.value);
+    options(to, to.value);
+  }
+
+  async function draw() {
+    if (!around.value) { replace(picture, el('p', {class: 'empty'}, 'No concepts yet.')); return; }
+    try {
+      const g = await api.get(`/v1/concepts/${around.value}/graph?depth=${depth.value}`);
+      replace(picture, drawing(Number(around.value), g));
+    } catch (err) {
+      replace(picture);
+      showError(status, err);
     }
+  }
 
-    function render() {
-      replace(conceptTable,
-          el('thead', {}, el('tr', {}, ['Name', 'Phrase', 'Aliases', 'Kind', write ? '' : null]
-              .filter((h) => h !== null).map((h) => el('th', {scope: 'col'}, h)))),
-          el('tbody', {}, concepts.map((c) => el('tr', {dataset: {conceptId: c.id}},
-              el('td', {}, c.name), el('td', {}, c.phrase || ''),
-              el('td', {}, (c.aliases || []).join(', ')), el('td', {}, c.kind || ''),
-              write ? el('td', {}, el('button', {type: 'button', class: 'bad', name: 'delete-concept',
-                'aria-label': `Delete concept ${c.name}`,
-                onclick: () => removeConcept(c)}, 'Delete')) : null))));
-      replace(relationTable,
-          el('thead', {}, el('tr', {}, ['From', 'Type', 'To', 'Weight', write ? '' : null]
-              .filter((h) => h !== null).map((h) => el('th', {scope: 'col'}, h)))),
-          el('tbody', {}, relations.map((r) => el('tr', {dataset: {relationId: r.id}},
-              el('td', {}, nameOf(r.from)), el('td', {}, r.type), el('td', {}, nameOf(r.to)),
-              el('td', {class: 'num'}, r.weight === undefined ? '' : r.weight),
-              write ? el('td', {}, el('button', {type: 'button', class: 'bad', name: 'delete-relation',
-                'aria-label': `Delete relation ${nameOf(r.from)} ${r.type} ${nameOf(r.to)}`,
-                onclick: () => removeRelation(r)}, 'Delete')) : null))));
-      const chosen = around.value;
-      options(around, chosen || (concepts.find((c) => c.name === 'nature') || concepts[0] || {}).id);
-      options(from, from.value);
-      options(to, to.value);
+  async function load() {
+    try {
+      const res = await api.get('/v1/concepts');
+      concepts = (res.concepts || []).slice().sort((a, b) => a.name.localeCompare(b.name));
+      relations = res.relations || [];
+      render();
+      draw();
+    } catch (err) {
+      showError(status, err);
     }
+  }
 
-    async function draw() {
-      if (!around.value) { replace(picture, el('p', {class: 'empty'}, 'No concepts yet.')); return; }
-      try {
-        const g = await api.get(`/v1/concepts/${around.value}/graph?depth=${depth.value}`);
-        replace(picture, drawing(Number(around.value), g));
-      } catch (err) {
-        replace(picture);
-        showError(status, err);
-      }
-    }
+  async function removeConcept(c) {
+    try {
+      await api.del(`/v1/concepts/${c.id}`);
+      showOk(status, `Deleted concept ${c.name}.`);
+      load();
+    } catch (err) { showError(status, err); }
+  }
 
-    async function load() {
-      try {
-        const res = await api.get('/v1/concepts');
-        concepts = (res.concepts || []).slice().sort((a, b) => a.name.localeCompare(b.name));
-        relations = res.relations || [];
-        render();
-        draw();
-      } catch (err) {
-        showError(status, err);
-      }
-    }
+  async function removeRelation(r) {
+    try {
+      await api.del(`/v1/relations/${r.id}`);
+      showOk(status, 'Deleted the relation.');
+      load();
+    } catch (err) { showError(status, err); }
+  }
 
-    async function removeConcept(c) {
-      try {
-        await api.del(`/v1/concepts/${c.id}`);
-        showOk(status, `Deleted concept ${c.name}.`);
-        load();
-      } catch (err) { showError(status, err); }
-    }
+  conceptForm.addEventListener('submit', async (e) => {
+    e.preventDefault();
+    const b = {name: name.value.trim()};
+    if (phrase.value.trim()) b.phrase = phrase.value.trim();
+    if (aliases.value.trim()) b.aliases = aliases.value.split(',').map((a) => a.trim()).filter(Boolean);
+    if (kind.value.trim()) b.kind = kind.value.trim();
+    try {
+      const c = await api.post('/v1/concepts', b);
+      showOk(conceptStatus, `Added concept ${c.name}.`);
+      conceptForm.reset();
+      load();
+    } catch (err) { showError(conceptStatus, err); }
+  });
 
-    async function removeRelation(r) {
-      try {
-        await api.del(`/v1/relations/${r.id}`);
-        showOk(status, 'Deleted the relation.');
-        load();
-      } catch (err) { showError(status, err); }
-    }
+  relationForm.addEventListener('submit', async (e) => {
+    e.preventDefault();
+    const b = {type: type.value, to: Number(to.value)};
+    if (weight.value !== '') b.weight = Number(weight.value);
+    try {
+      await api.post(`/v1/concepts/${from.value}/relations`, b);
+      showOk(relationStatus, `Added ${nameOf(Number(from.value))} ${b.type} ${nameOf(b.to)}.`);
+      load();
+    } catch (err) { showError(relationStatus, err); }
+  });
 
-    conceptForm.addEventListener('submit', async (e) => {
-      e.preventDefault();
-      const b = {name: name.value.trim()};
-      if (phrase.value.trim()) b.phrase = phrase.value.trim();
-      if (aliases.value.trim()) b.aliases = aliases.value.split(',').map((a) => a.trim()).filter(Boolean);
-      if (kind.value.trim()) b.kind = kind.value.trim();
-      try {
-        const c = await api.post('/v1/concepts', b);
-        showOk(conceptStatus, `Added concept ${c.name}.`);
-        conceptForm.reset();
-        load();
-      } catch (err) { showError(conceptStatus, err); }
-    });
-
-    relationForm.addEventListener('submit', async (e) => {
-      e.preventDefault();
-      const b = {type: type.value, to: Number(to.value)};
-      if (weight.value !== '') b.weight = Number(weight.value);
-      try {
-        await api.post(`/v1/concepts/${from.value}/relations`, b);
-        showOk(relationStatus, `Added ${nameOf(Number(from.value))} ${b.type} ${nameOf(b.to)}.`);
-        load();
-      } catch (err) { showError(relationStatus, err); }
-    });
-
-    around.addEventListener('change', draw);
-    depth.addEventListener('change', draw);
-    const off = on('knowledge.changed', () => load());
-    load();
-    return off;
-  },
-};
+  around.addEventListener('change', draw);
+  depth.addEventListener('change', draw);
+  const off = on('knowledge.changed', () => load());
+  load();
+  return off;
+}

@@ -11,7 +11,7 @@
 #include "ontology/sqlite_store.h"
 #include "reasoning/competence_service.h"
 #include "tests/ontology/temp_dir.h"
-#include "tests/reasoning/toy_words.h"
+#include "tests/reasoning/toy_world.h"
 
 namespace kenning::reasoning {
 namespace {
@@ -33,14 +33,8 @@ class AnswerTest : public ::testing::Test {
     auto store = ontology::SqliteStore::OpenDataDir(dir_ / "data");
     ASSERT_TRUE(store.ok()) << store.status().ToString();
     store_ = *std::move(store);
-    ServiceOptions options;
-    options.method = PaperMethod();
-    options.references = {
-        {"office", Cluster(0, 0)}, {"kitchen", Cluster(0, 6)}, {"forest", Cluster(6, 0)}};
-    options.references_name = "toy";
-    options.embedder = "toy-2d";
-    options.semantic = semantic_.get();
-    auto service = CompetenceService::Create(*store_, std::move(options));
+    auto service = CompetenceService::Create(
+        *store_, testing::ToyServiceOptions(PaperMethod(), semantic_.get()));
     ASSERT_TRUE(service.ok()) << service.status().ToString();
     service_ = *std::move(service);
     const SpaceCalibration& cal = service_->snapshot()->calibration;
@@ -49,9 +43,6 @@ class AnswerTest : public ::testing::Test {
   void TearDown() override {
     service_.reset();
     store_.reset();
-  }
-  static search::Matrix Cluster(float x, float y) {
-    return (search::Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
   }
   //! Assesses (x, y) in session "drive"; the prompt it raised or joined.
   PromptRef At(float x, float y) {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "ontology/sqlite_store.h"
-#include "tests/reasoning/toy_words.h"
+#include "tests/reasoning/toy_world.h"
 
 namespace kenning::reasoning {
 namespace {
@@ -47,22 +47,14 @@ class CompetenceServiceTest : public ::testing::Test {
     auto store = ontology::SqliteStore::OpenDataDir(dir_ / "data");
     ASSERT_TRUE(store.ok()) << store.status().ToString();
     store_ = *std::move(store);
-    ServiceOptions options;
-    options.method = DefaultMethod();
-    options.method.features = VisualFeatures::kRaw;  // points on a plane, not directions
-    options.references = {
-        {"office", Cluster(0, 0)}, {"kitchen", Cluster(0, 6)}, {"forest", Cluster(6, 0)}};
-    options.references_name = "toy";
-    options.embedder = "toy-2d";
-    options.semantic = semantic_.get();
+    MethodConfig method = DefaultMethod();
+    method.features = VisualFeatures::kRaw;  // points on a plane, not directions
+    method.memory_index = index_;
+    ServiceOptions options = testing::ToyServiceOptions(method, semantic_.get());
     options.max_sessions = max_sessions_;
-    options.method.memory_index = index_;
     auto service = CompetenceService::Create(*store_, std::move(options));
     ASSERT_TRUE(service.ok()) << service.status().ToString();
     service_ = *std::move(service);
-  }
-  static search::Matrix Cluster(float x, float y) {
-    return (search::Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
   }
   Assessment At(float x, float y, const std::string& session = "drive-1",
                 const std::string& skill = "") {

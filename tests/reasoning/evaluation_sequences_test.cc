@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "tests/ontology/temp_dir.h"
-#include "tests/reasoning/toy_words.h"
+#include "tests/reasoning/toy_world.h"
 
 namespace kenning::reasoning {
 namespace {

@@ -1,19 +1,11 @@
 #include "tests/server/server_fixture.h"
-#include "tests/reasoning/toy_words.h"
+#include "tests/reasoning/toy_world.h"
 
 #include <fstream>
 
 namespace kenning::testing {
 
 namespace fs = std::filesystem;
-
-namespace {
-
-search::Matrix Cluster(float x, float y) {
-  return (search::Matrix(4, 2) << x, y, x + 0.5f, y, x, y + 0.5f, x + 0.5f, y + 0.5f).finished();
-}
-
-}  // namespace
 
 void ServerTest::SetUp() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -42,13 +34,7 @@ void ServerTest::SetUp() {
 
 void ServerTest::StartServer(server::ApiLimits limits, server::HttpLimits http) {
   StopServer();
-  reasoning::ServiceOptions options;
-  options.method = method_;
-  options.references = {
-      {"office", Cluster(0, 0)}, {"kitchen", Cluster(0, 6)}, {"forest", Cluster(6, 0)}};
-  options.references_name = "toy";
-  options.embedder = "toy-2d";
-  options.semantic = semantic_.get();
+  reasoning::ServiceOptions options = testing::ToyServiceOptions(method_, semantic_.get());
   options.audit_assessments = false;
   auto service = reasoning::CompetenceService::Create(*store_, std::move(options));
   ASSERT_TRUE(service.ok()) << service.status().ToString();
