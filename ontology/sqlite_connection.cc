@@ -2,8 +2,6 @@
 
 #include <sqlite3.h>
 
-#include <cstring>
-
 namespace kenning::ontology {
 
 Status SqliteError(sqlite3* db, int rc, std::string_view what) {
@@ -60,17 +58,17 @@ void Check(sqlite3* db, int rc, Status* error) {
 }
 }  // namespace
 
-SqliteStatement& SqliteStatement::Bind(int index, int64_t value) {
+SqliteStatement& SqliteStatement::BindInt(int index, int64_t value) {
   Check(db_, sqlite3_bind_int64(stmt_, index, value), &bind_error_);
   return *this;
 }
 
-SqliteStatement& SqliteStatement::Bind(int index, double value) {
+SqliteStatement& SqliteStatement::BindDouble(int index, double value) {
   Check(db_, sqlite3_bind_double(stmt_, index, value), &bind_error_);
   return *this;
 }
 
-SqliteStatement& SqliteStatement::Bind(int index, std::string_view value) {
+SqliteStatement& SqliteStatement::BindText(int index, std::string_view value) {
   // A null data pointer would bind SQL NULL; an empty view is the empty string.
   const char* data = value.data() == nullptr ? "" : value.data();
   Check(db_, sqlite3_bind_text64(stmt_, index, data, value.size(), SQLITE_TRANSIENT, SQLITE_UTF8),
@@ -78,7 +76,7 @@ SqliteStatement& SqliteStatement::Bind(int index, std::string_view value) {
   return *this;
 }
 
-SqliteStatement& SqliteStatement::Bind(int index, BlobRef blob) {
+SqliteStatement& SqliteStatement::BindBlob(int index, BlobRef blob) {
   static const char kEmpty = 0;
   Check(db_,
         sqlite3_bind_blob64(stmt_, index, blob.size == 0 ? &kEmpty : blob.data, blob.size,
@@ -87,7 +85,7 @@ SqliteStatement& SqliteStatement::Bind(int index, BlobRef blob) {
   return *this;
 }
 
-SqliteStatement& SqliteStatement::Bind(int index, std::nullopt_t) {
+SqliteStatement& SqliteStatement::BindNull(int index) {
   Check(db_, sqlite3_bind_null(stmt_, index), &bind_error_);
   return *this;
 }
@@ -122,34 +120,11 @@ std::string SqliteStatement::Text(int column) const {
                      static_cast<size_t>(sqlite3_column_bytes(stmt_, column)));
 }
 
-std::optional<int64_t> SqliteStatement::OptionalInt(int column) const {
-  if (IsNull(column)) return std::nullopt;
-  return Int(column);
-}
-
-std::optional<double> SqliteStatement::OptionalDouble(int column) const {
-  if (IsNull(column)) return std::nullopt;
-  return Double(column);
-}
-
 std::string SqliteStatement::Blob(int column) const {
   const void* data = sqlite3_column_blob(stmt_, column);
   int size = sqlite3_column_bytes(stmt_, column);
   if (data == nullptr || size <= 0) return "";
   return std::string(static_cast<const char*>(data), static_cast<size_t>(size));
-}
-
-StatusOr<std::vector<float>> SqliteStatement::Floats(int column, int64_t dim) const {
-  const void* data = sqlite3_column_blob(stmt_, column);
-  size_t size = static_cast<size_t>(sqlite3_column_bytes(stmt_, column));
-  if (size % sizeof(float) != 0 || (dim >= 0 && size != static_cast<size_t>(dim) * sizeof(float))) {
-    return DataLossError("a stored embedding has " + std::to_string(size) +
-                         " bytes, which does not match its recorded dimension " +
-                         std::to_string(dim));
-  }
-  std::vector<float> out(size / sizeof(float));
-  if (size > 0) std::memcpy(out.data(), data, size);
-  return out;
 }
 
 StatusOr<std::unique_ptr<SqliteConnection>> SqliteConnection::Open(

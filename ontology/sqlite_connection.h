@@ -6,31 +6,21 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "base/status_or.h"
+#include "ontology/sql_connection.h"
 
 struct sqlite3;
 struct sqlite3_stmt;
 
 namespace kenning::ontology {
 
-//! A byte BLOB parameter (not owned).
-struct BlobRef {
-  const void* data = nullptr;
-  size_t size = 0;
-};
-
-inline BlobRef FloatBlob(std::span<const float> values) {
-  return {values.data(), values.size() * sizeof(float)};
-}
-
 //! One prepared statement. Parameters are 1-based, columns 0-based.
 //! Not thread-safe (belongs to its connection).
-class SqliteStatement {
+class SqliteStatement : public SqlBinds<SqliteStatement> {
  public:
   //! With `lent`, the statement belongs to its connection's cache: the
   //! destructor resets it, clears its bindings and sets *lent to false
@@ -42,30 +32,11 @@ class SqliteStatement {
   SqliteStatement& operator=(SqliteStatement&&) = delete;
   SqliteStatement(const SqliteStatement&) = delete;
 
-  SqliteStatement& Bind(int index, int64_t value);
-  SqliteStatement& Bind(int index, int value) { return Bind(index, int64_t{value}); }
-  SqliteStatement& Bind(int index, bool value) { return Bind(index, int64_t{value ? 1 : 0}); }
-  SqliteStatement& Bind(int index, double value);
-  SqliteStatement& Bind(int index, std::string_view value);
-  SqliteStatement& Bind(int index, const std::string& value) {
-    return Bind(index, std::string_view(value));
-  }
-  SqliteStatement& Bind(int index, const char* value) {
-    return Bind(index, std::string_view(value));
-  }
-  SqliteStatement& Bind(int index, BlobRef blob);
-  SqliteStatement& Bind(int index, std::nullopt_t);
-  template <typename T>
-  SqliteStatement& Bind(int index, const std::optional<T>& value) {
-    return value ? Bind(index, *value) : Bind(index, std::nullopt);
-  }
-  //! Binds the arguments to parameters 1, 2, 3, ...
-  template <typename... Args>
-  SqliteStatement& BindAll(const Args&... args) {
-    int index = 0;
-    (Bind(++index, args), ...);
-    return *this;
-  }
+  SqliteStatement& BindInt(int index, int64_t value);
+  SqliteStatement& BindDouble(int index, double value);
+  SqliteStatement& BindText(int index, std::string_view value);
+  SqliteStatement& BindBlob(int index, BlobRef blob);
+  SqliteStatement& BindNull(int index);
 
   //! True when a row is available, false when done.
   StatusOr<bool> Step();
@@ -76,12 +47,7 @@ class SqliteStatement {
   int64_t Int(int column) const;
   double Double(int column) const;
   std::string Text(int column) const;
-  std::optional<int64_t> OptionalInt(int column) const;
-  std::optional<double> OptionalDouble(int column) const;
   std::string Blob(int column) const;
-  //! The column as float32 values; DataLoss when its size is not `dim` floats
-  //! (dim < 0: any multiple of 4 bytes).
-  StatusOr<std::vector<float>> Floats(int column, int64_t dim = -1) const;
 
  private:
   sqlite3* db_;

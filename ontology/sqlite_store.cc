@@ -1,16 +1,53 @@
 #include "ontology/sqlite_store.h"
 
-#include <bit>
 #include <system_error>
 
-#include "ontology/audit_chain.h"
-#include "ontology/json_mapping.h"
 #include "ontology/sqlite_schema.h"
 
 namespace kenning::ontology {
+namespace {
 
-static_assert(std::endian::native == std::endian::little,
-              "embedding BLOBs are stored as little-endian float32");
+// The shared SQL (ontology/sql_store*.cc) on one SQLite connection.
+class SqliteCursor final : public SqlCursor {
+ public:
+  explicit SqliteCursor(SqliteStatement stmt) : stmt_(std::move(stmt)) {}
+  void BindInt(int index, int64_t value) override { stmt_.BindInt(index, value); }
+  void BindDouble(int index, double value) override { stmt_.BindDouble(index, value); }
+  void BindText(int index, std::string_view value) override { stmt_.BindText(index, value); }
+  void BindBlob(int index, BlobRef blob) override { stmt_.BindBlob(index, blob); }
+  void BindNull(int index) override { stmt_.BindNull(index); }
+  StatusOr<bool> Step() override { return stmt_.Step(); }
+  bool IsNull(int column) const override { return stmt_.IsNull(column); }
+  int64_t Int(int column) const override { return stmt_.Int(column); }
+  double Double(int column) const override { return stmt_.Double(column); }
+  std::string Text(int column) const override { return stmt_.Text(column); }
+  std::string Blob(int column) const override { return stmt_.Blob(column); }
+
+ private:
+  SqliteStatement stmt_;
+};
+
+class SqliteSql final : public SqlConnection {
+ public:
+  explicit SqliteSql(SqliteConnection& db) : db_(db) {}
+  Status Exec(std::string_view sql) override { return db_.Exec(sql); }
+  StatusOr<SqlQuery> Prepare(std::string_view sql) override {
+    KENNING_ASSIGN_OR_RETURN(SqliteStatement stmt, db_.Prepare(sql));
+    return SqlQuery(std::make_unique<SqliteCursor>(std::move(stmt)));
+  }
+  StatusOr<SqlQuery> PrepareCached(std::string_view sql) override {
+    KENNING_ASSIGN_OR_RETURN(SqliteStatement stmt, db_.PrepareCached(sql));
+    return SqlQuery(std::make_unique<SqliteCursor>(std::move(stmt)));
+  }
+  int64_t Changes() const override { return db_.Changes(); }
+  // A rowid table picks max(rowid) + 1, past any id given.
+  Status IdsWereGiven(std::string_view) override { return Status::Ok(); }
+
+ private:
+  SqliteConnection& db_;
+};
+
+}  // namespace
 
 StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::filesystem::path& file,
                                                          SqliteStoreOptions options) {
@@ -52,89 +89,48 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::OpenExistingDataDir(
 
 SqliteStore::SqliteStore(std::filesystem::path path, SqliteStoreOptions options,
                          std::unique_ptr<SqliteConnection> writer)
-    : path_(std::move(path)), options_(std::move(options)), writer_(std::move(writer)) {}
+    : SqlStore(options.clock),
+      path_(std::move(path)),
+      options_(std::move(options)),
+      writer_(std::move(writer)) {}
 
 SqliteStore::~SqliteStore() = default;
 
-std::string SqliteStore::Now() const { return FormatUtcMillis(options_.clock()); }
-
-Status SqliteStore::Write(const Body& body, const AuditEntry* failure) {
-  Status status;
-  {
-    std::lock_guard<std::mutex> lock(writer_mutex_);
-    status = writer_->Exec("BEGIN IMMEDIATE");
-    if (status.ok()) {
-      status = body(*writer_);
-      if (status.ok()) status = writer_->Exec("COMMIT");
-      if (!status.ok()) (void)writer_->Exec("ROLLBACK");
-    }
-  }
-  if (!status.ok() && failure != nullptr && status.code() == StatusCode::kConflict) {
-    AuditEntry entry = *failure;
-    entry.outcome = std::string(StatusCodeName(status.code()));
-    entry.details_json = DumpJson({{"error", status.message()}});
-    // Best effort: the caller gets the original conflict either way.
-    (void)Write([&](SqliteConnection& db) { return AppendAuditIn(db, entry).status(); });
+Status SqliteStore::WriteTransaction(const Body& body) {
+  std::lock_guard<std::mutex> lock(writer_mutex_);
+  SqliteSql db(*writer_);
+  Status status = writer_->Exec("BEGIN IMMEDIATE");
+  if (status.ok()) {
+    status = body(db);
+    if (status.ok()) status = writer_->Exec("COMMIT");
+    if (!status.ok()) (void)writer_->Exec("ROLLBACK");
   }
   return status;
 }
 
-Status SqliteStore::Read(const Body& body) {
-  std::unique_ptr<SqliteConnection> db;
+Status SqliteStore::ReadTransaction(const Body& body) {
+  std::unique_ptr<SqliteConnection> reader;
   {
     std::lock_guard<std::mutex> lock(readers_mutex_);
     if (!idle_readers_.empty()) {
-      db = std::move(idle_readers_.back());
+      reader = std::move(idle_readers_.back());
       idle_readers_.pop_back();
     }
   }
-  if (db == nullptr) {
+  if (reader == nullptr) {
     KENNING_ASSIGN_OR_RETURN(
-        db, SqliteConnection::Open(path_, true, options_.busy_timeout_ms, options_.vfs));
+        reader, SqliteConnection::Open(path_, true, options_.busy_timeout_ms, options_.vfs));
   }
-  Status status = db->Exec("BEGIN");
+  Status status = reader->Exec("BEGIN");
   if (status.ok()) {
-    status = body(*db);
-    Status end = db->Exec(status.ok() ? "COMMIT" : "ROLLBACK");
+    SqliteSql db(*reader);
+    status = body(db);
+    Status end = reader->Exec(status.ok() ? "COMMIT" : "ROLLBACK");
     if (status.ok()) status = end;
   }
   std::lock_guard<std::mutex> lock(readers_mutex_);
-  if (idle_readers_.size() < options_.max_idle_readers) idle_readers_.push_back(std::move(db));
+  if (idle_readers_.size() < options_.max_idle_readers) idle_readers_.push_back(std::move(reader));
   return status;
-}
-
-StatusOr<int64_t> SqliteStore::AppendAuditIn(SqliteConnection& db, const AuditEntry& entry) {
-  AuditRecord row;
-  {
-    KENNING_ASSIGN_OR_RETURN(auto head,
-                             db.PrepareCached("SELECT rows, hash FROM audit_head WHERE id = 1"));
-    KENNING_ASSIGN_OR_RETURN(bool found, head.Step());
-    if (!found) return DataLossError("the audit head is missing; run 'kenning audit verify'");
-    row.seq = head.Int(0) + 1;
-    row.prev_hash = head.Text(1);
-  }
-  row.time = entry.time.empty() ? Now() : entry.time;
-  row.actor = entry.actor;
-  row.role = entry.role;
-  row.action = entry.action;
-  row.entity = entry.entity;
-  row.entity_id = entry.entity_id;
-  row.outcome = entry.outcome;
-  row.details_json = entry.details_json;
-  row.hash = AuditRowHash(row.prev_hash, row);
-  KENNING_ASSIGN_OR_RETURN(
-      auto insert,
-      db.PrepareCached(
-          "INSERT INTO audit_log (seq, time, actor, role, action, entity, entity_id, "
-          "outcome, details, prev_hash, hash) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
-  insert.BindAll(row.seq, row.time, row.actor, row.role, row.action, row.entity, row.entity_id,
-                 row.outcome, row.details_json, row.prev_hash, row.hash);
-  KENNING_RETURN_IF_ERROR(insert.Run());
-  KENNING_ASSIGN_OR_RETURN(
-      auto update, db.PrepareCached("UPDATE audit_head SET rows = ?, hash = ? WHERE id = 1"));
-  update.BindAll(row.seq, row.hash);
-  KENNING_RETURN_IF_ERROR(update.Run());
-  return row.seq;
 }
 
 }  // namespace kenning::ontology

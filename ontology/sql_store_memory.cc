@@ -1,10 +1,10 @@
-// SqliteStore: CA-zero memory (experiences), observations and feedback prompts.
+// SqlStore: CA-zero memory (experiences), observations and feedback prompts.
 
 #include <cmath>
 
 #include "ontology/json_mapping.h"
-#include "ontology/sqlite_rows.h"
-#include "ontology/sqlite_store.h"
+#include "ontology/sql_rows.h"
+#include "ontology/sql_store.h"
 
 namespace kenning::ontology {
 namespace {
@@ -27,18 +27,17 @@ std::string SkillOr(const std::string& skill) {
   return key.empty() ? std::string(kDefaultSkill) : key;
 }
 
-StatusOr<int64_t> InsertExperience(SqliteConnection& db, const ExperienceDraft& d,
+StatusOr<int64_t> InsertExperience(SqlConnection& db, const ExperienceDraft& d,
                                    const std::string& created_by, const std::string& now) {
   KENNING_ASSIGN_OR_RETURN(
       auto stmt,
       db.Prepare("INSERT INTO memory_experiences (skill, dim, embedder, embedding, competent, "
                  "source, prompt_id, batch, robot, session, created_by, created_at) VALUES "
-                 "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
+                 "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id"));
   stmt.BindAll(SkillOr(d.skill), static_cast<int64_t>(d.embedding.size()), d.embedder,
                FloatBlob(d.embedding), d.competent, ExperienceSourceName(d.source), d.prompt_id,
                d.batch, d.robot, d.session, created_by, now);
-  KENNING_RETURN_IF_ERROR(stmt.Run());
-  return db.LastInsertRowId();
+  return stmt.RunReturningId();
 }
 
 json ExperienceSummary(const ExperienceDraft& d) {
@@ -57,7 +56,7 @@ constexpr std::string_view kPromptColumns =
     "id, status, robot, skill, session, dim, embedder, p_known, context, answer, comment, "
     "answered_by, answered_at, experience_id, created_at";
 
-StatusOr<FeedbackPrompt> PromptFromRow(const SqliteStatement& row, bool with_blobs) {
+StatusOr<FeedbackPrompt> PromptFromRow(const SqlQuery& row, bool with_blobs) {
   FeedbackPrompt p;
   p.id = row.Int(0);
   KENNING_ASSIGN_OR_RETURN(p.status, ParsePromptStatus(row.Text(1)));
@@ -81,7 +80,7 @@ StatusOr<FeedbackPrompt> PromptFromRow(const SqliteStatement& row, bool with_blo
   return p;
 }
 
-StatusOr<FeedbackPrompt> LoadPrompt(SqliteConnection& db, int64_t id) {
+StatusOr<FeedbackPrompt> LoadPrompt(SqlConnection& db, int64_t id) {
   KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare("SELECT " + std::string(kPromptColumns) +
                                                  ", thumbnail_jpeg, embedding FROM "
                                                  "feedback_prompts WHERE id = ?"));
@@ -93,7 +92,7 @@ StatusOr<FeedbackPrompt> LoadPrompt(SqliteConnection& db, int64_t id) {
 
 // Removes and returns, by id, the observations that joined `p`, and the rows
 // of its robot, session and skill that name no prompt (schema version 2).
-StatusOr<std::vector<Observation>> TakePromptObservations(SqliteConnection& db,
+StatusOr<std::vector<Observation>> TakePromptObservations(SqlConnection& db,
                                                           const FeedbackPrompt& p) {
   constexpr std::string_view kOwn =
       " FROM observations WHERE prompt_id = ?1 OR (prompt_id IS NULL AND robot = ?2 AND "
@@ -128,20 +127,20 @@ StatusOr<std::vector<Observation>> TakePromptObservations(SqliteConnection& db,
 
 }  // namespace
 
-StatusOr<int64_t> SqliteStore::AddExperience(const ExperienceDraft& draft, const Actor& actor) {
+StatusOr<int64_t> SqlStore::AddExperience(const ExperienceDraft& draft, const Actor& actor) {
   KENNING_ASSIGN_OR_RETURN(auto ids, AddExperiences({draft}, actor));
   return ids.front();
 }
 
-StatusOr<std::vector<int64_t>> SqliteStore::AddExperiences(
-    const std::vector<ExperienceDraft>& drafts, const Actor& actor) {
+StatusOr<std::vector<int64_t>> SqlStore::AddExperiences(const std::vector<ExperienceDraft>& drafts,
+                                                        const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   if (drafts.empty()) return InvalidArgumentError("no experiences to add");
   for (const ExperienceDraft& d : drafts) {
     KENNING_RETURN_IF_ERROR(CheckEmbedding(d.embedding, "an experience"));
   }
   std::vector<int64_t> ids;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     std::string now = Now();
     for (const ExperienceDraft& d : drafts) {
       KENNING_ASSIGN_OR_RETURN(int64_t id, InsertExperience(db, d, actor.name, now));
@@ -159,9 +158,9 @@ StatusOr<std::vector<int64_t>> SqliteStore::AddExperiences(
   return ids;
 }
 
-StatusOr<std::vector<MemoryExperience>> SqliteStore::ListExperiences(const std::string& skill) {
+StatusOr<std::vector<MemoryExperience>> SqlStore::ListExperiences(const std::string& skill) {
   std::vector<MemoryExperience> out;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Read([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(
         auto stmt,
         db.Prepare("SELECT id, skill, dim, embedder, embedding, competent, source, prompt_id, "
@@ -191,11 +190,11 @@ StatusOr<std::vector<MemoryExperience>> SqliteStore::ListExperiences(const std::
   return out;
 }
 
-StatusOr<int64_t> SqliteStore::RetractBatch(const std::string& batch, const Actor& actor) {
+StatusOr<int64_t> SqlStore::RetractBatch(const std::string& batch, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   if (batch.empty()) return InvalidArgumentError("name the propagation batch to retract");
   int64_t count = 0;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(
         auto stmt, db.Prepare("UPDATE memory_experiences SET retracted_at = ? WHERE batch = ? "
                               "AND source = 'propagated' AND retracted_at IS NULL"));
@@ -212,11 +211,11 @@ StatusOr<int64_t> SqliteStore::RetractBatch(const std::string& batch, const Acto
   return count;
 }
 
-StatusOr<int64_t> SqliteStore::AddObservation(const ObservationDraft& d, const Actor& actor) {
+StatusOr<int64_t> SqlStore::AddObservation(const ObservationDraft& d, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   KENNING_RETURN_IF_ERROR(CheckEmbedding(d.embedding, "an observation"));
   int64_t id = 0;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(auto status,
                              db.Prepare("SELECT status FROM feedback_prompts WHERE id = ?"));
     status.BindAll(d.prompt_id);
@@ -232,11 +231,10 @@ StatusOr<int64_t> SqliteStore::AddObservation(const ObservationDraft& d, const A
     KENNING_ASSIGN_OR_RETURN(
         auto stmt, db.Prepare("INSERT INTO observations (robot, session, skill, dim, embedder, "
                               "embedding, assessment_id, observed_at, prompt_id) VALUES (?, ?, "
-                              "?, ?, ?, ?, ?, ?, ?)"));
+                              "?, ?, ?, ?, ?, ?, ?) RETURNING id"));
     stmt.BindAll(d.robot, d.session, SkillOr(d.skill), static_cast<int64_t>(d.embedding.size()),
                  d.embedder, FloatBlob(d.embedding), d.assessment_id, Now(), d.prompt_id);
-    KENNING_RETURN_IF_ERROR(stmt.Run());
-    id = db.LastInsertRowId();
+    KENNING_ASSIGN_OR_RETURN(id, stmt.RunReturningId());
     json details = {{"robot", d.robot},          {"session", d.session},
                     {"skill", SkillOr(d.skill)}, {"assessment_id", d.assessment_id},
                     {"prompt_id", d.prompt_id},  {"dim", d.embedding.size()}};
@@ -247,7 +245,7 @@ StatusOr<int64_t> SqliteStore::AddObservation(const ObservationDraft& d, const A
   return id;
 }
 
-StatusOr<FeedbackPrompt> SqliteStore::CreatePrompt(const PromptDraft& d, const Actor& actor) {
+StatusOr<FeedbackPrompt> SqlStore::CreatePrompt(const PromptDraft& d, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   KENNING_RETURN_IF_ERROR(CheckEmbedding(d.embedding, "a feedback prompt"));
   if (!(d.p_known >= 0.0 && d.p_known <= 1.0)) {
@@ -258,17 +256,17 @@ StatusOr<FeedbackPrompt> SqliteStore::CreatePrompt(const PromptDraft& d, const A
     return InvalidArgumentError("the prompt context must be a JSON object");
   }
   int64_t id = 0;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(
-        auto stmt, db.Prepare("INSERT INTO feedback_prompts (status, robot, skill, session, "
-                              "thumbnail_jpeg, dim, embedder, embedding, p_known, context, "
-                              "created_at) VALUES ('pending', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
+        auto stmt,
+        db.Prepare("INSERT INTO feedback_prompts (status, robot, skill, session, "
+                   "thumbnail_jpeg, dim, embedder, embedding, p_known, context, "
+                   "created_at) VALUES ('pending', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id"));
     stmt.BindAll(d.robot, SkillOr(d.skill), d.session,
                  BlobRef{d.thumbnail_jpeg.data(), d.thumbnail_jpeg.size()},
                  static_cast<int64_t>(d.embedding.size()), d.embedder, FloatBlob(d.embedding),
                  d.p_known, d.context_json, Now());
-    KENNING_RETURN_IF_ERROR(stmt.Run());
-    id = db.LastInsertRowId();
+    KENNING_ASSIGN_OR_RETURN(id, stmt.RunReturningId());
     json details = {{"robot", d.robot},          {"skill", SkillOr(d.skill)},
                     {"session", d.session},      {"p_known", d.p_known},
                     {"dim", d.embedding.size()}, {"thumbnail_bytes", d.thumbnail_jpeg.size()}};
@@ -279,18 +277,18 @@ StatusOr<FeedbackPrompt> SqliteStore::CreatePrompt(const PromptDraft& d, const A
   return GetPrompt(id);
 }
 
-StatusOr<FeedbackPrompt> SqliteStore::GetPrompt(int64_t id) {
-  return ReadValue([&](SqliteConnection& db) { return LoadPrompt(db, id); });
+StatusOr<FeedbackPrompt> SqlStore::GetPrompt(int64_t id) {
+  return ReadValue([&](SqlConnection& db) { return LoadPrompt(db, id); });
 }
 
-StatusOr<std::vector<FeedbackPrompt>> SqliteStore::ListPrompts(const PromptFilter& filter) {
+StatusOr<std::vector<FeedbackPrompt>> SqlStore::ListPrompts(const PromptFilter& filter) {
   std::string sql = "SELECT " + std::string(kPromptColumns);
   if (filter.with_blobs) sql += ", thumbnail_jpeg, embedding";
   sql +=
       " FROM feedback_prompts WHERE (?1 = '' OR status = ?1) AND (?2 = '' OR robot = ?2) AND "
       "(?3 = '' OR skill = ?3) ORDER BY id DESC LIMIT ?4";
   std::vector<FeedbackPrompt> out;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Read([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare(sql));
     stmt.BindAll(filter.status ? PromptStatusName(*filter.status) : std::string_view(),
                  filter.robot, filter.skill.empty() ? "" : SkillOr(filter.skill), filter.limit);
@@ -305,8 +303,8 @@ StatusOr<std::vector<FeedbackPrompt>> SqliteStore::ListPrompts(const PromptFilte
   return out;
 }
 
-StatusOr<int64_t> SqliteStore::CountPrompts(PromptStatus status) {
-  return ReadValue([status](SqliteConnection& db) -> StatusOr<int64_t> {
+StatusOr<int64_t> SqlStore::CountPrompts(PromptStatus status) {
+  return ReadValue([status](SqlConnection& db) -> StatusOr<int64_t> {
     KENNING_ASSIGN_OR_RETURN(auto stmt,
                              db.Prepare("SELECT count(*) FROM feedback_prompts WHERE status = ?"));
     stmt.BindAll(PromptStatusName(status));
@@ -316,14 +314,14 @@ StatusOr<int64_t> SqliteStore::CountPrompts(PromptStatus status) {
   });
 }
 
-StatusOr<AnsweredPrompt> SqliteStore::AnswerPrompt(int64_t id, const PromptAnswer& answer,
-                                                   const PropagateAnswer& propagate,
-                                                   const Actor& actor) {
+StatusOr<AnsweredPrompt> SqlStore::AnswerPrompt(int64_t id, const PromptAnswer& answer,
+                                                const PropagateAnswer& propagate,
+                                                const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   AnsweredPrompt out;
   AuditEntry failure = ChangeEntry(actor, "prompt.answer", "prompt", std::to_string(id), "");
   KENNING_RETURN_IF_ERROR(Write(
-      [&](SqliteConnection& db) -> Status {
+      [&](SqlConnection& db) -> Status {
         FeedbackPrompt& p = out.prompt;
         KENNING_ASSIGN_OR_RETURN(p, LoadPrompt(db, id));
         if (p.status == PromptStatus::kAnswered) {
@@ -379,13 +377,13 @@ StatusOr<AnsweredPrompt> SqliteStore::AnswerPrompt(int64_t id, const PromptAnswe
   return out;
 }
 
-StatusOr<RetractedAnswer> SqliteStore::RetractAnswer(int64_t id, const std::string& reason,
-                                                     const Actor& actor) {
+StatusOr<RetractedAnswer> SqlStore::RetractAnswer(int64_t id, const std::string& reason,
+                                                  const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   RetractedAnswer out;
   AuditEntry failure = ChangeEntry(actor, "prompt.retract", "prompt", std::to_string(id), "");
   KENNING_RETURN_IF_ERROR(Write(
-      [&](SqliteConnection& db) -> Status {
+      [&](SqlConnection& db) -> Status {
         KENNING_ASSIGN_OR_RETURN(out.before, LoadPrompt(db, id));
         const FeedbackPrompt& p = out.before;
         if (p.status != PromptStatus::kAnswered) {

@@ -1,11 +1,11 @@
-// SqliteStore: skills, concepts, relations, and knowledge import/export.
+// SqlStore: skills, concepts, relations, and knowledge import/export.
 
 #include <algorithm>
 #include <unordered_set>
 
 #include "ontology/json_mapping.h"
-#include "ontology/sqlite_rows.h"
-#include "ontology/sqlite_store.h"
+#include "ontology/sql_rows.h"
+#include "ontology/sql_store.h"
 
 namespace kenning::ontology {
 namespace {
@@ -26,7 +26,7 @@ ConceptDraft CleanDraft(const ConceptDraft& draft) {
   return out;
 }
 
-Status WriteAliases(SqliteConnection& db, int64_t id, const std::vector<std::string>& aliases) {
+Status WriteAliases(SqlConnection& db, int64_t id, const std::vector<std::string>& aliases) {
   KENNING_ASSIGN_OR_RETURN(auto clear,
                            db.Prepare("DELETE FROM concept_aliases WHERE concept_id = ?"));
   clear.BindAll(id);
@@ -60,23 +60,22 @@ StatusOr<Knowledge> FoldSkillNames(Knowledge k) {
   return k;
 }
 
-StatusOr<int64_t> CountRows(SqliteConnection& db, std::string_view table) {
+StatusOr<int64_t> CountRows(SqlConnection& db, std::string_view table) {
   return db.QueryInt("SELECT count(*) FROM " + std::string(table));
 }
 
 }  // namespace
 
-StatusOr<Skill> SqliteStore::CreateSkill(const std::string& name, const std::string& description,
-                                         const Actor& actor) {
+StatusOr<Skill> SqlStore::CreateSkill(const std::string& name, const std::string& description,
+                                      const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   KENNING_ASSIGN_OR_RETURN(std::string folded, SkillName(name));
   Skill skill{0, std::move(folded), description, actor.name, Now()};
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     if (LoadSkill(db, skill.name).ok()) {
       return ConflictError("a skill named '" + skill.name + "' already exists");
     }
-    KENNING_RETURN_IF_ERROR(InsertSkill(db, skill));
-    skill.id = db.LastInsertRowId();
+    KENNING_ASSIGN_OR_RETURN(skill.id, InsertSkill(db, skill));
     return AppendAuditIn(db, ChangeEntry(actor, "skill.create", "skill", std::to_string(skill.id),
                                          BeforeAfter(nullptr, ToJson(skill))))
         .status();
@@ -84,23 +83,22 @@ StatusOr<Skill> SqliteStore::CreateSkill(const std::string& name, const std::str
   return skill;
 }
 
-StatusOr<std::vector<Skill>> SqliteStore::ListSkills() {
-  return ReadValue([](SqliteConnection& db) { return LoadSkills(db); });
+StatusOr<std::vector<Skill>> SqlStore::ListSkills() {
+  return ReadValue([](SqlConnection& db) { return LoadSkills(db); });
 }
 
-StatusOr<Skill> SqliteStore::GetSkill(const std::string& name) {
+StatusOr<Skill> SqlStore::GetSkill(const std::string& name) {
   const std::string folded = NormalizeName(name);
-  return ReadValue([&](SqliteConnection& db) { return LoadSkill(db, folded); });
+  return ReadValue([&](SqlConnection& db) { return LoadSkill(db, folded); });
 }
 
-StatusOr<Skill> SqliteStore::UpdateSkillSettings(const std::string& name, int64_t expected_version,
-                                                 const SkillSettings& settings,
-                                                 const Actor& actor) {
+StatusOr<Skill> SqlStore::UpdateSkillSettings(const std::string& name, int64_t expected_version,
+                                              const SkillSettings& settings, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   KENNING_RETURN_IF_ERROR(ValidateSkillSettings(settings));
   const std::string folded = NormalizeName(name);
   Skill after;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(Skill before, LoadSkill(db, folded));
     if (before.version != expected_version) {
       return ConflictError("skill '" + before.name + "' has settings version " +
@@ -118,11 +116,11 @@ StatusOr<Skill> SqliteStore::UpdateSkillSettings(const std::string& name, int64_
   return after;
 }
 
-StatusOr<Concept> SqliteStore::CreateConcept(const ConceptDraft& raw, const Actor& actor) {
+StatusOr<Concept> SqlStore::CreateConcept(const ConceptDraft& raw, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   ConceptDraft draft = CleanDraft(raw);
   Concept created{0, draft.name, draft.phrase, draft.aliases, draft.kind, actor.name, Now()};
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
     KENNING_RETURN_IF_ERROR(graph.CheckConcept(draft));
     KENNING_ASSIGN_OR_RETURN(created.id, InsertConcept(db, created));
@@ -134,12 +132,11 @@ StatusOr<Concept> SqliteStore::CreateConcept(const ConceptDraft& raw, const Acto
   return created;
 }
 
-StatusOr<Concept> SqliteStore::UpdateConcept(int64_t id, const ConceptDraft& raw,
-                                             const Actor& actor) {
+StatusOr<Concept> SqlStore::UpdateConcept(int64_t id, const ConceptDraft& raw, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   ConceptDraft draft = CleanDraft(raw);
   Concept updated;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
     const Concept* before = graph.Get(id);
     if (before == nullptr) return NotFoundError("no concept with id " + std::to_string(id));
@@ -161,9 +158,9 @@ StatusOr<Concept> SqliteStore::UpdateConcept(int64_t id, const ConceptDraft& raw
   return updated;
 }
 
-Status SqliteStore::DeleteConcept(int64_t id, const Actor& actor) {
+Status SqlStore::DeleteConcept(int64_t id, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
-  return Write([&](SqliteConnection& db) -> Status {
+  return Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(Concept before, LoadConcept(db, id));
     KENNING_ASSIGN_OR_RETURN(auto uses,
                              db.Prepare("SELECT count(*) FROM relations WHERE from_id = ?1 OR "
@@ -184,10 +181,10 @@ Status SqliteStore::DeleteConcept(int64_t id, const Actor& actor) {
   });
 }
 
-StatusOr<Relation> SqliteStore::AddRelation(const RelationDraft& draft, const Actor& actor) {
+StatusOr<Relation> SqlStore::AddRelation(const RelationDraft& draft, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   Relation created{0, draft.from, draft.to, draft.type, draft.weight, actor.name, Now()};
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
     KENNING_RETURN_IF_ERROR(graph.CheckRelation(draft));
     KENNING_ASSIGN_OR_RETURN(created.id, InsertRelation(db, created));
@@ -201,9 +198,9 @@ StatusOr<Relation> SqliteStore::AddRelation(const RelationDraft& draft, const Ac
   return created;
 }
 
-Status SqliteStore::DeleteRelation(int64_t id, const Actor& actor) {
+Status SqlStore::DeleteRelation(int64_t id, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
-  return Write([&](SqliteConnection& db) -> Status {
+  return Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(auto relations, LoadRelations(db));
     const Relation* before = nullptr;
     for (const Relation& r : relations) {
@@ -219,12 +216,12 @@ Status SqliteStore::DeleteRelation(int64_t id, const Actor& actor) {
   });
 }
 
-StatusOr<MergeResult> SqliteStore::MergeGraph(const std::vector<ConceptDraft>& concepts,
-                                              const std::vector<NamedRelation>& relations,
-                                              const Actor& actor) {
+StatusOr<MergeResult> SqlStore::MergeGraph(const std::vector<ConceptDraft>& concepts,
+                                           const std::vector<NamedRelation>& relations,
+                                           const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   MergeResult result;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     result = {};
     KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
     std::string now = Now();
@@ -338,13 +335,13 @@ Status CheckImportIds(const std::vector<Row>& rows, const std::string& what) {
 
 }  // namespace
 
-StatusOr<KnowledgeGraph> SqliteStore::LoadGraph() {
-  return ReadValue([](SqliteConnection& db) { return LoadGraphFrom(db); });
+StatusOr<KnowledgeGraph> SqlStore::LoadGraph() {
+  return ReadValue([](SqlConnection& db) { return LoadGraphFrom(db); });
 }
 
-StatusOr<Knowledge> SqliteStore::ExportKnowledge() {
+StatusOr<Knowledge> SqlStore::ExportKnowledge() {
   Knowledge k;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Read([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(k.skills, LoadSkills(db));
     KENNING_ASSIGN_OR_RETURN(k.concepts, LoadConcepts(db));
     KENNING_ASSIGN_OR_RETURN(k.relations, LoadRelations(db));
@@ -354,7 +351,7 @@ StatusOr<Knowledge> SqliteStore::ExportKnowledge() {
   return k;
 }
 
-Status SqliteStore::ImportKnowledge(const Knowledge& given, ImportMode mode, const Actor& actor) {
+Status SqlStore::ImportKnowledge(const Knowledge& given, ImportMode mode, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   KENNING_ASSIGN_OR_RETURN(const Knowledge k, FoldSkillNames(given));
   auto graph = KnowledgeGraph::Build(k.concepts, k.relations);
@@ -369,7 +366,7 @@ Status SqliteStore::ImportKnowledge(const Knowledge& given, ImportMode mode, con
                                   " needs a concept, a skill and a version >= 1");
     }
   }
-  return Write([&](SqliteConnection& db) -> Status {
+  return Write([&](SqlConnection& db) -> Status {
     nlohmann::json before;
     for (const char* table : {"skills", "concepts", "relations", "statements"}) {
       KENNING_ASSIGN_OR_RETURN(before[table], CountRows(db, table));
@@ -384,15 +381,15 @@ Status SqliteStore::ImportKnowledge(const Knowledge& given, ImportMode mode, con
                 "DELETE FROM statement_history; DELETE FROM statements; DELETE FROM skills"));
     bool has_default = false;
     for (const Skill& s : k.skills) {
-      KENNING_RETURN_IF_ERROR(InsertSkill(db, s));
+      KENNING_RETURN_IF_ERROR(InsertSkill(db, s).status());
       has_default = has_default || NormalizeName(s.name) == kDefaultSkill;
     }
     if (!has_default) {
-      KENNING_RETURN_IF_ERROR(InsertSkill(db, {0, kDefaultSkill, "", actor.name, Now()}));
+      KENNING_RETURN_IF_ERROR(InsertSkill(db, {0, kDefaultSkill, "", actor.name, Now()}).status());
     }
     for (const CompetenceStatement& s : k.statements) {  // skills the file forgot to list
       if (!LoadSkill(db, s.skill).ok()) {
-        KENNING_RETURN_IF_ERROR(InsertSkill(db, {0, s.skill, "", actor.name, Now()}));
+        KENNING_RETURN_IF_ERROR(InsertSkill(db, {0, s.skill, "", actor.name, Now()}).status());
       }
     }
     for (const Concept& c : k.concepts) KENNING_RETURN_IF_ERROR(InsertConcept(db, c).status());

@@ -1,8 +1,8 @@
-// SqliteStore: competence statements with optimistic concurrency and history.
+// SqlStore: competence statements with optimistic concurrency and history.
 
 #include "ontology/json_mapping.h"
-#include "ontology/sqlite_rows.h"
-#include "ontology/sqlite_store.h"
+#include "ontology/sql_rows.h"
+#include "ontology/sql_store.h"
 
 namespace kenning::ontology {
 namespace {
@@ -33,21 +33,19 @@ void ApplyDraft(const StatementDraft& draft, CompetenceStatement* s) {
 }
 
 // Creates the skill when it does not exist yet (audited in the same transaction).
-Status EnsureSkill(SqliteConnection& db, const std::string& name, const Actor& actor,
+Status EnsureSkill(SqlConnection& db, const std::string& name, const Actor& actor,
                    const std::string& now,
                    const std::function<StatusOr<int64_t>(const AuditEntry&)>& audit) {
   if (LoadSkill(db, name).ok()) return Status::Ok();
   Skill skill{0, name, "", actor.name, now};
-  KENNING_RETURN_IF_ERROR(InsertSkill(db, skill));
-  skill.id = db.LastInsertRowId();
+  KENNING_ASSIGN_OR_RETURN(skill.id, InsertSkill(db, skill));
   return audit(ChangeEntry(actor, "skill.create", "skill", std::to_string(skill.id),
                            BeforeAfter(nullptr, ToJson(skill))))
       .status();
 }
 
 // The current row of an edit target, checked against the version the editor saw.
-StatusOr<CompetenceStatement> LoadForEdit(SqliteConnection& db, int64_t id,
-                                          int64_t expected_version) {
+StatusOr<CompetenceStatement> LoadForEdit(SqlConnection& db, int64_t id, int64_t expected_version) {
   KENNING_ASSIGN_OR_RETURN(CompetenceStatement current, LoadStatement(db, id));
   if (current.version != expected_version) {
     return ConflictError("statement " + std::to_string(id) + " is at version " +
@@ -62,7 +60,7 @@ StatusOr<CompetenceStatement> LoadForEdit(SqliteConnection& db, int64_t id,
   return current;
 }
 
-Status WriteVersion(SqliteConnection& db, const CompetenceStatement& s, int64_t previous_version) {
+Status WriteVersion(SqlConnection& db, const CompetenceStatement& s, int64_t previous_version) {
   KENNING_ASSIGN_OR_RETURN(
       auto stmt,
       db.Prepare("UPDATE statements SET polarity = ?, concept_text = ?, skill = ?, weight = ?, "
@@ -77,8 +75,8 @@ Status WriteVersion(SqliteConnection& db, const CompetenceStatement& s, int64_t 
 
 }  // namespace
 
-StatusOr<CompetenceStatement> SqliteStore::CreateStatement(const StatementDraft& draft,
-                                                           const Actor& actor) {
+StatusOr<CompetenceStatement> SqlStore::CreateStatement(const StatementDraft& draft,
+                                                        const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   KENNING_RETURN_IF_ERROR(CheckDraft(draft));
   CompetenceStatement s;
@@ -86,7 +84,7 @@ StatusOr<CompetenceStatement> SqliteStore::CreateStatement(const StatementDraft&
   s.author = s.updated_by = actor.name;
   s.created_at = s.updated_at = Now();
   s.version = 1;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     auto audit = [&](const AuditEntry& e) { return AppendAuditIn(db, e); };
     KENNING_RETURN_IF_ERROR(EnsureSkill(db, s.skill, actor, s.created_at, audit));
     KENNING_ASSIGN_OR_RETURN(s.id, InsertStatement(db, s));
@@ -98,23 +96,22 @@ StatusOr<CompetenceStatement> SqliteStore::CreateStatement(const StatementDraft&
   return s;
 }
 
-StatusOr<CompetenceStatement> SqliteStore::GetStatement(int64_t id) {
-  return ReadValue([&](SqliteConnection& db) { return LoadStatement(db, id); });
+StatusOr<CompetenceStatement> SqlStore::GetStatement(int64_t id) {
+  return ReadValue([&](SqlConnection& db) { return LoadStatement(db, id); });
 }
 
-StatusOr<std::vector<CompetenceStatement>> SqliteStore::ListStatements(
-    const StatementFilter& filter) {
-  return ReadValue([&](SqliteConnection& db) { return LoadStatements(db, filter); });
+StatusOr<std::vector<CompetenceStatement>> SqlStore::ListStatements(const StatementFilter& filter) {
+  return ReadValue([&](SqlConnection& db) { return LoadStatements(db, filter); });
 }
 
-StatusOr<CompetenceStatement> SqliteStore::EditStatement(
+StatusOr<CompetenceStatement> SqlStore::EditStatement(
     int64_t id, int64_t expected_version, const std::string& action,
     const std::function<void(CompetenceStatement&)>& change, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   CompetenceStatement after;
   AuditEntry failure = ChangeEntry(actor, action, "statement", std::to_string(id), "");
   KENNING_RETURN_IF_ERROR(Write(
-      [&](SqliteConnection& db) -> Status {
+      [&](SqlConnection& db) -> Status {
         KENNING_ASSIGN_OR_RETURN(CompetenceStatement before, LoadForEdit(db, id, expected_version));
         after = before;
         change(after);
@@ -132,24 +129,24 @@ StatusOr<CompetenceStatement> SqliteStore::EditStatement(
   return after;
 }
 
-StatusOr<CompetenceStatement> SqliteStore::UpdateStatement(int64_t id, int64_t expected_version,
-                                                           const StatementDraft& draft,
-                                                           const Actor& actor) {
+StatusOr<CompetenceStatement> SqlStore::UpdateStatement(int64_t id, int64_t expected_version,
+                                                        const StatementDraft& draft,
+                                                        const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckDraft(draft));
   return EditStatement(
       id, expected_version, "statement.update",
       [&](CompetenceStatement& s) { ApplyDraft(draft, &s); }, actor);
 }
 
-StatusOr<CompetenceStatement> SqliteStore::DeleteStatement(int64_t id, int64_t expected_version,
-                                                           const Actor& actor) {
+StatusOr<CompetenceStatement> SqlStore::DeleteStatement(int64_t id, int64_t expected_version,
+                                                        const Actor& actor) {
   return EditStatement(
       id, expected_version, "statement.delete", [](CompetenceStatement& s) { s.deleted = true; },
       actor);
 }
 
-StatusOr<std::vector<CompetenceStatement>> SqliteStore::StatementHistory(int64_t id) {
-  return ReadValue([&](SqliteConnection& db) { return LoadStatementHistory(db, id); });
+StatusOr<std::vector<CompetenceStatement>> SqlStore::StatementHistory(int64_t id) {
+  return ReadValue([&](SqlConnection& db) { return LoadStatementHistory(db, id); });
 }
 
 }  // namespace kenning::ontology

@@ -1,10 +1,10 @@
-// SqliteStore: API tokens, reference sets and calibration reports.
+// SqlStore: API tokens, reference sets and calibration reports.
 
 #include <unordered_set>
 
 #include "ontology/json_mapping.h"
-#include "ontology/sqlite_rows.h"
-#include "ontology/sqlite_store.h"
+#include "ontology/sql_rows.h"
+#include "ontology/sql_store.h"
 
 namespace kenning::ontology {
 namespace {
@@ -14,7 +14,7 @@ using nlohmann::json;
 constexpr std::string_view kTokenColumns =
     "id, name, role, created_by, created_at, expires_at, revoked_at";
 
-StatusOr<ApiToken> TokenFromRow(const SqliteStatement& row) {
+StatusOr<ApiToken> TokenFromRow(const SqlQuery& row) {
   ApiToken t;
   t.id = row.Int(0);
   t.name = row.Text(1);
@@ -56,7 +56,7 @@ Status CheckReferenceSet(const ReferenceSetRecord& set) {
 }
 
 // Makes every environment of the set a concept of kind reference.
-Status MarkReferenceConcepts(SqliteConnection& db, const ReferenceSetRecord& set,
+Status MarkReferenceConcepts(SqlConnection& db, const ReferenceSetRecord& set,
                              const std::string& author, const std::string& now) {
   KENNING_ASSIGN_OR_RETURN(KnowledgeGraph graph, LoadGraphFrom(db));
   for (const ReferenceEnvironmentRecord& e : set.environments) {
@@ -77,8 +77,8 @@ Status MarkReferenceConcepts(SqliteConnection& db, const ReferenceSetRecord& set
 
 }  // namespace
 
-StatusOr<NewToken> SqliteStore::CreateToken(const std::string& name, Role role,
-                                            const std::string& expires_at, const Actor& actor) {
+StatusOr<NewToken> SqlStore::CreateToken(const std::string& name, Role role,
+                                         const std::string& expires_at, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   if (NormalizeName(name).empty()) return InvalidArgumentError("a token needs a name");
   NewToken out;
@@ -91,16 +91,15 @@ StatusOr<NewToken> SqliteStore::CreateToken(const std::string& name, Role role,
     out.token.expires_at = FormatUtcMillis(ms);
   }
   KENNING_ASSIGN_OR_RETURN(out.plaintext, GenerateTokenText());
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(
         auto stmt, db.Prepare("INSERT INTO api_tokens (name, role, token_sha256, created_by, "
-                              "created_at, expires_at) VALUES (?, ?, ?, ?, ?, ?)"));
+                              "created_at, expires_at) VALUES (?, ?, ?, ?, ?, ?) RETURNING id"));
     stmt.BindAll(out.token.name, RoleName(role), HashTokenText(out.plaintext), actor.name,
                  out.token.created_at,
                  out.token.expires_at.empty() ? std::optional<std::string>()
                                               : std::optional<std::string>(out.token.expires_at));
-    KENNING_RETURN_IF_ERROR(stmt.Run());
-    out.token.id = db.LastInsertRowId();
+    KENNING_ASSIGN_OR_RETURN(out.token.id, stmt.RunReturningId());
     json details = {{"name", name}, {"role", RoleName(role)}, {"expires_at", out.token.expires_at}};
     return AppendAuditIn(db, ChangeEntry(actor, "token.create", "token",
                                          std::to_string(out.token.id), DumpJson(details)))
@@ -109,10 +108,10 @@ StatusOr<NewToken> SqliteStore::CreateToken(const std::string& name, Role role,
   return out;
 }
 
-StatusOr<ApiToken> SqliteStore::VerifyToken(const std::string& plaintext) {
+StatusOr<ApiToken> SqlStore::VerifyToken(const std::string& plaintext) {
   ApiToken token;
   std::string now = Now();
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Read([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare("SELECT " + std::string(kTokenColumns) +
                                                    " FROM api_tokens WHERE token_sha256 = ?"));
     stmt.BindAll(HashTokenText(plaintext));
@@ -130,9 +129,9 @@ StatusOr<ApiToken> SqliteStore::VerifyToken(const std::string& plaintext) {
   return token;
 }
 
-Status SqliteStore::RevokeToken(int64_t id, const Actor& actor) {
+Status SqlStore::RevokeToken(int64_t id, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
-  return Write([&](SqliteConnection& db) -> Status {
+  return Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare("SELECT " + std::string(kTokenColumns) +
                                                    " FROM api_tokens WHERE id = ?"));
     stmt.BindAll(id);
@@ -151,9 +150,9 @@ Status SqliteStore::RevokeToken(int64_t id, const Actor& actor) {
   });
 }
 
-StatusOr<std::vector<ApiToken>> SqliteStore::ListTokens() {
+StatusOr<std::vector<ApiToken>> SqlStore::ListTokens() {
   std::vector<ApiToken> out;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Read([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare("SELECT " + std::string(kTokenColumns) +
                                                    " FROM api_tokens ORDER BY id"));
     while (true) {
@@ -167,20 +166,19 @@ StatusOr<std::vector<ApiToken>> SqliteStore::ListTokens() {
   return out;
 }
 
-StatusOr<int64_t> SqliteStore::SaveReferenceSet(const ReferenceSetRecord& set, const Actor& actor) {
+StatusOr<int64_t> SqlStore::SaveReferenceSet(const ReferenceSetRecord& set, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   KENNING_RETURN_IF_ERROR(CheckReferenceSet(set));
   int64_t id = 0;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     std::string now = Now();
     KENNING_ASSIGN_OR_RETURN(auto stmt,
                              db.Prepare("INSERT INTO reference_sets (dataset, visual_embedder, "
                                         "semantic_embedder, visual_dim, semantic_dim, created_by, "
-                                        "created_at) VALUES (?, ?, ?, ?, ?, ?, ?)"));
+                                        "created_at) VALUES (?, ?, ?, ?, ?, ?, ?) RETURNING id"));
     stmt.BindAll(set.dataset, set.visual_embedder, set.semantic_embedder, set.visual_dim,
                  set.semantic_dim, actor.name, now);
-    KENNING_RETURN_IF_ERROR(stmt.Run());
-    id = db.LastInsertRowId();
+    KENNING_ASSIGN_OR_RETURN(id, stmt.RunReturningId());
     int64_t images = 0;
     for (size_t i = 0; i < set.environments.size(); ++i) {
       const ReferenceEnvironmentRecord& e = set.environments[i];
@@ -212,9 +210,9 @@ StatusOr<int64_t> SqliteStore::SaveReferenceSet(const ReferenceSetRecord& set, c
   return id;
 }
 
-StatusOr<ReferenceSetRecord> SqliteStore::LoadReferenceSet() {
+StatusOr<ReferenceSetRecord> SqlStore::LoadReferenceSet() {
   ReferenceSetRecord set;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Read([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(auto stmt,
                              db.Prepare("SELECT id, dataset, visual_embedder, semantic_embedder, "
                                         "visual_dim, semantic_dim, created_by, created_at FROM "
@@ -250,23 +248,21 @@ StatusOr<ReferenceSetRecord> SqliteStore::LoadReferenceSet() {
   return set;
 }
 
-StatusOr<int64_t> SqliteStore::SaveCalibrationReport(const CalibrationRecord& r,
-                                                     const Actor& actor) {
+StatusOr<int64_t> SqlStore::SaveCalibrationReport(const CalibrationRecord& r, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   auto report = ParseJson(r.report_json, "the calibration report");
   if (!report.ok() || !report->is_object()) {
     return InvalidArgumentError("the calibration report must be a JSON object");
   }
   int64_t id = 0;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(
         auto stmt, db.Prepare("INSERT INTO calibration_reports (space, embedder, dataset, n, "
                               "s_star, mean_distance, report, created_by, created_at) VALUES "
-                              "(?, ?, ?, ?, ?, ?, ?, ?, ?)"));
+                              "(?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id"));
     stmt.BindAll(r.space, r.embedder, r.dataset, r.n, r.s_star, r.mean_distance, r.report_json,
                  actor.name, Now());
-    KENNING_RETURN_IF_ERROR(stmt.Run());
-    id = db.LastInsertRowId();
+    KENNING_ASSIGN_OR_RETURN(id, stmt.RunReturningId());
     json details = {{"space", r.space},     {"embedder", r.embedder},
                     {"dataset", r.dataset}, {"n", r.n},
                     {"s_star", r.s_star},   {"mean_distance", r.mean_distance}};
@@ -277,9 +273,9 @@ StatusOr<int64_t> SqliteStore::SaveCalibrationReport(const CalibrationRecord& r,
   return id;
 }
 
-StatusOr<CalibrationRecord> SqliteStore::LatestCalibrationReport(const std::string& space) {
+StatusOr<CalibrationRecord> SqlStore::LatestCalibrationReport(const std::string& space) {
   CalibrationRecord r;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Read([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(
         auto stmt, db.Prepare("SELECT id, space, embedder, dataset, n, s_star, mean_distance, "
                               "report, created_by, created_at FROM calibration_reports WHERE "

@@ -1,11 +1,11 @@
-// SqliteStore: the audit trail (append, query, verify).
+// SqlStore: the audit trail (append, query, verify).
 
 #include <variant>
 
 #include "ontology/audit_chain.h"
 #include "ontology/clock.h"
 #include "ontology/json_mapping.h"
-#include "ontology/sqlite_store.h"
+#include "ontology/sql_store.h"
 
 namespace kenning::ontology {
 namespace {
@@ -13,7 +13,7 @@ namespace {
 constexpr std::string_view kAuditColumns =
     "seq, time, actor, role, action, entity, entity_id, outcome, details, prev_hash, hash";
 
-AuditRecord AuditFromRow(const SqliteStatement& row) {
+AuditRecord AuditFromRow(const SqlQuery& row) {
   AuditRecord r;
   r.seq = row.Int(0);
   r.time = row.Text(1);
@@ -31,12 +31,12 @@ AuditRecord AuditFromRow(const SqliteStatement& row) {
 
 }  // namespace
 
-StatusOr<int64_t> SqliteStore::AppendAudit(const AuditEntry& entry) {
+StatusOr<int64_t> SqlStore::AppendAudit(const AuditEntry& entry) {
   KENNING_ASSIGN_OR_RETURN(auto seqs, AppendAudits({entry}));
   return seqs.front();
 }
 
-StatusOr<std::vector<int64_t>> SqliteStore::AppendAudits(const std::vector<AuditEntry>& entries) {
+StatusOr<std::vector<int64_t>> SqlStore::AppendAudits(const std::vector<AuditEntry>& entries) {
   for (const AuditEntry& entry : entries) {
     if (entry.action.empty() || entry.actor.empty()) {
       return InvalidArgumentError("an audit entry needs an actor and an action");
@@ -55,7 +55,7 @@ StatusOr<std::vector<int64_t>> SqliteStore::AppendAudits(const std::vector<Audit
     }
   }
   std::vector<int64_t> seqs;
-  KENNING_RETURN_IF_ERROR(Write([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
     seqs.clear();
     for (const AuditEntry& entry : entries) {
       KENNING_ASSIGN_OR_RETURN(int64_t seq, AppendAuditIn(db, entry));
@@ -66,8 +66,8 @@ StatusOr<std::vector<int64_t>> SqliteStore::AppendAudits(const std::vector<Audit
   return seqs;
 }
 
-Status SqliteStore::QueryAudit(const AuditFilter& filter,
-                               const std::function<bool(const AuditRecord&)>& sink) {
+Status SqlStore::QueryAudit(const AuditFilter& filter,
+                            const std::function<bool(const AuditRecord&)>& sink) {
   std::string sql = "SELECT " + std::string(kAuditColumns) + " FROM audit_log WHERE seq > ?";
   std::vector<std::variant<int64_t, std::string>> params = {filter.after_seq};
   auto add = [&](const std::string& value, const char* condition) {
@@ -92,7 +92,7 @@ Status SqliteStore::QueryAudit(const AuditFilter& filter,
     sql += " LIMIT ?";
     params.emplace_back(*filter.limit);
   }
-  return Read([&](SqliteConnection& db) -> Status {
+  return Read([&](SqlConnection& db) -> Status {
     KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare(sql));
     for (size_t i = 0; i < params.size(); ++i) {
       std::visit([&](const auto& v) { stmt.Bind(static_cast<int>(i + 1), v); }, params[i]);
@@ -104,9 +104,9 @@ Status SqliteStore::QueryAudit(const AuditFilter& filter,
   });
 }
 
-StatusOr<AuditVerification> SqliteStore::VerifyAudit() {
+StatusOr<AuditVerification> SqlStore::VerifyAudit() {
   AuditVerification result;
-  KENNING_RETURN_IF_ERROR(Read([&](SqliteConnection& db) -> Status {
+  KENNING_RETURN_IF_ERROR(Read([&](SqlConnection& db) -> Status {
     int64_t head_rows = 0;
     std::string head_hash(kGenesisHash);
     {

@@ -1,4 +1,4 @@
-#include "ontology/sqlite_rows.h"
+#include "ontology/sql_rows.h"
 
 #include <optional>
 #include <string>
@@ -9,11 +9,13 @@
 namespace kenning::ontology {
 namespace {
 
-constexpr std::string_view kStatementColumns =
-    "id, polarity, concept_text, skill, weight, note, source_text, author, updated_by, "
-    "created_at, updated_at, version, deleted";
+// The columns of a statement after its id.
+constexpr std::string_view kStatementFields =
+    "polarity, concept_text, skill, weight, note, source_text, author, updated_by, created_at, "
+    "updated_at, version, deleted";
+const std::string kStatementColumns = "id, " + std::string(kStatementFields);
 
-StatusOr<CompetenceStatement> StatementFromRow(const SqliteStatement& row) {
+StatusOr<CompetenceStatement> StatementFromRow(const SqlQuery& row) {
   CompetenceStatement s;
   s.id = row.Int(0);
   auto polarity = ParsePolarity(row.Text(1));
@@ -38,7 +40,7 @@ constexpr std::string_view kSkillColumns =
 
 // Names are stored folded; a row from before that rule is folded as read, so
 // it names the same skill as the memory and prompts that always were.
-StatusOr<Skill> SkillFromRow(const SqliteStatement& row) {
+StatusOr<Skill> SkillFromRow(const SqlQuery& row) {
   Skill s{row.Int(0), NormalizeName(row.Text(1)), row.Text(2), row.Text(3), row.Text(4)};
   s.version = row.Int(6);
   auto settings = ParseJson(row.Text(5), "skill settings");
@@ -48,9 +50,27 @@ StatusOr<Skill> SkillFromRow(const SqliteStatement& row) {
   return s;
 }
 
+// Inserts a row of `table` with `values` for `columns`, and with `id` first
+// when it is not 0 (imports keep their ids; otherwise the database picks one).
+// Returns the row's id.
+template <typename... Values>
+StatusOr<int64_t> InsertRow(SqlConnection& db, std::string_view table, std::string_view columns,
+                            int64_t id, const Values&... values) {
+  std::string sql = "INSERT INTO " + std::string(table) + " (" + (id != 0 ? "id, " : "") +
+                    std::string(columns) + ") VALUES (" + (id != 0 ? "?, " : "");
+  for (size_t i = 0; i < sizeof...(Values); ++i) sql += i == 0 ? "?" : ", ?";
+  sql += ") RETURNING id";
+  KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare(sql));
+  if (id != 0) stmt.Bind(1, id);
+  stmt.BindFrom(id != 0 ? 2 : 1, values...);
+  KENNING_ASSIGN_OR_RETURN(int64_t inserted, stmt.RunReturningId());
+  if (id != 0) KENNING_RETURN_IF_ERROR(db.IdsWereGiven(table));
+  return inserted;
+}
+
 }  // namespace
 
-StatusOr<std::vector<Skill>> LoadSkills(SqliteConnection& db) {
+StatusOr<std::vector<Skill>> LoadSkills(SqlConnection& db) {
   KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare(std::string(kSkillColumns) + "ORDER BY id"));
   std::vector<Skill> out;
   while (true) {
@@ -62,7 +82,7 @@ StatusOr<std::vector<Skill>> LoadSkills(SqliteConnection& db) {
   return out;
 }
 
-StatusOr<Skill> LoadSkill(SqliteConnection& db, std::string_view name) {
+StatusOr<Skill> LoadSkill(SqlConnection& db, std::string_view name) {
   KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare(std::string(kSkillColumns) + "WHERE name = ?"));
   stmt.BindAll(name);
   KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
@@ -74,23 +94,20 @@ StatusOr<Skill> LoadSkill(SqliteConnection& db, std::string_view name) {
   return SkillFromRow(stmt);
 }
 
-Status InsertSkill(SqliteConnection& db, const Skill& s) {
-  KENNING_ASSIGN_OR_RETURN(
-      auto stmt, db.Prepare("INSERT INTO skills (id, name, description, created_by, created_at, "
-                            "settings, version) VALUES (?, ?, ?, ?, ?, ?, ?)"));
-  stmt.BindAll(s.id == 0 ? std::optional<int64_t>() : std::optional<int64_t>(s.id), s.name,
-               s.description, s.created_by, s.created_at, DumpJson(ToJson(s.settings)), s.version);
-  return stmt.Run();
+StatusOr<int64_t> InsertSkill(SqlConnection& db, const Skill& s) {
+  return InsertRow(db, "skills", "name, description, created_by, created_at, settings, version",
+                   s.id, s.name, s.description, s.created_by, s.created_at,
+                   DumpJson(ToJson(s.settings)), s.version);
 }
 
-Status UpdateSkillRow(SqliteConnection& db, const Skill& s) {
+Status UpdateSkillRow(SqlConnection& db, const Skill& s) {
   KENNING_ASSIGN_OR_RETURN(auto stmt,
                            db.Prepare("UPDATE skills SET settings = ?, version = ? WHERE id = ?"));
   stmt.BindAll(DumpJson(ToJson(s.settings)), s.version, s.id);
   return stmt.Run();
 }
 
-StatusOr<std::vector<Concept>> LoadConcepts(SqliteConnection& db) {
+StatusOr<std::vector<Concept>> LoadConcepts(SqlConnection& db) {
   KENNING_ASSIGN_OR_RETURN(
       auto stmt,
       db.Prepare(
@@ -124,7 +141,7 @@ StatusOr<std::vector<Concept>> LoadConcepts(SqliteConnection& db) {
   return out;
 }
 
-StatusOr<Concept> LoadConcept(SqliteConnection& db, int64_t id) {
+StatusOr<Concept> LoadConcept(SqlConnection& db, int64_t id) {
   KENNING_ASSIGN_OR_RETURN(std::vector<Concept> all, LoadConcepts(db));
   for (Concept& c : all) {
     if (c.id == id) return std::move(c);
@@ -132,14 +149,10 @@ StatusOr<Concept> LoadConcept(SqliteConnection& db, int64_t id) {
   return NotFoundError("no concept with id " + std::to_string(id));
 }
 
-StatusOr<int64_t> InsertConcept(SqliteConnection& db, const Concept& c) {
-  KENNING_ASSIGN_OR_RETURN(auto stmt,
-                           db.Prepare("INSERT INTO concepts (id, name, phrase, kind, created_by, "
-                                      "created_at) VALUES (?, ?, ?, ?, ?, ?)"));
-  stmt.BindAll(c.id == 0 ? std::optional<int64_t>() : std::optional<int64_t>(c.id), c.name,
-               c.phrase, ConceptKindName(c.kind), c.created_by, c.created_at);
-  KENNING_RETURN_IF_ERROR(stmt.Run());
-  int64_t id = db.LastInsertRowId();
+StatusOr<int64_t> InsertConcept(SqlConnection& db, const Concept& c) {
+  KENNING_ASSIGN_OR_RETURN(
+      int64_t id, InsertRow(db, "concepts", "name, phrase, kind, created_by, created_at", c.id,
+                            c.name, c.phrase, ConceptKindName(c.kind), c.created_by, c.created_at));
   for (size_t i = 0; i < c.aliases.size(); ++i) {
     KENNING_ASSIGN_OR_RETURN(
         auto alias,
@@ -150,7 +163,7 @@ StatusOr<int64_t> InsertConcept(SqliteConnection& db, const Concept& c) {
   return id;
 }
 
-StatusOr<std::vector<Relation>> LoadRelations(SqliteConnection& db) {
+StatusOr<std::vector<Relation>> LoadRelations(SqlConnection& db) {
   KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare("SELECT id, from_id, to_id, type, weight, author, "
                                                  "created_at FROM relations ORDER BY id"));
   std::vector<Relation> out;
@@ -172,17 +185,12 @@ StatusOr<std::vector<Relation>> LoadRelations(SqliteConnection& db) {
   return out;
 }
 
-StatusOr<int64_t> InsertRelation(SqliteConnection& db, const Relation& r) {
-  KENNING_ASSIGN_OR_RETURN(
-      auto stmt, db.Prepare("INSERT INTO relations (id, from_id, to_id, type, weight, author, "
-                            "created_at) VALUES (?, ?, ?, ?, ?, ?, ?)"));
-  stmt.BindAll(r.id == 0 ? std::optional<int64_t>() : std::optional<int64_t>(r.id), r.from, r.to,
-               RelationTypeName(r.type), r.weight, r.author, r.created_at);
-  KENNING_RETURN_IF_ERROR(stmt.Run());
-  return db.LastInsertRowId();
+StatusOr<int64_t> InsertRelation(SqlConnection& db, const Relation& r) {
+  return InsertRow(db, "relations", "from_id, to_id, type, weight, author, created_at", r.id,
+                   r.from, r.to, RelationTypeName(r.type), r.weight, r.author, r.created_at);
 }
 
-StatusOr<KnowledgeGraph> LoadGraphFrom(SqliteConnection& db) {
+StatusOr<KnowledgeGraph> LoadGraphFrom(SqlConnection& db) {
   KENNING_ASSIGN_OR_RETURN(auto concepts, LoadConcepts(db));
   KENNING_ASSIGN_OR_RETURN(auto relations, LoadRelations(db));
   auto graph = KnowledgeGraph::Build(concepts, relations);
@@ -193,10 +201,10 @@ StatusOr<KnowledgeGraph> LoadGraphFrom(SqliteConnection& db) {
   return graph;
 }
 
-StatusOr<std::vector<CompetenceStatement>> LoadStatements(SqliteConnection& db,
+StatusOr<std::vector<CompetenceStatement>> LoadStatements(SqlConnection& db,
                                                           const StatementFilter& filter) {
-  std::string sql = "SELECT " + std::string(kStatementColumns) + " FROM statements WHERE 1";
-  if (!filter.skill.empty()) sql += " AND skill = ?1 COLLATE NOCASE";
+  std::string sql = "SELECT " + std::string(kStatementColumns) + " FROM statements WHERE 1 = 1";
+  if (!filter.skill.empty()) sql += " AND lower(skill) = lower(?1)";
   if (!filter.include_deleted) sql += " AND deleted = 0";
   sql += " ORDER BY id";
   KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare(sql));
@@ -211,7 +219,7 @@ StatusOr<std::vector<CompetenceStatement>> LoadStatements(SqliteConnection& db,
   return out;
 }
 
-StatusOr<CompetenceStatement> LoadStatement(SqliteConnection& db, int64_t id) {
+StatusOr<CompetenceStatement> LoadStatement(SqlConnection& db, int64_t id) {
   KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare("SELECT " + std::string(kStatementColumns) +
                                                  " FROM statements WHERE id = ?"));
   stmt.BindAll(id);
@@ -220,7 +228,7 @@ StatusOr<CompetenceStatement> LoadStatement(SqliteConnection& db, int64_t id) {
   return StatementFromRow(stmt);
 }
 
-StatusOr<std::vector<CompetenceStatement>> LoadStatementHistory(SqliteConnection& db, int64_t id) {
+StatusOr<std::vector<CompetenceStatement>> LoadStatementHistory(SqlConnection& db, int64_t id) {
   KENNING_RETURN_IF_ERROR(LoadStatement(db, id).status());
   // The same columns as kStatementColumns; author and created_at come from the statement.
   KENNING_ASSIGN_OR_RETURN(
@@ -240,18 +248,13 @@ StatusOr<std::vector<CompetenceStatement>> LoadStatementHistory(SqliteConnection
   return out;
 }
 
-StatusOr<int64_t> InsertStatement(SqliteConnection& db, const CompetenceStatement& s) {
-  KENNING_ASSIGN_OR_RETURN(auto stmt,
-                           db.Prepare("INSERT INTO statements (" + std::string(kStatementColumns) +
-                                      ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
-  stmt.BindAll(s.id == 0 ? std::optional<int64_t>() : std::optional<int64_t>(s.id),
-               PolarityName(s.polarity), s.concept_text, s.skill, s.weight, s.note, s.source_text,
-               s.author, s.updated_by, s.created_at, s.updated_at, s.version, s.deleted);
-  KENNING_RETURN_IF_ERROR(stmt.Run());
-  return db.LastInsertRowId();
+StatusOr<int64_t> InsertStatement(SqlConnection& db, const CompetenceStatement& s) {
+  return InsertRow(db, "statements", kStatementFields, s.id, PolarityName(s.polarity),
+                   s.concept_text, s.skill, s.weight, s.note, s.source_text, s.author, s.updated_by,
+                   s.created_at, s.updated_at, s.version, s.deleted);
 }
 
-Status InsertStatementHistory(SqliteConnection& db, const CompetenceStatement& s,
+Status InsertStatementHistory(SqlConnection& db, const CompetenceStatement& s,
                               std::string_view change) {
   KENNING_ASSIGN_OR_RETURN(
       auto stmt,

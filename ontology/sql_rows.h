@@ -1,7 +1,7 @@
-#ifndef KENNING_ONTOLOGY_SQLITE_ROWS_H_
-#define KENNING_ONTOLOGY_SQLITE_ROWS_H_
+#ifndef KENNING_ONTOLOGY_SQL_ROWS_H_
+#define KENNING_ONTOLOGY_SQL_ROWS_H_
 
-// Internal to the SQLite store: reading and writing the knowledge tables on
+// Internal to the SQL stores (SQLite, PostgreSQL): reading and writing the knowledge tables on
 // one connection, inside whatever transaction the caller holds.
 
 #include <cstdint>
@@ -15,7 +15,7 @@
 #include "ontology/concept.h"
 #include "ontology/knowledge_graph.h"
 #include "ontology/skill.h"
-#include "ontology/sqlite_connection.h"
+#include "ontology/sql_connection.h"
 #include "ontology/store.h"
 
 namespace kenning::ontology {
@@ -35,33 +35,34 @@ inline Status CheckActor(const Actor& actor) {
   return Status::Ok();
 }
 
-StatusOr<std::vector<Skill>> LoadSkills(SqliteConnection& db);
+StatusOr<std::vector<Skill>> LoadSkills(SqlConnection& db);
 //! NotFound when no skill has this name (case-insensitive).
-StatusOr<Skill> LoadSkill(SqliteConnection& db, std::string_view name);
-Status InsertSkill(SqliteConnection& db, const Skill& skill);  //!< id 0: assigned
+StatusOr<Skill> LoadSkill(SqlConnection& db, std::string_view name);
+//! Inserts with the given id (0: assigned); returns the id.
+StatusOr<int64_t> InsertSkill(SqlConnection& db, const Skill& skill);
 //! Writes the skill's settings and version (by id).
-Status UpdateSkillRow(SqliteConnection& db, const Skill& skill);
+Status UpdateSkillRow(SqlConnection& db, const Skill& skill);
 
-StatusOr<std::vector<Concept>> LoadConcepts(SqliteConnection& db);
-StatusOr<Concept> LoadConcept(SqliteConnection& db, int64_t id);
+StatusOr<std::vector<Concept>> LoadConcepts(SqlConnection& db);
+StatusOr<Concept> LoadConcept(SqlConnection& db, int64_t id);
 //! Inserts with the given id (0: assigned) and its aliases; returns the id.
-StatusOr<int64_t> InsertConcept(SqliteConnection& db, const Concept& concept_value);
+StatusOr<int64_t> InsertConcept(SqlConnection& db, const Concept& concept_value);
 
-StatusOr<std::vector<Relation>> LoadRelations(SqliteConnection& db);
-StatusOr<int64_t> InsertRelation(SqliteConnection& db, const Relation& relation);
+StatusOr<std::vector<Relation>> LoadRelations(SqlConnection& db);
+StatusOr<int64_t> InsertRelation(SqlConnection& db, const Relation& relation);
 
-StatusOr<KnowledgeGraph> LoadGraphFrom(SqliteConnection& db);
+StatusOr<KnowledgeGraph> LoadGraphFrom(SqlConnection& db);
 
-StatusOr<std::vector<CompetenceStatement>> LoadStatements(SqliteConnection& db,
+StatusOr<std::vector<CompetenceStatement>> LoadStatements(SqlConnection& db,
                                                           const StatementFilter& filter);
-StatusOr<CompetenceStatement> LoadStatement(SqliteConnection& db, int64_t id);
+StatusOr<CompetenceStatement> LoadStatement(SqlConnection& db, int64_t id);
 //! Every version of statement `id`, oldest first; NotFound when it does not exist.
-StatusOr<std::vector<CompetenceStatement>> LoadStatementHistory(SqliteConnection& db, int64_t id);
-StatusOr<int64_t> InsertStatement(SqliteConnection& db, const CompetenceStatement& statement);
+StatusOr<std::vector<CompetenceStatement>> LoadStatementHistory(SqlConnection& db, int64_t id);
+StatusOr<int64_t> InsertStatement(SqlConnection& db, const CompetenceStatement& statement);
 //! Writes the row's current fields as version `statement.version` of its history.
-Status InsertStatementHistory(SqliteConnection& db, const CompetenceStatement& statement,
+Status InsertStatementHistory(SqlConnection& db, const CompetenceStatement& statement,
                               std::string_view change);
 
 }  // namespace kenning::ontology
 
-#endif  // KENNING_ONTOLOGY_SQLITE_ROWS_H_
+#endif  // KENNING_ONTOLOGY_SQL_ROWS_H_
