@@ -34,7 +34,7 @@ foreach(isa avx2 portable)
            COMMAND search_tests --gtest_filter=DotProduct*:BatchedScan*:NegativeExp*:WeightedSumOfRows*)
   set_tests_properties(dot_product_kernels_${isa} PROPERTIES ENVIRONMENT "KENNING_ISA=${isa}")
 endforeach()
-kenning_test_binary(ontology kenning_ontology)
+kenning_test_binary(ontology kenning_ontology PostgreSQL::PostgreSQL)
 kenning_test_binary(reasoning kenning_reasoning)
 # tests/cli/ runs the built kenning executable.
 kenning_test_binary(cli kenning_references kenning_wordvec kenning_ontology)

@@ -1,10 +1,11 @@
 #include <gtest/gtest.h>
 
-#include "ontology/sqlite_store.h"
-#include "tests/ontology/temp_dir.h"
+#include "tests/ontology/store_backends.h"
 
 namespace kenning::ontology {
 namespace {
+
+class StoreStatementsTest : public StoreTest {};
 
 StatementDraft Draft(Polarity polarity, std::string concept_text, std::string skill = "") {
   StatementDraft d;
@@ -14,9 +15,8 @@ StatementDraft Draft(Polarity polarity, std::string concept_text, std::string sk
   return d;
 }
 
-TEST(SqliteStoreStatementsTest, CreateStartsAtVersionOneInTheDefaultSkill) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreStatementsTest, CreateStartsAtVersionOneInTheDefaultSkill) {
+  auto store = OpenStore();
   auto s = store->CreateStatement(Draft(Polarity::kNotCompetent, "nature environments"), kAlice);
   ASSERT_TRUE(s.ok()) << s.status().ToString();
   EXPECT_EQ(s->version, 1);
@@ -28,9 +28,8 @@ TEST(SqliteStoreStatementsTest, CreateStartsAtVersionOneInTheDefaultSkill) {
   EXPECT_EQ(*read, *s);
 }
 
-TEST(SqliteStoreStatementsTest, StaleVersionIsConflictAndChangesNothing) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreStatementsTest, StaleVersionIsConflictAndChangesNothing) {
+  auto store = OpenStore();
   auto s = store->CreateStatement(Draft(Polarity::kNotCompetent, "nature"), kAlice);
   ASSERT_TRUE(s.ok());
   // Alice and Bob both read version 1; Alice saves first.
@@ -62,9 +61,8 @@ TEST(SqliteStoreStatementsTest, StaleVersionIsConflictAndChangesNothing) {
   EXPECT_EQ(conflicts, 2);
 }
 
-TEST(SqliteStoreStatementsTest, SoftDeleteKeepsHistory) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreStatementsTest, SoftDeleteKeepsHistory) {
+  auto store = OpenStore();
   auto s = store->CreateStatement(Draft(Polarity::kNotCompetent, "nature"), kAlice);
   ASSERT_TRUE(s.ok());
   ASSERT_TRUE(store->UpdateStatement(s->id, 1, Draft(Polarity::kCompetent, "nature"), kBob).ok());
@@ -95,9 +93,8 @@ TEST(SqliteStoreStatementsTest, SoftDeleteKeepsHistory) {
       StatusCode::kFailedPrecondition);
 }
 
-TEST(SqliteStoreStatementsTest, StatementsAreScopedBySkill) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreStatementsTest, StatementsAreScopedBySkill) {
+  auto store = OpenStore();
   ASSERT_TRUE(store->CreateStatement(Draft(Polarity::kNotCompetent, "nature"), kAlice).ok());
   ASSERT_TRUE(
       store->CreateStatement(Draft(Polarity::kCompetent, "corridors", "Person Detection"), kAlice)
@@ -116,9 +113,8 @@ TEST(SqliteStoreStatementsTest, StatementsAreScopedBySkill) {
             StatusCode::kConflict);
 }
 
-TEST(SqliteStoreStatementsTest, RejectsBadDrafts) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreStatementsTest, RejectsBadDrafts) {
+  auto store = OpenStore();
   EXPECT_EQ(store->CreateStatement(Draft(Polarity::kCompetent, "  "), kAlice).status().code(),
             StatusCode::kInvalidArgument);
   StatementDraft heavy = Draft(Polarity::kCompetent, "nature");
@@ -131,6 +127,8 @@ TEST(SqliteStoreStatementsTest, RejectsBadDrafts) {
   EXPECT_EQ(store->UpdateStatement(42, 1, Draft(Polarity::kCompetent, "x"), kAlice).status().code(),
             StatusCode::kNotFound);
 }
+
+KENNING_STORE_TESTS(StoreStatementsTest);
 
 }  // namespace
 }  // namespace kenning::ontology
