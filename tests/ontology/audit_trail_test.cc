@@ -5,48 +5,47 @@
 #include "ontology/audit_chain.h"
 #include "ontology/audit_export.h"
 #include "ontology/clock.h"
-#include "ontology/sqlite_store.h"
-#include "tests/ontology/raw_db.h"
-#include "tests/ontology/temp_dir.h"
+#include "tests/ontology/store_backends.h"
 
 namespace kenning::ontology {
 namespace {
 
 constexpr int kRows = 6;
 
-// A store folder whose audit trail holds kRows rows appended directly.
-void MakeTrail(const std::filesystem::path& dir) {
-  auto store = OpenStore(dir);
-  for (int i = 1; i <= kRows; ++i) {
-    AuditEntry e{i % 2 ? "robot-1" : "alice",
-                 i % 2 ? "robot" : "expert",
-                 "assess",
-                 "robot",
-                 "robot-1",
-                 "ok",
-                 "{\"frame\": " + std::to_string(i) + "}"};
-    ASSERT_TRUE(store->AppendAudit(e).ok());
+class AuditTrailTest : public StoreTest {
+ protected:
+  // A store whose audit trail holds kRows rows appended directly.
+  void MakeTrail() {
+    auto store = OpenStore();
+    for (int i = 1; i <= kRows; ++i) {
+      AuditEntry e{i % 2 ? "robot-1" : "alice",
+                   i % 2 ? "robot" : "expert",
+                   "assess",
+                   "robot",
+                   "robot-1",
+                   "ok",
+                   "{\"frame\": " + std::to_string(i) + "}"};
+      ASSERT_TRUE(store->AppendAudit(e).ok());
+    }
   }
-}
 
-AuditVerification VerifyAfter(const std::string& tamper_sql) {
-  TempDir dir;
-  MakeTrail(dir.path());
-  {
-    RawDb raw(dir.path() / "kenning.db");
-    raw.Exec("DROP TRIGGER audit_log_no_update; DROP TRIGGER audit_log_no_delete;");
-    raw.Exec(tamper_sql);
+  AuditVerification VerifyAfter(const std::string& tamper_sql) {
+    MakeTrail();
+    {
+      auto raw = Raw();
+      raw->AllowAuditTampering();
+      raw->Exec(tamper_sql);
+    }
+    auto store = OpenStore();
+    auto result = store->VerifyAudit();
+    EXPECT_TRUE(result.ok()) << result.status().ToString();
+    return result.ok() ? *result : AuditVerification{};
   }
-  auto store = OpenStore(dir.path());
-  auto result = store->VerifyAudit();
-  EXPECT_TRUE(result.ok()) << result.status().ToString();
-  return result.ok() ? *result : AuditVerification{};
-}
+};
 
-TEST(AuditTrailTest, IntactChainVerifies) {
-  TempDir dir;
-  MakeTrail(dir.path());
-  auto store = OpenStore(dir.path());
+TEST_P(AuditTrailTest, IntactChainVerifies) {
+  MakeTrail();
+  auto store = OpenStore();
   auto result = store->VerifyAudit();
   ASSERT_TRUE(result.ok());
   EXPECT_TRUE(result->ok) << result->message;
@@ -54,32 +53,30 @@ TEST(AuditTrailTest, IntactChainVerifies) {
   EXPECT_FALSE(result->first_bad.has_value());
 }
 
-TEST(AuditTrailTest, TriggersRefuseUpdateAndDelete) {
-  TempDir dir;
-  MakeTrail(dir.path());
-  RawDb raw(dir.path() / "kenning.db");
-  EXPECT_NE(raw.TryExec("UPDATE audit_log SET actor = 'mallory' WHERE seq = 2"), SQLITE_OK);
-  EXPECT_NE(raw.TryExec("DELETE FROM audit_log WHERE seq = 6"), SQLITE_OK);
-  EXPECT_NE(raw.TryExec("DELETE FROM audit_head"), SQLITE_OK);
-  EXPECT_EQ(raw.Text("SELECT count(*) FROM audit_log"), std::to_string(kRows));
+TEST_P(AuditTrailTest, TriggersRefuseUpdateAndDelete) {
+  MakeTrail();
+  auto raw = Raw();
+  EXPECT_TRUE(raw->Fails("UPDATE audit_log SET actor = 'mallory' WHERE seq = 2"));
+  EXPECT_TRUE(raw->Fails("DELETE FROM audit_log WHERE seq = 6"));
+  EXPECT_TRUE(raw->Fails("DELETE FROM audit_head"));
+  EXPECT_EQ(raw->Text("SELECT count(*) FROM audit_log"), std::to_string(kRows));
 }
 
-TEST(AuditTrailTest, DetectsEditedRow) {
+TEST_P(AuditTrailTest, DetectsEditedRow) {
   AuditVerification v =
       VerifyAfter("UPDATE audit_log SET details = '{\"frame\": 99}' WHERE seq = 3");
   EXPECT_FALSE(v.ok);
   EXPECT_EQ(v.first_bad, 3);
 }
 
-TEST(AuditTrailTest, DetectsEditedRowWithRecomputedHash) {
+TEST_P(AuditTrailTest, DetectsEditedRowWithRecomputedHash) {
   // Rehashing the edited row itself breaks the link from the next row.
-  TempDir dir;
-  MakeTrail(dir.path());
+  MakeTrail();
   {
-    RawDb raw(dir.path() / "kenning.db");
-    raw.Exec("DROP TRIGGER audit_log_no_update");
+    auto raw = Raw();
+    raw->AllowAuditTampering();
     AuditRecord r{3,
-                  raw.Text("SELECT time FROM audit_log WHERE seq = 3"),
+                  raw->Text("SELECT time FROM audit_log WHERE seq = 3"),
                   "robot-1",
                   "robot",
                   "assess",
@@ -87,25 +84,25 @@ TEST(AuditTrailTest, DetectsEditedRowWithRecomputedHash) {
                   "robot-1",
                   "ok",
                   "{\"frame\": 99}",
-                  raw.Text("SELECT prev_hash FROM audit_log WHERE seq = 3"),
+                  raw->Text("SELECT prev_hash FROM audit_log WHERE seq = 3"),
                   ""};
-    raw.Exec("UPDATE audit_log SET details = '{\"frame\": 99}', hash = '" +
-             AuditRowHash(r.prev_hash, r) + "' WHERE seq = 3");
+    raw->Exec("UPDATE audit_log SET details = '{\"frame\": 99}', hash = '" +
+              AuditRowHash(r.prev_hash, r) + "' WHERE seq = 3");
   }
-  auto v = OpenStore(dir.path())->VerifyAudit();
+  auto v = OpenStore()->VerifyAudit();
   ASSERT_TRUE(v.ok());
   EXPECT_FALSE(v->ok);
   EXPECT_EQ(v->first_bad, 4);
 }
 
-TEST(AuditTrailTest, DetectsDeletedRow) {
+TEST_P(AuditTrailTest, DetectsDeletedRow) {
   AuditVerification v = VerifyAfter("DELETE FROM audit_log WHERE seq = 3");
   EXPECT_FALSE(v.ok);
   EXPECT_EQ(v.first_bad, 3);
   EXPECT_EQ(v.rows, kRows - 1);
 }
 
-TEST(AuditTrailTest, DetectsReorderedRows) {
+TEST_P(AuditTrailTest, DetectsReorderedRows) {
   AuditVerification v = VerifyAfter(
       "UPDATE audit_log SET seq = -2 WHERE seq = 2; UPDATE audit_log SET seq = 2 WHERE seq = 4;"
       "UPDATE audit_log SET seq = 4 WHERE seq = -2;");
@@ -113,16 +110,15 @@ TEST(AuditTrailTest, DetectsReorderedRows) {
   EXPECT_EQ(v.first_bad, 2);
 }
 
-TEST(AuditTrailTest, DetectsTruncatedTail) {
+TEST_P(AuditTrailTest, DetectsTruncatedTail) {
   AuditVerification v = VerifyAfter("DELETE FROM audit_log WHERE seq >= 5");
   EXPECT_FALSE(v.ok);
   EXPECT_EQ(v.first_bad, 5);
   EXPECT_NE(v.message.find("missing from the end"), std::string::npos) << v.message;
 }
 
-TEST(AuditTrailTest, AppendsGroupsInOneTransaction) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(AuditTrailTest, AppendsGroupsInOneTransaction) {
+  auto store = OpenStore();
   std::vector<AuditEntry> group(3, AuditEntry{"robot-1", "robot", "assess", "robot", "robot-1"});
   auto seqs = store->AppendAudits(group);
   ASSERT_TRUE(seqs.ok());
@@ -134,9 +130,8 @@ TEST(AuditTrailTest, AppendsGroupsInOneTransaction) {
   EXPECT_TRUE(store->VerifyAudit()->ok);
 }
 
-TEST(AuditTrailTest, RecordsEditsWithBeforeAndAfter) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(AuditTrailTest, RecordsEditsWithBeforeAndAfter) {
+  auto store = OpenStore();
   StatementDraft d;
   d.concept_text = "nature";
   auto s = store->CreateStatement(d, kAlice);
@@ -165,10 +160,9 @@ TEST(AuditTrailTest, RecordsEditsWithBeforeAndAfter) {
   EXPECT_EQ(rows[0].time.size(), std::string("2024-01-01T00:00:00.000Z").size());
 }
 
-TEST(AuditTrailTest, FiltersByTimeActorActionAndEntity) {
-  TempDir dir;
+TEST_P(AuditTrailTest, FiltersByTimeActorActionAndEntity) {
   int64_t now = *ParseUtcMillis("2024-03-01T10:00:00Z");
-  auto store = OpenStore(dir.path(), {.clock = [&] { return now; }});
+  auto store = OpenStore([&] { return now; });
   const int64_t kHour = 3600 * 1000;
   ASSERT_TRUE(store->AppendAudit({"robot-1", "robot", "assess", "robot", "r1", "ok", "{}"}).ok());
   now += kHour;
@@ -201,9 +195,8 @@ TEST(AuditTrailTest, FiltersByTimeActorActionAndEntity) {
             StatusCode::kInvalidArgument);
 }
 
-TEST(AuditTrailTest, ExportsNdjsonAndCsvRowByRow) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(AuditTrailTest, ExportsNdjsonAndCsvRowByRow) {
+  auto store = OpenStore();
   ASSERT_TRUE(store
                   ->AppendAudit({"alice", "expert", "note", "x", "1", "ok",
                                  R"({"text": "a, \"quoted\"\nline"})"})
@@ -239,6 +232,8 @@ TEST(AuditTrailTest, ExportsNdjsonAndCsvRowByRow) {
               }).ok());
   EXPECT_EQ(lines.size(), 1u);
 }
+
+KENNING_STORE_TESTS(AuditTrailTest);
 
 }  // namespace
 }  // namespace kenning::ontology

@@ -84,6 +84,7 @@ class SqliteRaw final : public RawSql {
   void Exec(const std::string& sql) override { db_.Exec(sql); }
   bool Fails(const std::string& sql) override { return db_.TryExec(sql) != SQLITE_OK; }
   std::string Text(const std::string& sql) override { return db_.Text(sql); }
+  std::string Bytes(const std::string& hex) override { return "x'" + hex + "'"; }
   void AllowAuditTampering() override {
     db_.Exec("DROP TRIGGER audit_log_no_update; DROP TRIGGER audit_log_no_delete;");
   }
@@ -120,6 +121,7 @@ class PostgresRaw final : public RawSql {
     PQclear(result);
     return out;
   }
+  std::string Bytes(const std::string& hex) override { return "'\\x" + hex + "'"; }
   void AllowAuditTampering() override {
     Exec("ALTER TABLE audit_log DISABLE TRIGGER USER; ALTER TABLE audit_head DISABLE TRIGGER USER");
   }
@@ -140,39 +142,49 @@ std::string BackendName(const ::testing::TestParamInfo<Backend>& info) {
 void StoreTest::SetUp() {
   if (backend() != Backend::kPostgres) return;
   std::string why;
+  if (Cluster(&why) == nullptr) GTEST_SKIP() << "no PostgreSQL for the tests: " << why;
+  MakeDatabase(place_);
+}
+
+void StoreTest::MakeDatabase(Place& place) {
+  std::string why;
   const PostgresCluster* cluster = Cluster(&why);
-  if (cluster == nullptr) GTEST_SKIP() << "no PostgreSQL for the tests: " << why;
+  ASSERT_NE(cluster, nullptr) << why;
   static int databases = 0;
-  database_ = "kenning_test_" + std::to_string(getpid()) + "_" + std::to_string(++databases);
-  Status created = cluster->CreateDatabase(database_);
+  place.database = "kenning_test_" + std::to_string(getpid()) + "_" + std::to_string(++databases);
+  Status created = cluster->CreateDatabase(place.database);
   ASSERT_TRUE(created.ok()) << created.ToString();
-  uri_ = cluster->Uri(database_);
+  place.uri = cluster->Uri(place.database);
 }
 
 void StoreTest::TearDown() {
-  if (database_.empty()) return;
   std::string why;
-  if (const PostgresCluster* cluster = Cluster(&why)) {
-    Status dropped = cluster->DropDatabase(database_);
+  for (const Place* place : {&place_, other_.get()}) {
+    if (place == nullptr || place->database.empty()) continue;
+    Status dropped = Cluster(&why)->DropDatabase(place->database);
     EXPECT_TRUE(dropped.ok()) << dropped.ToString();
   }
 }
 
 std::string StoreTest::location() const {
-  return backend() == Backend::kSqlite ? (dir_.path() / "kenning.db").string() : uri_;
+  return backend() == Backend::kSqlite ? (place_.dir.path() / "kenning.db").string() : place_.uri;
 }
 
-StatusOr<std::unique_ptr<Store>> StoreTest::TryOpenStore(Clock clock) {
+StatusOr<std::unique_ptr<Store>> StoreTest::TryOpen(const Place& place, Clock clock) {
   if (backend() == Backend::kSqlite) {
     SqliteStoreOptions options;
     options.clock = std::move(clock);
-    KENNING_ASSIGN_OR_RETURN(auto store, SqliteStore::OpenDataDir(dir_.path(), options));
+    KENNING_ASSIGN_OR_RETURN(auto store, SqliteStore::OpenDataDir(place.dir.path(), options));
     return std::unique_ptr<Store>(std::move(store));
   }
   PostgresStoreOptions options;
   options.clock = std::move(clock);
-  KENNING_ASSIGN_OR_RETURN(auto store, PostgresStore::Open(uri_, options));
+  KENNING_ASSIGN_OR_RETURN(auto store, PostgresStore::Open(place.uri, options));
   return std::unique_ptr<Store>(std::move(store));
+}
+
+StatusOr<std::unique_ptr<Store>> StoreTest::TryOpenStore(Clock clock) {
+  return TryOpen(place_, std::move(clock));
 }
 
 std::unique_ptr<Store> StoreTest::OpenStore(Clock clock) {
@@ -181,9 +193,19 @@ std::unique_ptr<Store> StoreTest::OpenStore(Clock clock) {
   return store.ok() ? *std::move(store) : nullptr;
 }
 
+std::unique_ptr<Store> StoreTest::OpenOtherStore() {
+  if (other_ == nullptr) {
+    other_ = std::make_unique<Place>();
+    if (backend() == Backend::kPostgres) MakeDatabase(*other_);
+  }
+  auto store = TryOpen(*other_, NowUnixMillis);
+  EXPECT_TRUE(store.ok()) << store.status().ToString();
+  return store.ok() ? *std::move(store) : nullptr;
+}
+
 std::unique_ptr<RawSql> StoreTest::Raw() {
   if (backend() == Backend::kSqlite) return std::make_unique<SqliteRaw>(location());
-  return std::make_unique<PostgresRaw>(uri_);
+  return std::make_unique<PostgresRaw>(place_.uri);
 }
 
 }  // namespace kenning::ontology

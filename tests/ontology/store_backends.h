@@ -32,6 +32,8 @@ class RawSql {
   virtual bool Fails(const std::string& sql) = 0;
   //! The first column of the first row as text ("" when none).
   virtual std::string Text(const std::string& sql) = 0;
+  //! `hex` (pairs of hex digits) as a byte-string literal of the backend's SQL.
+  virtual std::string Bytes(const std::string& hex) = 0;
   //! Lets the next statements update and delete audit rows (drops or
   //! disables the backend's append-only triggers).
   virtual void AllowAuditTampering() = 0;
@@ -50,14 +52,25 @@ class StoreTest : public ::testing::TestWithParam<Backend> {
   //! restart or another replica would), failing the test on error.
   std::unique_ptr<Store> OpenStore(Clock clock = NowUnixMillis);
   StatusOr<std::unique_ptr<Store>> TryOpenStore(Clock clock = NowUnixMillis);
+  //! A store on a second, empty location of the same backend.
+  std::unique_ptr<Store> OpenOtherStore();
   std::unique_ptr<RawSql> Raw();
   //! Where the store is: the SQLite file, or the PostgreSQL URI.
   std::string location() const;
 
  private:
-  TempDir dir_;
-  std::string database_;  // PostgreSQL: this test's database
-  std::string uri_;
+  //! One store location: a folder, or (PostgreSQL) a database made for it.
+  struct Place {
+    TempDir dir;
+    std::string database;
+    std::string uri;
+  };
+  //! Creates the database of `place` (PostgreSQL).
+  void MakeDatabase(Place& place);
+  StatusOr<std::unique_ptr<Store>> TryOpen(const Place& place, Clock clock);
+
+  Place place_;
+  std::unique_ptr<Place> other_;
 };
 
 }  // namespace kenning::ontology

@@ -1,22 +1,23 @@
-// Answering a prompt on the real SQLite store: one transaction that takes the
+// Answering a prompt on the real stores (SQLite, PostgreSQL): one transaction that takes the
 // prompt's own observations only, and that a failure or a crash before its
 // commit leaves as if it had never started.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "ontology/sqlite_store.h"
-#include "tests/ontology/raw_db.h"
-#include "tests/ontology/temp_dir.h"
+#include "tests/ontology/store_backends.h"
 
 namespace kenning::ontology {
 namespace {
 
 const Actor kRobot{"robot-1", "robot"};
 
-class SqliteStoreAnswerTest : public ::testing::Test {
+class StoreAnswerTest : public StoreTest {
  protected:
-  void SetUp() override { store_ = OpenStore(dir_.path()); }
+  void SetUp() override {
+    StoreTest::SetUp();
+    if (!IsSkipped() && !HasFatalFailure()) store_ = OpenStore();
+  }
 
   int64_t NewPrompt(float x, const std::string& session = "s1") {
     PromptDraft d;
@@ -60,31 +61,29 @@ class SqliteStoreAnswerTest : public ::testing::Test {
     EXPECT_EQ(store_->GetPrompt(prompt)->status, PromptStatus::kPending);
     EXPECT_EQ(store_->GetPrompt(prompt)->experience_id, std::nullopt);
     EXPECT_TRUE(store_->ListExperiences("default")->empty());
-    RawDb raw(dir_.path() / "kenning.db");
-    EXPECT_EQ(
-        raw.Text("SELECT count(*) FROM observations WHERE prompt_id = " + std::to_string(prompt)),
-        std::to_string(observations));
+    EXPECT_EQ(Raw()->Text("SELECT count(*) FROM observations WHERE prompt_id = " +
+                          std::to_string(prompt)),
+              std::to_string(observations));
     EXPECT_EQ(AuditRows("prompt.answer", std::to_string(prompt)), 0);
     auto verified = store_->VerifyAudit();
     ASSERT_TRUE(verified.ok());
     EXPECT_TRUE(verified->ok) << verified->message;
   }
 
-  TempDir dir_;
-  std::unique_ptr<SqliteStore> store_;
+  std::unique_ptr<Store> store_;
 };
 
-TEST_F(SqliteStoreAnswerTest, AnAnswerTakesTheObservationsThatJoinedItsPromptOnly) {
+TEST_P(StoreAnswerTest, AnAnswerTakesTheObservationsThatJoinedItsPromptOnly) {
   const int64_t a = NewPrompt(0), b = NewPrompt(5);
   const int64_t a1 = *Observe(a, 0.1f), b1 = *Observe(b, 5.1f);
   const int64_t a2 = *Observe(a, 0.2f, "s2");  // joined from another session of the robot
   {
     // A row of schema version 2, which named no prompt, in a's session.
-    RawDb raw(dir_.path() / "kenning.db");
-    raw.Exec(
+    auto raw = Raw();
+    raw->Exec(
         "INSERT INTO observations (robot, session, skill, dim, embedder, embedding, "
-        "assessment_id, observed_at) VALUES ('robot-1', 's1', 'default', 2, 'toy', "
-        "x'0000404000000000', 'old', '2024-01-01T00:00:00.000Z')");  // (3, 0)
+        "assessment_id, observed_at) VALUES ('robot-1', 's1', 'default', 2, 'toy', " +
+        raw->Bytes("0000404000000000") + ", 'old', '2024-01-01T00:00:00.000Z')");  // (3, 0)
   }
   const int64_t legacy = a2 + 1;
 
@@ -128,25 +127,23 @@ TEST_F(SqliteStoreAnswerTest, AnAnswerTakesTheObservationsThatJoinedItsPromptOnl
   EXPECT_EQ(seen[0].id, b1);
   EXPECT_EQ(seen[0].embedding, (std::vector<float>{5.1f, 1.0f}));
   EXPECT_EQ(store_->ListExperiences("default")->size(), 6u);
-  RawDb raw(dir_.path() / "kenning.db");
-  EXPECT_EQ(raw.Text("SELECT count(*) FROM observations"), "0");
+  EXPECT_EQ(Raw()->Text("SELECT count(*) FROM observations"), "0");
 }
 
-TEST_F(SqliteStoreAnswerTest, AnObservationJoinsOnlyAPendingPrompt) {
+TEST_P(StoreAnswerTest, AnObservationJoinsOnlyAPendingPrompt) {
   const int64_t a = NewPrompt(0);
   ASSERT_TRUE(store_->AnswerPrompt(a, {true, ""}, kAlice).ok());
   auto late = Observe(a, 0.1f);
   EXPECT_EQ(late.status().code(), StatusCode::kFailedPrecondition) << late.status().ToString();
   EXPECT_NE(late.status().message().find("needs a prompt of its own"), std::string::npos);
   EXPECT_EQ(Observe(a + 100, 0.1f).status().code(), StatusCode::kNotFound);
-  RawDb raw(dir_.path() / "kenning.db");
-  EXPECT_EQ(raw.Text("SELECT count(*) FROM observations"), "0");
+  EXPECT_EQ(Raw()->Text("SELECT count(*) FROM observations"), "0");
 }
 
 // A failure after the answer, the human experience and the prompt's status
 // were written in the transaction: none of them stays, and the same answer
 // succeeds afterwards, with the observations.
-TEST_F(SqliteStoreAnswerTest, AFailedAnswerLeavesNothingAndCanBeSentAgain) {
+TEST_P(StoreAnswerTest, AFailedAnswerLeavesNothingAndCanBeSentAgain) {
   const int64_t a = NewPrompt(0);
   ASSERT_TRUE(Observe(a, 0.1f).ok());
   ASSERT_TRUE(Observe(a, 0.2f).ok());
@@ -185,14 +182,14 @@ TEST_F(SqliteStoreAnswerTest, AFailedAnswerLeavesNothingAndCanBeSentAgain) {
 // after the answer and the first labels were written, before the commit):
 // the store reopens with the prompt pending and its observations waiting, and
 // the retry succeeds.
-TEST_F(SqliteStoreAnswerTest, ACrashBeforeTheCommitLeavesTheAnswerToRetry) {
+TEST_P(StoreAnswerTest, ACrashBeforeTheCommitLeavesTheAnswerToRetry) {
   const int64_t a = NewPrompt(0);
   for (float x : {0.1f, 0.2f, 0.3f}) ASSERT_TRUE(Observe(a, x).ok());
   store_.reset();
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    auto store = SqliteStore::OpenDataDir(dir_.path());
+    auto store = TryOpenStore();
     if (!store.ok()) _exit(2);
     (void)(*store)->AnswerPrompt(
         a, {true, ""},
@@ -208,7 +205,7 @@ TEST_F(SqliteStoreAnswerTest, ACrashBeforeTheCommitLeavesTheAnswerToRetry) {
   ASSERT_TRUE(WIFEXITED(status));
   ASSERT_EQ(WEXITSTATUS(status), 0);
 
-  store_ = OpenStore(dir_.path());
+  store_ = OpenStore();
   ExpectUnanswered(a, 3);
   std::vector<Observation> seen;
   auto answered = store_->AnswerPrompt(a, {false, "retried"}, LabelAll(&seen), kAlice);
@@ -218,6 +215,8 @@ TEST_F(SqliteStoreAnswerTest, ACrashBeforeTheCommitLeavesTheAnswerToRetry) {
   ASSERT_EQ(memory->size(), 4u);
   for (const MemoryExperience& e : *memory) EXPECT_FALSE(e.competent);
 }
+
+KENNING_STORE_TESTS(StoreAnswerTest);
 
 }  // namespace
 }  // namespace kenning::ontology

@@ -3,19 +3,19 @@
 #include <functional>
 
 #include "ontology/knowledge_json.h"
-#include "ontology/sqlite_store.h"
-#include "tests/ontology/temp_dir.h"
+#include "tests/ontology/store_backends.h"
 
 namespace kenning::ontology {
 namespace {
+
+class StoreKnowledgeTest : public StoreTest {};
 
 ConceptDraft Named(std::string name, std::vector<std::string> aliases = {}) {
   return {std::move(name), "", std::move(aliases), ConceptKind::kEnvironment};
 }
 
-TEST(SqliteStoreKnowledgeTest, EnforcesGraphRules) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreKnowledgeTest, EnforcesGraphRules) {
+  auto store = OpenStore();
   auto nature = store->CreateConcept(Named("nature", {"natural"}), kAlice);
   auto forest = store->CreateConcept(Named("forest"), kAlice);
   auto pine = store->CreateConcept(Named("pine forest"), kAlice);
@@ -72,9 +72,8 @@ void FillKnowledge(Store& store) {
   ASSERT_TRUE(store.DeleteStatement(second->id, 1, kBob).ok());
 }
 
-TEST(SqliteStoreKnowledgeTest, JsonRoundTripIsExact) {
-  TempDir a_dir, b_dir;
-  auto a = OpenStore(a_dir.path());
+TEST_P(StoreKnowledgeTest, JsonRoundTripIsExact) {
+  auto a = OpenStore();
   FillKnowledge(*a);
   auto exported = a->ExportKnowledge();
   ASSERT_TRUE(exported.ok());
@@ -88,7 +87,7 @@ TEST(SqliteStoreKnowledgeTest, JsonRoundTripIsExact) {
   ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
   EXPECT_EQ(*parsed, *exported);
 
-  auto b = OpenStore(b_dir.path());
+  auto b = OpenOtherStore();
   ASSERT_TRUE(b->ImportKnowledge(*parsed, ImportMode::kIntoEmpty, kAlice).ok());
   auto again = b->ExportKnowledge();
   ASSERT_TRUE(again.ok());
@@ -103,7 +102,7 @@ TEST(SqliteStoreKnowledgeTest, JsonRoundTripIsExact) {
   EXPECT_TRUE(b->VerifyAudit()->ok);
 }
 
-TEST(SqliteStoreKnowledgeTest, ReadsAHandWrittenVersionOneFile) {
+TEST_P(StoreKnowledgeTest, ReadsAHandWrittenVersionOneFile) {
   auto k = ReadKnowledgeFile(std::filesystem::path(KENNING_TEST_DATA) / "ontology" /
                              "knowledge_v1.json");
   ASSERT_TRUE(k.ok()) << k.status().ToString();
@@ -117,8 +116,7 @@ TEST(SqliteStoreKnowledgeTest, ReadsAHandWrittenVersionOneFile) {
   EXPECT_EQ(k->statements[0].polarity, Polarity::kNotCompetent);
   EXPECT_EQ(k->statements[0].version, 2);
 
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+  auto store = OpenStore();
   ASSERT_TRUE(store->ImportKnowledge(*k, ImportMode::kIntoEmpty, kAlice).ok());
   auto graph = store->LoadGraph();
   auto path = graph->IsA(5, 1);
@@ -136,12 +134,11 @@ TEST(SqliteStoreKnowledgeTest, ReadsAHandWrittenVersionOneFile) {
 // The store keeps a file's ids: a statement with id 0 got a fresh id from
 // SQLite while its history row stayed under 0. Ids below 1 and repeated ids
 // are refused, naming the section, and the knowledge already there stays.
-TEST(SqliteStoreKnowledgeTest, RefusesIdsBelowOneAndRepeatedIds) {
+TEST_P(StoreKnowledgeTest, RefusesIdsBelowOneAndRepeatedIds) {
   auto k = ReadKnowledgeFile(std::filesystem::path(KENNING_TEST_DATA) / "ontology" /
                              "knowledge_v1.json");
   ASSERT_TRUE(k.ok()) << k.status().ToString();
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+  auto store = OpenStore();
   ASSERT_TRUE(store->ImportKnowledge(*k, ImportMode::kIntoEmpty, kAlice).ok());
   const std::string before = KnowledgeToJson(*store->ExportKnowledge());
 
@@ -167,7 +164,7 @@ TEST(SqliteStoreKnowledgeTest, RefusesIdsBelowOneAndRepeatedIds) {
   EXPECT_TRUE(store->VerifyAudit()->ok);
 }
 
-TEST(SqliteStoreKnowledgeTest, RejectsMistypedHeaderAndIds) {
+TEST_P(StoreKnowledgeTest, RejectsMistypedHeaderAndIds) {
   // InvalidArgument, not a json::type_error thrown out of the reader (found
   // by knowledge_import_fuzz).
   for (const char* text :
@@ -186,7 +183,7 @@ TEST(SqliteStoreKnowledgeTest, RejectsMistypedHeaderAndIds) {
       << float_id.status().message();
 }
 
-TEST(SqliteStoreKnowledgeTest, RejectsBadKnowledgeFiles) {
+TEST_P(StoreKnowledgeTest, RejectsBadKnowledgeFiles) {
   EXPECT_EQ(KnowledgeFromJson("{").status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(KnowledgeFromJson("[]").status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(KnowledgeFromJson(R"({"format": "kenning-knowledge", "version": 1,
@@ -205,12 +202,13 @@ TEST(SqliteStoreKnowledgeTest, RejectsBadKnowledgeFiles) {
                      {2, "b", "b", {}, ConceptKind::kEnvironment, "x", "t"}};
   cyclic.relations = {{1, 1, 2, RelationType::kIsA, {}, "x", "t"},
                       {2, 2, 1, RelationType::kIsA, {}, "x", "t"}};
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+  auto store = OpenStore();
   Status status = store->ImportKnowledge(cyclic, ImportMode::kIntoEmpty, kAlice);
   EXPECT_EQ(status.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(status.message().find("b is_a a is_a b"), std::string::npos) << status.message();
 }
+
+KENNING_STORE_TESTS(StoreKnowledgeTest);
 
 }  // namespace
 }  // namespace kenning::ontology

@@ -5,11 +5,12 @@
 #include <thread>
 
 #include "ontology/clock.h"
-#include "ontology/sqlite_store.h"
-#include "tests/ontology/temp_dir.h"
+#include "tests/ontology/store_backends.h"
 
 namespace kenning::ontology {
 namespace {
+
+class StoreMemoryTest : public StoreTest {};
 
 const Actor kRobot{"robot-1", "robot"};
 
@@ -26,9 +27,8 @@ PromptDraft Prompt(std::vector<float> embedding, std::string session = "s1") {
   return d;
 }
 
-TEST(SqliteStoreMemoryTest, AnsweringAPromptAddsOneHumanExperience) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreMemoryTest, AnsweringAPromptAddsOneHumanExperience) {
+  auto store = OpenStore();
   auto prompt = store->CreatePrompt(Prompt({0.5f, -1.25f, 3.0f}), kRobot);
   ASSERT_TRUE(prompt.ok()) << prompt.status().ToString();
   EXPECT_EQ(prompt->status, PromptStatus::kPending);
@@ -66,9 +66,8 @@ TEST(SqliteStoreMemoryTest, AnsweringAPromptAddsOneHumanExperience) {
   EXPECT_EQ(store->AnswerPrompt(999, {true, ""}, kBob).status().code(), StatusCode::kNotFound);
 }
 
-TEST(SqliteStoreMemoryTest, ListsPromptsByStatusAndRobotNewestFirst) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreMemoryTest, ListsPromptsByStatusAndRobotNewestFirst) {
+  auto store = OpenStore();
   int64_t first = store->CreatePrompt(Prompt({1.0f}), kRobot)->id;
   PromptDraft other = Prompt({2.0f});
   other.robot = "robot-2";
@@ -93,9 +92,8 @@ TEST(SqliteStoreMemoryTest, ListsPromptsByStatusAndRobotNewestFirst) {
             (std::vector<float>{3.0f}));
 }
 
-TEST(SqliteStoreMemoryTest, RejectsBadPrompts) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreMemoryTest, RejectsBadPrompts) {
+  auto store = OpenStore();
   EXPECT_EQ(store->CreatePrompt(Prompt({}), kRobot).status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(store->CreatePrompt(Prompt({1.0f, std::nanf("")}), kRobot).status().code(),
             StatusCode::kInvalidArgument);
@@ -107,9 +105,8 @@ TEST(SqliteStoreMemoryTest, RejectsBadPrompts) {
   EXPECT_EQ(store->CreatePrompt(bad_p, kRobot).status().code(), StatusCode::kInvalidArgument);
 }
 
-TEST(SqliteStoreMemoryTest, PropagatedBatchesCanBeRetracted) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreMemoryTest, PropagatedBatchesCanBeRetracted) {
+  auto store = OpenStore();
   std::vector<ExperienceDraft> batch;
   for (int i = 0; i < 3; ++i) {
     ExperienceDraft d;
@@ -136,10 +133,9 @@ TEST(SqliteStoreMemoryTest, PropagatedBatchesCanBeRetracted) {
   EXPECT_EQ(store->RetractBatch("prompt-7", kAlice).status().code(), StatusCode::kNotFound);
 }
 
-TEST(SqliteStoreMemoryTest, TokensVerifyUntilRevokedOrExpired) {
-  TempDir dir;
+TEST_P(StoreMemoryTest, TokensVerifyUntilRevokedOrExpired) {
   int64_t now = *ParseUtcMillis("2024-06-01T00:00:00Z");
-  auto store = OpenStore(dir.path(), {.clock = [&] { return now; }});
+  auto store = OpenStore([&] { return now; });
   auto token = store->CreateToken("robot-7", Role::kRobot, "2024-06-02", kAlice);
   ASSERT_TRUE(token.ok()) << token.status().ToString();
   // "kn_" + base64url of 32 bytes = 43 characters, all from the URL-safe alphabet.
@@ -174,9 +170,8 @@ TEST(SqliteStoreMemoryTest, TokensVerifyUntilRevokedOrExpired) {
             StatusCode::kInvalidArgument);
 }
 
-TEST(SqliteStoreMemoryTest, ReferenceSetRoundTripsAndBecomesConcepts) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreMemoryTest, ReferenceSetRoundTripsAndBecomesConcepts) {
+  auto store = OpenStore();
   ASSERT_TRUE(
       store->CreateConcept({"forest", "", {"woods"}, ConceptKind::kEnvironment}, kAlice).ok());
   ReferenceSetRecord set;
@@ -206,9 +201,8 @@ TEST(SqliteStoreMemoryTest, ReferenceSetRoundTripsAndBecomesConcepts) {
   EXPECT_EQ(store->SaveReferenceSet(set, kAlice).status().code(), StatusCode::kInvalidArgument);
 }
 
-TEST(SqliteStoreMemoryTest, KeepsTheLatestCalibrationPerSpace) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreMemoryTest, KeepsTheLatestCalibrationPerSpace) {
+  auto store = OpenStore();
   EXPECT_EQ(store->LatestCalibrationReport("").status().code(), StatusCode::kNotFound);
   CalibrationRecord visual{0, "visual", "mobilenetv2", "scene15", 1500, 12.5, 10.25, "{}", "", ""};
   CalibrationRecord semantic = visual;
@@ -223,9 +217,8 @@ TEST(SqliteStoreMemoryTest, KeepsTheLatestCalibrationPerSpace) {
             StatusCode::kInvalidArgument);
 }
 
-TEST(SqliteStoreMemoryTest, ReadersSeeCommittedStateWhileWritersRun) {
-  TempDir dir;
-  auto store = OpenStore(dir.path());
+TEST_P(StoreMemoryTest, ReadersSeeCommittedStateWhileWritersRun) {
+  auto store = OpenStore();
   std::atomic<bool> failed{false};
   std::thread writer([&] {
     for (int i = 0; i < 20; ++i) {
@@ -246,6 +239,8 @@ TEST(SqliteStoreMemoryTest, ReadersSeeCommittedStateWhileWritersRun) {
   EXPECT_EQ(store->ListExperiences("")->size(), 20u);
   EXPECT_TRUE(store->VerifyAudit()->ok);
 }
+
+KENNING_STORE_TESTS(StoreMemoryTest);
 
 }  // namespace
 }  // namespace kenning::ontology
