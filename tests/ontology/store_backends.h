@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <ostream>
 #include <string>
 
 #include "ontology/clock.h"
@@ -20,6 +21,10 @@ enum class Backend { kSqlite, kPostgres };
 
 //! "Sqlite" or "Postgres", for test names.
 std::string BackendName(const ::testing::TestParamInfo<Backend>& info);
+//! The same in gtest's messages.
+inline void PrintTo(Backend backend, std::ostream* out) {
+  *out << (backend == Backend::kSqlite ? "Sqlite" : "Postgres");
+}
 
 //! SQL run on a connection of its own, behind the store's back (to tamper
 //! with stored rows or to look at them).
