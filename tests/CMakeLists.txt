@@ -19,7 +19,8 @@ function(kenning_test_binary folder)
     kenning_pch(${folder}_tests GTEST)
   endif()
   gtest_discover_tests(${folder}_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "KENNING_BINARY_DIR=${CMAKE_BINARY_DIR}")
+                       PROPERTIES ENVIRONMENT "KENNING_BINARY_DIR=${CMAKE_BINARY_DIR}"
+                                  ${KENNING_TEST_PROPERTIES_${folder}})
 endfunction()
 
 kenning_test_binary(base kenning_base)
@@ -34,6 +35,20 @@ foreach(isa avx2 portable)
            COMMAND search_tests --gtest_filter=DotProduct*:BatchedScan*:NegativeExp*:WeightedSumOfRows*)
   set_tests_properties(dot_product_kernels_${isa} PROPERTIES ENVIRONMENT "KENNING_ISA=${isa}")
 endforeach()
+# The store tests run on SQLite and on a real PostgreSQL. ctest runs each test in a process of its
+# own, so one cluster serves them all: started before the first, stopped after the last
+# (tests/ontology/fixture/postgres_test_cluster.cc); run by hand, the binary starts its own.
+add_executable(postgres_test_cluster ontology/fixture/postgres_test_cluster.cc
+                                     ontology/postgres_cluster.cc)
+target_link_libraries(postgres_test_cluster PRIVATE kenning_base PostgreSQL::PostgreSQL)
+kenning_warnings(postgres_test_cluster)
+foreach(step start stop)
+  add_test(NAME postgres_cluster_${step}
+           COMMAND postgres_test_cluster ${step} ${CMAKE_BINARY_DIR}/postgres-test-cluster)
+endforeach()
+set_tests_properties(postgres_cluster_start PROPERTIES FIXTURES_SETUP postgres)
+set_tests_properties(postgres_cluster_stop PROPERTIES FIXTURES_CLEANUP postgres)
+set(KENNING_TEST_PROPERTIES_ontology FIXTURES_REQUIRED postgres)
 kenning_test_binary(ontology kenning_ontology PostgreSQL::PostgreSQL)
 kenning_test_binary(reasoning kenning_reasoning)
 # tests/cli/ runs the built kenning executable.
