@@ -13,13 +13,23 @@ void PgResultDeleter::operator()(pg_result* result) const { PQclear(result); }
 
 namespace {
 
-// The first line of libpq's message, without the "ERROR:  " prefix.
+// The server's message (its primary text for a failed statement, else
+// libpq's), on one line.
 std::string ServerMessage(PGconn* conn, const PGresult* result) {
   const char* primary =
       result != nullptr ? PQresultErrorField(result, PG_DIAG_MESSAGE_PRIMARY) : nullptr;
-  std::string message = primary != nullptr ? primary : (conn ? PQerrorMessage(conn) : "");
-  if (message.empty() && result != nullptr) message = PQresultErrorMessage(result);
-  while (!message.empty() && (message.back() == '\n' || message.back() == ' ')) message.pop_back();
+  std::string text = primary != nullptr ? primary : (conn ? PQerrorMessage(conn) : "");
+  if (text.empty() && result != nullptr) text = PQresultErrorMessage(result);
+  std::string message;
+  for (char c : text) {
+    const bool space = c == '\n' || c == '\t' || c == '\r' || c == ' ';
+    if (!space) {
+      message.push_back(c);
+    } else if (!message.empty() && message.back() != ' ') {
+      message.push_back(' ');
+    }
+  }
+  while (!message.empty() && message.back() == ' ') message.pop_back();
   return message.empty() ? "no message from the server" : message;
 }
 

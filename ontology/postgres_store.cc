@@ -50,7 +50,8 @@ PostgresStore::PostgresStore(std::string uri, PostgresStoreOptions options,
     : SqlStore(options.clock),
       uri_(std::move(uri)),
       options_(std::move(options)),
-      writer_(std::move(writer)) {}
+      writer_(std::move(writer)),
+      readers_(options_.max_idle_readers) {}
 
 PostgresStore::~PostgresStore() = default;
 
@@ -66,24 +67,17 @@ Status PostgresStore::WriteTransaction(const Body& body) {
 }
 
 Status PostgresStore::ReadTransaction(const Body& body) {
-  std::unique_ptr<PostgresConnection> reader;
-  {
-    std::lock_guard<std::mutex> lock(readers_mutex_);
-    if (!idle_readers_.empty()) {
-      reader = std::move(idle_readers_.back());
-      idle_readers_.pop_back();
-    }
-  }
+  std::unique_ptr<PostgresConnection> reader = readers_.Take();
   if (reader != nullptr && !reader->alive() && !reader->Reset()) reader.reset();
   if (reader == nullptr) {
-    KENNING_ASSIGN_OR_RETURN(reader, PostgresConnection::Open(uri_, options_.lock_timeout_ms));
+    auto opened = PostgresConnection::Open(uri_, options_.lock_timeout_ms);
+    // The store opened before, so a refusal now is the server's state, not the URI's.
+    if (!opened.ok()) return UnavailableError(opened.status().message());
+    reader = *std::move(opened);
   }
   Status status = reader->Exec("BEGIN ISOLATION LEVEL REPEATABLE READ READ ONLY");
   if (status.ok()) status = EndTransaction(*reader, body(*reader));
-  std::lock_guard<std::mutex> lock(readers_mutex_);
-  if (reader->alive() && idle_readers_.size() < options_.max_idle_readers) {
-    idle_readers_.push_back(std::move(reader));
-  }
+  if (reader->alive()) readers_.Give(std::move(reader));
   return status;
 }
 

@@ -5,9 +5,9 @@
 #include <mutex>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "ontology/clock.h"
+#include "ontology/connection_pool.h"
 #include "ontology/postgres_connection.h"
 #include "ontology/sql_store.h"
 
@@ -50,8 +50,7 @@ class PostgresStore final : public SqlStore {
   PostgresStoreOptions options_;
   std::mutex writer_mutex_;
   std::unique_ptr<PostgresConnection> writer_;
-  std::mutex readers_mutex_;
-  std::vector<std::unique_ptr<PostgresConnection>> idle_readers_;
+  ConnectionPool<PostgresConnection> readers_;
 };
 
 }  // namespace kenning::ontology

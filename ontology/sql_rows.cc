@@ -13,7 +13,7 @@ namespace {
 constexpr std::string_view kStatementFields =
     "polarity, concept_text, skill, weight, note, source_text, author, updated_by, created_at, "
     "updated_at, version, deleted";
-const std::string kStatementColumns = "id, " + std::string(kStatementFields);
+std::string StatementColumns() { return "id, " + std::string(kStatementFields); }
 
 StatusOr<CompetenceStatement> StatementFromRow(const SqlQuery& row) {
   CompetenceStatement s;
@@ -203,7 +203,7 @@ StatusOr<KnowledgeGraph> LoadGraphFrom(SqlConnection& db) {
 
 StatusOr<std::vector<CompetenceStatement>> LoadStatements(SqlConnection& db,
                                                           const StatementFilter& filter) {
-  std::string sql = "SELECT " + std::string(kStatementColumns) + " FROM statements WHERE 1 = 1";
+  std::string sql = "SELECT " + StatementColumns() + " FROM statements WHERE 1 = 1";
   if (!filter.skill.empty()) sql += " AND lower(skill) = lower(?1)";
   if (!filter.include_deleted) sql += " AND deleted = 0";
   sql += " ORDER BY id";
@@ -220,8 +220,8 @@ StatusOr<std::vector<CompetenceStatement>> LoadStatements(SqlConnection& db,
 }
 
 StatusOr<CompetenceStatement> LoadStatement(SqlConnection& db, int64_t id) {
-  KENNING_ASSIGN_OR_RETURN(auto stmt, db.Prepare("SELECT " + std::string(kStatementColumns) +
-                                                 " FROM statements WHERE id = ?"));
+  KENNING_ASSIGN_OR_RETURN(
+      auto stmt, db.Prepare("SELECT " + StatementColumns() + " FROM statements WHERE id = ?"));
   stmt.BindAll(id);
   KENNING_ASSIGN_OR_RETURN(bool row, stmt.Step());
   if (!row) return NotFoundError("no statement with id " + std::to_string(id));
@@ -230,7 +230,7 @@ StatusOr<CompetenceStatement> LoadStatement(SqlConnection& db, int64_t id) {
 
 StatusOr<std::vector<CompetenceStatement>> LoadStatementHistory(SqlConnection& db, int64_t id) {
   KENNING_RETURN_IF_ERROR(LoadStatement(db, id).status());
-  // The same columns as kStatementColumns; author and created_at come from the statement.
+  // The same columns as StatementColumns(); author and created_at come from the statement.
   KENNING_ASSIGN_OR_RETURN(
       auto stmt,
       db.Prepare("SELECT h.statement_id, h.polarity, h.concept_text, h.skill, h.weight, h.note, "

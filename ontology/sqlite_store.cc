@@ -92,7 +92,8 @@ SqliteStore::SqliteStore(std::filesystem::path path, SqliteStoreOptions options,
     : SqlStore(options.clock),
       path_(std::move(path)),
       options_(std::move(options)),
-      writer_(std::move(writer)) {}
+      writer_(std::move(writer)),
+      readers_(options_.max_idle_readers) {}
 
 SqliteStore::~SqliteStore() = default;
 
@@ -109,14 +110,7 @@ Status SqliteStore::WriteTransaction(const Body& body) {
 }
 
 Status SqliteStore::ReadTransaction(const Body& body) {
-  std::unique_ptr<SqliteConnection> reader;
-  {
-    std::lock_guard<std::mutex> lock(readers_mutex_);
-    if (!idle_readers_.empty()) {
-      reader = std::move(idle_readers_.back());
-      idle_readers_.pop_back();
-    }
-  }
+  std::unique_ptr<SqliteConnection> reader = readers_.Take();
   if (reader == nullptr) {
     KENNING_ASSIGN_OR_RETURN(
         reader, SqliteConnection::Open(path_, true, options_.busy_timeout_ms, options_.vfs));
@@ -128,8 +122,7 @@ Status SqliteStore::ReadTransaction(const Body& body) {
     Status end = reader->Exec(status.ok() ? "COMMIT" : "ROLLBACK");
     if (status.ok()) status = end;
   }
-  std::lock_guard<std::mutex> lock(readers_mutex_);
-  if (idle_readers_.size() < options_.max_idle_readers) idle_readers_.push_back(std::move(reader));
+  readers_.Give(std::move(reader));
   return status;
 }
 

@@ -5,9 +5,9 @@
 #include <memory>
 #include <mutex>
 #include <string>
-#include <vector>
 
 #include "ontology/clock.h"
+#include "ontology/connection_pool.h"
 #include "ontology/sql_store.h"
 #include "ontology/sqlite_connection.h"
 
@@ -53,8 +53,7 @@ class SqliteStore final : public SqlStore {
   SqliteStoreOptions options_;
   std::mutex writer_mutex_;
   std::unique_ptr<SqliteConnection> writer_;
-  std::mutex readers_mutex_;
-  std::vector<std::unique_ptr<SqliteConnection>> idle_readers_;
+  ConnectionPool<SqliteConnection> readers_;
 };
 
 }  // namespace kenning::ontology

@@ -92,6 +92,28 @@ TEST_P(PostgresStoreTest, ALostConnectionIsUnavailableAndTheNextCallReconnects) 
   EXPECT_EQ(verified->rows, 2);
 }
 
+// Another client (a replica, or psql) holds the writers' lock: writes wait
+// for it up to the lock timeout and are then Unavailable, saying to retry;
+// reads do not wait at all.
+TEST_P(PostgresStoreTest, AWriterHeldUpPastTheLockTimeoutIsUnavailableAndReadersGoOn) {
+  auto store = PostgresStore::Open(location(), {.lock_timeout_ms = 200});
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  ASSERT_TRUE((*store)->AppendAudit({"robot-1", "robot", "assess", "robot", "r1"}).ok());
+  auto holder = Raw();
+  holder->Exec("BEGIN; SELECT rows FROM audit_head WHERE id = 1 FOR UPDATE");
+  auto write = (*store)->AppendAudit({"robot-1", "robot", "assess", "robot", "r2"});
+  EXPECT_EQ(write.status().code(), StatusCode::kUnavailable) << write.status().ToString();
+  EXPECT_NE(write.status().message().find("busy, retry"), std::string::npos)
+      << write.status().ToString();
+  auto read = (*store)->VerifyAudit();
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  EXPECT_EQ(read->rows, 1);
+  holder->Exec("COMMIT");
+  auto retried = (*store)->AppendAudit({"robot-1", "robot", "assess", "robot", "r2"});
+  ASSERT_TRUE(retried.ok()) << retried.status().ToString();
+  EXPECT_EQ(*retried, 2);
+}
+
 // Even a writer that skips the head lock cannot fork the chain: a second row
 // after the same head repeats its prev_hash, which the schema refuses.
 TEST_P(PostgresStoreTest, TheDatabaseRefusesASecondRowAfterOneHead) {
