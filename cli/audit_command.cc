@@ -1,4 +1,5 @@
-// `kenning audit verify|export`: the hash-chained audit trail of --data DIR.
+// `kenning audit verify|export`: the hash-chained audit trail of --data DIR
+// (or --store URI).
 
 #include <cstdio>
 #include <memory>
@@ -7,15 +8,14 @@
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
 #include "ontology/audit_export.h"
-#include "ontology/sqlite_store.h"
+#include "ontology/store_location.h"
 
 namespace kenning::cli {
 namespace {
 
-using ontology::SqliteStore;
-
 struct AuditOptions {
   std::string data;
+  std::string store;
   std::string format = "ndjson";
   std::string since;
   std::string until;
@@ -26,7 +26,7 @@ struct AuditOptions {
 };
 
 void RunVerify(const AuditOptions& o) {
-  auto store = SqliteStore::OpenExistingDataDir(o.data);
+  auto store = ontology::OpenStoreAt({o.data, o.store}, ontology::StoreAccess::kExisting);
   if (!store.ok()) Fail(store.status());
   auto result = (*store)->VerifyAudit();
   if (!result.ok()) Fail(result.status());
@@ -49,7 +49,7 @@ void RunExport(const AuditOptions& o) {
   filter.actor = o.actor;
   filter.action = o.action;
   filter.entity = o.entity;
-  auto store = SqliteStore::OpenExistingDataDir(o.data);
+  auto store = ontology::OpenStoreAt({o.data, o.store}, ontology::StoreAccess::kExisting);
   if (!store.ok()) Fail(store.status());
   std::FILE* out = stdout;
   if (!o.output.empty() && o.output != "-") {
@@ -72,11 +72,13 @@ static CommandRegistration reg(Command("audit").order, [](CLI::App& root) {
   audit->require_subcommand(1);
 
   auto* verify = audit->add_subcommand("verify", "Walk the hash chain; exit 4 if it is broken");
-  verify->add_option("--data", o->data, "Data folder holding kenning.db")->required();
+  AddStoreOption(verify, &o->store,
+                 verify->add_option("--data", o->data, "Data folder holding kenning.db"));
   verify->callback([o] { RunVerify(*o); });
 
   auto* exp = audit->add_subcommand("export", "Stream audit rows as NDJSON or CSV");
-  exp->add_option("--data", o->data, "Data folder holding kenning.db")->required();
+  AddStoreOption(exp, &o->store,
+                 exp->add_option("--data", o->data, "Data folder holding kenning.db"));
   exp->add_option("--format", o->format, "ndjson (default) or csv");
   exp->add_option("--since", o->since, "Rows at or after this UTC time (YYYY-MM-DD[THH:MM:SSZ])");
   exp->add_option("--until", o->until, "Rows before this UTC time");

@@ -61,4 +61,12 @@ std::string UtcTimeOption(const std::string& text, const char* option) {
   return ontology::FormatUtcMillis(*ms);
 }
 
+CLI::Option* AddStoreOption(CLI::App* cmd, std::string* uri, CLI::Option* data) {
+  return cmd
+      ->add_option("--store", *uri,
+                   "PostgreSQL database of the store (postgresql://user@host/database), "
+                   "instead of --data")
+      ->excludes(data);
+}
+
 }  // namespace kenning::cli

@@ -34,6 +34,11 @@ std::vector<CommandSetup> RegisteredCommands();
 //! command with an error naming `option` when the text is not a time.
 std::string UtcTimeOption(const std::string& text, const char* option);
 
+//! Adds --store URI to `cmd`: the PostgreSQL database of the store, instead
+//! of the SQLite store of `data` (the command's --data option), which it
+//! excludes. Open the store with ontology::OpenStoreAt.
+CLI::Option* AddStoreOption(CLI::App* cmd, std::string* uri, CLI::Option* data);
+
 //! Process exit status for a code: 0 ok, 2 invalid argument, 3 not found,
 //! 4 data loss, 1 anything else.
 int ExitCode(StatusCode code);

@@ -1,5 +1,5 @@
 // `kenning knowledge export|import|seed|state`: the experts' knowledge in the
-// store of --data DIR.
+// store of --data DIR (or --store URI).
 
 #include <cstdio>
 #include <fstream>
@@ -11,17 +11,16 @@
 #include "cli/command_table.h"
 #include "ontology/default_graph.h"
 #include "ontology/knowledge_json.h"
-#include "ontology/sqlite_store.h"
 #include "ontology/statement_parser.h"
+#include "ontology/store_location.h"
 #include "ontology/turtle_export.h"
 
 namespace kenning::cli {
 namespace {
 
-using ontology::SqliteStore;
-
 struct KnowledgeOptions {
   std::string data;
+  std::string store;
   std::string file;
   bool turtle = false;
   bool replace = false;
@@ -32,7 +31,7 @@ struct KnowledgeOptions {
 };
 
 void RunExport(const KnowledgeOptions& o) {
-  auto store = SqliteStore::OpenExistingDataDir(o.data);
+  auto store = ontology::OpenStoreAt({o.data, o.store}, ontology::StoreAccess::kExisting);
   if (!store.ok()) Fail(store.status());
   auto knowledge = (*store)->ExportKnowledge();
   if (!knowledge.ok()) Fail(knowledge.status());
@@ -57,7 +56,7 @@ void RunImport(const KnowledgeOptions& o) {
   }
   auto knowledge = ontology::ReadKnowledgeFile(o.file);
   if (!knowledge.ok()) Fail(knowledge.status());
-  auto store = SqliteStore::OpenDataDir(o.data);
+  auto store = ontology::OpenStoreAt({o.data, o.store});
   if (!store.ok()) Fail(store.status());
   Status status = (*store)->ImportKnowledge(
       *knowledge, o.replace ? ontology::ImportMode::kReplace : ontology::ImportMode::kIntoEmpty,
@@ -78,7 +77,7 @@ void RunSeed(const KnowledgeOptions& o) {
                          "; set KENNING_SHARED or pass --places365 DIR"));
     }
   }
-  auto store = SqliteStore::OpenDataDir(o.data);
+  auto store = ontology::OpenStoreAt({o.data, o.store});
   if (!store.ok()) Fail(store.status());
   // The reference environments the store serves are placed under the broad
   // concepts; without a reference set, the broad concepts alone.
@@ -101,7 +100,7 @@ void RunState(const KnowledgeOptions& o) {
   draft.concept_text = parsed->concept_text;
   draft.skill = o.skill.empty() ? parsed->skill : o.skill;
   draft.source_text = o.text;
-  auto store = SqliteStore::OpenDataDir(o.data);
+  auto store = ontology::OpenStoreAt({o.data, o.store});
   if (!store.ok()) Fail(store.status());
   auto statement = (*store)->CreateStatement(draft, ontology::LocalOperator());
   if (!statement.ok()) Fail(statement.status());
@@ -117,7 +116,8 @@ static CommandRegistration reg(Command("knowledge").order, [](CLI::App& root) {
   auto* knowledge = AddCommand(root, "knowledge");
   knowledge->require_subcommand(1);
   auto add_data = [&](CLI::App* sub) {
-    sub->add_option("--data", o->data, "Data folder holding kenning.db")->required();
+    AddStoreOption(sub, &o->store,
+                   sub->add_option("--data", o->data, "Data folder holding kenning.db"));
   };
 
   auto* exp = knowledge->add_subcommand("export", "Write the knowledge as JSON (or Turtle)");

@@ -102,9 +102,10 @@ const CommandRegistration kServe(Command("serve").order, [](CLI::App& root) {
   cmd->add_option("--listen", args->listen, "HOST:PORT to listen on")
       ->envname("KENNING_LISTEN")
       ->capture_default_str();
-  cmd->add_option("--data", o.data_dir, "Folder of the store and all state")
-      ->envname("KENNING_DATA")
-      ->capture_default_str();
+  CLI::Option* data = cmd->add_option("--data", o.data_dir, "Folder of the store and all state")
+                          ->envname("KENNING_DATA")
+                          ->capture_default_str();
+  AddStoreOption(cmd, &o.store_uri, data)->envname("KENNING_STORE");
   cmd->add_option("--vectors", o.vectors, "Word-vector file (.kvec, GloVe, word2vec, wink JSON)")
       ->envname("KENNING_VECTORS")
       ->capture_default_str();

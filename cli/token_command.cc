@@ -1,4 +1,5 @@
-// `kenning token create|list|revoke`: API tokens in the store of --data DIR.
+// `kenning token create|list|revoke`: API tokens in the store of --data DIR
+// (or --store URI).
 
 #include <cstdio>
 #include <memory>
@@ -7,15 +8,14 @@
 #include "cli/command_registry.h"
 #include "cli/command_table.h"
 #include "ontology/clock.h"
-#include "ontology/sqlite_store.h"
+#include "ontology/store_location.h"
 
 namespace kenning::cli {
 namespace {
 
-using ontology::SqliteStore;
-
 struct TokenOptions {
   std::string data;
+  std::string store;
   std::string role;
   std::string name;
   int expires_days = 0;
@@ -31,7 +31,7 @@ void RunCreate(const TokenOptions& o) {
     expires = ontology::FormatUtcMillis(ontology::NowUnixMillis() +
                                         int64_t{o.expires_days} * 24 * 3600 * 1000);
   }
-  auto store = SqliteStore::OpenDataDir(o.data);
+  auto store = ontology::OpenStoreAt({o.data, o.store});
   if (!store.ok()) Fail(store.status());
   auto token = (*store)->CreateToken(o.name, *role, expires, ontology::LocalOperator());
   if (!token.ok()) Fail(token.status());
@@ -43,7 +43,7 @@ void RunCreate(const TokenOptions& o) {
 }
 
 void RunList(const TokenOptions& o) {
-  auto store = SqliteStore::OpenExistingDataDir(o.data);
+  auto store = ontology::OpenStoreAt({o.data, o.store}, ontology::StoreAccess::kExisting);
   if (!store.ok()) Fail(store.status());
   auto tokens = (*store)->ListTokens();
   if (!tokens.ok()) Fail(tokens.status());
@@ -58,7 +58,7 @@ void RunList(const TokenOptions& o) {
 }
 
 void RunRevoke(const TokenOptions& o) {
-  auto store = SqliteStore::OpenExistingDataDir(o.data);
+  auto store = ontology::OpenStoreAt({o.data, o.store}, ontology::StoreAccess::kExisting);
   if (!store.ok()) Fail(store.status());
   Status status = (*store)->RevokeToken(o.id, ontology::LocalOperator());
   if (!status.ok()) Fail(status);
@@ -70,7 +70,8 @@ static CommandRegistration reg(Command("token").order, [](CLI::App& root) {
   auto* token = AddCommand(root, "token");
   token->require_subcommand(1);
   auto add_data = [&](CLI::App* sub) {
-    sub->add_option("--data", o->data, "Data folder holding kenning.db")->required();
+    AddStoreOption(sub, &o->store,
+                   sub->add_option("--data", o->data, "Data folder holding kenning.db"));
   };
 
   auto* create = token->add_subcommand("create", "Create a token and print it (once) on stdout");

@@ -5,7 +5,7 @@
 
 #include "base/paths.h"
 #include "ontology/default_graph.h"
-#include "ontology/sqlite_store.h"
+#include "ontology/store_location.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/semantic_space.h"
 #include "references/reference_builder.h"
@@ -137,7 +137,7 @@ StatusOr<ReferenceSet> OpenReferences(const HostOptions& o, ontology::Store& sto
 }  // namespace
 
 struct Host::Parts {
-  std::unique_ptr<ontology::SqliteStore> store;
+  std::unique_ptr<ontology::Store> store;
   std::unique_ptr<WordVectors> vectors;
   std::unique_ptr<SemanticSpace> semantic;
   std::unique_ptr<VisualEmbedder> embedder;
@@ -178,8 +178,10 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
   p.embedder = *std::move(embedder);
   auto file = ReferenceFile(o, *p.embedder);
   if (!file.ok()) return file.status();
-  auto store = ontology::SqliteStore::OpenDataDir(o.data_dir);
-  if (!store.ok()) return store.status().WithContext("--data " + o.data_dir);
+  auto store = ontology::OpenStoreAt({o.store_uri.empty() ? o.data_dir : "", o.store_uri});
+  if (!store.ok()) {
+    return store.status().WithContext(o.store_uri.empty() ? "--data " + o.data_dir : "--store");
+  }
   p.store = *std::move(store);
   bool save = false;
   auto refs = OpenReferences(o, *p.store, *p.embedder, *std::move(file), &save);

@@ -17,6 +17,8 @@ struct HostOptions {
   std::string host = "127.0.0.1";
   int port = 8080;  //!< 0: any free port
   std::string data_dir = "var";
+  //! postgresql://...: the store is this PostgreSQL database, not data_dir's.
+  std::string store_uri;
   std::string vectors = "var/vectors/wink-100d.kvec";
   std::string embedder = "mobilenetv2";  //!< "mobilenetv2", "gist" or an ONNX config file
   //! An image folder (one subfolder per environment) or a reference file;
