@@ -211,7 +211,9 @@ StatusOr<std::unique_ptr<PostgresConnection>> PostgresConnection::Open(const std
 PostgresConnection::~PostgresConnection() { PQfinish(conn_); }
 
 Status PostgresConnection::Configure() {
-  return Exec("SET lock_timeout = " + std::to_string(lock_timeout_ms_));
+  // Notices ("already exists, skipping") would go to stderr; warnings still do.
+  return Exec("SET lock_timeout = " + std::to_string(lock_timeout_ms_) +
+              "; SET client_min_messages = warning");
 }
 
 bool PostgresConnection::alive() const { return PQstatus(conn_) == CONNECTION_OK; }
