@@ -75,7 +75,7 @@ enum class ImportMode {
 //! Durable state of kenning: the knowledge experts maintain, CA-zero's memory,
 //! prompts, tokens, reference sets, calibration reports and the audit trail.
 //!
-//! Contract for every implementation (SQLite now, PostgreSQL later):
+//! Contract for every implementation (SqliteStore, PostgresStore):
 //! - Every mutating call is one atomic transaction that also appends its audit
 //!   row (actor, action, entity, before/after); when it returns ok the change
 //!   is durable (survives kill -9 and power loss as far as fsync allows).
@@ -83,7 +83,8 @@ enum class ImportMode {
 //!   and changes nothing. Deletion is soft and keeps history.
 //! - Errors: NotFound for unknown ids, Conflict for duplicates/stale versions,
 //!   InvalidArgument for bad input, DataLoss for corrupt stored data,
-//!   Unavailable when the database is busy past the timeout.
+//!   Unavailable when the database is busy past the timeout or cannot be
+//!   reached (retry).
 //! - Thread-safe: calls may come from any thread; readers never wait for the
 //!   writer.
 class Store {
