@@ -1,8 +1,11 @@
 // Several store instances on one database, as several kenning processes
 // (replicas) would open it, and a store reopened after it was closed.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -72,6 +75,47 @@ TEST_P(StoreReplicasTest, ConcurrentWritersOfTwoInstancesMakeOneChain) {
   }
   EXPECT_EQ(statements, total / 2);
   EXPECT_EQ(a->ListStatements({})->size(), static_cast<size_t>(total / 2));
+}
+
+// The same with two processes (each its own store, as two kenning replicas),
+// appending at once.
+TEST_P(StoreReplicasTest, WritersInTwoProcessesMakeOneChain) {
+  ASSERT_NE(OpenStore(), nullptr);  // migrated before the children start
+  constexpr int kProcesses = 2, kWrites = 25;
+  std::vector<pid_t> children;
+  for (int p = 0; p < kProcesses; ++p) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      auto store = TryOpenStore();
+      if (!store.ok()) _exit(2);
+      for (int i = 0; i < kWrites; ++i) {
+        AuditEntry e{"replica-" + std::to_string(p), "robot", "assess", "robot", std::to_string(i)};
+        if (!(*store)->AppendAudit(e).ok()) _exit(3);
+      }
+      _exit(0);
+    }
+    children.push_back(child);
+  }
+  for (pid_t child : children) {
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+  }
+  auto store = OpenStore();
+  auto verified = store->VerifyAudit();
+  ASSERT_TRUE(verified.ok()) << verified.status().ToString();
+  EXPECT_TRUE(verified->ok) << verified->message;
+  EXPECT_EQ(verified->rows, kProcesses * kWrites);
+  std::vector<int> per_replica(kProcesses);
+  ASSERT_TRUE(store
+                  ->QueryAudit({},
+                               [&](const AuditRecord& r) {
+                                 ++per_replica[r.actor == "replica-1"];
+                                 return true;
+                               })
+                  .ok());
+  EXPECT_EQ(per_replica, (std::vector<int>{kWrites, kWrites}));
 }
 
 TEST_P(StoreReplicasTest, AStaleVersionFromAnotherInstanceIsConflict) {
