@@ -45,7 +45,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
-find_package(PostgreSQL REQUIRED)  # libpq, for ontology/postgres_store.h
+find_package(PostgreSQL REQUIRED)  # libpq, for ontology/postgres/postgres_store.h
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 QUIET CONFIG)
 find_package(PkgConfig REQUIRED)

@@ -1,9 +1,21 @@
 #include "ontology/store_location.h"
 
-#include "ontology/postgres_store.h"
+#include <atomic>
+
 #include "ontology/sqlite_store.h"
 
 namespace kenning::ontology {
+namespace {
+
+std::atomic<PostgresOpener> postgres_opener{nullptr};
+
+}  // namespace
+
+bool IsPostgresUri(std::string_view text) {
+  return text.starts_with("postgresql://") || text.starts_with("postgres://");
+}
+
+void SetPostgresOpener(PostgresOpener opener) { postgres_opener.store(opener); }
 
 StatusOr<std::unique_ptr<Store>> OpenStoreAt(const StoreLocation& where, StoreAccess access) {
   if (!where.data_dir.empty() && !where.store_uri.empty()) {
@@ -11,13 +23,17 @@ StatusOr<std::unique_ptr<Store>> OpenStoreAt(const StoreLocation& where, StoreAc
         "give either --data DIR (SQLite) or --store postgresql://... (PostgreSQL), not both");
   }
   if (!where.store_uri.empty()) {
-    if (!PostgresStore::IsUri(where.store_uri)) {
+    if (!IsPostgresUri(where.store_uri)) {
       return InvalidArgumentError(
           "--store takes a PostgreSQL URI such as postgresql://kenning@db.example.org/kenning; "
           "for a folder of the SQLite store use --data DIR");
     }
-    KENNING_ASSIGN_OR_RETURN(auto store, PostgresStore::Open(where.store_uri));
-    return std::unique_ptr<Store>(std::move(store));
+    const PostgresOpener open = postgres_opener.load();
+    if (open == nullptr) {
+      return FailedPreconditionError(
+          "this program has no PostgreSQL backend; run the command with kenning-full");
+    }
+    return open(where.store_uri);
   }
   if (where.data_dir.empty()) {
     return InvalidArgumentError(

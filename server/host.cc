@@ -5,6 +5,7 @@
 
 #include "base/paths.h"
 #include "ontology/default_graph.h"
+#include "ontology/postgres/postgres_store.h"
 #include "ontology/store_location.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/semantic_space.h"
@@ -180,6 +181,7 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
   p.embedder = *std::move(embedder);
   auto file = ReferenceFile(o, *p.embedder);
   if (!file.ok()) return file.status();
+  ontology::EnablePostgresStores();
   auto store = ontology::OpenStoreAt({o.store_uri.empty() ? o.data_dir : "", o.store_uri});
   if (!store.ok()) {
     return store.status().WithContext(o.store_uri.empty() ? "--data " + o.data_dir : "--store");

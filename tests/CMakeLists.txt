@@ -49,7 +49,7 @@ endforeach()
 set_tests_properties(postgres_cluster_start PROPERTIES FIXTURES_SETUP postgres)
 set_tests_properties(postgres_cluster_stop PROPERTIES FIXTURES_CLEANUP postgres)
 set(KENNING_TEST_PROPERTIES_ontology FIXTURES_REQUIRED postgres)
-kenning_test_binary(ontology kenning_ontology PostgreSQL::PostgreSQL)
+kenning_test_binary(ontology kenning_postgres PostgreSQL::PostgreSQL)
 kenning_test_binary(reasoning kenning_reasoning)
 # tests/cli/ runs the built kenning executable.
 kenning_test_binary(cli kenning_references kenning_wordvec kenning_ontology)

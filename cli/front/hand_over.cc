@@ -1,7 +1,8 @@
-// `kenning` itself: the commands that need only the store and word-vector
-// files run here; the full ones (cli/command_table.cc) are handed to
-// kenning-full beside this executable, so loading OpenCV, OpenBLAS and the
-// HTTP service is paid only by the commands that use them.
+// `kenning` itself: the commands that need only the SQLite store and
+// word-vector files run here; the full ones (cli/command_table.cc), and any
+// command given a PostgreSQL --store, are handed to kenning-full beside this
+// executable, so loading OpenCV, OpenBLAS, libpq and the HTTP service is
+// paid only by the commands that use them.
 #include <unistd.h>
 
 #include <cerrno>
@@ -41,6 +42,11 @@ int HandOverFullCommand(int argc, char** argv) {
   const std::string_view first = argv[1];
   bool full = false;
   for (const CommandInfo& c : Commands()) full = full || (c.full && first == c.name);
+  // A PostgreSQL store is opened by kenning-full: this program has no libpq.
+  for (int i = 2; i < argc && !full; ++i) {
+    const std::string_view arg = argv[i];
+    full = arg == "--store" || arg.starts_with("--store=");
+  }
   if (!full) return -1;
   const std::filesystem::path path = FullExecutable();
   execvp(path.c_str(), argv);

@@ -110,5 +110,48 @@ TEST_F(FrontTest, AMissingKenningFullIsNamedWithTheFix) {
   EXPECT_EQ(std::system((alone.string() + " --help >/dev/null").c_str()), 0);
 }
 
+// A light command given a PostgreSQL store is handed to kenning-full, which
+// has libpq: without kenning-full beside it, `kenning` names it, for both
+// spellings of the option. With --data the same command runs here.
+TEST_F(FrontTest, AStoreUriIsHandedToKenningFull) {
+  ontology::TempDir dir;
+  const fs::path alone = dir.path() / "kenning";
+  fs::copy_file(testing::KenningBinary(), alone);
+  for (const std::string store :
+       {"--store postgresql://kenning@/kenning", "--store=postgresql://kenning@/kenning"}) {
+    std::FILE* pipe = popen((alone.string() + " audit verify " + store + " 2>&1").c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::string out;
+    char buffer[4096];
+    for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+    const int status = pclose(pipe);
+    EXPECT_EQ(WEXITSTATUS(status), 1) << store;
+    EXPECT_NE(out.find((dir.path() / "kenning-full").string()), std::string::npos) << out;
+  }
+  const std::string data = (dir.path() / "data").string();
+  EXPECT_EQ(std::system((alone.string() + " token create --data " + data +
+                         " --role admin --name ops >/dev/null")
+                            .c_str()),
+            0);
+  EXPECT_EQ(std::system((alone.string() + " audit verify --data " + data + " >/dev/null").c_str()),
+            0);
+}
+
+// What keeps the light commands quick: `kenning` needs none of the libraries
+// of the full commands (its ELF NEEDED entries, as the loader reads them).
+TEST_F(FrontTest, TheLightBinaryNeedsNoHeavyLibrary) {
+  std::FILE* pipe =
+      popen(("readelf -d " + testing::KenningBinary().string() + " 2>&1").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[4096];
+  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
+  if (pclose(pipe) != 0) GTEST_SKIP() << "readelf is missing (apt-get install binutils)";
+  ASSERT_NE(out.find("(NEEDED)"), std::string::npos) << out;
+  for (const char* heavy : {"libpq", "libopencv", "libopenblas", "libcurl"}) {
+    EXPECT_EQ(out.find(heavy), std::string::npos) << heavy << " in:\n" << out;
+  }
+}
+
 }  // namespace
 }  // namespace kenning

@@ -5,9 +5,9 @@
 #include <thread>
 #include <vector>
 
-#include "ontology/postgres_connection.h"
-#include "ontology/postgres_schema.h"
-#include "ontology/postgres_store.h"
+#include "ontology/postgres/postgres_connection.h"
+#include "ontology/postgres/postgres_schema.h"
+#include "ontology/postgres/postgres_store.h"
 #include "tests/ontology/store_backends.h"
 
 namespace kenning::ontology {

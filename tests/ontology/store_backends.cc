@@ -7,7 +7,7 @@
 #include <fstream>
 #include <optional>
 
-#include "ontology/postgres_store.h"
+#include "ontology/postgres/postgres_store.h"
 #include "ontology/sqlite_store.h"
 #include "tests/ontology/postgres_cluster.h"
 #include "tests/ontology/raw_db.h"

@@ -1,4 +1,4 @@
-#include "ontology/postgres_connection.h"
+#include "ontology/postgres/postgres_connection.h"
 
 #include <libpq-fe.h>
 

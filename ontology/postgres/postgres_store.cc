@@ -1,8 +1,9 @@
-#include "ontology/postgres_store.h"
+#include "ontology/postgres/postgres_store.h"
 
 #include <libpq-fe.h>
 
-#include "ontology/postgres_schema.h"
+#include "ontology/postgres/postgres_schema.h"
+#include "ontology/store_location.h"
 
 namespace kenning::ontology {
 namespace {
@@ -33,8 +34,11 @@ Status ConnectionLost(const PostgresConnection& db) {
 
 }  // namespace
 
-bool PostgresStore::IsUri(std::string_view text) {
-  return text.starts_with("postgresql://") || text.starts_with("postgres://");
+void EnablePostgresStores() {
+  SetPostgresOpener([](const std::string& uri) -> StatusOr<std::unique_ptr<Store>> {
+    KENNING_ASSIGN_OR_RETURN(auto store, PostgresStore::Open(uri));
+    return std::unique_ptr<Store>(std::move(store));
+  });
 }
 
 StatusOr<std::unique_ptr<PostgresStore>> PostgresStore::Open(const std::string& uri,

@@ -1,5 +1,5 @@
-#ifndef KENNING_ONTOLOGY_POSTGRES_CONNECTION_H_
-#define KENNING_ONTOLOGY_POSTGRES_CONNECTION_H_
+#ifndef KENNING_ONTOLOGY_POSTGRES_POSTGRES_CONNECTION_H_
+#define KENNING_ONTOLOGY_POSTGRES_POSTGRES_CONNECTION_H_
 
 #include <cstdint>
 #include <memory>
@@ -76,4 +76,4 @@ Status PostgresError(pg_conn* conn, const pg_result* result, std::string_view wh
 
 }  // namespace kenning::ontology
 
-#endif  // KENNING_ONTOLOGY_POSTGRES_CONNECTION_H_
+#endif  // KENNING_ONTOLOGY_POSTGRES_POSTGRES_CONNECTION_H_

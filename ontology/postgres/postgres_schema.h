@@ -1,11 +1,11 @@
-#ifndef KENNING_ONTOLOGY_POSTGRES_SCHEMA_H_
-#define KENNING_ONTOLOGY_POSTGRES_SCHEMA_H_
+#ifndef KENNING_ONTOLOGY_POSTGRES_POSTGRES_SCHEMA_H_
+#define KENNING_ONTOLOGY_POSTGRES_POSTGRES_SCHEMA_H_
 
 #include <string_view>
 #include <vector>
 
 #include "base/status.h"
-#include "ontology/postgres_connection.h"
+#include "ontology/postgres/postgres_connection.h"
 
 namespace kenning::ontology {
 
@@ -29,4 +29,4 @@ Status MigratePostgresSchema(PostgresConnection& db);
 
 }  // namespace kenning::ontology
 
-#endif  // KENNING_ONTOLOGY_POSTGRES_SCHEMA_H_
+#endif  // KENNING_ONTOLOGY_POSTGRES_POSTGRES_SCHEMA_H_

@@ -1,4 +1,4 @@
-#include "ontology/postgres_schema.h"
+#include "ontology/postgres/postgres_schema.h"
 
 #include <string>
 

@@ -1,5 +1,5 @@
-#ifndef KENNING_ONTOLOGY_POSTGRES_STORE_H_
-#define KENNING_ONTOLOGY_POSTGRES_STORE_H_
+#ifndef KENNING_ONTOLOGY_POSTGRES_POSTGRES_STORE_H_
+#define KENNING_ONTOLOGY_POSTGRES_POSTGRES_STORE_H_
 
 #include <memory>
 #include <mutex>
@@ -8,7 +8,7 @@
 
 #include "ontology/clock.h"
 #include "ontology/connection_pool.h"
-#include "ontology/postgres_connection.h"
+#include "ontology/postgres/postgres_connection.h"
 #include "ontology/sql_store.h"
 
 namespace kenning::ontology {
@@ -36,8 +36,6 @@ class PostgresStore final : public SqlStore {
   //! kPostgresSchemaVersion. The database must exist.
   static StatusOr<std::unique_ptr<PostgresStore>> Open(const std::string& uri,
                                                        PostgresStoreOptions options = {});
-  //! True when `text` is a PostgreSQL URI (postgresql:// or postgres://).
-  static bool IsUri(std::string_view text);
   ~PostgresStore() override;
 
  private:
@@ -53,6 +51,10 @@ class PostgresStore final : public SqlStore {
   ConnectionPool<PostgresConnection> readers_;
 };
 
+//! Lets OpenStoreAt open PostgreSQL store URIs in this program (see
+//! SetPostgresOpener in ontology/store_location.h). Idempotent.
+void EnablePostgresStores();
+
 }  // namespace kenning::ontology
 
-#endif  // KENNING_ONTOLOGY_POSTGRES_STORE_H_
+#endif  // KENNING_ONTOLOGY_POSTGRES_POSTGRES_STORE_H_
