@@ -25,9 +25,7 @@ StatusOr<references::ReferenceSet> EmbeddedFolder(const fs::path& folder,
   const std::string key =
       Sha256Hex(fs::absolute(folder).lexically_normal().string() + "|" + embedder.version());
   const fs::path cached = fs::path(cache) / (prefix + key.substr(0, 16) + ".refs");
-  if (fs::exists(cached)) {
-    if (auto set = references::LoadReferenceSet(cached); set.ok()) return *std::move(set);
-  }
+  if (auto set = references::LoadReferenceSet(cached); set.ok()) return *std::move(set);
   std::fprintf(stderr, "kenning: embedding %s (once; cached in %s)\n", folder.c_str(),
                cached.c_str());
   references::ReferenceBuildOptions options;

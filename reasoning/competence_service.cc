@@ -78,12 +78,13 @@ Status CompetenceService::Load() {
   snap->versions.calibration = buf;
 
   snap->default_policy = MakeSkillPolicy(method, {}, 0);
-  KENNING_ASSIGN_OR_RETURN(snap->policies, BuildPolicies());
+  // The skills' settings and statements first; then each stored skill's
+  // memory beside its expert model.
+  KENNING_ASSIGN_OR_RETURN(snap, WithKnowledge(*snap));
   for (const auto& [skill, policy] : snap->policies) {
     KENNING_ASSIGN_OR_RETURN(Memory memory, models_.MemoryFromStore(*snap->visual, skill));
     snap->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
   }
-  KENNING_ASSIGN_OR_RETURN(snap, WithKnowledge(*snap));
 
   ontology::PromptFilter pending;
   pending.status = ontology::PromptStatus::kPending;

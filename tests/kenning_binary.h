@@ -19,12 +19,11 @@ struct KenningResult {
   std::string out;  //!< stdout (and stderr when asked)
 };
 
-//! Runs `kenning ARGS` through the shell (stderr discarded, or with
-//! `with_stderr` read into `out` after stdout's lines as they come).
-inline KenningResult RunKenning(const std::string& args, bool with_stderr = false) {
+//! Runs `command` through the shell: its exit code and stdout (redirect
+//! stderr in `command` to read it too).
+inline KenningResult RunCommand(const std::string& command) {
   KenningResult r;
-  const std::string redirect = with_stderr ? " 2>&1" : " 2>/dev/null";
-  std::FILE* pipe = popen((KenningBinary().string() + " " + args + redirect).c_str(), "r");
+  std::FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
   char buffer[4096];
   size_t n;
@@ -32,6 +31,13 @@ inline KenningResult RunKenning(const std::string& args, bool with_stderr = fals
   int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+//! Runs `kenning ARGS` through the shell (stderr discarded, or with
+//! `with_stderr` read into `out` after stdout's lines as they come).
+inline KenningResult RunKenning(const std::string& args, bool with_stderr = false) {
+  return RunCommand(KenningBinary().string() + " " + args +
+                    (with_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 }  // namespace kenning::testing

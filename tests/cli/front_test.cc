@@ -17,6 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using testing::KenningResult;
+using testing::RunCommand;
 using testing::RunKenning;
 
 // The subcommand names of a `--help` listing (the lines after "Subcommands:").
@@ -45,19 +46,21 @@ class FrontTest : public ::testing::Test {
     if (!fs::exists(testing::KenningBinary())) GTEST_SKIP() << "build kenning first";
   }
   fs::path Full() const { return testing::KenningBinary().parent_path() / "kenning-full"; }
+  //! A copy of `kenning` alone in `dir`, without kenning-full beside it.
+  static fs::path Alone(const ontology::TempDir& dir) {
+    const fs::path alone = dir.path() / "kenning";
+    fs::copy_file(testing::KenningBinary(), alone);
+    return alone;
+  }
 };
 
 TEST_F(FrontTest, HelpListsEveryCommandThatKenningFullRuns) {
   KenningResult front = RunKenning("--help");
   ASSERT_EQ(front.exit_code, 0);
-  std::FILE* pipe = popen((Full().string() + " --help").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string full;
-  char buffer[4096];
-  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) full.append(buffer, n);
-  ASSERT_EQ(pclose(pipe), 0);
+  KenningResult full = RunCommand(Full().string() + " --help");
+  ASSERT_EQ(full.exit_code, 0);
   const std::set<std::string> listed = Listed(front.out);
-  EXPECT_EQ(listed, Listed(full));
+  EXPECT_EQ(listed, Listed(full.out));
   for (const char* name : {"serve", "eval", "token", "audit", "vectors", "knowledge", "assess"}) {
     EXPECT_TRUE(listed.contains(name)) << name << " missing from:\n" << front.out;
   }
@@ -96,17 +99,12 @@ TEST_F(FrontTest, LightCommandsShareTheStoreWithTheFullOnes) {
 // how to get it, and the light commands still work.
 TEST_F(FrontTest, AMissingKenningFullIsNamedWithTheFix) {
   ontology::TempDir dir;
-  const fs::path alone = dir.path() / "kenning";
-  fs::copy_file(testing::KenningBinary(), alone);
-  std::FILE* pipe = popen((alone.string() + " serve --data x 2>&1").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buffer[4096];
-  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
-  const int status = pclose(pipe);
-  EXPECT_EQ(WEXITSTATUS(status), 1);
-  EXPECT_NE(out.find((dir.path() / "kenning-full").string()), std::string::npos) << out;
-  EXPECT_NE(out.find("scripts/setup"), std::string::npos) << out;
+  const fs::path alone = Alone(dir);
+  KenningResult served = RunCommand(alone.string() + " serve --data x 2>&1");
+  EXPECT_EQ(served.exit_code, 1);
+  EXPECT_NE(served.out.find((dir.path() / "kenning-full").string()), std::string::npos)
+      << served.out;
+  EXPECT_NE(served.out.find("scripts/setup"), std::string::npos) << served.out;
   EXPECT_EQ(std::system((alone.string() + " --help >/dev/null").c_str()), 0);
 }
 
@@ -115,18 +113,13 @@ TEST_F(FrontTest, AMissingKenningFullIsNamedWithTheFix) {
 // spellings of the option. With --data the same command runs here.
 TEST_F(FrontTest, AStoreUriIsHandedToKenningFull) {
   ontology::TempDir dir;
-  const fs::path alone = dir.path() / "kenning";
-  fs::copy_file(testing::KenningBinary(), alone);
+  const fs::path alone = Alone(dir);
   for (const std::string store :
        {"--store postgresql://kenning@/kenning", "--store=postgresql://kenning@/kenning"}) {
-    std::FILE* pipe = popen((alone.string() + " audit verify " + store + " 2>&1").c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::string out;
-    char buffer[4096];
-    for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
-    const int status = pclose(pipe);
-    EXPECT_EQ(WEXITSTATUS(status), 1) << store;
-    EXPECT_NE(out.find((dir.path() / "kenning-full").string()), std::string::npos) << out;
+    KenningResult verified = RunCommand(alone.string() + " audit verify " + store + " 2>&1");
+    EXPECT_EQ(verified.exit_code, 1) << store;
+    EXPECT_NE(verified.out.find((dir.path() / "kenning-full").string()), std::string::npos)
+        << verified.out;
   }
   const std::string data = (dir.path() / "data").string();
   EXPECT_EQ(std::system((alone.string() + " token create --data " + data +
@@ -140,16 +133,11 @@ TEST_F(FrontTest, AStoreUriIsHandedToKenningFull) {
 // What keeps the light commands quick: `kenning` needs none of the libraries
 // of the full commands (its ELF NEEDED entries, as the loader reads them).
 TEST_F(FrontTest, TheLightBinaryNeedsNoHeavyLibrary) {
-  std::FILE* pipe =
-      popen(("readelf -d " + testing::KenningBinary().string() + " 2>&1").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buffer[4096];
-  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
-  if (pclose(pipe) != 0) GTEST_SKIP() << "readelf is missing (apt-get install binutils)";
-  ASSERT_NE(out.find("(NEEDED)"), std::string::npos) << out;
+  KenningResult elf = RunCommand("readelf -d " + testing::KenningBinary().string() + " 2>&1");
+  if (elf.exit_code != 0) GTEST_SKIP() << "readelf is missing (apt-get install binutils)";
+  ASSERT_NE(elf.out.find("(NEEDED)"), std::string::npos) << elf.out;
   for (const char* heavy : {"libpq", "libopencv", "libopenblas", "libcurl"}) {
-    EXPECT_EQ(out.find(heavy), std::string::npos) << heavy << " in:\n" << out;
+    EXPECT_EQ(elf.out.find(heavy), std::string::npos) << heavy << " in:\n" << elf.out;
   }
 }
 
