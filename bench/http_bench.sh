@@ -3,27 +3,48 @@
 # (images: bench/image_bench.sh), against a real `kenning serve` with the default
 # method, MobileNetV2 and the scene15 train references (bench/lib.sh).
 #
-#   bench/http_bench.sh [--connections 16] [--duration 20] [--threads 2] [--audit queued|written]
+#   bench/http_bench.sh [--frames distinct|copy] [--connections 16] [--duration 20]
+#                       [--threads 2] [--audit queued|written] [--robots 16]
 #
+# --frames distinct, the default: the memory is taught 900 distinct frames (60 of
+# each scene15 environment's test photos, bench/distinct_frames.py) and the queries
+# are the other 600 test photos' embeddings, every request a different one, from
+# --robots robots in their own sessions. --frames copy: one made-up embedding from
+# one robot, taught as 600 copies of itself, the best case of the copy-skipping path.
 # --audit written: each answer waits until its audit row is committed (the
 # batcher's group commit, docs/security.md); queued, the default, does not.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-connections=16 duration=20 threads=2 audit=queued
+frames=distinct connections=16 duration=20 threads=2 audit=queued robots=16
 while (($#)); do
   case "$1" in
     --connections) connections="$2"; shift 2 ;;
     --duration) duration="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --audit) audit="$2"; shift 2 ;;
+    --frames) frames="$2"; shift 2 ;;
+    --robots) robots="$2"; shift 2 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
 bench_need wrk curl python3
 bench_start_kenning
-bench_teach_frame
-export KENNING_TOKEN="$bench_robot" KENNING_DIM=1280 KENNING_AUDIT="$audit"
-
-echo "== POST /v1/assess?audit=$audit, 1280-d embedding, $connections connections, ${duration}s, wrk threads $threads"
-wrk -t"$threads" -c"$connections" -d"${duration}s" --latency -s "$bench_root/bench/wrk/assess.lua" \
-  "$bench_url" | grep -E "^wrk:|Requests/sec|Latency"
+case "$frames" in
+  copy)
+    bench_teach_frame
+    export KENNING_TOKEN="$bench_robot" KENNING_DIM=1280 KENNING_AUDIT="$audit"
+    echo "== POST /v1/assess?audit=$audit, one 1280-d embedding (copy), $connections connections, ${duration}s, wrk threads $threads"
+    wrk -t"$threads" -c"$connections" -d"${duration}s" --latency -s "$bench_root/bench/wrk/assess.lua" \
+      "$bench_url" | grep -E "^wrk:|Requests/sec|Latency"
+    ;;
+  distinct)
+    bench_tempdir frames_dir
+    echo "teaching: $(bench_distinct_frames "$robots" "$frames_dir")"
+    echo "== POST /v1/assess?audit=$audit, distinct 1280-d embeddings, $robots robots, $connections connections, ${duration}s, wrk threads $threads"
+    KENNING_BODIES="$frames_dir/bodies.tsv" KENNING_PATH="/v1/assess?audit=$audit" \
+      KENNING_CONTENT_TYPE=application/json \
+      wrk -t"$threads" -c"$connections" -d"${duration}s" -s "$bench_root/bench/wrk/bodies.lua" \
+      "$bench_url" | grep -E "^wrk( answers)?:"
+    ;;
+  *) echo "--frames: distinct or copy, not $frames" >&2; exit 2 ;;
+esac

@@ -17,9 +17,7 @@ OpenBLAS when libopenblas0-pthread is installed (printed below).
 """
 
 import argparse
-import json
 import os
-import struct
 import subprocess
 import tempfile
 import time
@@ -27,17 +25,7 @@ import time
 import faiss
 import numpy as np
 
-
-def read_knref(path):
-    with open(path, "rb") as f:
-        data = f.read()
-    if data[:8] != b"KNREFS\x00\x01":
-        raise SystemExit(f"{path}: not a kenning reference file")
-    (length,) = struct.unpack("<Q", data[8:16])
-    header = json.loads(data[16:16 + length])
-    rows = sum(e["rows"] for e in header["environments"])
-    x = np.frombuffer(data, dtype="<f4", count=rows * header["dim"], offset=16 + length)
-    return x.reshape(rows, header["dim"]).copy(), header["embedder"]["version"]
+from knref import read_knref
 
 
 def clustered(n, d=1280, clusters=50, seed=0):

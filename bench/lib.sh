@@ -98,6 +98,38 @@ bench_teach_frame() {
   fi
 }
 
+# bench_test_references — prints the path of the scene15 test photos' embeddings
+# (MobileNetV2), photos the server's references do not hold; embedded once into
+# var/references/ (about 40 s on 2 cores). Exits 77 without the shared images.
+bench_test_references() {
+  local out="$bench_root/var/references/scene15_test_mobilenetv2.knref"
+  if [[ ! -f "$out" ]]; then
+    local images="$bench_shared/datasets/scene15/test"
+    [[ -d "$images" ]] || bench_skip "no $images (set KENNING_SHARED)"
+    mkdir -p "$(dirname "$out")"
+    "$bench_build/kenning" references build "$images" --output "$out.tmp" --no-progress >&2 ||
+      bench_skip "cannot embed $images"
+    mv "$out.tmp" "$out"
+  fi
+  echo "$out"
+}
+
+# bench_distinct_frames ROBOTS DIR — teaches the running server distinct real frames
+# and writes wrk bodies for their queries into DIR (bench/distinct_frames.py: ROBOTS
+# robot tokens, scene15 test photos split per environment into taught frames and
+# queries). Prints its JSON summary.
+bench_distinct_frames() {
+  local robots="$1" dir="$2" refs i
+  refs="$(bench_test_references)"
+  mkdir -p "$dir"
+  : >"$dir/tokens"
+  for i in $(seq 1 "$robots"); do
+    echo "robot-$i $(bench_token robot "robot-$i")" >>"$dir/tokens"
+  done
+  "$bench_root/bench/distinct_frames.py" --references "$refs" --url "$bench_url" \
+    --expert "$bench_expert" --admin "$(bench_token admin bench-admin)" --tokens "$dir/tokens" --out "$dir"
+}
+
 # bench_rss_kb PID — resident set size in kB (VmRSS), empty when gone.
 bench_rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null || true; }
 

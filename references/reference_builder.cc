@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "base/cores.h"
 #include "base/progress.h"
 #include "vision/image_decoder.h"
 
@@ -92,9 +93,7 @@ StatusOr<ReferenceSet> BuildReferenceSet(const std::filesystem::path& dir,
       ++done;
     }
   };
-  int threads = options.threads > 0
-                    ? options.threads
-                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int threads = options.threads > 0 ? options.threads : Cores();
   threads = std::min<int>(threads, static_cast<int>(jobs.size()));
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(work);

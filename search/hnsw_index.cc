@@ -23,6 +23,7 @@
 #endif
 #include <hnswlib/hnswlib.h>
 
+#include "base/cores.h"
 #include "search/dot_product.h"
 
 namespace kenning::search {
@@ -51,10 +52,7 @@ class KernelL2Space : public hnswlib::SpaceInterface<float> {
   int dim_;
 };
 
-int Threads(int requested) {
-  return requested > 0 ? requested
-                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
+int Threads(int requested) { return requested > 0 ? requested : Cores(); }
 
 // Runs fn(i) for i in [begin, n) on `threads` threads taking indices in turn.
 template <typename Fn>

@@ -10,6 +10,8 @@
 #include <cblas.h>
 #endif
 
+#include "base/cores.h"
+
 namespace kenning::search {
 namespace {
 
@@ -46,7 +48,7 @@ void ParallelFor(int n, int threads, Fn fn) {
 
 int ResolveThreads(int threads) {
   if (threads > 0) return threads;
-  return std::max(1u, std::thread::hardware_concurrency());
+  return Cores();
 }
 
 // The m smallest (score, index) pairs seen, ascending; ties keep the lower

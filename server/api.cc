@@ -3,8 +3,8 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <thread>
 
+#include "base/cores.h"
 #include "ontology/clock.h"
 #include "server/assessment_json.h"
 #include "server/http_server.h"
@@ -129,8 +129,8 @@ Api::Api(ApiDeps deps) : state_(std::make_unique<ApiState>()) {
       [audit = state_->audit.get()](ontology::AuditEntry row) { audit->Add(std::move(row)); });
   const int slots = state_->deps.limits.assess_slots;
   if (slots != 0) {
-    state_->assess_gate = std::make_unique<FifoGate>(
-        slots > 0 ? static_cast<size_t>(slots) : std::thread::hardware_concurrency() + 1);
+    state_->assess_gate = std::make_unique<FifoGate>(slots > 0 ? static_cast<size_t>(slots)
+                                                               : static_cast<size_t>(Cores()) + 1);
   }
   state_->started_at = ontology::FormatUtcMillis(ontology::NowUnixMillis());
   for (auto group : {AssessRoutes, PromptRoutes, KnowledgeRoutes, SkillRoutes, AuditRoutes,

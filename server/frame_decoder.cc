@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "base/base64.h"
+#include "base/cores.h"
 #include "ontology/concept.h"
 #include "ontology/json_mapping.h"
 #include "ontology/skill.h"
@@ -310,8 +311,7 @@ std::vector<reasoning::Frame> DecodeFrames(const HttpRequest& request, const Req
       }
     }
   };
-  const size_t workers =
-      std::min<size_t>(images.size(), std::max(1u, std::thread::hardware_concurrency()));
+  const size_t workers = std::min<size_t>(images.size(), static_cast<size_t>(Cores()));
   std::vector<std::thread> helpers;
   for (size_t w = 1; w < workers; ++w) helpers.emplace_back(work);
   work();

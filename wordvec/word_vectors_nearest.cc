@@ -4,8 +4,8 @@
 #include <cmath>
 #include <future>
 #include <queue>
-#include <thread>
 
+#include "base/cores.h"
 #include "wordvec/word_vectors.h"
 
 namespace kenning::wordvec {
@@ -72,7 +72,7 @@ StatusOr<std::vector<Neighbor>> WordVectors::Nearest(const search::Vector& query
   k = std::min(k, size());
   size_t parts = 1;
   if (size() * dim() >= kParallelFloats) {
-    parts = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, kMaxThreads);
+    parts = std::clamp<size_t>(static_cast<size_t>(Cores()), 1, kMaxThreads);
   }
   // Row ranges of whole blocks; the last one runs on this thread.
   const size_t blocks = (size() + kBlockRows - 1) / kBlockRows;
