@@ -3,6 +3,10 @@
 // paper method. 15 environments × 200 reference images (3,000), 100
 // statements, 10,000 memory experiences; clustered random data shaped like
 // embeddings. One thread (the service runs one assessment per request thread).
+// The memory's labels are mixed (MemoryCompetent): in a third of the
+// environments every other experience is not competent, so a frame's verdict
+// there depends on which experience is nearest; the other environments' are
+// all competent.
 //
 // BM_AssessDefault1M: the default method over 1,000,000 memory experiences
 // (--large_memory=N for another size), searched through HNSW graphs with the
@@ -64,6 +68,12 @@ struct Fixture {
 
 using bench::Around;
 
+// Experience i lies in environment i % kEnvironments. In the environments
+// e % 3 == 0 every other experience is not competent; the others are competent.
+bool MemoryCompetent(int i) { return (i % kEnvironments) % 3 != 0 || (i / kEnvironments) % 2 != 0; }
+// Every other statement says competent.
+bool StatementCompetent(int s) { return s % 2 == 0; }
+
 Fixture Build(const reasoning::MethodConfig& method, int memory_size, int statements) {
   std::mt19937 rng(7);
   std::normal_distribution<float> normal;
@@ -77,7 +87,7 @@ Fixture Build(const reasoning::MethodConfig& method, int memory_size, int statem
       *reasoning::VisualSpace::Build(envs, method, f.calibration.scale, f.calibration.kernel_width);
   std::vector<reasoning::Experience> items;
   for (int i = 0; i < memory_size; ++i) {
-    items.push_back({i, i % 3 != 0, reasoning::ExperienceSource::kHuman,
+    items.push_back({i, MemoryCompetent(i), reasoning::ExperienceSource::kHuman,
                      Around(centres[static_cast<size_t>(i % kEnvironments)], rng, 0.5f)});
   }
   f.memory = *reasoning::Memory::Build(f.space, items);
@@ -97,7 +107,7 @@ Fixture Build(const reasoning::MethodConfig& method, int memory_size, int statem
   for (int s = 0; s < statements; ++s) {
     reasoning::ExpertStatement st;
     st.id = s;
-    st.competent = s % 2 == 0;
+    st.competent = StatementCompetent(s);
     st.text = "statement " + std::to_string(s);
     st.concept_vector = search::Vector(kWords);
     for (int j = 0; j < kWords; ++j) st.concept_vector[j] = normal(rng);
@@ -250,8 +260,11 @@ BENCHMARK(BM_AssessPaper)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AssessDefault1M)->Unit(benchmark::kMicrosecond);
 
 // --dump=DIR: the 10k fixture's raw inputs as float32 .npy files
-// (references, memory, env_words, concepts, frames) and, per method, each
-// frame's verdict (1 competent, −1 incompetent, 0 unknown) and P(known) as
+// (references, memory, env_words, concepts, frames, and the labels
+// memory_competent and statement_competent as 0/1 columns) and, per method,
+// its calibration (space_<method>.npy: the features' scale, S* and the share
+// width, the numbers the service also computes once) and each frame's verdict
+// (1 competent, −1 incompetent, 0 unknown) and P(known) as
 // answers_<method>.npy (64 × 2), so that bench/assess_numpy.py --check DIR
 // can show it computes the same assessment.
 int Dump(const std::string& dir) {
@@ -269,10 +282,25 @@ int Dump(const std::string& dir) {
                                                               : 0.0f;
       answers(i, 1) = static_cast<float>(p_known);
     }
+    search::Matrix space(1, 3);
+    space << static_cast<float>(f.calibration.scale),
+        static_cast<float>(f.calibration.kernel_width), static_cast<float>(f.space.share_width());
+    search::Matrix memory_competent(f.memory_raw.rows(), 1),
+        statement_competent(f.concepts.rows(), 1);
+    for (Eigen::Index i = 0; i < memory_competent.rows(); ++i)
+      memory_competent(i, 0) = MemoryCompetent(static_cast<int>(i)) ? 1.0f : 0.0f;
+    for (Eigen::Index s = 0; s < statement_competent.rows(); ++s)
+      statement_competent(s, 0) = StatementCompetent(static_cast<int>(s)) ? 1.0f : 0.0f;
     const std::vector<std::pair<std::string, const search::Matrix*>> files = {
-        {"references", &f.references}, {"memory", &f.memory_raw},
-        {"env_words", &f.env_words},   {"concepts", &f.concepts},
-        {"frames", &frames},           {"answers_" + method.name, &answers}};
+        {"references", &f.references},
+        {"memory", &f.memory_raw},
+        {"env_words", &f.env_words},
+        {"concepts", &f.concepts},
+        {"frames", &frames},
+        {"answers_" + method.name, &answers},
+        {"space_" + method.name, &space},
+        {"memory_competent", &memory_competent},
+        {"statement_competent", &statement_competent}};
     for (const auto& [name, m] : files) {
       Status s = references::WriteNpyFloat32(*m, dir + "/" + name + ".npy");
       if (!s.ok()) {
