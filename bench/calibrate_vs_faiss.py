@@ -1,14 +1,18 @@
 #!/usr/bin/python3
 """The kernel-width calibration (paper 3.2) of a reference set: kenning against faiss + numpy.
 
-kenning: `kenning calibrate FILE --json`. The baseline, `--solve FILE`: read
-the file, faiss IndexFlatL2 finds every image's nearest other image
+The same work on both sides, timed inside each process around it (process
+start-up, the interpreter and imports excluded): read the reference file and
+solve S*. kenning: `knn_bench --calibrate=FILE` (search::Calibrate, what
+`kenning calibrate FILE` runs: every image's nearest other image, then the
+bisection, and the report's summary and histogram). The baseline: the file
+read with numpy, faiss IndexFlatL2 finds every image's nearest other image
 (bench/knn_vs_faiss.py), then numpy solves mean exp(−d²/S²) = 0.5 by
-bisection. Each side is timed as a whole process (start-up, imports and
-reading the file included: what running it costs) and both must give the
-same S*. Medians of --runs runs; prints JSON.
+bisection. Both use every core (OpenBLAS threads; faiss's OpenMP). Medians of
+--runs repetitions after one untimed run each (warm page cache); both must give
+the same S*. Prints JSON.
 
-  /usr/bin/python3 bench/calibrate_vs_faiss.py [--kenning build/kenning]
+  /usr/bin/python3 bench/calibrate_vs_faiss.py [--bench build/bench/knn_bench]
       [--references var/references/scene15_train_mobilenetv2.knref] [--runs 3]
 """
 
@@ -17,9 +21,9 @@ import json
 import os
 import statistics
 import subprocess
-import sys
 import time
 
+import faiss
 import numpy as np
 
 from knn_vs_faiss import faiss_self_knn, read_knref
@@ -39,40 +43,47 @@ def solve_s(d2, tolerance=1e-10):
 
 
 def solve(path):
+    """S* of a reference file, and the seconds its reading took."""
+    start = time.perf_counter()
     x, _ = read_knref(path)
+    read = time.perf_counter() - start
     _, _, nearest_d2 = faiss_self_knn(x, repeat=1)
     return {"s_star": solve_s(np.maximum(nearest_d2.astype(np.float64), 0)),
-            "images": int(x.shape[0]), "dim": int(x.shape[1])}
+            "images": int(x.shape[0]), "dim": int(x.shape[1]), "read_s": read}
 
 
-def timed(cmd):
-    """Wall seconds and the JSON a command prints."""
-    start = time.perf_counter()
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    return time.perf_counter() - start, json.loads(out)
+def faiss_numpy(path, runs):
+    """Seconds of each of `runs` solves (after one untimed), of their reading, and the last
+    answer."""
+    solve(path)
+    seconds, read = [], []
+    for _ in range(runs):
+        start = time.perf_counter()
+        answer = solve(path)
+        seconds.append(time.perf_counter() - start)
+        read.append(answer["read_s"])
+    return seconds, read, answer
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--kenning", default=os.path.join(ROOT, "build", "kenning"))
+    p.add_argument("--bench", default=os.path.join(ROOT, "build", "bench", "knn_bench"))
     p.add_argument("--references",
                    default=os.path.join(ROOT, "var", "references", "scene15_train_mobilenetv2.knref"))
     p.add_argument("--runs", type=int, default=3)
-    p.add_argument("--solve", metavar="FILE", help="the baseline alone: print its S* as JSON")
     a = p.parse_args()
-    if a.solve:
-        print(json.dumps(solve(a.solve)))
-        return
-    k_runs, b_runs = [], []
-    for _ in range(a.runs):
-        k_runs.append(timed([a.kenning, "calibrate", a.references, "--json"]))
-        b_runs.append(timed([sys.executable, os.path.abspath(__file__), "--solve",
-                             a.references]))
+    out = subprocess.run([a.bench, "--calibrate=" + a.references, "--repeat=%d" % (a.runs + 1)],
+                         check=True, capture_output=True, text=True).stdout
+    kenning = json.loads(out)
+    b_seconds, b_read, baseline = faiss_numpy(a.references, a.runs)
     print(json.dumps({
-        "images": b_runs[0][1]["images"], "dim": b_runs[0][1]["dim"],
-        "kenning_s": statistics.median(t for t, _ in k_runs),
-        "faiss_numpy_s": statistics.median(t for t, _ in b_runs),
-        "kenning_s_star": k_runs[0][1]["s_star"], "faiss_numpy_s_star": b_runs[0][1]["s_star"],
+        "images": baseline["images"], "dim": baseline["dim"],
+        "kenning_s": statistics.median(kenning["seconds"][1:]),
+        "faiss_numpy_s": statistics.median(b_seconds),
+        "kenning_read_s": statistics.median(kenning["read_seconds"][1:]),
+        "faiss_numpy_read_s": statistics.median(b_read),
+        "kenning_s_star": kenning["s_star"], "faiss_numpy_s_star": baseline["s_star"],
+        "faiss_threads": faiss.omp_get_max_threads(),
     }))
 
 

@@ -5,6 +5,11 @@
 //       one timed self-kNN (self excluded) of an (n, d) float32 .npy, writing
 //       the neighbour indices as an (n, k) int32 .npy: bench/knn_vs_faiss.py
 //       compares these with faiss IndexFlatL2 on the same vectors.
+//   build/bench/knn_bench --calibrate=FILE.knref [--repeat=3]
+//       the work of `kenning calibrate FILE`, timed inside this process: read
+//       the reference file and solve S* (search::Calibrate), --repeat times;
+//       prints JSON (S*, images, each repetition's seconds in all and reading) for
+//       bench/calibrate_vs_faiss.py, which times faiss + numpy on the same work.
 //
 // BLAS: the exact products use OpenBLAS (libopenblas0-pthread) when the
 // embeddings library found it at configure time (CMake cache variable
@@ -164,11 +169,47 @@ int RunSelfKnn(int argc, char** argv) {
   return 0;
 }
 
+int RunCalibrate(int argc, char** argv) {
+  const std::string file = Flag(argc, argv, "calibrate", "");
+  const int repeat = std::stoi(Flag(argc, argv, "repeat", "3"));
+  std::string seconds, read_seconds;
+  search::CalibrationReport report;
+  for (int i = 0; i < repeat; ++i) {
+    auto start = std::chrono::steady_clock::now();
+    StatusOr<references::ReferenceSet> set = references::LoadReferenceSet(file);
+    if (!set.ok()) {
+      std::fprintf(stderr, "%s\n", set.status().ToString().c_str());
+      return 1;
+    }
+    const double read =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    search::CalibrationOptions options;
+    options.embedder_name = set->embedder_name;
+    options.embedder_version = set->embedder_version;
+    options.dataset = set->dataset;
+    StatusOr<search::CalibrationReport> r = search::Calibrate(set->Stacked(), options);
+    if (!r.ok()) {
+      std::fprintf(stderr, "%s\n", r.status().ToString().c_str());
+      return 1;
+    }
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    seconds += (i > 0 ? ", " : "") + std::to_string(s);
+    read_seconds += (i > 0 ? ", " : "") + std::to_string(read);
+    report = *r;
+  }
+  std::printf("{\"s_star\": %.17g, \"images\": %lld, \"seconds\": [%s], \"read_seconds\": [%s]}\n",
+              report.s_star, static_cast<long long>(report.n), seconds.c_str(),
+              read_seconds.c_str());
+  return 0;
+}
+
 }  // namespace
 }  // namespace kenning
 
 int main(int argc, char** argv) {
   if (!kenning::Flag(argc, argv, "self_knn", "").empty()) return kenning::RunSelfKnn(argc, argv);
+  if (!kenning::Flag(argc, argv, "calibrate", "").empty()) return kenning::RunCalibrate(argc, argv);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
