@@ -1,14 +1,20 @@
 #!/usr/bin/python3
 """MobileNetV2 embedding throughput through OpenCV DNN called directly from Python.
 
-The baseline for bench/embed_bench's Embed/mobilenetv2: the same 60 scene15
-train images (the first 4 of each environment, sorted), decoded once before
-timing; each timed call resizes (shorter side, then centre crop), converts to
-RGB, normalises with the model's mean and std, runs the net to the embedding
-layer and dequantises the int8 output, as vision/onnx_embedder.cc does
-with vision/models/mobilenetv2.json. With 2 threads each thread has its
-own net (as kenning's pool gives each concurrent caller); OpenCV's own thread
-pool is left at its default on both sides. Prints images/s as JSON.
+The baseline for bench/embed_bench's Embed/mobilenetv2, with the same thread
+settings: OpenCV's own thread pool off (cv2.setNumThreads(1), as
+vision/onnx_embedder.cc sets it) and the concurrency from the callers, --threads
+Python threads each with its own net (as kenning's pool gives each concurrent
+caller its own). OpenCV's binding releases the GIL inside every call, so the
+threads' forward passes run side by side; the output's forward_parallelism,
+the threads' summed time inside net.forward over the wall time, shows it
+(near 2 for 2 threads; a held GIL would keep it at 1 or below). The same 60
+scene15 train images (the first 4 of each environment, sorted), decoded once
+before timing; each timed call resizes (shorter side, then centre crop),
+converts to RGB, normalises with the model's mean and std in float32, runs the
+net to the embedding layer and dequantises the int8 output, as
+vision/onnx_embedder.cc does with vision/models/mobilenetv2.json. Prints
+images/s as JSON.
 
   /usr/bin/python3 bench/embed_vs_opencv.py [--seconds 3] [--threads 1 2]
 Needs python3-opencv and the shared data ($KENNING_SHARED, else ../shared).
@@ -16,6 +22,7 @@ Needs python3-opencv and the shared data ($KENNING_SHARED, else ../shared).
 
 import argparse
 import json
+import math
 import os
 import threading
 import time
@@ -43,6 +50,9 @@ class Embedder:
     def __init__(self, config):
         self.config = config
         self.model = os.path.join(shared_dir(), config["model"])
+        self.mean = np.array(config["mean"], dtype=np.float32)
+        self.std = np.array(config["std"], dtype=np.float32)
+        self.busy = {}  # thread ident: seconds inside net.forward
 
     def net(self):
         return cv2.dnn.readNetFromONNX(self.model)
@@ -51,16 +61,19 @@ class Embedder:
         c = self.config
         w, h = c["input_width"], c["input_height"]
         factor = max(w / bgr.shape[1], h / bgr.shape[0])
-        rw = max(w, round(bgr.shape[1] * factor))
-        rh = max(h, round(bgr.shape[0] * factor))
+        rw = max(w, math.floor(bgr.shape[1] * factor + 0.5))  # std::lround
+        rh = max(h, math.floor(bgr.shape[0] * factor + 0.5))
         interpolation = cv2.INTER_AREA if factor < 1 else cv2.INTER_LINEAR
         resized = cv2.resize(bgr, (rw, rh), interpolation=interpolation)
         x0, y0 = (rw - w) // 2, (rh - h) // 2
         crop = resized[y0:y0 + h, x0:x0 + w]
         rgb = cv2.cvtColor(crop, cv2.COLOR_BGR2RGB) if c["channel_order"] == "RGB" else crop
-        f = (rgb.astype(np.float32) * c["scale"] - c["mean"]) / c["std"]
-        net.setInput(cv2.dnn.blobFromImage(f.astype(np.float32)))
+        f = (rgb.astype(np.float32) * np.float32(c["scale"]) - self.mean) / self.std
+        net.setInput(cv2.dnn.blobFromImage(f))
+        start = time.perf_counter()
         out = net.forward(c["embedding_layer"]).ravel()
+        self.busy[threading.get_ident()] = (self.busy.get(threading.get_ident(), 0)
+                                            + time.perf_counter() - start)
         q = c.get("dequantize")
         if q and out.dtype == np.int8:
             return ((out.astype(np.float64) + q["offset"]) * q["scale"]).astype(np.float32)
@@ -68,10 +81,13 @@ class Embedder:
 
 
 def throughput(embedder, images, threads, seconds):
-    """Images/s of `threads` threads, each with its own net, embedding in turn."""
+    """Images/s of `threads` threads, each with its own net, embedding in turn, and the
+    threads' summed seconds inside net.forward over the wall time (near `threads` when the
+    forward passes run side by side, near 1 when they wait for each other)."""
     nets = [embedder.net() for _ in range(threads)]
     for net in nets:
         embedder.embed(net, images[0])  # the first forward allocates
+    embedder.busy.clear()
     counts = [0] * threads
     stop = time.perf_counter() + seconds
 
@@ -88,7 +104,8 @@ def throughput(embedder, images, threads, seconds):
         w.start()
     for w in workers:
         w.join()
-    return sum(counts) / (time.perf_counter() - start)
+    wall = time.perf_counter() - start
+    return sum(counts) / wall, sum(embedder.busy.values()) / wall
 
 
 def main():
@@ -96,13 +113,16 @@ def main():
     p.add_argument("--seconds", type=float, default=3)
     p.add_argument("--threads", type=int, nargs="*", default=[1, 2])
     a = p.parse_args()
+    cv2.setNumThreads(1)  # as OnnxEmbedder: one pass on its caller's thread
     with open(os.path.join(ROOT, "vision", "models", "mobilenetv2.json")) as f:
         embedder = Embedder(json.load(f))
     images = load_images(os.path.join(shared_dir(), "datasets", "scene15", "train"))
     result = {"opencv": cv2.__version__, "images": len(images), "opencv_threads":
-              cv2.getNumThreads(), "images_per_s": {}}
+              cv2.getNumThreads(), "images_per_s": {}, "forward_parallelism": {}}
     for t in a.threads:
-        result["images_per_s"][str(t)] = throughput(embedder, images, t, a.seconds)
+        rate, parallel = throughput(embedder, images, t, a.seconds)
+        result["images_per_s"][str(t)] = rate
+        result["forward_parallelism"][str(t)] = parallel
     print(json.dumps(result))
 
 
