@@ -279,8 +279,8 @@ class Model:
         """Squared distances to every reference image (the sketch's estimates, exact for the
         RESCORE smallest), those exact ones' indices, and the smallest estimate left."""
         c = g - self.bound_mean
-        d2 = np.maximum(c @ c + self.centred_norms - 2 * (self.sketch_projected @ (self.sketch @ c)),
-                        0)
+        estimate = c @ c + self.centred_norms - 2 * (self.sketch_projected @ (self.sketch @ c))
+        d2 = np.maximum(estimate, 0)
         rescore = np.argpartition(d2, RESCORE - 1)[:RESCORE]
         floor = d2[rescore].max()
         d2[rescore] = np.maximum(self.image_norms[rescore] - 2 * (self.images[rescore] @ g) + gg, 0)
