@@ -12,13 +12,21 @@ Compares, as medians of --runs runs interleaved kenning/gensim (warm page cache)
   * the same for word2vec text (GloVe 341K x 100);
   * native open + first lookup: WordVectors::Open + Find + one read
     (bench/vectors_bench) against gensim KeyedVectors.load(mmap='r') of its
-    own saved format + kv[word][0], and against load_word2vec_format;
+    own saved format + kv[word][0] (each side opening its own converted file);
   * exact 10 nearest neighbours of one word over the whole vocabulary.
+
+With --rss-phrases P...: only the memory of gensim holding the default
+vectors (var/vectors/wink-100d.kvec, saved once in gensim's format under
+--work) the way `kenning serve` holds them: KeyedVectors.load(mmap='r'), then
+each phrase's words looked up and summed (as kenning embeds its reference
+environments' phrases at start); prints that process's VmHWM, VmRSS and the
+resident part of the memory-mapped vectors as JSON (bench/run's rss row).
 
 Inputs: var/vectors/wink-100d.kvec (scripts/setup makes it); everything else
 is generated under --work (default /tmp/kenning-bench), never in the repo.
 Run with Debian's python3 (python3-gensim, python3-numpy):
   bench/vectors_vs_gensim.py [--build build] [--runs 5] [--skip-big]
+  bench/vectors_vs_gensim.py --rss-phrases bedroom "living room" ...
 """
 
 import argparse
@@ -113,6 +121,52 @@ print(json.dumps(out))
 '''
 
 
+GENSIM_RSS = r'''
+import json, sys
+import numpy as np
+from gensim.models import KeyedVectors
+kv = KeyedVectors.load(sys.argv[1], mmap='r')
+found = 0
+for phrase in sys.argv[2:]:
+    words = [w for w in phrase.lower().split() if w in kv.key_to_index]
+    if words:
+        v = np.sum([kv[w] for w in words], axis=0)
+        v /= np.linalg.norm(v)
+        found += len(words)
+with open('/proc/self/status') as f:
+    vm = {l.split(':')[0]: int(l.split()[1]) for l in f if l.startswith(('VmHWM', 'VmRSS'))}
+mapped, vectors = False, 0
+with open('/proc/self/smaps') as f:
+    for line in f:
+        fields = line.split()
+        if '-' in fields[0] and len(fields[0]) > 8 and ':' not in fields[0]:
+            mapped = fields[-1].endswith('.vectors.npy')
+        elif mapped and fields[0] == 'Rss:':
+            vectors += int(fields[1])
+print(json.dumps({'VmHWM_kib': vm['VmHWM'], 'VmRSS_kib': vm['VmRSS'], 'vectors_rss_kib': vectors,
+                  'words_found': found}))
+'''
+
+
+def gensim_rss(work, wink, phrases):
+    """Memory of a gensim process holding `wink`'s vectors memory-mapped, after looking up
+    the words of `phrases` (see GENSIM_RSS)."""
+    native = os.path.join(work, 'wink-100d.gensim.kv')
+    if not os.path.exists(native):
+        print('saving %s in gensim\'s format' % wink, file=sys.stderr)
+        from gensim.models import KeyedVectors
+        words, matrix = read_kvec(wink)
+        kv = KeyedVectors(matrix.shape[1], count=len(words), dtype=np.float32)
+        kv.add_vectors([w.decode('utf-8', 'replace') for w in words], np.asarray(matrix))
+        kv.save(native + '.tmp')
+        for suffix in ('', '.vectors.npy'):
+            os.replace(native + '.tmp' + suffix, native + suffix)
+    out = subprocess.run([sys.executable, '-c', GENSIM_RSS, native] + phrases, check=True,
+                         stdout=subprocess.PIPE, text=True).stdout
+    import gensim
+    return dict(json.loads(out), gensim=gensim.__version__)
+
+
 def gensim(mode, path, word, save_to=None):
     cmd = [sys.executable, '-c', GENSIM, mode, path, word] + ([save_to] if save_to else [])
     _, rss, out = run_timed(cmd)
@@ -145,12 +199,17 @@ def main():
     ap.add_argument('--skip-big', action='store_true', help='skip the 3M x 300 file')
     ap.add_argument('--big-words', type=int, default=3000000)
     ap.add_argument('--big-dim', type=int, default=300)
+    ap.add_argument('--rss-phrases', nargs='+', metavar='PHRASE',
+                    help='only the memory of gensim holding the default vectors (see above)')
     args = ap.parse_args()
     kenning = os.path.join(args.build, 'kenning')
     wink = os.path.join(ROOT, 'var', 'vectors', 'wink-100d.kvec')
     if not os.path.exists(wink):
         sys.exit('%s is missing; run scripts/setup first' % wink)
     os.makedirs(args.work, exist_ok=True)
+    if args.rss_phrases:
+        print(json.dumps(gensim_rss(args.work, wink, args.rss_phrases)))
+        return
 
     glove_bin = os.path.join(args.work, 'glove-341k-100d.bin')
     glove_txt = os.path.join(args.work, 'glove-341k-100d.txt')
@@ -199,9 +258,8 @@ def main():
         g_open = statistics.median(n['open'] for n in native)
         k_open = kb['BM_OpenAndFirstLookup']
         rows.append(('open + first lookup: %s' % label.split(',')[0], fmt(k_open), fmt(g_open),
-                     g_open / k_open, 'gensim KeyedVectors.load(mmap=r)'))
-        rows.append(('open + first lookup vs load_word2vec_format', fmt(k_open), fmt(g),
-                     g / k_open, ''))
+                     g_open / k_open,
+                     'each its own converted file: gensim KeyedVectors.load(mmap=r)'))
         g_near = statistics.median(n['nearest'] for n in native)
         rows.append(('10 nearest of one word: %s' % label.split(',')[0], fmt(kb['BM_Nearest']),
                      fmt(g_near), g_near / kb['BM_Nearest'], 'gensim most_similar (numpy BLAS)'))
@@ -212,7 +270,7 @@ def main():
     print('| measurement | kenning | gensim | gensim / kenning | note |')
     print('|---|---|---|---|---|')
     for name, k, g, ratio, note in rows:
-        print('| %s | %s | %s | %.1fx | %s |' % (name, k, g, ratio, note))
+        print('| %s | %s | %s | %.2fx | %s |' % (name, k, g, ratio, note))
 
 
 if __name__ == '__main__':
