@@ -22,9 +22,20 @@ std::optional<std::filesystem::path> FindSharedData(const std::filesystem::path&
 }
 
 std::string ReadFileBytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return {};
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  // One read of the size the file has (a character at a time through a
+  // stream iterator took 50 ms for a 15 MB reference file); what reports no
+  // size (a pipe, /proc) is read as a stream.
+  const std::streamoff size = in.tellg();
+  in.seekg(0);
+  if (size <= 0) {
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::string bytes(static_cast<size_t>(size), '\0');
+  in.read(bytes.data(), size);
+  bytes.resize(static_cast<size_t>(in.gcount()));
+  return bytes;
 }
 
 }  // namespace kenning

@@ -2,9 +2,10 @@
 
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <regex>
 #include <string>
+
+#include "base/paths.h"
 
 namespace kenning::references {
 namespace {
@@ -16,7 +17,7 @@ constexpr char kMagic[] = "\x93NUMPY";
 StatusOr<search::Matrix> ReadNpyFloat32(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFoundError("cannot open " + path.string());
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = ReadFileBytes(path);
   const std::string where = path.string();
   if (bytes.size() < 10 || bytes.compare(0, 6, kMagic, 6) != 0) {
     return InvalidArgumentError(where + " is not a .npy file (no \\x93NUMPY magic)");

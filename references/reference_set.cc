@@ -3,11 +3,11 @@
 #include <bit>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
+#include "base/paths.h"
 #include "base/sha256.h"
 
 namespace kenning::references {
@@ -143,7 +143,7 @@ Status SaveReferenceSet(const ReferenceSet& set, const std::filesystem::path& pa
 StatusOr<ReferenceSet> LoadReferenceSet(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return NotFoundError("cannot open reference file " + path.string());
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = ReadFileBytes(path);
   const std::string where = "reference file " + path.string();
   if (bytes.size() < sizeof kMagic + 8 + kDigestSize ||
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
