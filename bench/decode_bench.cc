@@ -2,7 +2,9 @@
 // frame), split by the server's fast path and, for comparison, parsed whole
 // by nlohmann::json. And the other per-request work around an assessment: its
 // audit row (reasoning/assessment_record.h), whole and the embedding's digest
-// alone.
+// alone, and the store's check of that row's details: parsed whole
+// (ParseJson, as the store did) against validated without building it
+// (CheckJsonObject).
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
 
@@ -10,6 +12,7 @@
 #include <string>
 
 #include "base/sha256.h"
+#include "ontology/json_mapping.h"
 #include "reasoning/assessment_record.h"
 #include "server/embedding_json.h"
 
@@ -109,5 +112,32 @@ void BM_EmbeddingDigest(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EmbeddingDigest);
+
+// The details of the audit row above, as the store receives them.
+std::string AuditDetails() {
+  const auto [frame, a] = Decided();
+  return kenning::reasoning::AssessmentAuditEntry(frame, a, {"wrk-robot", "robot"},
+                                                  "2026-12-21T22:50:00.000Z")
+      .details_json;
+}
+
+void BM_AuditDetailsParse(benchmark::State& state) {
+  const std::string details = AuditDetails();
+  for (auto _ : state) {
+    auto parsed = kenning::ontology::ParseJson(details, "the audit details");
+    benchmark::DoNotOptimize(parsed.ok() && parsed->is_object());
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * details.size()));
+}
+BENCHMARK(BM_AuditDetailsParse);
+
+void BM_AuditDetailsCheck(benchmark::State& state) {
+  const std::string details = AuditDetails();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kenning::ontology::CheckJsonObject(details, "the audit details"));
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * details.size()));
+}
+BENCHMARK(BM_AuditDetailsCheck);
 
 BENCHMARK_MAIN();

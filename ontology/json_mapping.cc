@@ -230,7 +230,11 @@ std::string DumpJson(const json& j, int indent) {
   return j.dump(indent, ' ', false, json::error_handler_t::replace);
 }
 
-StatusOr<json> ParseJson(std::string_view text, std::string_view what, int max_depth) {
+namespace {
+
+// Refuses nesting deeper than max_depth before nlohmann (which recurses per
+// level) sees the text.
+Status CheckDepth(std::string_view text, std::string_view what, int max_depth) {
   int depth = 0;
   bool in_string = false;
   bool escaped = false;
@@ -254,11 +258,26 @@ StatusOr<json> ParseJson(std::string_view text, std::string_view what, int max_d
       --depth;
     }
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<json> ParseJson(std::string_view text, std::string_view what, int max_depth) {
+  KENNING_RETURN_IF_ERROR(CheckDepth(text, what, max_depth));
   json parsed = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (parsed.is_discarded()) {
     return InvalidArgumentError(std::string(what) + " is not valid JSON");
   }
   return parsed;
+}
+
+Status CheckJsonObject(std::string_view text, std::string_view what, int max_depth) {
+  KENNING_RETURN_IF_ERROR(CheckDepth(text, what, max_depth));
+  if (!json::accept(text)) return InvalidArgumentError(std::string(what) + " is not valid JSON");
+  const size_t first = text.find_first_not_of(" \t\n\r");
+  if (text[first] != '{') return InvalidArgumentError(std::string(what) + " is not a JSON object");
+  return Status::Ok();
 }
 
 std::string BeforeAfter(const json& before, const json& after) {

@@ -39,6 +39,12 @@ std::string DumpJson(const nlohmann::json& j, int indent = -1);
 StatusOr<nlohmann::json> ParseJson(std::string_view text, std::string_view what,
                                    int max_depth = 32);
 
+//! Whether text is one JSON object, by the rules of ParseJson, without
+//! building it. The store checks every audit row's details this way: on an
+//! assessment's row it takes two thirds of ParseJson's time
+//! (bench/decode_bench BM_AuditDetails*).
+Status CheckJsonObject(std::string_view text, std::string_view what, int max_depth = 32);
+
 //! {"before": before, "after": after} as compact text (audit details).
 std::string BeforeAfter(const nlohmann::json& before, const nlohmann::json& after);
 

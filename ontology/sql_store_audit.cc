@@ -41,8 +41,7 @@ StatusOr<std::vector<int64_t>> SqlStore::AppendAudits(const std::vector<AuditEnt
     if (entry.action.empty() || entry.actor.empty()) {
       return InvalidArgumentError("an audit entry needs an actor and an action");
     }
-    auto details = ParseJson(entry.details_json, "the audit details");
-    if (!details.ok() || !details->is_object()) {
+    if (!CheckJsonObject(entry.details_json, "the audit details").ok()) {
       return InvalidArgumentError("audit details must be a JSON object");
     }
     if (!entry.time.empty()) {

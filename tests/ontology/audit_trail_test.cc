@@ -130,6 +130,27 @@ TEST_P(AuditTrailTest, AppendsGroupsInOneTransaction) {
   EXPECT_TRUE(store->VerifyAudit()->ok);
 }
 
+TEST_P(AuditTrailTest, DetailsMustBeOneJsonObject) {
+  auto store = OpenStore();
+  AuditEntry e{"robot-1", "robot", "assess", "robot", "robot-1", "ok"};
+  for (const char* bad :
+       {"[1, 2]", " 3", "\"text\"", "null", "", "{\"a\": 1", "{\"a\": 1} {}", "{\"a\": [1, 2,]}"}) {
+    e.details_json = bad;
+    EXPECT_EQ(store->AppendAudit(e).status().code(), StatusCode::kInvalidArgument) << bad;
+  }
+  // 33 levels: deeper than any row kenning writes.
+  e.details_json = std::string(33, '[') + std::string(33, ']');
+  e.details_json = "{\"a\": " + e.details_json.substr(1, 64) + "}";
+  EXPECT_EQ(store->AppendAudit(e).status().code(), StatusCode::kInvalidArgument);
+  for (const char* good : {"{}", " \n{\"frame\": 3, \"terms\": [{\"e\": \"forest\"}]} "}) {
+    e.details_json = good;
+    EXPECT_TRUE(store->AppendAudit(e).ok()) << good;
+  }
+  // Only the two good rows are in the chain, and it verifies.
+  EXPECT_EQ(store->VerifyAudit()->rows, 2);
+  EXPECT_TRUE(store->VerifyAudit()->ok);
+}
+
 TEST_P(AuditTrailTest, RecordsEditsWithBeforeAndAfter) {
   auto store = OpenStore();
   StatementDraft d;
