@@ -6,10 +6,11 @@
 #   bench/http_bench.sh [--frames distinct|copy] [--connections 16] [--duration 20]
 #                       [--threads 2] [--audit queued|written] [--robots 16]
 #
-# --frames distinct, the default: the memory is taught 900 distinct frames (60 of
-# each scene15 environment's test photos, bench/distinct_frames.py) and the queries
-# are the other 600 test photos' embeddings, every request a different one, from
-# --robots robots in their own sessions. --frames copy: one made-up embedding from
+# --frames distinct, the default: the memory is taught through prompts and answers
+# from 60 of each scene15 environment's test photos (bench/distinct_frames.py;
+# about 450 of the 900 end up in the memory, the others were known already) and
+# the queries are the other 600 test photos' embeddings, every request a
+# different one, from --robots robots in their own sessions. --frames copy: one made-up embedding from
 # one robot, taught as 600 copies of itself, the best case of the copy-skipping path.
 # --audit written: each answer waits until its audit row is committed (the
 # batcher's group commit, docs/security.md); queued, the default, does not.
