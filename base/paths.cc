@@ -21,12 +21,11 @@ std::optional<std::filesystem::path> FindSharedData(const std::filesystem::path&
   return std::nullopt;
 }
 
-std::string ReadFileBytes(const std::filesystem::path& path) {
+std::optional<std::string> ReadWholeFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return {};
-  // One read of the size the file has (a character at a time through a
-  // stream iterator took 50 ms for a 15 MB reference file); what reports no
-  // size (a pipe, /proc) is read as a stream.
+  if (!in) return std::nullopt;
+  // A character at a time through a stream iterator took 50 ms for a 15 MB
+  // reference file.
   const std::streamoff size = in.tellg();
   in.seekg(0);
   if (size <= 0) {
@@ -36,6 +35,10 @@ std::string ReadFileBytes(const std::filesystem::path& path) {
   in.read(bytes.data(), size);
   bytes.resize(static_cast<size_t>(in.gcount()));
   return bytes;
+}
+
+std::string ReadFileBytes(const std::filesystem::path& path) {
+  return ReadWholeFile(path).value_or(std::string());
 }
 
 }  // namespace kenning

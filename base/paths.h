@@ -17,8 +17,11 @@ std::filesystem::path SharedDataPath();
 //! so callers and tests can skip cleanly without the shared data.
 std::optional<std::filesystem::path> FindSharedData(const std::filesystem::path& relative);
 
-//! The bytes of a file; empty when it is missing or cannot be read (callers
-//! that must tell the two apart check the path first).
+//! The bytes of a file, in one read of its size (a pipe or a /proc file, which
+//! report none, as a stream); nullopt when it cannot be opened.
+std::optional<std::string> ReadWholeFile(const std::filesystem::path& path);
+
+//! ReadWholeFile, empty when the file cannot be opened.
 std::string ReadFileBytes(const std::filesystem::path& path);
 
 }  // namespace kenning

@@ -15,9 +15,9 @@ constexpr char kMagic[] = "\x93NUMPY";
 }  // namespace
 
 StatusOr<search::Matrix> ReadNpyFloat32(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return NotFoundError("cannot open " + path.string());
-  const std::string bytes = ReadFileBytes(path);
+  const std::optional<std::string> read = ReadWholeFile(path);
+  if (!read) return NotFoundError("cannot open " + path.string());
+  const std::string& bytes = *read;
   const std::string where = path.string();
   if (bytes.size() < 10 || bytes.compare(0, 6, kMagic, 6) != 0) {
     return InvalidArgumentError(where + " is not a .npy file (no \\x93NUMPY magic)");

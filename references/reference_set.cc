@@ -141,9 +141,9 @@ Status SaveReferenceSet(const ReferenceSet& set, const std::filesystem::path& pa
 }
 
 StatusOr<ReferenceSet> LoadReferenceSet(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return NotFoundError("cannot open reference file " + path.string());
-  const std::string bytes = ReadFileBytes(path);
+  const std::optional<std::string> read = ReadWholeFile(path);
+  if (!read) return NotFoundError("cannot open reference file " + path.string());
+  const std::string& bytes = *read;
   const std::string where = "reference file " + path.string();
   if (bytes.size() < sizeof kMagic + 8 + kDigestSize ||
       std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {

@@ -72,7 +72,7 @@ StatusOr<std::vector<Neighbor>> WordVectors::Nearest(const search::Vector& query
   k = std::min(k, size());
   size_t parts = 1;
   if (size() * dim() >= kParallelFloats) {
-    parts = std::clamp<size_t>(static_cast<size_t>(Cores()), 1, kMaxThreads);
+    parts = std::min<size_t>(static_cast<size_t>(Cores()), kMaxThreads);
   }
   // Row ranges of whole blocks; the last one runs on this thread.
   const size_t blocks = (size() + kBlockRows - 1) / kBlockRows;
