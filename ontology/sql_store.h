@@ -1,8 +1,11 @@
 #ifndef KENNING_ONTOLOGY_SQL_STORE_H_
 #define KENNING_ONTOLOGY_SQL_STORE_H_
 
+#include <atomic>
 #include <functional>
+#include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -87,6 +90,9 @@ class SqlStore : public Store {
                     const std::function<bool(const AuditRecord&)>& sink) final;
   StatusOr<AuditVerification> VerifyAudit() final;
 
+  StatusOr<int64_t> AuditHeadSeq() final;
+  StatusOr<ChangePage> ChangesAfter(int64_t after_seq, size_t limit) final;
+
  protected:
   using Body = std::function<Status(SqlConnection&)>;
 
@@ -107,6 +113,8 @@ class SqlStore : public Store {
   //! action) is audited with outcome "conflict" and the error message in its
   //! details.
   Status Write(const Body& body, const AuditEntry* failure = nullptr);
+  //! WriteTransaction, noting in own_ the changes it committed.
+  Status WriteTransactionNoting(const Body& body);
   Status Read(const Body& body) { return ReadTransaction(body); }
   //! Read() returning what `load` (a StatusOr<T>(SqlConnection&)) returns.
   template <typename Load>
@@ -128,6 +136,12 @@ class SqlStore : public Store {
   StatusOr<int64_t> AppendAuditIn(SqlConnection& db, const AuditEntry& entry);
 
   Clock clock_;
+  // The audit seqs of this instance's committed writes, kept (once
+  // AuditHeadSeq or ChangesAfter was called: someone follows the changes)
+  // until ChangesAfter has passed them.
+  std::atomic<bool> following_{false};
+  std::mutex own_mu_;
+  std::set<int64_t> own_;
 };
 
 }  // namespace kenning::ontology

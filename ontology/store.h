@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -11,6 +12,7 @@
 #include "base/status_or.h"
 #include "ontology/api_token.h"
 #include "ontology/audit_record.h"
+#include "ontology/change_feed.h"
 #include "ontology/competence_statement.h"
 #include "ontology/concept.h"
 #include "ontology/knowledge.h"
@@ -246,6 +248,19 @@ class Store {
                             const std::function<bool(const AuditRecord&)>& sink) = 0;
   //! Walks the whole chain (one consistent snapshot).
   virtual StatusOr<AuditVerification> VerifyAudit() = 0;
+
+  // Changes of other writers (other processes sharing the database).
+  //! The seq of the newest audit row (0 for an empty trail): where a reader
+  //! of ChangesAfter starts when it has just loaded the store's state.
+  virtual StatusOr<int64_t> AuditHeadSeq() = 0;
+  //! The writes (audit rows of every action but "assess") committed after
+  //! audit row `after_seq`, at most `limit` rows looked at, without those
+  //! this instance wrote itself.
+  virtual StatusOr<ChangePage> ChangesAfter(int64_t after_seq, size_t limit) = 0;
+  //! A wake-up for ChangesAfter; null when the backend has none (poll it).
+  virtual StatusOr<std::unique_ptr<ChangeSignal>> OpenChangeSignal() {
+    return std::unique_ptr<ChangeSignal>();
+  }
 };
 
 }  // namespace kenning::ontology

@@ -13,16 +13,13 @@ namespace kenning::reasoning {
 namespace {
 
 using service_internal::SessionKey;
+using service_internal::SkillOf;
 using service_internal::ToVector;
 
 // How many of the frames kept from one answer a new frame is compared with
 // (MethodConfig::merge_fraction): a camera's frames are near their
 // predecessors, and the window bounds the cost of a long, varied wait.
 constexpr size_t kMergeWindow = 32;
-
-std::string SkillOf(const ontology::FeedbackPrompt& p) {
-  return p.skill.empty() ? ontology::kDefaultSkill : p.skill;
-}
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 #include "reasoning/assessment_record.h"
 
 #include "base/sha256.h"
+#include "ontology/change_feed.h"
 #include "ontology/json_mapping.h"
 
 namespace kenning::reasoning {
@@ -133,7 +134,7 @@ ontology::AuditEntry AssessmentAuditEntry(const Frame& frame, const Assessment& 
   ontology::AuditEntry entry;
   entry.actor = actor.name;
   entry.role = actor.role;
-  entry.action = "assess";
+  entry.action = std::string(ontology::kAssessAction);
   entry.entity = "robot";
   entry.entity_id = a.robot;
   entry.time = time;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <span>
 #include <utility>
 #include <vector>
@@ -17,6 +18,7 @@ namespace kenning::reasoning {
 namespace {
 
 using service_internal::SessionKey;
+using service_internal::SkillOf;
 using service_internal::ToFloats;
 
 // What Assess refuses a frame for, in a visual space of `dim` dimensions.
@@ -222,6 +224,48 @@ Status CompetenceService::ReloadKnowledge() {
   KENNING_ASSIGN_OR_RETURN(std::shared_ptr<ModelSnapshot> next, WithKnowledge(*snapshot()));
   models_.Publish(std::move(next));
   return Status::Ok();
+}
+
+StatusOr<std::vector<ontology::FeedbackPrompt>> CompetenceService::ApplyRemote(
+    const RemoteChanges& changes) {
+  std::unique_lock<std::mutex> write_lock = models_.LockWriters();
+  std::shared_ptr<const ModelSnapshot> snap = snapshot();
+  if (changes.knowledge) {
+    KENNING_ASSIGN_OR_RETURN(std::shared_ptr<ModelSnapshot> next, WithKnowledge(*snap));
+    snap = next;
+    models_.Publish(std::move(next));
+  }
+  std::set<std::string> memories;
+  if (changes.memories) {
+    for (const auto& [skill, policy] : snap->policies) memories.insert(skill);
+  }
+  std::vector<ontology::FeedbackPrompt> prompts;
+  for (int64_t id : changes.prompts) {
+    auto p = store_.GetPrompt(id);
+    if (p.status().code() == StatusCode::kNotFound) continue;
+    KENNING_RETURN_IF_ERROR(p.status());
+    const std::string skill = SkillOf(*p);
+    const bool retracted = std::find(changes.retracted.begin(), changes.retracted.end(), id) !=
+                           changes.retracted.end();
+    if (p->status == ontology::PromptStatus::kPending) {
+      if (auto open = OpenPrompts::FromStored(*snap->visual, *p)) {
+        open_.Add(skill, p->robot, *std::move(open));
+      }
+    } else {
+      open_.Close(skill, p->robot, id);
+    }
+    if (p->status == ontology::PromptStatus::kAnswered || retracted) memories.insert(skill);
+    if (retracted) sessions_.Forget(SessionKey(skill, p->robot, p->session));
+    prompts.push_back(*std::move(p));
+  }
+  for (const std::string& skill : memories) {
+    KENNING_ASSIGN_OR_RETURN(Memory memory, models_.MemoryFromStore(*snap->visual, skill));
+    auto next = std::make_shared<ModelSnapshot>(*snap);
+    next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
+    snap = next;
+    models_.PublishMemory(std::move(next), skill);
+  }
+  return prompts;
 }
 
 std::optional<PromptDeadline> CompetenceService::Deadline(const ontology::FeedbackPrompt& p) const {

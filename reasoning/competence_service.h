@@ -73,6 +73,15 @@ struct Assessment {
   Versions versions;
 };
 
+//! What other processes sharing the store (replicas on one PostgreSQL)
+//! changed, as server/fleet_sync.h reads it from Store::ChangesAfter.
+struct RemoteChanges {
+  bool knowledge = false;          //!< statements, the graph or skills changed
+  bool memories = false;           //!< experiences added or retracted by hand
+  std::vector<int64_t> prompts;    //!< raised, answered or retracted there
+  std::vector<int64_t> retracted;  //!< of `prompts`, those whose answer was taken back
+};
+
 //! kenning's assessment engine: CA-zero and CA-expert over an immutable
 //! snapshot, feedback prompts, learning from answers, and propagation along a
 //! robot's session. Durable state lives in the Store; the snapshot is derived
@@ -157,6 +166,16 @@ class CompetenceService {
   //! Rebuilds every skill's settings and statements from the store (after
   //! an edit).
   Status ReloadKnowledge();
+
+  //! Brings the snapshot to what other processes committed to the shared
+  //! store: the knowledge rebuilt when `changes.knowledge`; each prompt read
+  //! again, open to joining frames while pending and closed once answered;
+  //! the memory of each skill with an answered or retracted prompt among
+  //! them (of every skill when `changes.memories`) rebuilt from the store;
+  //! a retracted prompt's session forgets its endpoint. Returns the prompts
+  //! as stored now (unknown ids left out). Serialised with Answer, Retract
+  //! and ReloadKnowledge.
+  StatusOr<std::vector<ontology::FeedbackPrompt>> ApplyRemote(const RemoteChanges& changes);
 
   //! The deadline of a prompt of skill `p.skill` raised at `p.created_at`
   //! under the settings in force; nullopt when the skill's prompts never

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "ontology/memory_records.h"
+#include "ontology/skill.h"
 #include "search/types.h"
 
 namespace kenning::reasoning::service_internal {
@@ -17,6 +19,11 @@ inline std::string Key(const std::string& a, const std::string& b) { return a + 
 inline std::string SessionKey(const std::string& skill, const std::string& robot,
                               const std::string& session) {
   return Key(skill, Key(robot, session));
+}
+
+//! The prompt's skill, the default one when it names none.
+inline std::string SkillOf(const ontology::FeedbackPrompt& p) {
+  return p.skill.empty() ? ontology::kDefaultSkill : p.skill;
 }
 
 inline search::Vector ToVector(const std::vector<float>& v) {

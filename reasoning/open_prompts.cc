@@ -38,7 +38,11 @@ std::optional<OpenPrompts::Prompt> OpenPrompts::FromStored(const VisualSpace& vi
 
 void OpenPrompts::Add(const std::string& skill, const std::string& robot, Prompt prompt) {
   std::lock_guard<std::mutex> lock(mu_);
-  open_[Key(skill, robot)].push_back(std::move(prompt));
+  std::vector<Prompt>& open = open_[Key(skill, robot)];
+  auto at = std::lower_bound(open.begin(), open.end(), prompt.id,
+                             [](const Prompt& o, int64_t id) { return o.id < id; });
+  if (at != open.end() && at->id == prompt.id) return;  // open already
+  open.insert(at, std::move(prompt));
 }
 
 std::optional<PromptRef> OpenPrompts::JoinOrRaise(const ModelSnapshot& snap,

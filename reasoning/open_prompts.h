@@ -46,8 +46,9 @@ class OpenPrompts {
   static std::optional<Prompt> FromStored(const VisualSpace& visual,
                                           const ontology::FeedbackPrompt& p);
 
-  //! Adds a prompt of (skill, robot): one loaded at start, or one put back
-  //! (an answer that failed, a retracted answer).
+  //! Adds a prompt of (skill, robot), in id order (the oldest first), unless
+  //! it is open already: one loaded at start, one put back (an answer that
+  //! failed, a retracted answer), or one another replica raised.
   void Add(const std::string& skill, const std::string& robot, Prompt prompt);
 
   //! Records that the frame joins the open prompt `prompt_id`.

@@ -25,6 +25,8 @@
 
 namespace kenning::server {
 
+class FleetSync;
+
 //! Limits on what a request may carry; each is configuration.
 struct ApiLimits {
   size_t max_image_bytes = 8u << 20;      //!< encoded image
@@ -76,6 +78,9 @@ struct ApiState {
   RobotLog robots;
   std::string started_at;
   std::unique_ptr<FifoGate> assess_gate;  //!< null: no limit (ApiLimits::assess_slots 0)
+  //! Follows the other writers of the store; null when nothing does
+  //! (in-process tests). Not ready until it has caught up.
+  const FleetSync* fleet = nullptr;
 
   //! The assessment that raised each open prompt (for the inbox), bounded.
   void RememberPrompt(int64_t id, nlohmann::json assessment);

@@ -4,12 +4,13 @@
 
 namespace kenning::server {
 
-uint64_t EventBus::Publish(std::string type, std::string data_json, std::string robot) {
+uint64_t EventBus::Publish(std::string type, std::string data_json, std::string robot,
+                           bool remote) {
   uint64_t seq;
   {
     std::lock_guard<std::mutex> lock(mu_);
     seq = ++seq_;
-    events_.push_back({seq, std::move(type), std::move(data_json), std::move(robot)});
+    events_.push_back({seq, std::move(type), std::move(data_json), std::move(robot), remote});
     while (events_.size() > history_) events_.pop_front();
   }
   cv_.notify_all();

@@ -17,7 +17,8 @@ struct Event {
   uint64_t seq = 0;
   std::string type;
   std::string data_json;
-  std::string robot;  //!< for per-robot filtering; empty when not about one robot
+  std::string robot;    //!< for per-robot filtering; empty when not about one robot
+  bool remote = false;  //!< another replica published it (server/fleet_sync.h)
 };
 
 //! A bounded in-memory history of events with blocking reads by sequence
@@ -28,7 +29,8 @@ class EventBus {
  public:
   explicit EventBus(size_t history = 4096) : history_(history) {}
 
-  uint64_t Publish(std::string type, std::string data_json, std::string robot = "");
+  uint64_t Publish(std::string type, std::string data_json, std::string robot = "",
+                   bool remote = false);
   //! Events with seq > after, waiting up to `timeout` for one; empty on
   //! timeout or after Close.
   std::vector<Event> WaitAfter(uint64_t after, std::chrono::milliseconds timeout);

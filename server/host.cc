@@ -151,6 +151,8 @@ Host::Host() : parts_(std::make_unique<Parts>()) {}
 
 Host::~Host() {
   Stop();
+  if (api_) api_->state().fleet = nullptr;
+  fleet_.reset();
   http_.reset();
   api_.reset();
 }
@@ -208,6 +210,12 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
                  static_cast<long long>((*seeded)->concepts_added),
                  static_cast<long long>((*seeded)->relations_added));
   }
+  // Other writers of the store (replicas, the command line) are followed
+  // from the audit head as it is before the service loads its state.
+  auto head = p.store->AuditHeadSeq();
+  if (!head.ok()) return head.status().WithContext("reading the audit head");
+  auto signal = p.store->OpenChangeSignal();
+  if (!signal.ok()) return signal.status().WithContext("listening for other replicas' changes");
   reasoning::ServiceOptions so;
   so.method = *method;
   so.references = reasoning::ToEnvironments(*refs);
@@ -245,6 +253,8 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
   if (deps.limits.max_waits == 0) deps.limits.max_waits = DefaultMaxWaits(o.http.threads);
   host->api_ = std::make_unique<Api>(std::move(deps));
   Api* api = host->api_.get();
+  host->fleet_ = std::make_unique<FleetSync>(api->state(), *std::move(signal), *head);
+  api->state().fleet = host->fleet_.get();
   host->http_ = std::make_unique<HttpServer>(
       o.http, [api](const HttpRequest& request) { return api->Handle(request); });
   auto port = host->http_->Bind(o.host, o.port);
@@ -256,6 +266,7 @@ StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
 Status Host::Run() { return http_->Run(); }
 
 void Host::Stop() {
+  if (fleet_) fleet_->Stop();
   if (api_) api_->Shutdown();
   if (http_) http_->Stop();
 }

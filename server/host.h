@@ -7,6 +7,7 @@
 
 #include "base/status_or.h"
 #include "server/api.h"
+#include "server/fleet_sync.h"
 #include "server/http_server.h"
 
 namespace kenning::server {
@@ -61,6 +62,7 @@ class Host {
   Host();
   std::unique_ptr<Parts> parts_;
   std::unique_ptr<Api> api_;
+  std::unique_ptr<FleetSync> fleet_;  // follows other writers of the store
   std::unique_ptr<HttpServer> http_;
   int port_ = 0;
   std::string admin_token_;

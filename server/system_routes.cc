@@ -6,6 +6,7 @@
 #include "base/paths.h"
 #include "search/calibration.h"
 #include "server/api.h"
+#include "server/fleet_sync.h"
 #include "server/json_body.h"
 #include "server/problem.h"
 
@@ -158,6 +159,10 @@ std::vector<Route> SystemRoutes(ApiState& state) {
        [&state](RequestContext&) {
          if (!state.deps.service || !state.deps.service->snapshot() || state.events.closed()) {
            throw Problem(503, "unavailable", "the model is not loaded or the server is stopping");
+         }
+         if (state.fleet != nullptr && !state.fleet->caught_up()) {
+           throw Problem(503, "unavailable",
+                         "catching up with the changes other replicas made to the store");
          }
          return JsonResponse({{"status", "ready"}});
        }},

@@ -57,7 +57,11 @@ if(TARGET cli_tests)
   add_dependencies(cli_tests kenning)
 endif()
 find_package(CURL REQUIRED)
-kenning_test_binary(server kenning_server CURL::libcurl)
+# tests/server/ also runs replicas of the built kenning on the shared PostgreSQL (fleet_test.cc).
+set(KENNING_TEST_PROPERTIES_server FIXTURES_REQUIRED postgres)
+kenning_test_binary(server kenning_server kenning_postgres CURL::libcurl PostgreSQL::PostgreSQL)
+target_sources(server_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ontology/store_backends.cc
+                                    ${CMAKE_CURRENT_SOURCE_DIR}/ontology/postgres_cluster.cc)
 # tests/server/ also runs the built kenning (kill -9, start-up faults).
 add_dependencies(server_tests kenning)
 

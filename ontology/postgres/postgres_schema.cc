@@ -199,6 +199,21 @@ CREATE TABLE calibration_reports (
   created_at TEXT NOT NULL);
 )sql";
 
+// Version 1 -> 2: every write transaction that appends an audit row other
+// than an assessment's notifies "kenning_changes" at its commit, so that
+// other kenning processes on the database read the change
+// (ontology/postgres/postgres_change_signal.h). One empty payload: the
+// notifications of one transaction fold into one.
+constexpr std::string_view kV2 = R"sql(
+CREATE FUNCTION kenning_changed() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+  PERFORM pg_notify('kenning_changes', '');
+  RETURN NULL;
+END $$;
+CREATE TRIGGER audit_log_changed AFTER INSERT ON audit_log FOR EACH ROW
+  WHEN (NEW.action <> 'assess') EXECUTE FUNCTION kenning_changed();
+)sql";
+
 // The recorded version, creating the table (at 0) in a new database.
 StatusOr<int64_t> RecordedVersion(PostgresConnection& db) {
   KENNING_RETURN_IF_ERROR(
@@ -231,8 +246,8 @@ StatusOr<bool> MigrateOneStep(PostgresConnection& db) {
 }  // namespace
 
 const std::vector<std::string_view>& PostgresSchemaMigrations() {
-  static const std::vector<std::string_view> kSteps = {kV1};
-  static_assert(kPostgresSchemaVersion == 1, "add the migration step for the new version");
+  static const std::vector<std::string_view> kSteps = {kV1, kV2};
+  static_assert(kPostgresSchemaVersion == 2, "add the migration step for the new version");
   return kSteps;
 }
 

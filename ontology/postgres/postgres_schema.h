@@ -14,7 +14,7 @@ namespace kenning::ontology {
 //!   1: the tables of SQLite schema version 4 (ontology/sqlite_schema.h), with
 //!      identity ids, BYTEA embeddings, and an audit trail whose rows cannot
 //!      be changed, removed or fork (prev_hash is unique).
-inline constexpr int kPostgresSchemaVersion = 1;
+inline constexpr int kPostgresSchemaVersion = 2;
 
 //! The SQL that takes a database from version i to i + 1 (index i); never
 //! edit a released step, append a new one.

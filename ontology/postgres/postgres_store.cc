@@ -2,6 +2,7 @@
 
 #include <libpq-fe.h>
 
+#include "ontology/postgres/postgres_change_signal.h"
 #include "ontology/postgres/postgres_schema.h"
 #include "ontology/store_location.h"
 
@@ -58,6 +59,13 @@ PostgresStore::PostgresStore(std::string uri, PostgresStoreOptions options,
       readers_(options_.max_idle_readers) {}
 
 PostgresStore::~PostgresStore() = default;
+
+StatusOr<std::unique_ptr<ChangeSignal>> PostgresStore::OpenChangeSignal() {
+  auto signal = PostgresChangeSignal::Open(uri_);
+  // The store opened before, so a refusal now is the server's state, not the URI's.
+  if (!signal.ok()) return UnavailableError(signal.status().message());
+  return std::unique_ptr<ChangeSignal>(*std::move(signal));
+}
 
 Status PostgresStore::WriteTransaction(const Body& body) {
   std::lock_guard<std::mutex> lock(writer_mutex_);

@@ -38,6 +38,9 @@ class PostgresStore final : public SqlStore {
                                                        PostgresStoreOptions options = {});
   ~PostgresStore() override;
 
+  //! LISTEN/NOTIFY on two more connections (PostgresChangeSignal).
+  StatusOr<std::unique_ptr<ChangeSignal>> OpenChangeSignal() override;
+
  private:
   PostgresStore(std::string uri, PostgresStoreOptions options,
                 std::unique_ptr<PostgresConnection> writer);

@@ -2,6 +2,8 @@
 // database refusing a fork of the audit chain, text it cannot hold.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -18,12 +20,14 @@ class PostgresStoreTest : public StoreTest {};
 TEST_P(PostgresStoreTest, MigratesAnEmptyDatabaseOnceAndRecordsTheVersion) {
   ASSERT_NE(OpenStore(), nullptr);
   auto raw = Raw();
-  EXPECT_EQ(raw->Text("SELECT version FROM schema_version"), "1");
+  EXPECT_EQ(raw->Text("SELECT version FROM schema_version"), "2");
   EXPECT_EQ(raw->Text("SELECT count(*) FROM skills"), "1");
   EXPECT_EQ(raw->Text("SELECT name FROM skills"), "default");
+  // Version 2: the trigger that tells other replicas about a write.
+  EXPECT_EQ(raw->Text("SELECT count(*) FROM pg_trigger WHERE tgname = 'audit_log_changed'"), "1");
   EXPECT_EQ(raw->Text("SELECT rows FROM audit_head"), "0");
   ASSERT_NE(OpenStore(), nullptr);  // nothing to do the second time
-  EXPECT_EQ(raw->Text("SELECT version FROM schema_version"), "1");
+  EXPECT_EQ(raw->Text("SELECT version FROM schema_version"), "2");
   EXPECT_EQ(raw->Text("SELECT count(*) FROM skills"), "1");
   EXPECT_EQ(PostgresSchemaMigrations().size(), static_cast<size_t>(kPostgresSchemaVersion));
 }
@@ -37,7 +41,7 @@ TEST_P(PostgresStoreTest, ReplicasStartingTogetherMigrateOnce) {
   for (std::thread& r : replicas) r.join();
   for (const Status& status : opened) EXPECT_TRUE(status.ok()) << status.ToString();
   EXPECT_EQ(Raw()->Text("SELECT count(*) FROM skills"), "1");
-  EXPECT_EQ(Raw()->Text("SELECT version FROM schema_version"), "1");
+  EXPECT_EQ(Raw()->Text("SELECT version FROM schema_version"), "2");
 }
 
 TEST_P(PostgresStoreTest, RefusesADatabaseNewerThanThisKenning) {
@@ -145,6 +149,42 @@ TEST(PostgresPlaceholdersTest, NumbersParametersAsSqliteDoes) {
             "SET a = $2 WHERE b = $3 AND c = $4");
   EXPECT_EQ(PostgresPlaceholders("WHERE a = 'it''s ?' AND \"b?\" = ?"),
             "WHERE a = 'it''s ?' AND \"b?\" = $1");
+}
+
+// LISTEN/NOTIFY between two instances: another instance's write wakes the
+// signal at its commit, an assessment's audit row does not; a broadcast
+// reaches the other signal and not the sender's own; an oversized one is
+// refused.
+TEST_P(PostgresStoreTest, TheChangeSignalWakesOnWritesAndCarriesMessages) {
+  using std::chrono::milliseconds;
+  auto a = OpenStore();
+  auto b = OpenStore();
+  auto listens_a = a->OpenChangeSignal();
+  auto listens_b = b->OpenChangeSignal();
+  ASSERT_TRUE(listens_a.ok() && listens_b.ok()) << listens_a.status().ToString();
+  ChangeSignal& sa = **listens_a;
+  ChangeSignal& sb = **listens_b;
+  std::vector<std::string> messages;
+  EXPECT_FALSE(sa.Wait(milliseconds(100), &messages));
+
+  ASSERT_TRUE(b->AppendAudit({"robot-1", "robot", "assess", "robot", "robot-1"}).ok());
+  EXPECT_FALSE(sa.Wait(milliseconds(300), &messages));
+  StatementDraft d;
+  d.concept_text = "forest";
+  ASSERT_TRUE(b->CreateStatement(d, kAlice).ok());
+  EXPECT_TRUE(sa.Wait(milliseconds(5000), &messages));
+  EXPECT_TRUE(messages.empty());
+  EXPECT_FALSE(sa.Wait(milliseconds(100), &messages));  // one commit, one wake-up
+
+  ASSERT_TRUE(sb.Broadcast("hello from b").ok());
+  EXPECT_FALSE(sa.Wait(milliseconds(5000), &messages));  // a message, no change
+  EXPECT_EQ(messages, std::vector<std::string>{"hello from b"});
+  messages.clear();
+  EXPECT_TRUE(sb.Wait(milliseconds(5000), &messages));  // the statement's commit
+  EXPECT_FALSE(sb.Wait(milliseconds(300), &messages));
+  EXPECT_TRUE(messages.empty()) << messages[0];
+  EXPECT_EQ(sb.Broadcast(std::string(ChangeSignal::kMaxMessage + 1, 'x')).code(),
+            StatusCode::kInvalidArgument);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, PostgresStoreTest, ::testing::Values(Backend::kPostgres),

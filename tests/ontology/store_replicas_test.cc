@@ -219,6 +219,59 @@ TEST_P(StoreReplicasTest, ReopeningKeepsEverything) {
   EXPECT_GT(third->id, nature->id);
 }
 
+// The change log another replica reads: each instance sees the other's
+// writes in commit order (seq 1: B's statement, 2: B's assessment, 3: A's
+// statement), never its own, never an assessment, and pages through them.
+TEST_P(StoreReplicasTest, ChangesAfterShowsTheOtherInstancesWrites) {
+  auto a = OpenStore();
+  auto b = OpenStore();
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(*a->AuditHeadSeq(), 0);  // following from the start
+  ASSERT_EQ(*b->AuditHeadSeq(), 0);
+  StatementDraft d;
+  d.concept_text = "forest";
+  auto by_b = b->CreateStatement(d, kAlice);
+  ASSERT_TRUE(by_b.ok()) << by_b.status().ToString();
+  ASSERT_TRUE(b->AppendAudit({"robot-1", "robot", "assess", "robot", "robot-1"}).ok());
+  d.concept_text = "kitchen";
+  auto by_a = a->CreateStatement(d, kAlice);
+  ASSERT_TRUE(by_a.ok()) << by_a.status().ToString();
+
+  auto seen_by_a = a->ChangesAfter(0, 100);
+  ASSERT_TRUE(seen_by_a.ok()) << seen_by_a.status().ToString();
+  ASSERT_EQ(seen_by_a->changes.size(), 1u);
+  EXPECT_EQ(seen_by_a->changes[0].seq, 1);
+  EXPECT_EQ(seen_by_a->changes[0].action, "statement.create");
+  EXPECT_EQ(seen_by_a->changes[0].entity, "statement");
+  EXPECT_EQ(seen_by_a->changes[0].entity_id, std::to_string(by_b->id));
+  EXPECT_EQ(seen_by_a->last_seq, 3);
+  EXPECT_FALSE(seen_by_a->more);
+
+  auto seen_by_b = b->ChangesAfter(0, 100);
+  ASSERT_TRUE(seen_by_b.ok());
+  ASSERT_EQ(seen_by_b->changes.size(), 1u);
+  EXPECT_EQ(seen_by_b->changes[0].seq, 3);
+  EXPECT_EQ(seen_by_b->changes[0].entity_id, std::to_string(by_a->id));
+  EXPECT_EQ(seen_by_b->last_seq, 3);
+  EXPECT_TRUE(a->ChangesAfter(3, 100)->changes.empty());
+
+  // An instance that wrote nothing sees both, a page of one row at a time.
+  auto c = OpenStore();
+  auto first = c->ChangesAfter(0, 1);
+  ASSERT_TRUE(first.ok());
+  ASSERT_EQ(first->changes.size(), 1u);
+  EXPECT_EQ(first->changes[0].seq, 1);
+  EXPECT_EQ(first->last_seq, 1);
+  EXPECT_TRUE(first->more);
+  auto second = c->ChangesAfter(first->last_seq, 1);
+  ASSERT_EQ(second->changes.size(), 1u);
+  EXPECT_EQ(second->changes[0].seq, 3);
+  auto third = c->ChangesAfter(second->last_seq, 1);
+  EXPECT_TRUE(third->changes.empty());
+  EXPECT_EQ(third->last_seq, 3);
+  EXPECT_FALSE(third->more);
+}
+
 KENNING_STORE_TESTS(StoreReplicasTest);
 
 }  // namespace
