@@ -53,21 +53,29 @@ std::optional<PromptRef> OpenPrompts::JoinOrRaise(const ModelSnapshot& snap,
   const SkillPolicy& policy = snap.Policy(skill);
   std::lock_guard<std::mutex> lock(mu_);
   std::vector<Prompt>& open = open_[Key(skill, robot)];
-  const Prompt* joined = nullptr;
-  double best = policy.method.known_threshold;
-  for (const Prompt& p : open) {
-    // The same test as a memory of the prompt's frame alone: CA-zero's
-    // kernel or (default method) environment overlap.
-    const double closeness =
-        AssessCaZero(p.frame, g, n, snap.calibration.kernel_width, policy.method).p_known;
-    if (closeness < best) continue;
-    if (joined == nullptr || closeness > best || p.id < joined->id) {
-      joined = &p;
-      best = closeness;
+  while (true) {
+    auto joined = open.end();
+    double best = policy.method.known_threshold;
+    for (auto p = open.begin(); p != open.end(); ++p) {
+      // The same test as a memory of the prompt's frame alone: CA-zero's
+      // kernel or (default method) environment overlap.
+      const double closeness =
+          AssessCaZero(p->frame, g, n, snap.calibration.kernel_width, policy.method).p_known;
+      if (closeness < best) continue;
+      if (joined == open.end() || closeness > best || p->id < joined->id) {
+        joined = p;
+        best = closeness;
+      }
     }
-  }
-  if (joined != nullptr) {
+    if (joined == open.end()) break;
     Status added = join(joined->id);
+    const StatusCode code = added.code();
+    if (code == StatusCode::kFailedPrecondition || code == StatusCode::kNotFound) {
+      // Answered through another replica sharing the store, which this one
+      // has not heard of yet: no frame joins it any more.
+      open.erase(joined);
+      continue;
+    }
     if (!added.ok()) *status = added;
     const bool timed_out =
         policy.prompt_timeout_ms > 0 &&

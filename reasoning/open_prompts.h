@@ -60,6 +60,8 @@ class OpenPrompts {
   //! (skill, robot) it is most like, when CA-zero against that prompt's frame
   //! alone reaches the skill's known threshold (the older prompt on a tie);
   //! else `raise` stores a new prompt, which frames can join from then on.
+  //! A prompt the store says is answered or gone (another replica's answer
+  //! not applied here yet) is closed, and the frame tries the others.
   //! A write that fails sets `*status`; nullopt when no prompt was raised.
   std::optional<PromptRef> JoinOrRaise(const ModelSnapshot& snap, const std::string& skill,
                                        const std::string& robot, const search::Vector& g,

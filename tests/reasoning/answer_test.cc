@@ -134,5 +134,50 @@ TEST_F(AnswerTest, AFrameNearTwoOpenPromptsJoinsTheNearer) {
   EXPECT_EQ(Propagated(a.id), (std::map<std::pair<float, float>, bool>{{{0.3f, 0}, true}}));
 }
 
+// Another service on the same store, as another replica on one database:
+// its answers, prompts and retractions reach this one through ApplyRemote
+// (what server/fleet_sync.h calls with the store's change log), and a frame
+// that meets a prompt answered there before this service heard of it raises
+// a prompt of its own instead of failing.
+TEST_F(AnswerTest, AnotherReplicasPromptsAndAnswersApplyHere) {
+  const PromptRef a = At(0, 0);
+  ASSERT_TRUE(a.created);
+  auto other_store = ontology::SqliteStore::OpenDataDir(dir_ / "data");
+  ASSERT_TRUE(other_store.ok()) << other_store.status().ToString();
+  auto other = CompetenceService::Create(
+      **other_store, testing::ToyServiceOptions(PaperMethod(), semantic_.get()));
+  ASSERT_TRUE(other.ok()) << other.status().ToString();
+  ASSERT_TRUE((*other)->Answer(a.id, true, "", {"alice", "expert"}).ok());
+
+  // 0.3 from a (P = 0.78): it would join a, which the store says is answered.
+  const PromptRef near_a = At(0.3f, 0);
+  EXPECT_TRUE(near_a.created);
+  EXPECT_NE(near_a.id, a.id);
+  EXPECT_EQ(service_->snapshot()->Skill("default").memory->size(), 0u);
+  auto applied = service_->ApplyRemote({.prompts = {a.id}});
+  ASSERT_TRUE(applied.ok()) << applied.status().ToString();
+  ASSERT_EQ(applied->size(), 1u);
+  EXPECT_EQ((*applied)[0].status, ontology::PromptStatus::kAnswered);
+  EXPECT_EQ(service_->snapshot()->Skill("default").memory->size(), 1u);  // a's answer
+
+  // A prompt the other raised, at (3, 0), is joined here once applied.
+  Frame far;
+  far.robot = "r1";
+  far.session = "drive";
+  far.embedding = (search::Vector(2) << 3, 0).finished();
+  auto raised = (*other)->Assess(far, {"r1", "robot"});
+  ASSERT_TRUE(raised.ok() && raised->prompt && raised->prompt->created);
+  ASSERT_TRUE(service_->ApplyRemote({.prompts = {raised->prompt->id}}).ok());
+  const PromptRef joined = At(3, 0.2f);  // d = 0.2
+  EXPECT_FALSE(joined.created);
+  EXPECT_EQ(joined.id, raised->prompt->id);
+
+  // The other takes a's answer back: the memory forgets it here too.
+  ASSERT_TRUE((*other)->Retract(a.id, "wrong", {"alice", "expert"}).ok());
+  ASSERT_TRUE(service_->ApplyRemote({.prompts = {a.id}, .retracted = {a.id}}).ok());
+  EXPECT_EQ(service_->snapshot()->Skill("default").memory->size(), 0u);
+  other->reset();
+}
+
 }  // namespace
 }  // namespace kenning::reasoning

@@ -3,6 +3,7 @@
 // follows the store's change log, server/fleet_sync.h).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <future>
@@ -54,7 +55,7 @@ class FleetTest : public ontology::StoreTest {
     auto store = OpenStore();
     ASSERT_NE(store, nullptr);
     const ontology::Actor admin = ontology::LocalOperator();
-    for (const char* robot : {"r1", "r2", "r3", "r4", "r5", "rb"}) {
+    for (const char* robot : {"r1", "r2", "r3", "r4", "r5", "rb", "w0", "w1", "w2", "w3"}) {
       auto token = store->CreateToken(robot, ontology::Role::kRobot, "", admin);
       ASSERT_TRUE(token.ok());
       robots_[robot] = token->plaintext;
@@ -218,6 +219,88 @@ TEST_P(FleetTest, WhatOneReplicaIsToldTheOthersKnowWithinASecond) {
   HttpClient on_c(c.port());
   EXPECT_EQ(Assess(on_c, "r5", place).json()["action"], "continue");
   EXPECT_EQ(Assess(on_c, "r5", forest).json()["action"], "request_assistance");
+}
+
+// The experiences in the default skill's memory of the replica's model,
+// from its /metrics; -1 when the gauge is missing.
+double MemoryRows(const HttpClient& replica, const std::string& auditor) {
+  const std::string text = replica.Get("/metrics", auditor).body;
+  const std::string key = "kenning_memory_rows{skill=\"default\"} ";
+  const size_t at = text.find(key);
+  return at == std::string::npos ? -1 : std::stod(text.substr(at + key.size()));
+}
+
+// Writers on both replicas at once, each answering the prompts its frames
+// raise through the other replica: afterwards both models hold every
+// experience the answers made and the same statements, and the one audit
+// chain verifies.
+TEST_P(FleetTest, WritersOnTwoReplicasAtOnceEndInOneState) {
+  ServeProcess a, b;
+  StartReplica(a, "a");
+  StartReplica(b, "b");
+  HttpClient on_a(a.port()), on_b(b.port());
+  constexpr int kWriters = 4, kRounds = 12, kStatementEvery = 4;
+  std::vector<std::thread> writers;
+  std::atomic<int> failures{0}, answers{0};
+  std::atomic<int64_t> experiences{0};  // as the answers reported them
+  for (int w = 0; w < kWriters; ++w) {
+    writers.emplace_back([&, w] {
+      const HttpClient& assess_on = w % 2 == 0 ? on_a : on_b;
+      const HttpClient& answer_on = w % 2 == 0 ? on_b : on_a;
+      const std::string robot = "w" + std::to_string(w);
+      std::mt19937 random(100 + w);
+      for (int i = 0; i < kRounds; ++i) {
+        HttpResult assessed = Assess(assess_on, robot, RandomDirection(random));
+        json j = assessed.json();
+        if (assessed.status != 200) {
+          ADD_FAILURE() << assessed.body;
+          ++failures;
+        } else if (j.contains("prompt") && j["prompt"]["created"] == true) {
+          const std::string path =
+              "/v1/prompts/" + std::to_string(j["prompt"]["id"].get<int64_t>());
+          HttpResult answered =
+              answer_on.Post(path + "/answer", json{{"competent", i % 2 == 0}}, expert_);
+          if (answered.status == 200) {
+            ++answers;
+            experiences += 1 + answered.json()["propagated"].get<int64_t>();
+          } else {
+            ADD_FAILURE() << answered.body;
+            ++failures;
+          }
+        }
+        if (i % kStatementEvery == 0 &&
+            assess_on.Post("/v1/statements", json{{"text", "not competent in woods"}}, expert_)
+                    .status != 201) {
+          ++failures;
+        }
+      }
+    });
+  }
+  for (std::thread& w : writers) w.join();
+  ASSERT_EQ(failures, 0);
+  ASSERT_GE(answers, kWriters);  // at least each writer's first frame asked
+
+  const double rows = static_cast<double>(experiences.load());
+  const auto until = Clock::now() + std::chrono::seconds(5);
+  while (Clock::now() < until &&
+         (MemoryRows(on_a, auditor_) != rows || MemoryRows(on_b, auditor_) != rows)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(MemoryRows(on_a, auditor_), rows);
+  EXPECT_EQ(MemoryRows(on_b, auditor_), rows);
+  // The same statements in both models: their fingerprint is in every assessment.
+  std::mt19937 random(9);
+  const std::vector<float> probe = RandomDirection(random);
+  json from_a = Assess(on_a, "r1", probe).json(), from_b = Assess(on_b, "r2", probe).json();
+  EXPECT_EQ(from_a["versions"]["knowledge"], from_b["versions"]["knowledge"]) << from_a.dump();
+  const int statements = kWriters * ((kRounds + kStatementEvery - 1) / kStatementEvery);
+  EXPECT_NE(from_a["versions"]["knowledge"].get<std::string>().find(std::to_string(statements) +
+                                                                    " statements"),
+            std::string::npos)
+      << from_a.dump();
+  HttpResult verified = on_b.Get("/v1/audit/verify", auditor_);
+  ASSERT_EQ(verified.status, 200) << verified.body;
+  EXPECT_EQ(verified.json()["ok"], true) << verified.body;
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, FleetTest, ::testing::Values(ontology::Backend::kPostgres),
