@@ -58,6 +58,7 @@ class SqlStore : public Store {
   StatusOr<std::vector<int64_t>> AddExperiences(const std::vector<ExperienceDraft>& drafts,
                                                 const Actor& actor) final;
   StatusOr<std::vector<MemoryExperience>> ListExperiences(const std::string& skill) final;
+  StatusOr<std::vector<MemoryExperience>> ListPromptExperiences(int64_t prompt_id) final;
   StatusOr<int64_t> RetractBatch(const std::string& batch, const Actor& actor) final;
 
   StatusOr<int64_t> AddObservation(const ObservationDraft& draft, const Actor& actor) final;

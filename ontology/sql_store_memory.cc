@@ -9,6 +9,37 @@
 namespace kenning::ontology {
 namespace {
 
+// The active experiences matching `where` (one `?`, bound to `value`), by id.
+template <typename Value>
+StatusOr<std::vector<MemoryExperience>> ActiveExperiences(SqlConnection& db, std::string_view where,
+                                                          const Value& value) {
+  KENNING_ASSIGN_OR_RETURN(
+      auto stmt,
+      db.Prepare("SELECT id, skill, dim, embedder, embedding, competent, source, prompt_id, "
+                 "batch, robot, session, created_by, created_at FROM memory_experiences WHERE " +
+                 std::string(where) + " AND retracted_at IS NULL ORDER BY id"));
+  stmt.BindAll(value);
+  std::vector<MemoryExperience> out;
+  KENNING_RETURN_IF_ERROR(stmt.ForEachRow([&]() -> Status {
+    MemoryExperience e;
+    e.id = stmt.Int(0);
+    e.skill = stmt.Text(1);
+    e.embedder = stmt.Text(3);
+    KENNING_ASSIGN_OR_RETURN(e.embedding, stmt.Floats(4, stmt.Int(2)));
+    e.competent = stmt.Int(5) != 0;
+    KENNING_ASSIGN_OR_RETURN(e.source, ParseExperienceSource(stmt.Text(6)));
+    e.prompt_id = stmt.OptionalInt(7);
+    e.batch = stmt.Text(8);
+    e.robot = stmt.Text(9);
+    e.session = stmt.Text(10);
+    e.created_by = stmt.Text(11);
+    e.created_at = stmt.Text(12);
+    out.push_back(std::move(e));
+    return Status::Ok();
+  }));
+  return out;
+}
+
 using nlohmann::json;
 
 Status CheckEmbedding(const std::vector<float>& embedding, std::string_view what) {
@@ -158,34 +189,14 @@ StatusOr<std::vector<int64_t>> SqlStore::AddExperiences(const std::vector<Experi
 }
 
 StatusOr<std::vector<MemoryExperience>> SqlStore::ListExperiences(const std::string& skill) {
-  std::vector<MemoryExperience> out;
-  KENNING_RETURN_IF_ERROR(Read([&](SqlConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(
-        auto stmt,
-        db.Prepare("SELECT id, skill, dim, embedder, embedding, competent, source, prompt_id, "
-                   "batch, robot, session, created_by, created_at FROM memory_experiences "
-                   "WHERE skill = ? AND retracted_at IS NULL ORDER BY id"));
-    stmt.BindAll(SkillOr(skill));
-    KENNING_RETURN_IF_ERROR(stmt.ForEachRow([&]() -> Status {
-      MemoryExperience e;
-      e.id = stmt.Int(0);
-      e.skill = stmt.Text(1);
-      e.embedder = stmt.Text(3);
-      KENNING_ASSIGN_OR_RETURN(e.embedding, stmt.Floats(4, stmt.Int(2)));
-      e.competent = stmt.Int(5) != 0;
-      KENNING_ASSIGN_OR_RETURN(e.source, ParseExperienceSource(stmt.Text(6)));
-      e.prompt_id = stmt.OptionalInt(7);
-      e.batch = stmt.Text(8);
-      e.robot = stmt.Text(9);
-      e.session = stmt.Text(10);
-      e.created_by = stmt.Text(11);
-      e.created_at = stmt.Text(12);
-      out.push_back(std::move(e));
-      return Status::Ok();
-    }));
-    return Status::Ok();
-  }));
-  return out;
+  return ReadValue([&](SqlConnection& db) {
+    return ActiveExperiences(db, "skill = ?", std::string(SkillOr(skill)));
+  });
+}
+
+StatusOr<std::vector<MemoryExperience>> SqlStore::ListPromptExperiences(int64_t prompt_id) {
+  return ReadValue(
+      [&](SqlConnection& db) { return ActiveExperiences(db, "prompt_id = ?", prompt_id); });
 }
 
 StatusOr<int64_t> SqlStore::RetractBatch(const std::string& batch, const Actor& actor) {

@@ -159,6 +159,9 @@ class Store {
                                                         const Actor& actor) = 0;
   //! Active (not retracted) experiences of a skill, by id.
   virtual StatusOr<std::vector<MemoryExperience>> ListExperiences(const std::string& skill) = 0;
+  //! Active experiences an answer to prompt `prompt_id` added (its human
+  //! experience and those propagated from it), by id.
+  virtual StatusOr<std::vector<MemoryExperience>> ListPromptExperiences(int64_t prompt_id) = 0;
   //! Retracts the propagated experiences of one batch; returns how many.
   virtual StatusOr<int64_t> RetractBatch(const std::string& batch, const Actor& actor) = 0;
 

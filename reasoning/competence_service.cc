@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <set>
 #include <span>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -235,10 +237,11 @@ StatusOr<std::vector<ontology::FeedbackPrompt>> CompetenceService::ApplyRemote(
     snap = next;
     models_.Publish(std::move(next));
   }
-  std::set<std::string> memories;
+  std::set<std::string> rebuilt;  // skills whose memory is read again whole
   if (changes.memories) {
-    for (const auto& [skill, policy] : snap->policies) memories.insert(skill);
+    for (const auto& [skill, policy] : snap->policies) rebuilt.insert(skill);
   }
+  std::map<std::string, std::vector<int64_t>> answered;  // skill -> prompts
   std::vector<ontology::FeedbackPrompt> prompts;
   for (int64_t id : changes.prompts) {
     auto p = store_.GetPrompt(id);
@@ -253,17 +256,42 @@ StatusOr<std::vector<ontology::FeedbackPrompt>> CompetenceService::ApplyRemote(
       }
     } else {
       open_.Close(skill, p->robot, id);
+      answered[skill].push_back(id);
     }
-    if (p->status == ontology::PromptStatus::kAnswered || retracted) memories.insert(skill);
-    if (retracted) sessions_.Forget(SessionKey(skill, p->robot, p->session));
+    if (retracted) {
+      rebuilt.insert(skill);  // the memory keeps no vectors to take rows out
+      sessions_.Forget(SessionKey(skill, p->robot, p->session));
+    }
     prompts.push_back(*std::move(p));
   }
-  for (const std::string& skill : memories) {
-    KENNING_ASSIGN_OR_RETURN(Memory memory, models_.MemoryFromStore(*snap->visual, skill));
+  auto publish = [&](const std::string& skill, Memory memory) {
     auto next = std::make_shared<ModelSnapshot>(*snap);
     next->skills[skill].memory = std::make_shared<const Memory>(std::move(memory));
     snap = next;
     models_.PublishMemory(std::move(next), skill);
+  };
+  for (const std::string& skill : rebuilt) {
+    KENNING_ASSIGN_OR_RETURN(Memory memory, models_.MemoryFromStore(*snap->visual, skill));
+    publish(skill, std::move(memory));
+  }
+  // An answer elsewhere adds its experiences, unless the memory has them
+  // (loaded at start, or applied before).
+  for (const auto& [skill, ids] : answered) {
+    if (rebuilt.count(skill) > 0) continue;
+    std::vector<Experience> learned;
+    for (int64_t id : ids) {
+      KENNING_ASSIGN_OR_RETURN(std::vector<Experience> added,
+                               models_.PromptExperiences(*snap->visual, id));
+      for (Experience& e : added) learned.push_back(std::move(e));
+    }
+    const Memory& memory = *snap->Skill(skill).memory;
+    std::unordered_set<int64_t> fresh;
+    for (const Experience& e : learned) fresh.insert(e.id);
+    for (size_t i = 0; i < memory.size() && !fresh.empty(); ++i) fresh.erase(memory.entry(i).id);
+    std::erase_if(learned, [&](const Experience& e) { return fresh.count(e.id) == 0; });
+    if (learned.empty()) continue;
+    KENNING_ASSIGN_OR_RETURN(Memory grown, memory.With(*snap->visual, learned));
+    publish(skill, std::move(grown));
   }
   return prompts;
 }

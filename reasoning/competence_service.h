@@ -170,9 +170,11 @@ class CompetenceService {
   //! Brings the snapshot to what other processes committed to the shared
   //! store: the knowledge rebuilt when `changes.knowledge`; each prompt read
   //! again, open to joining frames while pending and closed once answered;
-  //! the memory of each skill with an answered or retracted prompt among
-  //! them (of every skill when `changes.memories`) rebuilt from the store;
-  //! a retracted prompt's session forgets its endpoint. Returns the prompts
+  //! an answered prompt's experiences (ListPromptExperiences) added to its
+  //! skill's memory unless it holds them; the memory of a skill with a
+  //! retracted prompt (of every skill when `changes.memories`) rebuilt from
+  //! the store, and the retracted prompt's session forgets its endpoint.
+  //! Returns the prompts
   //! as stored now (unknown ids left out). Serialised with Answer, Retract
   //! and ReloadKnowledge.
   StatusOr<std::vector<ontology::FeedbackPrompt>> ApplyRemote(const RemoteChanges& changes);

@@ -25,9 +25,8 @@ void ModelPublisher::ScheduleAll() {
   for (const auto& [name, model] : snap->skills) ScheduleIndexing(*snap, name);
 }
 
-StatusOr<Memory> ModelPublisher::MemoryFromStore(const VisualSpace& visual,
-                                                 const std::string& skill) const {
-  KENNING_ASSIGN_OR_RETURN(auto stored, store_.ListExperiences(skill));
+std::vector<Experience> ModelPublisher::InSpace(
+    const VisualSpace& visual, const std::vector<ontology::MemoryExperience>& stored) const {
   std::vector<Experience> items;
   for (const auto& h : stored) {
     // Vectors of another embedder are not comparable with this space.
@@ -36,7 +35,19 @@ StatusOr<Memory> ModelPublisher::MemoryFromStore(const VisualSpace& visual,
     }
     items.push_back({h.id, h.competent, h.source, service_internal::ToVector(h.embedding)});
   }
-  return Memory::Build(visual, items);
+  return items;
+}
+
+StatusOr<Memory> ModelPublisher::MemoryFromStore(const VisualSpace& visual,
+                                                 const std::string& skill) const {
+  KENNING_ASSIGN_OR_RETURN(auto stored, store_.ListExperiences(skill));
+  return Memory::Build(visual, InSpace(visual, stored));
+}
+
+StatusOr<std::vector<Experience>> ModelPublisher::PromptExperiences(const VisualSpace& visual,
+                                                                    int64_t prompt_id) const {
+  KENNING_ASSIGN_OR_RETURN(auto stored, store_.ListPromptExperiences(prompt_id));
+  return InSpace(visual, stored);
 }
 
 void ModelPublisher::ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill) {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "base/status_or.h"
 #include "ontology/store.h"
@@ -47,12 +48,18 @@ class ModelPublisher {
 
   //! The skill's active experiences in the store, as a memory in `visual`.
   StatusOr<Memory> MemoryFromStore(const VisualSpace& visual, const std::string& skill) const;
+  //! The active experiences an answer to the prompt added, in `visual`.
+  StatusOr<std::vector<Experience>> PromptExperiences(const VisualSpace& visual,
+                                                      int64_t prompt_id) const;
 
   //! Blocks until no memory waits for its graphs.
   void WaitForIndexing() { indexer_.Wait(); }
   MemoryIndexer::Counts index_counts() const { return indexer_.counts(); }
 
  private:
+  // The stored experiences of this space's embedder and dimension.
+  std::vector<Experience> InSpace(const VisualSpace& visual,
+                                  const std::vector<ontology::MemoryExperience>& stored) const;
   void ScheduleIndexing(const ModelSnapshot& snap, const std::string& skill);
   // Builds and publishes graphs for the skill's memory (on the indexer's
   // thread): nullopt when it needed none, else whether they were published.

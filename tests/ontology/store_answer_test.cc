@@ -128,6 +128,21 @@ TEST_P(StoreAnswerTest, AnAnswerTakesTheObservationsThatJoinedItsPromptOnly) {
   EXPECT_EQ(seen[0].embedding, (std::vector<float>{5.1f, 1.0f}));
   EXPECT_EQ(store_->ListExperiences("default")->size(), 6u);
   EXPECT_EQ(Raw()->Text("SELECT count(*) FROM observations"), "0");
+
+  // What each answer added, as another replica reads it: a's four, b's two.
+  auto of_a = store_->ListPromptExperiences(a);
+  ASSERT_TRUE(of_a.ok()) << of_a.status().ToString();
+  std::vector<int64_t> ids;
+  for (const MemoryExperience& e : *of_a) ids.push_back(e.id);
+  std::vector<int64_t> want = {*answered->prompt.experience_id};
+  want.insert(want.end(), answered->propagated.begin(), answered->propagated.end());
+  EXPECT_EQ(ids, want);
+  ASSERT_EQ(store_->ListPromptExperiences(b)->size(), 2u);
+  EXPECT_EQ(store_->ListPromptExperiences(b)->front().embedding, (std::vector<float>{5.0f, 0.0f}));
+  // A retracted answer added nothing any more.
+  ASSERT_TRUE(store_->RetractAnswer(a, "wrong place", kAlice).ok());
+  EXPECT_TRUE(store_->ListPromptExperiences(a)->empty());
+  EXPECT_EQ(store_->ListPromptExperiences(b)->size(), 2u);
 }
 
 TEST_P(StoreAnswerTest, AnObservationJoinsOnlyAPendingPrompt) {

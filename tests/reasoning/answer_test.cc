@@ -159,6 +159,8 @@ TEST_F(AnswerTest, AnotherReplicasPromptsAndAnswersApplyHere) {
   ASSERT_EQ(applied->size(), 1u);
   EXPECT_EQ((*applied)[0].status, ontology::PromptStatus::kAnswered);
   EXPECT_EQ(service_->snapshot()->Skill("default").memory->size(), 1u);  // a's answer
+  ASSERT_TRUE(service_->ApplyRemote({.prompts = {a.id}}).ok());          // again: nothing new
+  EXPECT_EQ(service_->snapshot()->Skill("default").memory->size(), 1u);
 
   // A prompt the other raised, at (3, 0), is joined here once applied.
   Frame far;
