@@ -8,7 +8,9 @@
 #
 # After bench_start_kenning: bench_url, bench_port, bench_pid (the server
 # process itself, for /proc/<pid>/status), bench_data (removed on exit),
-# bench_robot (a robot token named wrk-robot) and bench_expert.
+# bench_robot (a robot token named wrk-robot) and bench_expert. With bench_store
+# set to a PostgreSQL URI the server and bench_token use that store instead of
+# the data folder (which then holds only the log).
 # Everything started through bench_track is stopped on exit.
 
 bench_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -62,7 +64,7 @@ bench_start_kenning() {
   bench_tempdir bench_data
   bench_port="$(bench_free_port)"
   bench_url="http://127.0.0.1:$bench_port"
-  "$bench_build/kenning" serve --listen "127.0.0.1:$bench_port" --data "$bench_data" \
+  "$bench_build/kenning" serve --listen "127.0.0.1:$bench_port" "$(bench_store_flag)" \
     --references "$refs" --vectors "$vectors" "$@" >"$bench_data/serve.log" 2>&1 &
   bench_pid=$!
   bench_track "$bench_pid"
@@ -77,9 +79,14 @@ bench_start_kenning() {
   bench_expert="$(bench_token expert bench-expert)"
 }
 
+# bench_store_flag — the running server's store as a kenning flag.
+bench_store_flag() {
+  if [[ -n "${bench_store:-}" ]]; then echo "--store=$bench_store"; else echo "--data=$bench_data"; fi
+}
+
 # bench_token ROLE NAME — prints a new token for the running server's store.
 bench_token() {
-  "$bench_build/kenning" token create --data "$bench_data" --role "$1" --name "$2" 2>/dev/null
+  "$bench_build/kenning" token create "$(bench_store_flag)" --role "$1" --name "$2" 2>/dev/null
 }
 
 # Teaches the memory bench/wrk/assess.lua's frame, so later runs measure the

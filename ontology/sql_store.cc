@@ -1,5 +1,7 @@
 #include "ontology/sql_store.h"
 
+#include <algorithm>
+
 #include "ontology/audit_chain.h"
 #include "ontology/change_feed.h"
 #include "ontology/json_mapping.h"
@@ -46,38 +48,70 @@ Status SqlStore::Write(const Body& body, const AuditEntry* failure) {
 }
 
 StatusOr<int64_t> SqlStore::AppendAuditIn(SqlConnection& db, const AuditEntry& entry) {
-  AuditRecord row;
+  KENNING_ASSIGN_OR_RETURN(std::vector<int64_t> seqs, AppendAuditsIn(db, &entry, 1));
+  return seqs.front();
+}
+
+StatusOr<std::vector<int64_t>> SqlStore::AppendAuditsIn(SqlConnection& db,
+                                                        const AuditEntry* entries, size_t n) {
+  std::vector<AuditRecord> rows(n);
   {
     KENNING_ASSIGN_OR_RETURN(auto head,
                              db.PrepareCached("SELECT rows, hash FROM audit_head WHERE id = 1"));
     KENNING_ASSIGN_OR_RETURN(bool found, head.Step());
     if (!found) return DataLossError("the audit head is missing; run 'kenning audit verify'");
-    row.seq = head.Int(0) + 1;
-    row.prev_hash = head.Text(1);
+    int64_t seq = head.Int(0);
+    std::string prev_hash = head.Text(1);
+    const std::string now = Now();
+    for (size_t i = 0; i < n; ++i) {
+      const AuditEntry& entry = entries[i];
+      AuditRecord& row = rows[i];
+      row.seq = ++seq;
+      row.prev_hash = std::move(prev_hash);
+      row.time = entry.time.empty() ? now : entry.time;
+      row.actor = entry.actor;
+      row.role = entry.role;
+      row.action = entry.action;
+      row.entity = entry.entity;
+      row.entity_id = entry.entity_id;
+      row.outcome = entry.outcome;
+      row.details_json = entry.details_json;
+      row.hash = AuditRowHash(row.prev_hash, row);
+      prev_hash = row.hash;
+    }
   }
-  row.time = entry.time.empty() ? Now() : entry.time;
-  row.actor = entry.actor;
-  row.role = entry.role;
-  row.action = entry.action;
-  row.entity = entry.entity;
-  row.entity_id = entry.entity_id;
-  row.outcome = entry.outcome;
-  row.details_json = entry.details_json;
-  row.hash = AuditRowHash(row.prev_hash, row);
-  KENNING_ASSIGN_OR_RETURN(
-      auto insert,
-      db.PrepareCached(
-          "INSERT INTO audit_log (seq, time, actor, role, action, entity, entity_id, "
-          "outcome, details, prev_hash, hash) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
-  insert.BindAll(row.seq, row.time, row.actor, row.role, row.action, row.entity, row.entity_id,
-                 row.outcome, row.details_json, row.prev_hash, row.hash);
-  KENNING_RETURN_IF_ERROR(insert.Run());
+  // Several rows a statement: a group of assessments is a few round trips to
+  // the database rather than three a row.
+  constexpr size_t kRowsPerInsert = 64;  // 11 parameters a row, far below either engine's limit
+  constexpr std::string_view kInsert =
+      "INSERT INTO audit_log (seq, time, actor, role, action, entity, entity_id, outcome, "
+      "details, prev_hash, hash) VALUES ";
+  for (size_t first = 0; first < n; first += kRowsPerInsert) {
+    const size_t count = std::min(kRowsPerInsert, n - first);
+    std::string sql(kInsert);
+    for (size_t i = 0; i < count; ++i)
+      sql += i == 0 ? "(?,?,?,?,?,?,?,?,?,?,?)" : ",(?,?,?,?,?,?,?,?,?,?,?)";
+    KENNING_ASSIGN_OR_RETURN(auto insert, db.PrepareCached(sql));
+    for (size_t i = 0; i < count; ++i) {
+      const AuditRecord& row = rows[first + i];
+      insert.BindFrom(static_cast<int>(1 + 11 * i), row.seq, row.time, row.actor, row.role,
+                      row.action, row.entity, row.entity_id, row.outcome, row.details_json,
+                      row.prev_hash, row.hash);
+    }
+    KENNING_RETURN_IF_ERROR(insert.Run());
+  }
+  std::vector<int64_t> seqs;
+  seqs.reserve(n);
+  for (const AuditRecord& row : rows) {
+    seqs.push_back(row.seq);
+    if (tls_written != nullptr && row.action != kAssessAction) tls_written->push_back(row.seq);
+  }
+  if (n == 0) return seqs;
   KENNING_ASSIGN_OR_RETURN(
       auto update, db.PrepareCached("UPDATE audit_head SET rows = ?, hash = ? WHERE id = 1"));
-  update.BindAll(row.seq, row.hash);
+  update.BindAll(rows.back().seq, rows.back().hash);
   KENNING_RETURN_IF_ERROR(update.Run());
-  if (tls_written != nullptr && row.action != kAssessAction) tls_written->push_back(row.seq);
-  return row.seq;
+  return seqs;
 }
 
 }  // namespace kenning::ontology

@@ -135,6 +135,9 @@ class SqlStore : public Store {
       const std::function<void(CompetenceStatement&)>& change, const Actor& actor);
   //! Appends an audit row on `db`, inside the caller's write transaction.
   StatusOr<int64_t> AppendAuditIn(SqlConnection& db, const AuditEntry& entry);
+  //! Appends `n` rows in order, chained from the head; their seqs.
+  StatusOr<std::vector<int64_t>> AppendAuditsIn(SqlConnection& db, const AuditEntry* entries,
+                                                size_t n);
 
   Clock clock_;
   // The audit seqs of this instance's committed writes, kept (once

@@ -55,11 +55,7 @@ StatusOr<std::vector<int64_t>> SqlStore::AppendAudits(const std::vector<AuditEnt
   }
   std::vector<int64_t> seqs;
   KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
-    seqs.clear();
-    for (const AuditEntry& entry : entries) {
-      KENNING_ASSIGN_OR_RETURN(int64_t seq, AppendAuditIn(db, entry));
-      seqs.push_back(seq);
-    }
+    KENNING_ASSIGN_OR_RETURN(seqs, AppendAuditsIn(db, entries.data(), entries.size()));
     return Status::Ok();
   }));
   return seqs;
