@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # What serving from PostgreSQL and from several replicas costs, side by side with
 # SQLite in one run (docs/deploy/postgresql.md). A real PostgreSQL 15 is started
-# in a temporary folder (the test suite's tests/postgres_test_cluster).
+# in a temporary folder with fsync on, as SQLite's synchronous=FULL (bench/lib.sh).
 #
 #   bench/fleet_bench.sh [--duration 10] [--connections 16] [--rounds 40]
 #
@@ -26,15 +26,9 @@ while (($#)); do
   esac
 done
 bench_need wrk curl nginx psql
-cluster="$bench_build/tests/postgres_test_cluster"
-[[ -x "$cluster" ]] || bench_skip "no $cluster (build the tests: scripts/test)"
-bench_tempdir fleet
-"$cluster" start "$fleet/cluster" >"$fleet/cluster.log" 2>&1 || { cat "$fleet/cluster.log" >&2; exit 1; }
-pg_dir="$(cat "$fleet/cluster" 2>/dev/null || true)"
-[[ -n "$pg_dir" ]] || bench_skip "PostgreSQL is not installed ($(cat "$fleet/cluster.log"))"
-trap '"$cluster" stop "$fleet/cluster" >/dev/null 2>&1 || true; bench_cleanup' EXIT
-pg_uri() { echo "postgresql://kenning@/$1?host=$pg_dir&port=5432"; }
-new_database() { psql -q "$(pg_uri postgres)" -c "CREATE DATABASE $1" >/dev/null; }
+bench_start_postgres
+pg_uri() { bench_pg_uri "$1"; }
+new_database() { bench_pg_database "$1"; }
 
 # assess_rows LABEL URL — the copy frame with audit queued, then written.
 assess_rows() {

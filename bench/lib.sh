@@ -137,6 +137,31 @@ bench_distinct_frames() {
     --expert "$bench_expert" --admin "$(bench_token admin bench-admin)" --tokens "$dir/tokens" --out "$dir"
 }
 
+# bench_start_postgres — a PostgreSQL 15 of its own in a fresh folder, as a site
+# would run it (fsync on; the test suite's cluster runs without), listening on a
+# unix socket only; stopped (immediately) on exit. Sets bench_pg_dir and
+# bench_pg_ctl (pg_ctl ARGS... run as the server's user, for restarts); prints
+# nothing. bench_pg_uri DB is a database's URI, bench_pg_database DB creates one.
+bench_start_postgres() {
+  local bin="${KENNING_PG_BIN:-/usr/lib/postgresql/15/bin}" as=()
+  [[ -x "$bin/initdb" ]] || bench_skip "no PostgreSQL in $bin (apt-get install postgresql-15)"
+  bench_tempdir bench_pg_dir
+  if ((EUID == 0)); then
+    as=(runuser -u postgres --)
+    chown postgres "$bench_pg_dir"
+  fi
+  bench_pg_ctl=("${as[@]}" "$bin/pg_ctl" --pgdata="$bench_pg_dir/data")
+  "${as[@]}" "$bin/initdb" --pgdata="$bench_pg_dir/data" --username=kenning --auth=trust \
+    --encoding=UTF8 --locale=C --no-instructions >"$bench_pg_dir/initdb.log" 2>&1 ||
+    { cat "$bench_pg_dir/initdb.log" >&2; exit 1; }
+  "${bench_pg_ctl[@]}" start --wait --silent --log="$bench_pg_dir/server.log" \
+    -o "-c listen_addresses='' -k $bench_pg_dir -p 5432 -c max_connections=200" ||
+    { cat "$bench_pg_dir/server.log" >&2; exit 1; }
+  trap '"${bench_pg_ctl[@]}" stop --mode=immediate --silent >/dev/null 2>&1 || true; bench_cleanup' EXIT
+}
+bench_pg_uri() { echo "postgresql://kenning@/$1?host=$bench_pg_dir&port=5432"; }
+bench_pg_database() { psql -q "$(bench_pg_uri postgres)" -c "CREATE DATABASE $1" >/dev/null; }
+
 # bench_rss_kb PID — resident set size in kB (VmRSS), empty when gone.
 bench_rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null || true; }
 

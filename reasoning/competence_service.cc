@@ -243,7 +243,9 @@ StatusOr<std::vector<ontology::FeedbackPrompt>> CompetenceService::ApplyRemote(
   }
   std::map<std::string, std::vector<int64_t>> answered;  // skill -> prompts
   std::vector<ontology::FeedbackPrompt> prompts;
-  for (int64_t id : changes.prompts) {
+  // Once each: a prompt raised and answered in one batch of changes is named twice.
+  const std::set<int64_t> ids(changes.prompts.begin(), changes.prompts.end());
+  for (int64_t id : ids) {
     auto p = store_.GetPrompt(id);
     if (p.status().code() == StatusCode::kNotFound) continue;
     KENNING_RETURN_IF_ERROR(p.status());
@@ -276,10 +278,10 @@ StatusOr<std::vector<ontology::FeedbackPrompt>> CompetenceService::ApplyRemote(
   }
   // An answer elsewhere adds its experiences, unless the memory has them
   // (loaded at start, or applied before).
-  for (const auto& [skill, ids] : answered) {
+  for (const auto& [skill, of_skill] : answered) {
     if (rebuilt.count(skill) > 0) continue;
     std::vector<Experience> learned;
-    for (int64_t id : ids) {
+    for (int64_t id : of_skill) {
       KENNING_ASSIGN_OR_RETURN(std::vector<Experience> added,
                                models_.PromptExperiences(*snap->visual, id));
       for (Experience& e : added) learned.push_back(std::move(e));
@@ -288,7 +290,8 @@ StatusOr<std::vector<ontology::FeedbackPrompt>> CompetenceService::ApplyRemote(
     std::unordered_set<int64_t> fresh;
     for (const Experience& e : learned) fresh.insert(e.id);
     for (size_t i = 0; i < memory.size() && !fresh.empty(); ++i) fresh.erase(memory.entry(i).id);
-    std::erase_if(learned, [&](const Experience& e) { return fresh.count(e.id) == 0; });
+    // Each once, and none the memory holds.
+    std::erase_if(learned, [&](const Experience& e) { return fresh.erase(e.id) == 0; });
     if (learned.empty()) continue;
     KENNING_ASSIGN_OR_RETURN(Memory grown, memory.With(*snap->visual, learned));
     publish(skill, std::move(grown));

@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cstdio>
+#include <optional>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -107,10 +109,16 @@ bool FleetSync::CatchUp() {
       Status applied = Apply(page->changes);
       if (!applied.ok()) {
         ++counts_->failures;
-        std::fprintf(stderr, "kenning: applying another replica's changes failed (retrying): %s\n",
-                     applied.ToString().c_str());
+        if (!failing_) {  // said once a run of failures, not at every retry
+          std::fprintf(stderr,
+                       "kenning: applying other replicas' changes failed (retrying until it "
+                       "works): %s\n",
+                       applied.ToString().c_str());
+        }
+        failing_ = true;
         return false;
       }
+      failing_ = false;
       counts_->changes += static_cast<int64_t>(page->changes.size());
     }
     cursor_ = page->last_seq;

@@ -70,7 +70,8 @@ class FleetSync {
   ApiState& state_;
   std::unique_ptr<ontology::ChangeSignal> signal_;
   const FleetSyncOptions options_;
-  int64_t cursor_;  // Follow's own
+  int64_t cursor_;        // Follow's own
+  bool failing_ = false;  // Follow's own: the last attempt to apply failed
   std::atomic<bool> caught_up_{false};
   std::atomic<bool> stop_{false};
   struct Counts {

@@ -154,7 +154,8 @@ TEST_F(AnswerTest, AnotherReplicasPromptsAndAnswersApplyHere) {
   EXPECT_TRUE(near_a.created);
   EXPECT_NE(near_a.id, a.id);
   EXPECT_EQ(service_->snapshot()->Skill("default").memory->size(), 0u);
-  auto applied = service_->ApplyRemote({.prompts = {a.id}});
+  // Named twice, as when the batch of changes holds its raising and its answer.
+  auto applied = service_->ApplyRemote({.prompts = {a.id, a.id}});
   ASSERT_TRUE(applied.ok()) << applied.status().ToString();
   ASSERT_EQ(applied->size(), 1u);
   EXPECT_EQ((*applied)[0].status, ontology::PromptStatus::kAnswered);
