@@ -80,7 +80,7 @@ struct ApiState {
   std::unique_ptr<FifoGate> assess_gate;  //!< null: no limit (ApiLimits::assess_slots 0)
   //! Follows the other writers of the store; null when nothing does
   //! (in-process tests). Not ready until it has caught up.
-  const FleetSync* fleet = nullptr;
+  FleetSync* fleet = nullptr;
 
   //! The assessment that raised each open prompt (for the inbox), bounded.
   void RememberPrompt(int64_t id, nlohmann::json assessment);

@@ -85,6 +85,9 @@ void FleetSync::Follow() {
       read = !CatchUp();  // a failure is retried after the next wait
       if (!read) caught_up_ = true;
     }
+    if (reload_.exchange(false) && !state_.deps.service->ReloadKnowledge().ok()) {
+      reload_ = true;  // after the next wait
+    }
     if (stop_) return;
     if (signal_) {
       std::vector<std::string> messages;

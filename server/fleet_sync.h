@@ -58,6 +58,10 @@ class FleetSync {
   void Stop();
   //! True once every change committed before the start is applied.
   bool caught_up() const { return caught_up_.load(); }
+  //! This replica's own knowledge edit is stored but rebuilding the model
+  //! from it failed (the database went away meanwhile): Follow rebuilds it
+  //! until that works. Its own changes never come back through the log.
+  void ReloadKnowledgeLater() { reload_.store(true); }
 
  private:
   void Follow();
@@ -73,6 +77,7 @@ class FleetSync {
   int64_t cursor_;        // Follow's own
   bool failing_ = false;  // Follow's own: the last attempt to apply failed
   std::atomic<bool> caught_up_{false};
+  std::atomic<bool> reload_{false};
   std::atomic<bool> stop_{false};
   struct Counts {
     std::atomic<int64_t> changes{0}, failures{0}, sent{0}, received{0}, dropped{0};

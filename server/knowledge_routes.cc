@@ -4,6 +4,7 @@
 #include "server/knowledge_routes.h"
 
 #include "ontology/json_mapping.h"
+#include "server/fleet_sync.h"
 #include "server/json_body.h"
 #include "server/knowledge_body.h"
 #include "server/knowledge_json.h"
@@ -79,6 +80,8 @@ json Environments(ApiState& state) {
 void KnowledgeChanged(ApiState& state, const std::string& event, const json& data) {
   Status reloaded = state.deps.service->ReloadKnowledge();
   if (!reloaded.ok()) {
+    // The change is stored; the model takes it as soon as the store answers again.
+    if (state.fleet != nullptr) state.fleet->ReloadKnowledgeLater();
     throw Problem(
         500, "internal",
         "the change was saved, but the model could not be rebuilt from it: " + reloaded.message());

@@ -245,6 +245,14 @@ def main():
             break
         time.sleep(0.1)
         rows = [memory_rows(r, tokens["auditor"]) for r in replicas]
+    # The same statements in every replica's model: their fingerprint is in
+    # every assessment.
+    robot, token = next(iter(tokens["robots"].items()))
+    probe = [random.Random(7).gauss(0, 1) for _ in range(1280)]
+    models = set()
+    for r in replicas:
+        status, j = call("POST", r.url + "/v1/assess", token, {"robot": robot, "embedding": probe})
+        models.add((j or {}).get("versions", {}).get("knowledge") if status == 200 else None)
     stored = subprocess.run(
         ["psql", "-At", a.store, "-c",
          "SELECT count(*) FROM memory_experiences WHERE retracted_at IS NULL"],
@@ -258,7 +266,7 @@ def main():
     print("failover (%s): %d requests in %.0f s, %d failed (%.2f%%: %s), p50 %.1f ms, p99 %.1f ms, "
           "max %.0f ms; %s %d (median %.2f s); acknowledged %d answers and %d statements, "
           "lost %d, %d answers 409 after a retry (%d of them not stored); audit chain %s "
-          "(%s rows); memory rows of the replicas / the store %s" %
+          "(%s rows); memory rows of the replicas / the store %s; knowledge %s" %
           (a.phase, requests[0], a.seconds, failed, 100.0 * failed / max(1, requests[0]),
            ", ".join("%s: %d" % (k or "no answer", v) for k, v in sorted(errors.items())) or "none",
            statistics.median(ordered), ordered[int(0.99 * (len(ordered) - 1))], ordered[-1],
@@ -266,10 +274,13 @@ def main():
            len(restarts), statistics.median(restarts) if restarts else 0,
            len(acked_answers), len(acked_statements), len(lost), len(conflicted), len(unanswered),
            "verifies" if verified and verified.get("ok") else "FAILS: %s" % verified,
-           verified.get("rows") if verified else "?", "/".join("%g" % (x or -1) for x in rows)))
+           verified.get("rows") if verified else "?", "/".join("%g" % (x or -1) for x in rows),
+           "the same in all replicas (%s)" % next(iter(models)) if len(models) == 1
+           else "DIFFERS: %s" % sorted(map(str, models))))
     for status, what in sorted(first_error.items()):
         print("  first %s: %s" % (status or "no answer", str(what)[:300]))
-    ok = not lost and not unanswered and verified and verified.get("ok") and len(set(rows)) == 1
+    ok = (not lost and not unanswered and verified and verified.get("ok") and
+          len(set(rows)) == 1 and len(models) == 1 and None not in models)
     raise SystemExit(0 if ok else 1)
 
 
