@@ -27,6 +27,7 @@ while (($#)); do
 done
 bench_need wrk curl nginx psql
 bench_start_postgres
+bench_tempdir fleet
 pg_uri() { bench_pg_uri "$1"; }
 new_database() { bench_pg_database "$1"; }
 
