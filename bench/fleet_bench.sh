@@ -28,8 +28,6 @@ done
 bench_need wrk curl nginx psql
 bench_start_postgres
 bench_tempdir fleet
-pg_uri() { bench_pg_uri "$1"; }
-new_database() { bench_pg_database "$1"; }
 
 # assess_rows LABEL URL — the copy frame with audit queued, then written.
 assess_rows() {
@@ -49,15 +47,15 @@ bench_teach_frame
 assess_rows "SQLite, 1 replica" "$bench_url"
 stop_server "$bench_pid"
 
-new_database one
-bench_store="$(pg_uri one)"
+bench_pg_database one
+bench_store="$(bench_pg_uri one)"
 bench_start_kenning
 bench_teach_frame
 assess_rows "PostgreSQL, 1 replica" "$bench_url"
 stop_server "$bench_pid"
 
-new_database three
-bench_store="$(pg_uri three)"
+bench_pg_database three
+bench_store="$(bench_pg_uri three)"
 replicas=() upstreams=""
 for _ in 1 2 3; do
   bench_start_kenning
@@ -100,6 +98,6 @@ echo "== answer on one replica, known on another, $rounds rounds"
   "$(bench_token robot lat-robot)" "$(bench_token robot lat-probe)" "$bench_expert" --rounds "$rounds"
 
 echo "== audit append rate (rows/s), SQLite and PostgreSQL"
-new_database audit
-KENNING_BENCH_POSTGRES="$(pg_uri audit)" "$bench_build/bench/audit_append_bench" \
+bench_pg_database audit
+KENNING_BENCH_POSTGRES="$(bench_pg_uri audit)" "$bench_build/bench/audit_append_bench" \
   --benchmark_repetitions=3 --benchmark_report_aggregates_only=true 2>/dev/null | grep median

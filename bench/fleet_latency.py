@@ -16,22 +16,23 @@ ROBOT_TOKEN is a robot token named "lat-robot", PROBE_TOKEN one named
 "lat-probe". Prints one line: rounds, medians and 90th percentiles in ms.
 """
 import argparse
-import json
+import os
 import random
 import statistics
+import sys
 import threading
 import time
-import urllib.request
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from kenning_http import call  # noqa: E402
 
 
-def call(method, url, token, body=None, timeout=30):
-    data = None if body is None else json.dumps(body).encode()
-    req = urllib.request.Request(url, data=data, method=method)
-    req.add_header("Authorization", "Bearer " + token)
-    if data is not None:
-        req.add_header("Content-Type", "application/json")
-    with urllib.request.urlopen(req, timeout=timeout) as r:
-        return json.loads(r.read())
+def call_ok(method, url, token, body=None):
+    """The parsed answer of a call that must succeed."""
+    status, j = call(method, url, token, body)
+    if not 200 <= status < 300:
+        raise SystemExit("%s %s answered %s: %s" % (method, url, status, j))
+    return j
 
 
 def percentile(values, q):
@@ -52,7 +53,7 @@ def main():
     wake, learn, skipped = [], [], 0
     for r in range(args.rounds):
         frame = [rng.gauss(0, 1) for _ in range(1280)]
-        a = call("POST", args.a + "/v1/assess", args.robot,
+        a = call_ok("POST", args.a + "/v1/assess", args.robot,
                  {"robot": "lat-robot", "session": "r%d" % r, "embedding": frame})
         prompt = a.get("prompt")
         if not prompt or not prompt.get("created"):
@@ -62,16 +63,16 @@ def main():
         woke = {}
 
         def poll():
-            call("GET", args.a + path + "?wait=20", args.expert)
+            call_ok("GET", args.a + path + "?wait=20", args.expert)
             woke["at"] = time.perf_counter()
 
         waiter = threading.Thread(target=poll)
         waiter.start()
         time.sleep(0.2)  # the long-poll is waiting on A
-        call("POST", args.b + path + "/answer", args.expert, {"competent": True})
+        call_ok("POST", args.b + path + "/answer", args.expert, {"competent": True})
         answered = time.perf_counter()
         while True:
-            j = call("POST", args.a + "/v1/assess", args.probe,
+            j = call_ok("POST", args.a + "/v1/assess", args.probe,
                      {"robot": "lat-probe", "session": "r%d" % r, "embedding": frame})
             if j["action"] == "continue":
                 learn.append((time.perf_counter() - answered) * 1000)

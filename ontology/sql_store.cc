@@ -22,10 +22,7 @@ Status SqlStore::WriteTransactionNoting(const Body& body) {
   if (!following_.load(std::memory_order_relaxed)) return WriteTransaction(body);
   std::vector<int64_t> written;
   tls_written = &written;
-  Status status = WriteTransaction([&](SqlConnection& db) {
-    written.clear();  // a backend may run the body again after a retry
-    return body(db);
-  });
+  Status status = WriteTransaction(body);
   tls_written = nullptr;
   if (status.ok() && !written.empty()) {
     std::lock_guard<std::mutex> lock(own_mu_);

@@ -16,6 +16,7 @@ StatusOr<int64_t> SqlStore::AuditHeadSeq() {
 
 StatusOr<ChangePage> SqlStore::ChangesAfter(int64_t after_seq, size_t limit) {
   following_.store(true);
+  const size_t rows_at_most = std::max<size_t>(limit, 1);
   ChangePage page;
   page.last_seq = after_seq;
   std::vector<StoreChange> rows;
@@ -24,13 +25,13 @@ StatusOr<ChangePage> SqlStore::ChangesAfter(int64_t after_seq, size_t limit) {
     KENNING_ASSIGN_OR_RETURN(auto stmt,
                              db.Prepare("SELECT seq, action, entity, entity_id FROM audit_log "
                                         "WHERE seq > ? AND action <> ? ORDER BY seq LIMIT ?"));
-    stmt.BindAll(after_seq, kAssessAction, static_cast<int64_t>(std::max<size_t>(limit, 1)));
+    stmt.BindAll(after_seq, kAssessAction, static_cast<int64_t>(rows_at_most));
     return stmt.ForEachRow([&]() -> Status {
       rows.push_back({stmt.Int(0), stmt.Text(1), stmt.Text(2), stmt.Text(3)});
       return Status::Ok();
     });
   }));
-  page.more = rows.size() >= std::max<size_t>(limit, 1);
+  page.more = rows.size() >= rows_at_most;
   if (!rows.empty()) page.last_seq = rows.back().seq;
   std::lock_guard<std::mutex> lock(own_mu_);
   for (StoreChange& row : rows) {

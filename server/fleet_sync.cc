@@ -14,10 +14,6 @@ using nlohmann::json;
 
 constexpr size_t kPage = 256;  // audit rows read at a time
 
-bool StartsWith(const std::string& text, std::string_view prefix) {
-  return text.compare(0, prefix.size(), prefix) == 0;
-}
-
 std::optional<int64_t> ParseId(const std::string& text) {
   int64_t id = 0;
   auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), id);
@@ -134,18 +130,18 @@ Status FleetSync::Apply(const std::vector<ontology::StoreChange>& changes) {
   reasoning::RemoteChanges remote;
   bool tokens = false;
   for (const ontology::StoreChange& c : changes) {
-    if (StartsWith(c.action, "prompt.")) {
+    if (c.action.starts_with("prompt.")) {
       if (auto id = ParseId(c.entity_id)) {
         remote.prompts.push_back(*id);
         if (c.action == "prompt.retract") remote.retracted.push_back(*id);
       }
-    } else if (StartsWith(c.action, "memory.")) {
+    } else if (c.action.starts_with("memory.")) {
       remote.memories = true;
-    } else if (StartsWith(c.action, "token.")) {
+    } else if (c.action.starts_with("token.")) {
       tokens = true;
-    } else if (StartsWith(c.action, "statement.") || StartsWith(c.action, "concept.") ||
-               StartsWith(c.action, "relation.") || StartsWith(c.action, "graph.") ||
-               StartsWith(c.action, "knowledge.") || StartsWith(c.action, "skill.")) {
+    } else if (c.action.starts_with("statement.") || c.action.starts_with("concept.") ||
+               c.action.starts_with("relation.") || c.action.starts_with("graph.") ||
+               c.action.starts_with("knowledge.") || c.action.starts_with("skill.")) {
       remote.knowledge = true;
     }
   }

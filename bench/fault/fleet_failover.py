@@ -24,35 +24,18 @@ import socket
 import statistics
 import subprocess
 import threading
+import sys
 import time
-import urllib.error
 import urllib.request
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from kenning_http import call  # noqa: E402
 
 
 def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-def call(method, url, token, body=None, timeout=15):
-    """(status, parsed body or None); status 0 when no answer came."""
-    data = None if body is None else json.dumps(body).encode()
-    req = urllib.request.Request(url, data=data, method=method)
-    if token:
-        req.add_header("Authorization", "Bearer " + token)
-    if data is not None:
-        req.add_header("Content-Type", "application/json")
-    try:
-        with urllib.request.urlopen(req, timeout=timeout) as r:
-            return r.status, json.loads(r.read() or b"null")
-    except urllib.error.HTTPError as e:
-        try:
-            return e.code, json.loads(e.read() or b"null")
-        except ValueError:
-            return e.code, None
-    except (OSError, ValueError):
-        return 0, None
 
 
 class Replica:
@@ -167,7 +150,7 @@ def main():
 
     def timed(method, path, token, body=None):
         start = time.perf_counter()
-        status, j = call(method, front + path, token, body)
+        status, j = call(method, front + path, token, body, timeout=15)
         with lock:
             requests[0] += 1
             latencies.append((time.perf_counter() - start) * 1000)

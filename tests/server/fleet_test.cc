@@ -5,7 +5,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <fstream>
 #include <future>
 #include <map>
 #include <random>
@@ -14,10 +13,10 @@
 #include "ontology/postgres/postgres_store.h"
 #include "tests/kenning_binary.h"
 #include "tests/ontology/store_backends.h"
+#include "tests/server/axis_references.h"
 #include "tests/server/http_client.h"
 #include "tests/server/raw_socket.h"
 #include "tests/server/serve_process.h"
-#include "vision/gist_embedder.h"
 
 namespace kenning::testing {
 namespace {
@@ -38,20 +37,14 @@ std::vector<float> Axis(int axis, float noise_scale, std::mt19937& random) {
   return v;
 }
 
-std::vector<float> RandomDirection(std::mt19937& random) {
-  std::normal_distribution<float> normal;
-  std::vector<float> v(kDim);
-  for (float& x : v) x = normal(random);
-  return v;
-}
-
 class FleetTest : public ontology::StoreTest {
  protected:
   void SetUp() override {
     if (!fs::exists(KenningBinary())) GTEST_SKIP() << "build the kenning executable first";
     StoreTest::SetUp();
     if (IsSkipped()) return;
-    WriteReferences();
+    refs_ = WriteAxisReferences(work_.path(), kDim, 11);
+    ASSERT_FALSE(refs_.empty());
     auto store = OpenStore();
     ASSERT_NE(store, nullptr);
     const ontology::Actor admin = ontology::LocalOperator();
@@ -65,31 +58,6 @@ class FleetTest : public ontology::StoreTest {
     ASSERT_TRUE(expert.ok() && auditor.ok());
     expert_ = expert->plaintext;
     auditor_ = auditor->plaintext;
-  }
-
-  // Three reference environments, tight clusters around the first three
-  // axes: a frame in a random direction is unknown and raises a prompt.
-  void WriteReferences() {
-    const fs::path dir = work_.path();
-    std::ofstream csv(dir / "refs.csv"), labels(dir / "labels.txt");
-    std::mt19937 random(11);
-    const char* names[] = {"forest", "room", "woods"};
-    for (int e = 0; e < 3; ++e) {
-      for (int row = 0; row < 4; ++row) {
-        std::vector<float> v = Axis(e, 0.02f, random);
-        for (int d = 0; d < kDim; ++d) csv << (d ? "," : "") << v[d];
-        csv << "\n";
-        labels << names[e] << "\n";
-      }
-    }
-    csv.close();
-    labels.close();
-    refs_ = dir / "refs.knref";
-    KenningResult r = RunKenning("references import " + (dir / "refs.csv").string() + " --labels " +
-                                 (dir / "labels.txt").string() + " -o " + refs_.string() +
-                                 " --embedder-name gist --embedder-version '" +
-                                 vision::GistEmbedder().version() + "'");
-    ASSERT_EQ(r.exit_code, 0) << r.out;
   }
 
   // Starts one more replica on the test's database.
@@ -143,7 +111,7 @@ TEST_P(FleetTest, WhatOneReplicaIsToldTheOthersKnowWithinASecond) {
                           expert_ + "\r\n\r\n"));
 
   // A prompt raised on A...
-  const std::vector<float> place = RandomDirection(random);
+  const std::vector<float> place = RandomDirection(random, kDim);
   json raised = Assess(on_a, "r1", place).json();
   ASSERT_EQ(raised["action"], "ask_human") << raised.dump();
   ASSERT_EQ(raised["prompt"]["created"], true) << raised.dump();
@@ -163,7 +131,7 @@ TEST_P(FleetTest, WhatOneReplicaIsToldTheOthersKnowWithinASecond) {
   EXPECT_EQ(joined["prompt"]["id"], prompt) << joined.dump();
   EXPECT_EQ(joined["prompt"]["created"], false) << joined.dump();
 
-  ASSERT_EQ(Assess(on_b, "rb", RandomDirection(random)).status, 200);
+  ASSERT_EQ(Assess(on_b, "rb", RandomDirection(random, kDim)).status, 200);
   HttpResult answered = on_b.Post(prompt_path + "/answer", json{{"competent", true}}, expert_);
   ASSERT_EQ(answered.status, 200) << answered.body;
   const auto answered_at = Clock::now();
@@ -250,7 +218,7 @@ TEST_P(FleetTest, WritersOnTwoReplicasAtOnceEndInOneState) {
       const std::string robot = "w" + std::to_string(w);
       std::mt19937 random(100 + w);
       for (int i = 0; i < kRounds; ++i) {
-        HttpResult assessed = Assess(assess_on, robot, RandomDirection(random));
+        HttpResult assessed = Assess(assess_on, robot, RandomDirection(random, kDim));
         json j = assessed.json();
         if (assessed.status != 200) {
           ADD_FAILURE() << assessed.body;
@@ -290,7 +258,7 @@ TEST_P(FleetTest, WritersOnTwoReplicasAtOnceEndInOneState) {
   EXPECT_EQ(MemoryRows(on_b, auditor_), rows);
   // The same statements in both models: their fingerprint is in every assessment.
   std::mt19937 random(9);
-  const std::vector<float> probe = RandomDirection(random);
+  const std::vector<float> probe = RandomDirection(random, kDim);
   json from_a = Assess(on_a, "r1", probe).json(), from_b = Assess(on_b, "r2", probe).json();
   EXPECT_EQ(from_a["versions"]["knowledge"], from_b["versions"]["knowledge"]) << from_a.dump();
   const int statements = kWriters * ((kRounds + kStatementEvery - 1) / kStatementEvery);

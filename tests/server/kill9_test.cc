@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
-#include <fstream>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -19,6 +18,7 @@
 #include "tests/kenning_binary.h"
 #include "tests/ontology/raw_db.h"
 #include "tests/ontology/temp_dir.h"
+#include "tests/server/axis_references.h"
 #include "tests/server/http_client.h"
 #include "tests/server/serve_process.h"
 #include "vision/gist_embedder.h"
@@ -34,13 +34,6 @@ constexpr int kWriters = 50;
 int EnvInt(const char* name, int fallback) {
   const char* value = std::getenv(name);
   return value != nullptr && *value != '\0' ? std::atoi(value) : fallback;
-}
-
-std::vector<float> RandomDirection(std::mt19937& random, int dim) {
-  std::normal_distribution<float> normal;
-  std::vector<float> v(dim);
-  for (float& x : v) x = normal(random);
-  return v;
 }
 
 std::string StatementPath(int64_t id) { return "/v1/statements/" + std::to_string(id); }
@@ -65,7 +58,8 @@ class Kill9Test : public ::testing::Test {
     if (!fs::exists(KenningBinary())) GTEST_SKIP() << "build the kenning executable first";
     dim_ = EnvInt("KENNING_FAULT_DIM", 64);
     data_ = dir_.path() / "data";
-    WriteReferences();
+    refs_ = WriteAxisReferences(dir_.path(), dim_, 7);
+    ASSERT_FALSE(refs_.empty());
     auto store = ontology::SqliteStore::OpenDataDir(data_);
     ASSERT_TRUE(store.ok()) << store.status().ToString();
     for (int w = 0; w < kWriters; ++w) {
@@ -85,32 +79,6 @@ class Kill9Test : public ::testing::Test {
     ASSERT_TRUE(expert.ok() && auditor.ok());
     expert_ = expert->plaintext;
     auditor_ = auditor->plaintext;
-  }
-
-  // Three reference environments, each a tight cluster around an axis of a
-  // kDim-space: a frame in a random direction is far from all of them and
-  // from every other frame, so it is unknown and raises a prompt of its own.
-  void WriteReferences() {
-    std::ofstream csv(dir_.path() / "refs.csv"), labels(dir_.path() / "labels.txt");
-    std::mt19937 random(7);
-    std::normal_distribution<float> noise(0.0f, 0.02f);
-    const char* names[] = {"forest", "room", "woods"};
-    for (int e = 0; e < 3; ++e) {
-      for (int row = 0; row < 4; ++row) {
-        for (int d = 0; d < dim_; ++d)
-          csv << (d ? "," : "") << (d == e ? 1.0f : 0.0f) + noise(random);
-        csv << "\n";
-        labels << names[e] << "\n";
-      }
-    }
-    csv.close();
-    labels.close();
-    refs_ = dir_.path() / "refs.knref";
-    KenningResult r = RunKenning("references import " + (dir_.path() / "refs.csv").string() +
-                                 " --labels " + (dir_.path() / "labels.txt").string() + " -o " +
-                                 refs_.string() + " --embedder-name gist --embedder-version '" +
-                                 vision::GistEmbedder().version() + "'");
-    ASSERT_EQ(r.exit_code, 0) << r.out;
   }
 
   std::vector<std::string> ServeArgs(const std::string& vectors) const {
