@@ -129,8 +129,8 @@ reasoning::Decision AssessOne(const Fixture& f, const search::Vector& frame,
                               double* p_known = nullptr) {
   search::Vector g = f.space.Features(frame);
   reasoning::VisualSpace::Distributions dist = f.space.Distribute(g, true);
-  reasoning::CaZeroResult zero = reasoning::AssessCaZero(f.memory, g, dist.neighbourhood,
-                                                         f.calibration.kernel_width, f.method);
+  reasoning::CaZeroResult zero = reasoning::AssessCaZero(
+      f.memory, g, dist.neighbourhood, f.calibration.kernel_width, f.method, dist.reference_d2);
   reasoning::ExpertResult expert = f.expert.Assess(dist.relatedness);
   if (p_known != nullptr) *p_known = zero.p_known;
   return reasoning::Decide(zero, expert);

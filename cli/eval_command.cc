@@ -47,6 +47,7 @@ struct EvalArgs {
   reasoning::SplitOptions split;
   std::string half = "all";  // all, validation (1st, 3rd … query of a class), test (2nd, 4th …)
   bool no_photos = false;    // skip today's protocol
+  bool fit_known = false;    // fit CA-zero's calibration on the class splits' routes
   // Camera sweeps over still photos (--sequences DIR), replayed through the service.
   std::string sequences;
   int sequence_photos = 16;
@@ -70,6 +71,36 @@ references::ReferenceSet LoadOrEmbed(const std::string& source, const EvalArgs& 
       EmbeddedFolder(source, *embedder, args.inputs.cache, /*prefix=*/"");
   if (!set.ok()) Fail(set.status());
   return *std::move(set);
+}
+
+// CA-zero's calibration (MethodConfig::known_calibration) fitted on the
+// routes of the class splits, in two rounds: the examples the method's rule
+// asks about, then those of the rule calibrated with the first fit; the
+// second fit is on both. Prints the weights and returns them.
+nlohmann::json FitKnown(const reasoning::EvalData& data, const reasoning::MethodConfig& method,
+                        const reasoning::SplitOptions& split) {
+  reasoning::MethodConfig policy = method;
+  policy.known_calibration.enabled = false;
+  std::vector<reasoning::KnownExample> examples;
+  std::vector<double> weights;
+  for (int round = 1; round <= 2; ++round) {
+    StatusOr<std::vector<reasoning::KnownExample>> more =
+        reasoning::GatherKnownExamples(data.memory, data.queries, policy, split);
+    if (!more.ok()) Fail(more.status().WithContext("--fit-known"));
+    examples.insert(examples.end(), more->begin(), more->end());
+    StatusOr<std::vector<double>> fitted = reasoning::FitKnownCalibration(examples);
+    if (!fitted.ok()) Fail(fitted.status().WithContext("--fit-known"));
+    weights = *std::move(fitted);
+    policy.known_calibration.enabled = true;
+    policy.known_calibration.weights = weights;
+  }
+  std::printf("\nCA-zero calibration fitted on %zu examples (%d splits, seed %llu):\n  {",
+              examples.size(), split.splits, static_cast<unsigned long long>(split.seed));
+  for (size_t i = 0; i < weights.size(); ++i) {
+    std::printf("%s%.4f", i == 0 ? "" : ", ", weights[i]);
+  }
+  std::printf("}\n");
+  return {{"examples", examples.size()}, {"weights", weights}};
 }
 
 reasoning::PhraseVectors EmbedOrFail(const reasoning::SemanticSpace& semantic,
@@ -258,6 +289,13 @@ void Run(EvalArgs args) {
     }
     PrintTable(results, args);
   }
+  if (args.fit_known) {
+    if (args.split.reference_classes <= 0) {
+      Fail(InvalidArgumentError("--fit-known fits on the class splits: give --reference-classes"));
+    }
+    args.split.frames_per_leg = args.options.frames_per_leg;
+    out["known_calibration"] = FitKnown(data, methods.front(), args.split);
+  }
   if (args.split.reference_classes > 0) {
     args.split.frames_per_leg = args.options.frames_per_leg;
     std::vector<reasoning::SplitEvaluation> splits;
@@ -350,6 +388,9 @@ CommandRegistration reg(Command("eval").order, [](CLI::App& root) {
                   "through the others (0: off)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--class-splits", args->split.splits, "Class splits")->capture_default_str();
+  sub->add_flag("--fit-known", args->fit_known,
+                "Fit CA-zero's calibration (the first --methods, calibrated) on the class "
+                "splits' routes and print its weights");
   sub->add_option("--split-routes", args->split.routes, "Routes per class split")
       ->capture_default_str();
   sub->add_option("--split-seed", args->split.seed, "Seed of the class splits and their routes")

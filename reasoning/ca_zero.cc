@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reasoning/known_calibration.h"
+
 namespace kenning::reasoning {
 
 const char* VerdictName(Verdict v) {
@@ -14,9 +16,9 @@ const char* VerdictName(Verdict v) {
   return "unknown";
 }
 
-CaZeroResult AssessCaZero(const Memory& memory, const search::Vector& g,
-                          const std::vector<double>& v, double kernel_width,
-                          const MethodConfig& method) {
+CaZeroResult AssessCaZeroRule(const Memory& memory, const search::Vector& g,
+                              const std::vector<double>& v, double kernel_width,
+                              const MethodConfig& method) {
   CaZeroResult r;
   r.source = "none";
   if (memory.empty()) return r;
@@ -68,6 +70,48 @@ CaZeroResult AssessCaZero(const Memory& memory, const search::Vector& g,
   if (label < 0 && r.p_known >= method.known_threshold) r.verdict = Verdict::kIncompetent;
   // Continuing where the robot is not competent costs more than a question.
   if (label >= 0 && r.p_known >= ContinueThreshold(method)) r.verdict = Verdict::kCompetent;
+  return r;
+}
+
+CaZeroResult AssessCaZero(const Memory& memory, const search::Vector& g,
+                          const std::vector<double>& v, double kernel_width,
+                          const MethodConfig& method, const std::vector<float>& reference_d2) {
+  CaZeroResult r = AssessCaZeroRule(memory, g, v, kernel_width, method);
+  const KnownCalibration& calibration = method.known_calibration;
+  if (!calibration.enabled || memory.empty() ||
+      calibration.weights.size() != static_cast<size_t>(kKnownCalibrationTerms)) {
+    return r;
+  }
+  const std::array<KnownTerms, 2> terms =
+      KnownCalibrationTermsOf(memory, g, v, reference_d2, kernel_width);
+  // A label no answer has given yet is not known anywhere: a frame unlike
+  // every competent memory is unknown, not incompetent by elimination.
+  const double competent =
+      memory.LabelCount(true) > 0 ? KnownProbability(calibration.weights, terms[0]) : 0.0;
+  const double not_competent =
+      memory.LabelCount(false) > 0 ? KnownProbability(calibration.weights, terms[1]) : 0.0;
+  const bool side = competent >= not_competent;
+  r.p_known = side ? competent : not_competent;
+  r.label = side ? 1.0 : -1.0;
+  r.competence = r.p_known * r.label;
+  r.source = "calibrated";
+  r.verdict = Verdict::kUnknown;
+  if (side && competent >= ContinueThreshold(method)) r.verdict = Verdict::kCompetent;
+  if (!side && not_competent >= StopThreshold(method)) {
+    r.verdict = Verdict::kIncompetent;
+  }
+  if (r.nearest_competent != side) {
+    // The explanation names the nearest experience of the side that won.
+    thread_local std::vector<Memory::Match> nearest;
+    memory.Nearest(g, 16, &nearest);
+    for (const Memory::Match& m : nearest) {
+      if (memory.entry(m.index).competent != side) continue;
+      r.nearest_id = memory.entry(m.index).id;
+      r.distance = std::sqrt(m.squared_distance);
+      r.nearest_competent = side;
+      break;
+    }
+  }
   return r;
 }
 

@@ -25,7 +25,8 @@ struct CaZeroResult {
   double label = 0;
   double competence = 0;  //!< signed, in [−1, 1]: p_known × label
   Verdict verdict = Verdict::kUnknown;
-  std::string source;  //!< "memory" (nearest kernel), "environment" (overlap), "none"
+  //! "memory" (nearest kernel), "environment" (overlap), "calibrated", "none"
+  std::string source;
 };
 
 //! CA-zero (paper sections 3.3–3.4): P(known) from the memory, signed
@@ -35,9 +36,21 @@ struct CaZeroResult {
 //! overlap). The verdict is incompetent at P(known) ≥ known_threshold and
 //! competent at P(known) ≥ ContinueThreshold(method) (the cost of an unsafe
 //! continue), else unknown. Thread-safe (pure).
+//! With MethodConfig::known_calibration enabled (and `reference_d2`, the
+//! frame's squared distances to its nearest reference images, ascending),
+//! P(known) is the larger of the calibrated P(competent) and P(not
+//! competent), the label is that side's, and the verdict needs
+//! ContinueThreshold or StopThreshold (source
+//! "calibrated"); the deciding experience is the nearest of that label.
 CaZeroResult AssessCaZero(const Memory& memory, const search::Vector& g,
                           const std::vector<double>& v, double kernel_width,
-                          const MethodConfig& method);
+                          const MethodConfig& method, const std::vector<float>& reference_d2);
+
+//! The rule above without the calibration: the nearest kernel, or the
+//! environment overlap (how open prompts gather frames that look alike).
+CaZeroResult AssessCaZeroRule(const Memory& memory, const search::Vector& g,
+                              const std::vector<double>& v, double kernel_width,
+                              const MethodConfig& method);
 
 }  // namespace kenning::reasoning
 

@@ -76,10 +76,15 @@ Status CompetenceService::Load() {
   snap->versions.embedder = options_.embedder;
   snap->versions.references = options_.references_name + " (" + std::to_string(envs) +
                               " environments, " + std::to_string(cal.images) + " images)";
-  char buf[128];
+  char buf[160];
   std::snprintf(buf, sizeof(buf), "S*=%.6g scale=%.6g n=%lld continue_weight=%g", cal.kernel_width,
                 cal.scale, static_cast<long long>(cal.images), method.continue_weight);
   snap->versions.calibration = buf;
+  if (method.known_calibration.enabled) {
+    std::snprintf(buf, sizeof(buf), " known=calibrated stop=%g continue=%g", StopThreshold(method),
+                  ContinueThreshold(method));
+    snap->versions.calibration += buf;
+  }
 
   snap->default_policy = MakeSkillPolicy(method, {}, 0);
   // The skills' settings and statements first; then each stored skill's
@@ -142,7 +147,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   const MethodConfig& method = policy.method;
   a.versions = snap->versions;
   a.versions.settings = policy.summary;
-  a.known_threshold = method.known_threshold;
+  a.known_threshold = StopThreshold(method);
   a.continue_threshold = ContinueThreshold(method);
   a.expert_threshold = method.expert_threshold;
   a.id = "a" + id_prefix_ + "-" + std::to_string(++assessments_);
@@ -152,7 +157,8 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   const bool has_statements = model.expert->statement_count() > 0;
   VisualSpace::Distributions dist = visual.Distribute(g, has_statements);
   const std::vector<double>& n = dist.neighbourhood;
-  a.known = AssessCaZero(*model.memory, g, n, snap->calibration.kernel_width, method);
+  a.known =
+      AssessCaZero(*model.memory, g, n, snap->calibration.kernel_width, method, dist.reference_d2);
   if (has_statements) a.expert = model.expert->Assess(dist.relatedness, 3, dist.membership);
   a.decision = Decide(a.known, a.expert);
   a.stop_hold = method.stop_hold;
@@ -160,7 +166,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   const std::string session = SessionKey(a.skill, a.robot, a.session);
   if (method.stop_hold > 0 && a.decision.action == Action::kAskHuman) {
     if (sessions_.LastAction(session) == Action::kRequestAssistance) {
-      a.decision = HoldStop(a.decision, a.known, a.expert, method.known_threshold,
+      a.decision = HoldStop(a.decision, a.known, a.expert, StopThreshold(method),
                             method.expert_threshold, method.stop_hold);
     }
   }

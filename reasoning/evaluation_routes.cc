@@ -75,6 +75,7 @@ PreparedFrames Prepare(const VisualSpace& space, const LabelledSet& frames) {
     if (d.neighbourhood.empty()) d.neighbourhood = space.Neighbourhood(g);
     q.v.push_back(std::move(d.relatedness));
     q.n.push_back(std::move(d.neighbourhood));
+    q.d2.push_back(std::move(d.reference_d2));
     q.g.push_back(std::move(g));
   }
   return q;
@@ -95,7 +96,7 @@ StatusOr<ZeroScores> KnownVsNovel(const VisualSpace& space, double kernel_width,
   std::vector<double> p;
   std::vector<bool> is_known;
   for (size_t i = 0; i < q.g.size(); ++i) {
-    p.push_back(AssessCaZero(built, q.g[i], q.n[i], kernel_width, method).p_known);
+    p.push_back(AssessCaZero(built, q.g[i], q.n[i], kernel_width, method, q.d2[i]).p_known);
     is_known.push_back(known_set.count(queries.classes[queries.label[i]]) > 0);
   }
   ZeroScores s;
@@ -115,10 +116,10 @@ std::vector<RouteCounts> Drive(const VisualSpace& space, double kernel_width,
   for (size_t leg = 0; leg < legs.size(); ++leg) {
     const bool competent = leg % 2 == 0;
     for (size_t idx : legs[leg]) {
-      CaZeroResult zero = AssessCaZero(memory, q.g[idx], q.n[idx], kernel_width, method);
+      CaZeroResult zero = AssessCaZero(memory, q.g[idx], q.n[idx], kernel_width, method, q.d2[idx]);
       Decision d = Decide(zero, ExpertResult{});
       if (previous == Action::kRequestAssistance) {
-        d = HoldStop(d, zero, ExpertResult{}, method.known_threshold, method.expert_threshold,
+        d = HoldStop(d, zero, ExpertResult{}, StopThreshold(method), method.expert_threshold,
                      method.stop_hold);
       }
       previous = d.action;

@@ -49,6 +49,7 @@ RouteFigures FiguresOf(const std::vector<RouteCounts>& per_split);
 struct PreparedFrames {
   std::vector<search::Vector> g;
   std::vector<std::vector<double>> v, n;
+  std::vector<std::vector<float>> d2;  //!< nearest reference images (Distributions)
 };
 PreparedFrames Prepare(const VisualSpace& space, const LabelledSet& frames);
 

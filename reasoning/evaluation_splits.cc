@@ -1,9 +1,13 @@
 #include "reasoning/evaluation_splits.h"
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <random>
 #include <set>
+
+#include "reasoning/ca_zero.h"
+#include "reasoning/memory.h"
 
 namespace kenning::reasoning {
 namespace {
@@ -84,8 +88,15 @@ LabelledSet HalfOf(const LabelledSet& set, int parity) {
   return out;
 }
 
-StatusOr<SplitEvaluation> EvaluateSplits(const LabelledSet& pool, const LabelledSet& queries,
-                                         const MethodConfig& method, const SplitOptions& options) {
+namespace {
+
+// The splits of EvaluateSplits, each with its spaces (inside: every class a
+// reference; outside: the split's reference classes) and its routes.
+using SplitVisitor = std::function<Status(const ClassSplit&, const Space& inside,
+                                          const Space& outside, const std::vector<RouteLegs>&)>;
+
+Status ForEachSplit(const LabelledSet& pool, const LabelledSet& queries, const MethodConfig& method,
+                    const SplitOptions& options, const SplitVisitor& visit) {
   std::set<std::string> pool_classes(pool.classes.begin(), pool.classes.end());
   std::vector<std::string> classes;
   for (const std::string& c : queries.classes) {
@@ -94,34 +105,73 @@ StatusOr<SplitEvaluation> EvaluateSplits(const LabelledSet& pool, const Labelled
   KENNING_ASSIGN_OR_RETURN(
       std::vector<ClassSplit> splits,
       DrawClassSplits(classes, options.splits, options.reference_classes, options.seed));
-  SplitEvaluation out;
-  out.method = method.name;
   KENNING_ASSIGN_OR_RETURN(Space inside, MakeSpace(ByClass(pool, classes), method, queries));
   std::mt19937_64 rng(options.seed + 1);
-  const size_t weights = options.continue_weights.size();
-  std::vector<RouteCounts> in_counts, out_counts;
-  std::vector<std::vector<RouteCounts>> in_weighted(weights), out_weighted(weights);
-  std::vector<double> aurocs, eces;
   for (const ClassSplit& split : splits) {
     KENNING_ASSIGN_OR_RETURN(Space outside,
                              MakeSpace(ByClass(pool, split.references), method, queries));
     KENNING_ASSIGN_OR_RETURN(std::vector<RouteLegs> routes,
                              DrawRoutes(queries, ClassIndices(queries, split.others),
                                         options.routes, options.frames_per_leg, &rng));
-    in_counts.push_back(DriveAll(inside, method, routes));
-    out_counts.push_back(DriveAll(outside, method, routes));
-    for (size_t w = 0; w < weights; ++w) {
-      MethodConfig m = method;
-      m.continue_weight = options.continue_weights[w];
-      in_weighted[w].push_back(DriveAll(inside, m, routes));
-      out_weighted[w].push_back(DriveAll(outside, m, routes));
-    }
-    KENNING_ASSIGN_OR_RETURN(ZeroScores z,
-                             KnownVsNovel(outside.visual, outside.cal.kernel_width, pool, queries,
-                                          outside.q, method, split.references));
-    aurocs.push_back(z.auroc);
-    eces.push_back(z.ece);
+    KENNING_RETURN_IF_ERROR(visit(split, inside, outside, routes));
   }
+  return Status::Ok();
+}
+
+// Drives `legs` as Drive does (even legs competent unless `swapped`),
+// adding both labels' terms of every frame met with a non-empty memory.
+void Gather(const Space& s, const MethodConfig& policy, const RouteLegs& legs, bool swapped,
+            std::vector<KnownExample>* out) {
+  Memory memory;
+  int64_t next_id = 1;
+  for (size_t leg = 0; leg < legs.size(); ++leg) {
+    const bool competent = (leg % 2 == 0) != swapped;
+    for (size_t idx : legs[leg]) {
+      const search::Vector& g = s.q.g[idx];
+      if (!memory.empty()) {
+        const std::array<KnownTerms, 2> terms =
+            KnownCalibrationTermsOf(memory, g, s.q.n[idx], s.q.d2[idx], s.cal.kernel_width);
+        out->push_back({terms[0], competent});
+        out->push_back({terms[1], !competent});
+      }
+      const CaZeroResult zero =
+          AssessCaZero(memory, g, s.q.n[idx], s.cal.kernel_width, policy, s.q.d2[idx]);
+      if (Decide(zero, ExpertResult{}).action != Action::kAskHuman) continue;
+      Experience e{next_id++, competent, ExperienceSource::kHuman, search::Vector()};
+      memory = memory.WithFeatures(s.visual, e, g, s.q.n[idx]);
+    }
+  }
+}
+
+}  // namespace
+
+StatusOr<SplitEvaluation> EvaluateSplits(const LabelledSet& pool, const LabelledSet& queries,
+                                         const MethodConfig& method, const SplitOptions& options) {
+  SplitEvaluation out;
+  out.method = method.name;
+  const size_t weights = options.continue_weights.size();
+  std::vector<RouteCounts> in_counts, out_counts;
+  std::vector<std::vector<RouteCounts>> in_weighted(weights), out_weighted(weights);
+  std::vector<double> aurocs, eces;
+  KENNING_RETURN_IF_ERROR(
+      ForEachSplit(pool, queries, method, options,
+                   [&](const ClassSplit& split, const Space& inside, const Space& outside,
+                       const std::vector<RouteLegs>& routes) -> Status {
+                     in_counts.push_back(DriveAll(inside, method, routes));
+                     out_counts.push_back(DriveAll(outside, method, routes));
+                     for (size_t w = 0; w < weights; ++w) {
+                       MethodConfig m = method;
+                       m.continue_weight = options.continue_weights[w];
+                       in_weighted[w].push_back(DriveAll(inside, m, routes));
+                       out_weighted[w].push_back(DriveAll(outside, m, routes));
+                     }
+                     KENNING_ASSIGN_OR_RETURN(
+                         ZeroScores z, KnownVsNovel(outside.visual, outside.cal.kernel_width, pool,
+                                                    queries, outside.q, method, split.references));
+                     aurocs.push_back(z.auroc);
+                     eces.push_back(z.ece);
+                     return Status::Ok();
+                   }));
   out.inside = FiguresOf(in_counts);
   out.outside = FiguresOf(out_counts);
   out.auroc_known_refs = MeanAndSd(aurocs);
@@ -130,6 +180,26 @@ StatusOr<SplitEvaluation> EvaluateSplits(const LabelledSet& pool, const Labelled
     out.tradeoff.push_back(
         {options.continue_weights[w], FiguresOf(in_weighted[w]), FiguresOf(out_weighted[w])});
   }
+  return out;
+}
+
+StatusOr<std::vector<KnownExample>> GatherKnownExamples(const LabelledSet& pool,
+                                                        const LabelledSet& queries,
+                                                        const MethodConfig& policy,
+                                                        const SplitOptions& options) {
+  std::vector<KnownExample> out;
+  KENNING_RETURN_IF_ERROR(
+      ForEachSplit(pool, queries, policy, options,
+                   [&](const ClassSplit&, const Space& inside, const Space& outside,
+                       const std::vector<RouteLegs>& routes) -> Status {
+                     for (const RouteLegs& legs : routes) {
+                       for (bool swapped : {false, true}) {
+                         Gather(outside, policy, legs, swapped, &out);
+                         Gather(inside, policy, legs, swapped, &out);
+                       }
+                     }
+                     return Status::Ok();
+                   }));
   return out;
 }
 

@@ -8,6 +8,7 @@
 #include "base/status_or.h"
 #include "reasoning/evaluation.h"
 #include "reasoning/evaluation_routes.h"
+#include "reasoning/known_calibration.h"
 
 namespace kenning::reasoning {
 
@@ -62,6 +63,18 @@ struct SplitEvaluation {
 //! test). Routes A B A B as Drive replays them. Deterministic for a seed.
 StatusOr<SplitEvaluation> EvaluateSplits(const LabelledSet& pool, const LabelledSet& queries,
                                          const MethodConfig& method, const SplitOptions& options);
+
+//! Training examples for CA-zero's calibration (MethodConfig::
+//! known_calibration) from the same splits and routes as EvaluateSplits,
+//! outside and inside the references, each route driven twice (A competent
+//! then B not, and the labels swapped, so neither label comes first): every
+//! frame met with a non-empty memory gives both labels' terms, true for the
+//! label of its environment. `policy` decides which frames are asked (and
+//! join the memory with their truth), as Drive does without the stop hold.
+StatusOr<std::vector<KnownExample>> GatherKnownExamples(const LabelledSet& pool,
+                                                        const LabelledSet& queries,
+                                                        const MethodConfig& policy,
+                                                        const SplitOptions& options);
 
 }  // namespace kenning::reasoning
 

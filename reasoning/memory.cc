@@ -172,6 +172,13 @@ void Memory::AppendRow(const Experience& e, const float* g, const std::vector<do
     bound_ = space.projection();
     projection_ = bound_ ? bound_->dim() : 0;
     bound_width_ = projection_ > 0 ? (projection_ + 1 + 7) / 8 * 8 : 0;
+    for (std::vector<double>& mass : label_mass_)
+      mass.assign(static_cast<size_t>(environments_), 0.0);
+  }
+  const int label = e.competent ? 1 : 0;
+  label_count_[label] += 1;
+  for (size_t k = 0; k < v.size() && k < label_mass_[label].size(); ++k) {
+    label_mass_[label][k] += v[k];
   }
   size_t slot = chunks_.empty() ? 0 : size_ - starts_.back();
   bool placed = false;

@@ -117,6 +117,13 @@ class Memory {
   };
   Overlap BestOverlap(const float* sqrt_v, const bool* competent = nullptr) const;
 
+  //! How many experiences have this label, and the sum of their environment
+  //! distributions (one per environment; empty with an empty memory).
+  size_t LabelCount(bool competent) const { return label_count_[competent ? 1 : 0]; }
+  const std::vector<double>& LabelMass(bool competent) const {
+    return label_mass_[competent ? 1 : 0];
+  }
+
   //! ‖g − h_i‖² as Nearest scores it.
   float SquaredDistance(const search::Vector& g, size_t i) const;
 
@@ -145,6 +152,8 @@ class Memory {
   int dim_ = 0, environments_ = 0, projection_ = 0, bound_width_ = 0;
   std::shared_ptr<const BoundProjection> bound_;
   std::shared_ptr<const Graphs> graphs_;  // over rows [0, graphs_->rows)
+  size_t label_count_[2] = {0, 0};        // [competent]
+  std::vector<double> label_mass_[2];     // [competent][environment]
   // Concurrent frames' full scans of a chunk share passes. Every Memory
   // grown from one Build shares it (their chunks are mostly the same).
   std::shared_ptr<search::BatchedScan> scan_ = std::make_shared<search::BatchedScan>();

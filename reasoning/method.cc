@@ -45,12 +45,27 @@ MethodConfig DefaultMethod() {
   // validation concepts × the 15 scene15 environments (wink 100-d); see
   // docs/evaluation-expert.md.
   m.word_calibration = {true, 0.928, -0.064, -1.768};
+  // CA-zero calibrated on routes: fitted by `kenning eval --fit-known` on the
+  // validation half of scene15 test (split seed 101); the stop probability
+  // and the continue weight (continue at P ≥ 0.995) chosen there as the
+  // fewest questions with no unsafe verdict on the camera sweeps
+  // (docs/evaluation.md, "Honest selection").
+  m.known_calibration.enabled = true;
+  m.known_calibration.weights = {-0.6382, 14.7198, -17.1815, -0.8330, 66.0514, 5.6076,
+                                 -1.4284, 1.0332,  0.2256,   -2.6277, 6.7460,  -4.1356};
+  m.known_calibration.stop_probability = 0.9;
+  m.continue_weight = 20;
   return m;
 }
 
 double ContinueThreshold(const MethodConfig& method) {
   const double w = std::max(1.0, method.continue_weight);
-  return 1.0 - (1.0 - method.known_threshold) / w;
+  return 1.0 - (1.0 - StopThreshold(method)) / w;
+}
+
+double StopThreshold(const MethodConfig& method) {
+  return method.known_calibration.enabled ? method.known_calibration.stop_probability
+                                          : method.known_threshold;
 }
 
 std::vector<std::string> MethodNames() { return {"default", "paper"}; }
@@ -97,11 +112,18 @@ StatusOr<MethodConfig> MethodFromSpec(const std::string& spec) {
         return InvalidArgumentError("method '" + spec + "': hold must be from 0 to 1");
       }
       m.stop_hold = value;
+    } else if (key == "calibrated") {
+      m.known_calibration.enabled = value != 0;
+    } else if (key == "stop") {
+      if (value <= 0 || value >= 1) {
+        return InvalidArgumentError("method '" + spec + "': stop must lie between 0 and 1");
+      }
+      m.known_calibration.stop_probability = value;
     } else {
       return InvalidArgumentError(
           "method '" + spec + "': unknown setting '" + key +
           "'; the settings are threshold, weight, coverage, peak, overlap_continues, k, merge, "
-          "hold");
+          "hold, calibrated, stop");
     }
   }
   m.name = spec;

@@ -93,6 +93,22 @@ struct WordCalibration {
   double intercept = 0;
 };
 
+//! CA-zero's probabilities calibrated on routes (reasoning/known_calibration.h).
+//! Enabled, a frame's verdict comes from two logistic models, one per label
+//! L: P(the robot's competence here is L) from the nearest memories of each
+//! label, the nearest reference image, the label's share among the frame's
+//! nearest neighbours of references and memory together, how the memory's
+//! answers spread over the reference environments and the environment
+//! overlap. `weights` (KnownCalibrationTerms() of them) are fitted by
+//! `kenning eval --fit-known` on the validation half. The verdict is
+//! incompetent at P(not competent) ≥ `stop_probability` and competent at
+//! P(competent) ≥ 1 − (1 − stop_probability) / continue_weight.
+struct KnownCalibration {
+  bool enabled = false;
+  std::vector<double> weights;
+  double stop_probability = 0.9;
+};
+
 //! A complete assessment method. Every answer names it.
 struct MethodConfig {
   std::string name;
@@ -156,6 +172,7 @@ struct MethodConfig {
   int competence_k = 1;                //!< 1: nearest label (paper); >1: kernel-weighted k nearest
   double expert_threshold = 0.5;       //!< P(statement) at or above: the statement applies
   WordCalibration word_calibration;    //!< statements the knowledge graph does not define
+  KnownCalibration known_calibration;  //!< CA-zero calibrated on routes
   MemoryIndexConfig memory_index;      //!< how the memory is searched (not the answer's meaning)
   ReferenceScanConfig reference_scan;  //!< how the reference images are scanned (likewise)
 };
@@ -166,8 +183,11 @@ MethodConfig PaperMethod();
 MethodConfig DefaultMethod();
 
 //! P(known) a competent verdict (action continue) needs:
-//! 1 − (1 − known_threshold) / continue_weight; known_threshold at weight 1.
+//! 1 − (1 − StopThreshold(method)) / continue_weight; StopThreshold at weight 1.
 double ContinueThreshold(const MethodConfig& method);
+//! P(known) an incompetent verdict (request_assistance) needs: the
+//! calibration's stop_probability when it is enabled, else known_threshold.
+double StopThreshold(const MethodConfig& method);
 
 //! "paper" or "default"; NotFound names the methods that exist.
 StatusOr<MethodConfig> MethodByName(const std::string& name);
@@ -177,7 +197,8 @@ std::vector<std::string> MethodNames();
 //! "NAME/key=value/…" with keys threshold (known_threshold), weight
 //! (continue_weight), coverage (overlap_min_coverage), peak
 //! (overlap_min_peak), k (overlap_k), overlap_continues (0 or 1), merge
-//! (merge_fraction), hold (stop_hold). The variant is named by the whole
+//! (merge_fraction), hold (stop_hold), calibrated (known_calibration.enabled,
+//! 0 or 1), stop (known_calibration.stop_probability). The variant is named by the whole
 //! spec. NotFound for an unknown method, InvalidArgument for an unknown key
 //! or a value that is not a number.
 StatusOr<MethodConfig> MethodFromSpec(const std::string& spec);

@@ -60,7 +60,7 @@ std::optional<PromptRef> OpenPrompts::JoinOrRaise(const ModelSnapshot& snap,
       // The same test as a memory of the prompt's frame alone: CA-zero's
       // kernel or (default method) environment overlap.
       const double closeness =
-          AssessCaZero(p->frame, g, n, snap.calibration.kernel_width, policy.method).p_known;
+          AssessCaZeroRule(p->frame, g, n, snap.calibration.kernel_width, policy.method).p_known;
       if (closeness < best) continue;
       if (joined == open.end() || closeness > best || p->id < joined->id) {
         joined = p;

@@ -321,7 +321,10 @@ VisualSpace::Distributions VisualSpace::Distribute(const search::Vector& g,
     out.relatedness = KernelShare(d2, 0, kernel_width_);
     if (method_.fit_share_width) out.membership = KernelShare(d2, 0, share_width_);
   }
-  if (overlap) out.neighbourhood = KernelShare(d2, method_.overlap_k, overlap_width(), true);
+  if (overlap) {
+    out.neighbourhood =
+        KernelShare(d2, method_.overlap_k, overlap_width(), true, &out.reference_d2);
+  }
   return out;
 }
 
@@ -356,7 +359,8 @@ std::vector<std::vector<double>> VisualSpace::Neighbourhoods(const search::Matri
 }
 
 std::vector<double> VisualSpace::KernelShare(const Scan& scan, Eigen::Index k, double width,
-                                             bool neighbourhood) const {
+                                             bool neighbourhood,
+                                             std::vector<float>* nearest_d2) const {
   // A softmax of −d²/S² over the (k nearest) reference images, summed per
   // environment. Subtracting the smallest d² keeps far frames from underflowing.
   std::vector<double> v(names_.size(), 0.0);
@@ -376,8 +380,17 @@ std::vector<double> VisualSpace::KernelShare(const Scan& scan, Eigen::Index k, d
     }
     min_d2 = std::numeric_limits<float>::infinity();
     for (Eigen::Index i : order) min_d2 = std::min(min_d2, d2[i]);
+    if (nearest_d2) {
+      nearest_d2->clear();
+      for (Eigen::Index i : order) nearest_d2->push_back(d2[i]);
+      std::sort(nearest_d2->begin(), nearest_d2->end());
+    }
   } else {
     min_d2 = *std::min_element(d2, d2 + n);
+    if (nearest_d2) {
+      nearest_d2->assign(d2, d2 + n);
+      std::sort(nearest_d2->begin(), nearest_d2->end());
+    }
   }
   const size_t count = nearest ? order.size() : static_cast<size_t>(n);
   auto image = [&](size_t j) { return nearest ? order[j] : static_cast<Eigen::Index>(j); };

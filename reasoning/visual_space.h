@@ -71,6 +71,10 @@ class VisualSpace {
     //! the frame's distribution over environments, for concepts the
     //! knowledge graph defines as sets of environments.
     std::vector<double> membership;
+    //! With the neighbourhood: the squared distances to the overlap_k
+    //! nearest reference images (all when there are no more), ascending
+    //! (KnownCalibration reads them).
+    std::vector<float> reference_d2;
   };
   Distributions Distribute(const search::Vector& g, bool with_relatedness) const;
 
@@ -127,8 +131,11 @@ class VisualSpace {
   std::vector<double> PrototypeKernels(const search::Vector& g) const;
   // With `neighbourhood`, all zero for a frame the references do not cover
   // (Covered).
+  // `nearest_d2`, when given: the k nearest squared distances (all when k is 0
+  // or at least the image count), ascending.
   std::vector<double> KernelShare(const Scan& scan, Eigen::Index k, double width,
-                                  bool neighbourhood = false) const;
+                                  bool neighbourhood = false,
+                                  std::vector<float>* nearest_d2 = nullptr) const;
   // Whether a frame with this neighbourhood share and squared distance to its
   // nearest reference image is covered (MethodConfig::overlap_min_coverage,
   // overlap_min_peak).

@@ -20,7 +20,7 @@ json SkillJson(const ontology::Skill& s, ApiState& state) {
   const std::shared_ptr<const reasoning::ModelSnapshot> snap = state.deps.service->snapshot();
   const reasoning::SkillPolicy& policy = snap->Policy(s.name);
   json j = ontology::ToJson(s);
-  j["effective"] = {{"known_threshold", policy.method.known_threshold},
+  j["effective"] = {{"known_threshold", reasoning::StopThreshold(policy.method)},
                     {"expert_threshold", policy.method.expert_threshold},
                     {"continue_weight", policy.method.continue_weight},
                     {"prompt_timeout_s", policy.prompt_timeout_ms / 1000},

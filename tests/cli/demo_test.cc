@@ -66,9 +66,11 @@ TEST(DemoCommandTest, AsksInNewEnvironmentsAndNoMoreOnTheSecondPass) {
     EXPECT_TRUE(env1["first_frame_asked"].get<bool>()) << j["passes"].dump(2);
     EXPECT_GE(env1["asks"].get<int>(), 1);
     EXPECT_EQ(env1["wrong"], 0) << j["passes"].dump(2);
-    // The same route again: no more asks than the first time.
-    EXPECT_LE(env2["asks"].get<int>(), env1["asks"].get<int>()) << j["passes"].dump(2);
+    EXPECT_EQ(env2["frames"], 15);
   }
+  // The same route again, with new photos: fewer asks than the first time
+  // (the memory holds the first pass's answers).
+  EXPECT_LT(second["asks"].get<int>(), first["asks"].get<int>()) << j["passes"].dump(2);
   // Never `continue` where the robot is not competent. The default goes on
   // only near a competent memory (docs/evaluation.md), so photos of the
   // competent environment are asked about more often than they were, and

@@ -4,21 +4,13 @@
 
 #include <cmath>
 
+#include "tests/reasoning/plane_points.h"
+
 namespace kenning::reasoning {
 namespace {
 
-search::Matrix Rows(std::initializer_list<std::pair<float, float>> points) {
-  search::Matrix m(static_cast<Eigen::Index>(points.size()), 2);
-  Eigen::Index i = 0;
-  for (auto [x, y] : points) {
-    m(i, 0) = x;
-    m(i, 1) = y;
-    ++i;
-  }
-  return m;
-}
-
-search::Vector V2(float x, float y) { return (search::Vector(2) << x, y).finished(); }
+using testing::Rows;
+using testing::V2;
 
 MethodConfig RawNearest() {
   MethodConfig m = PaperMethod();
@@ -42,14 +34,14 @@ class CaZeroTest : public ::testing::Test {
   }
   CaZeroResult At(float x, float y, const MethodConfig& m) {
     search::Vector g = space_.Features(V2(x, y));
-    return AssessCaZero(memory_, g, space_.Neighbourhood(g), 1.0, m);
+    return AssessCaZero(memory_, g, space_.Neighbourhood(g), 1.0, m, {});
   }
   VisualSpace space_;
   Memory memory_;
 };
 
 TEST_F(CaZeroTest, EmptyMemoryIsUnknownWithZeroProbability) {
-  CaZeroResult r = AssessCaZero(Memory(), V2(0, 0), {}, 1.0, RawNearest());
+  CaZeroResult r = AssessCaZero(Memory(), V2(0, 0), {}, 1.0, RawNearest(), {});
   EXPECT_EQ(r.p_known, 0.0);
   EXPECT_FALSE(r.has_nearest);
   EXPECT_EQ(r.verdict, Verdict::kUnknown);
@@ -101,14 +93,14 @@ TEST_F(CaZeroTest, EnvironmentOverlapGeneralisesAnAnswerToItsEnvironment) {
   // {a, b}: memory weights 1+e⁻¹ vs e⁻³⁶+e⁻³⁷ (≈ 1, 0); the frame weights
   // e⁻⁶·²⁵+e⁻²·²⁵ vs ≈ e⁻⁴² (≈ 1, 0), so the overlap is ≈ 1.
   search::Vector g = space->Features(V2(0, 2.5));
-  CaZeroResult r = AssessCaZero(*memory, g, space->Neighbourhood(g), 1.0, m);
+  CaZeroResult r = AssessCaZero(*memory, g, space->Neighbourhood(g), 1.0, m, {});
   EXPECT_GT(r.p_known, 0.999);
   EXPECT_EQ(r.source, "environment");
   EXPECT_EQ(r.verdict, Verdict::kCompetent);
   // Halfway between a and b the distributions are (0.5, 0.5) and (1, 0):
   // overlap sqrt(0.5) ≈ 0.707, still above the 0.5 threshold.
   search::Vector mid = space->Features(V2(3, 0.5));
-  CaZeroResult half = AssessCaZero(*memory, mid, space->Neighbourhood(mid), 1.0, m);
+  CaZeroResult half = AssessCaZero(*memory, mid, space->Neighbourhood(mid), 1.0, m, {});
   EXPECT_NEAR(half.p_known, std::sqrt(0.5), 1e-4);
 }
 

@@ -86,9 +86,12 @@ LabelledSet Lines(const std::vector<std::pair<float, float>>& centres,
 const std::vector<std::pair<float, float>> kCentres = {{100, 0}, {0, 100}, {0, 0}};
 const std::vector<std::string> kNames = {"a", "b", "r"};
 
+// The default's rule, without the calibration fitted on scene15: the toy
+// world's figures below are worked out from the rule.
 MethodConfig RawDefault() {
   MethodConfig m = DefaultMethod();
   m.features = VisualFeatures::kRaw;
+  m.known_calibration.enabled = false;
   return m;
 }
 
@@ -148,6 +151,21 @@ TEST(EvaluateSplitsTest, DefaultGoesOnOnlyOnVisualNearness) {
   EXPECT_DOUBLE_EQ(r->inside.asked.mean, 7.0 / 12);
   EXPECT_DOUBLE_EQ(r->inside.wrong.mean, 0.0);
   EXPECT_DOUBLE_EQ(r->inside.unsafe.mean, 0.0);
+}
+
+// The default as served, calibrated: going on needs a competent memory
+// nearby, and B's frames lie 100 or more from every frame of A (the
+// competent side's terms are then all 0 but the intercept's, counts and
+// the reference image's), so no frame of B is ever told `continue`.
+TEST(EvaluateSplitsTest, CalibratedDefaultNeverGoesOnInB) {
+  MethodConfig m = DefaultMethod();
+  m.features = VisualFeatures::kRaw;
+  ASSERT_TRUE(m.known_calibration.enabled);
+  auto r = EvaluateSplits(Squares(kCentres, kNames), Lines(kCentres, kNames), m, TinySplits());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_DOUBLE_EQ(r->outside.unsafe.mean, 0.0);
+  EXPECT_DOUBLE_EQ(r->inside.unsafe.mean, 0.0);
+  EXPECT_GE(r->outside.asked.mean, 2.0 / 12);  // entering A and entering B
 }
 
 // The paper's kernel knows only frames within S* of a memory: the photos are

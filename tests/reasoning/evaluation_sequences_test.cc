@@ -83,6 +83,7 @@ TEST_F(EvaluateSequencesTest, PaperAsksOncePerVisit) {
 TEST_F(EvaluateSequencesTest, OverlapOutsideTheReferencesGoesOnInB) {
   MethodConfig m = DefaultMethod();
   m.features = VisualFeatures::kRaw;
+  m.known_calibration.enabled = false;  // the rule, worked out above
   m.overlap_continues = true;
   auto r = EvaluateSequences(pool_, sequences_, *semantic_, m, options_, dir_ / "s");
   ASSERT_TRUE(r.ok()) << r.status().ToString();
@@ -106,6 +107,7 @@ TEST_F(EvaluateSequencesTest, OverlapOutsideTheReferencesGoesOnInB) {
 TEST_F(EvaluateSequencesTest, DefaultIsNeverUnsafeOutside) {
   MethodConfig m = DefaultMethod();
   m.features = VisualFeatures::kRaw;
+  m.known_calibration.enabled = false;  // the rule, worked out above
   auto r = EvaluateSequences(pool_, sequences_, *semantic_, m, options_, dir_ / "s");
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_DOUBLE_EQ(r->outside.asked.mean, 2.0 / 40);
@@ -116,6 +118,18 @@ TEST_F(EvaluateSequencesTest, DefaultIsNeverUnsafeOutside) {
   EXPECT_DOUBLE_EQ(r->inside.waiting.mean, 6.0 / 40);
   EXPECT_DOUBLE_EQ(r->inside.wrong.mean, 0.0);
   EXPECT_DOUBLE_EQ(r->inside.unsafe.mean, 0.0);
+}
+
+// The default as served, calibrated, through the service: B's frames are
+// far from every competent memory, so none is told `continue`.
+TEST_F(EvaluateSequencesTest, CalibratedDefaultIsNeverUnsafe) {
+  MethodConfig m = DefaultMethod();
+  m.features = VisualFeatures::kRaw;
+  auto r = EvaluateSequences(pool_, sequences_, *semantic_, m, options_, dir_ / "s");
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_DOUBLE_EQ(r->outside.unsafe.mean, 0.0);
+  EXPECT_DOUBLE_EQ(r->inside.unsafe.mean, 0.0);
+  EXPECT_GE(r->outside.asked.mean, 2.0 / 40);  // entering A and entering B
 }
 
 }  // namespace

@@ -47,6 +47,7 @@ TEST(EvaluationTest, SeparableClustersAreSolvedByTheEnvironmentOverlap) {
   // where these clusters are, that is what lets one answer cover its class).
   MethodConfig method = DefaultMethod();
   method.overlap_continues = true;
+  method.known_calibration.enabled = false;
   auto r = Evaluate(data, method, options);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_DOUBLE_EQ(r->zero_auroc, 1.0);

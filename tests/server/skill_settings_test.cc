@@ -43,7 +43,34 @@ class SkillSettingsTest : public ServerTest {
   }
 };
 
+// The default as served: CA-zero calibrated, stops at P ≥ 0.9 and goes on at
+// P ≥ 1 − (1 − 0.9) / 20 = 0.995; every answer names both.
+TEST_F(SkillSettingsTest, TheCalibratedDefaultNamesItsThresholds) {
+  const json fresh = Skill();
+  EXPECT_EQ(fresh["effective"]["continue_weight"], 20.0);
+  EXPECT_EQ(fresh["effective"]["known_threshold"], 0.9);
+  const json a = AssessAt(0.2f, 0.2f).json();
+  EXPECT_DOUBLE_EQ(a["known"]["threshold"].get<double>(), 0.9) << a.dump();
+  EXPECT_NE(a["versions"]["calibration"].get<std::string>().find(
+                "known=calibrated stop=0.9 continue=0.995"),
+            std::string::npos)
+      << a.dump();
+  // A skill's known_threshold is the calibrated stop probability.
+  ASSERT_EQ(Patch({{"version", 1}, {"known_threshold", 0.8}}).status, 200);
+  EXPECT_EQ(Skill()["effective"]["known_threshold"], 0.8);
+  const json after = AssessAt(0.2f, 0.2f).json();
+  EXPECT_DOUBLE_EQ(after["known"]["threshold"].get<double>(), 0.8) << after.dump();
+  EXPECT_NE(after["versions"]["settings"].get<std::string>().find("known_threshold=0.8 "),
+            std::string::npos)
+      << after.dump();
+}
+
+// The rule without the calibration, whose P(known) is the kernel read off
+// the toy world.
 TEST_F(SkillSettingsTest, AnAdminRaisesTheContinueWeightAndTheNextFrameIsAskedAbout) {
+  method_.known_calibration.enabled = false;
+  method_.continue_weight = 1;
+  StartServer();
   const json fresh = Skill();
   EXPECT_EQ(fresh["version"], 1);
   EXPECT_TRUE(fresh["settings"]["continue_weight"].is_null());

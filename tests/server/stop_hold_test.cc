@@ -20,6 +20,7 @@ using nlohmann::json;
 TEST_F(ServerTest, AStopHoldsWhileTheEvidenceIsAtLeastHalfTheThreshold) {
   ASSERT_EQ(method_.stop_hold, 0.5);
   method_.known = reasoning::KnownMeasure::kNearestKernel;
+  method_.known_calibration.enabled = false;
   StartServer();
   // The kitchen, answered not competent.
   const json first = AssessAt(0.2f, 6.2f, "setup").json();

@@ -251,12 +251,14 @@ try {
       });
 
   await check('a wrong answer is retracted from the page; the frame is asked again', async () => {
-    const a = await assess(tokens.r1, 'r1', image('bedroom', 0));
-    assert(a.action === 'ask_human' && a.prompt, `first bedroom frame: ${a.action}`);
+    // A session of its own: right after the kitchen's stop a frame nobody
+    // knows could keep the stop (the stop hold).
+    const a = await assess(tokens.r1, 'r1', image('coast', 0), 'drive-retract');
+    assert(a.action === 'ask_human' && a.prompt, `first coast frame: ${a.action}`);
     const answered = await api('POST', `/v1/prompts/${a.prompt.id}/answer`, tokens.expert,
         {competent: true, comment: 'by mistake'});
     assert(answered.status === 200, `answer: ${answered.status} ${answered.text}`);
-    const wrong = await assess(tokens.r1, 'r1', image('bedroom', 0));
+    const wrong = await assess(tokens.r1, 'r1', image('coast', 0), 'drive-retract');
     assert(wrong.action === 'continue', `after the wrong answer: ${wrong.action}`);
     await view(page, 'inbox');
     const item = `#answered-list li[data-answered-id="${a.prompt.id}"]`;
@@ -266,7 +268,7 @@ try {
     // The prompt waits again, as a card with its two answers.
     await page.waitForSelector(`#prompt-list li[data-prompt-id="${a.prompt.id}"]`,
         {timeout: 10000});
-    const again = await assess(tokens.r1, 'r1', image('bedroom', 0));
+    const again = await assess(tokens.r1, 'r1', image('coast', 0), 'drive-retract');
     assert(again.action === 'ask_human' && again.prompt && again.prompt.id === a.prompt.id,
         `after the retraction: ${again.action}, prompt ${again.prompt && again.prompt.id}`);
     const rows = (await api('GET', '/v1/audit?action=prompt.retract', tokens.auditor)).json.rows;

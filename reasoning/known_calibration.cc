@@ -1,0 +1,142 @@
+#include "reasoning/known_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+namespace kenning::reasoning {
+namespace {
+
+constexpr int kNearestMemories = 16;
+constexpr size_t kNeighbours = 20;
+constexpr double kShareFraction = 0.6;
+
+double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
+
+}  // namespace
+
+std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const search::Vector& g,
+                                                  const std::vector<double>& v,
+                                                  const std::vector<float>& reference_d2,
+                                                  double kernel_width) {
+  const double s2 = kernel_width * kernel_width;
+  thread_local std::vector<Memory::Match> nearest;
+  memory.Nearest(g, kNearestMemories, &nearest);
+  const double c =
+      reference_d2.empty() ? std::numeric_limits<double>::infinity() : reference_d2.front() / s2;
+
+  // The frame's 20 nearest among the nearest references and memories.
+  struct Neighbour {
+    double d2;
+    int label;  // -1 reference, 0 not competent, 1 competent
+  };
+  thread_local std::vector<Neighbour> pool;
+  pool.clear();
+  for (float d2 : reference_d2) pool.push_back({d2 / s2, -1});
+  for (const Memory::Match& m : nearest) {
+    pool.push_back({m.squared_distance / s2, memory.entry(m.index).competent ? 1 : 0});
+  }
+  const size_t take = std::min(kNeighbours, pool.size());
+  std::partial_sort(pool.begin(), pool.begin() + static_cast<std::ptrdiff_t>(take), pool.end(),
+                    [](const Neighbour& x, const Neighbour& y) { return x.d2 < y.d2; });
+  double share[2] = {0, 0}, total = 0;
+  const double inverse = 1.0 / (kShareFraction * kShareFraction);
+  for (size_t i = 0; i < take; ++i) {
+    const double w = std::exp(-(pool[i].d2 - pool[0].d2) * inverse);
+    total += w;
+    if (pool[i].label >= 0) share[pool[i].label] += w;
+  }
+  if (total > 0) {
+    share[0] /= total;
+    share[1] /= total;
+  }
+
+  std::vector<float> sqrt_v(v.size());
+  for (size_t e = 0; e < v.size(); ++e) sqrt_v[e] = static_cast<float>(std::sqrt(v[e]));
+  double overlap[2] = {0, 0};
+  for (int label = 0; label < 2; ++label) {
+    if (memory.LabelCount(label == 1) == 0 || v.empty()) continue;
+    const bool competent = label == 1;
+    overlap[label] = std::clamp(
+        static_cast<double>(memory.BestOverlap(sqrt_v.data(), &competent).coefficient), 0.0, 1.0);
+  }
+
+  std::array<KnownTerms, 2> out{};
+  for (int side = 0; side < 2; ++side) {
+    const bool competent = side == 0;
+    const int label = competent ? 1 : 0, other = 1 - label;
+    // The kernel exp(−d²/S*²) to the nearest memory of a label: 0 when none
+    // is among the 16 nearest (or the label has none at all).
+    auto kernel_to = [&](bool want, double sharpness) {
+      for (const Memory::Match& m : nearest) {
+        if (memory.entry(m.index).competent == want) {
+          return std::exp(-sharpness * m.squared_distance / s2);
+        }
+      }
+      return 0.0;
+    };
+    double transfer = 0;
+    const std::vector<double>& mine = memory.LabelMass(competent);
+    const std::vector<double>& theirs = memory.LabelMass(!competent);
+    for (size_t e = 0; e < v.size() && e < mine.size(); ++e) {
+      transfer += v[e] * mine[e] / (mine[e] + theirs[e] + 1.0);
+    }
+    KnownTerms& t = out[static_cast<size_t>(side)];
+    t[0] = 1;
+    t[1] = kernel_to(competent, 1.0);
+    t[2] = kernel_to(!competent, 1.0);
+    t[3] = std::exp(-c);
+    t[4] = kernel_to(competent, 4.0);
+    t[5] = memory.LabelCount(!competent) > 0 ? 1 : 0;
+    t[6] = std::log1p(static_cast<double>(memory.LabelCount(competent)));
+    // Environment-level evidence argues only for a stop: two environments
+    // the references do not show spread over the same reference
+    // environments, so going on needs visual nearness to a competent memory.
+    t[7] = competent ? 0.0 : transfer;
+    t[8] = competent ? 0.0 : overlap[label];
+    t[9] = overlap[other];
+    t[10] = share[label];
+    t[11] = share[other];
+  }
+  return out;
+}
+
+double KnownProbability(const std::vector<double>& weights, const KnownTerms& terms) {
+  if (weights.size() != terms.size()) return 0;
+  double z = 0;
+  for (size_t i = 0; i < terms.size(); ++i) z += weights[i] * terms[i];
+  return Sigmoid(z);
+}
+
+StatusOr<std::vector<double>> FitKnownCalibration(const std::vector<KnownExample>& examples,
+                                                  double ridge) {
+  size_t positives = 0;
+  for (const KnownExample& e : examples) positives += e.truth ? 1 : 0;
+  if (positives == 0 || positives == examples.size()) {
+    return InvalidArgumentError("fitting CA-zero's calibration needs frames of both outcomes (" +
+                                std::to_string(positives) + " of " +
+                                std::to_string(examples.size()) + " true)");
+  }
+  constexpr int n = kKnownCalibrationTerms;
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    Eigen::VectorXd gradient = ridge * w;
+    Eigen::MatrixXd hessian = ridge * Eigen::MatrixXd::Identity(n, n);
+    for (const KnownExample& e : examples) {
+      const Eigen::Map<const Eigen::VectorXd> x(e.terms.data(), n);
+      const double p = Sigmoid(w.dot(x));
+      gradient += (p - (e.truth ? 1.0 : 0.0)) * x;
+      hessian.selfadjointView<Eigen::Lower>().rankUpdate(x, p * (1 - p));
+    }
+    hessian.triangularView<Eigen::StrictlyUpper>() = hessian.transpose();
+    const Eigen::VectorXd step = hessian.ldlt().solve(gradient);
+    w -= step;
+    if (step.norm() < 1e-9 * (1 + w.norm())) break;
+  }
+  return std::vector<double>(w.data(), w.data() + n);
+}
+
+}  // namespace kenning::reasoning
