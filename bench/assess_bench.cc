@@ -243,9 +243,19 @@ void BM_AssessDefault1M(benchmark::State& state) {
   state.counters["build_s"] = large.build_seconds;
 }
 
+// The default's rule, CA-zero without its calibration (default/calibrated=0/
+// weight=1): what bench/assess_numpy.py computes and --dump checks.
+reasoning::MethodConfig DefaultRule() {
+  reasoning::MethodConfig m = reasoning::DefaultMethod();
+  m.known_calibration.enabled = false;
+  m.continue_weight = 1;
+  return m;
+}
+
 void BM_AssessDefault(benchmark::State& state) {
   Assess(state, reasoning::DefaultMethod(), "default");
 }
+void BM_AssessRule(benchmark::State& state) { Assess(state, DefaultRule(), "rule"); }
 void BM_AssessPaper(benchmark::State& state) { Assess(state, reasoning::PaperMethod(), "paper"); }
 // The default method with every reference distance exact (no principal-
 // component sketch, ReferenceScanConfig::components 0), for comparison.
@@ -255,21 +265,22 @@ void BM_AssessDefaultExact(benchmark::State& state) {
   Assess(state, method, "default-exact");
 }
 BENCHMARK(BM_AssessDefault)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AssessRule)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AssessDefaultExact)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AssessPaper)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AssessDefault1M)->Unit(benchmark::kMicrosecond);
 
 // --dump=DIR: the 10k fixture's raw inputs as float32 .npy files
 // (references, memory, env_words, concepts, frames, and the labels
-// memory_competent and statement_competent as 0/1 columns) and, per method,
+// memory_competent and statement_competent as 0/1 columns) and, per method
+// (the default's rule, DefaultRule, under the name "default"),
 // its calibration (space_<method>.npy: the features' scale, S* and the share
 // width, the numbers the service also computes once) and each frame's verdict
 // (1 competent, −1 incompetent, 0 unknown) and P(known) as
 // answers_<method>.npy (64 × 2), so that bench/assess_numpy.py --check DIR
 // can show it computes the same assessment.
 int Dump(const std::string& dir) {
-  for (const reasoning::MethodConfig& method :
-       {reasoning::DefaultMethod(), reasoning::PaperMethod()}) {
+  for (const reasoning::MethodConfig& method : {DefaultRule(), reasoning::PaperMethod()}) {
     Fixture f = Build(method, 10000, 100);
     search::Matrix frames(static_cast<Eigen::Index>(f.frames.size()), kDim);
     search::Matrix answers(frames.rows(), 2);

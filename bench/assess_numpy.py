@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """One frame's assessment written in vectorised numpy: the baseline for bench/assess_bench.
 
-The same computation as kenning's default method (reasoning/visual_space.cc,
+The same computation as kenning's default method's rule, CA-zero without its
+calibration on routes (default/calibrated=0/weight=1; reasoning/visual_space.cc,
 memory.cc, ca_zero.cc, ca_expert.cc, decision.cc), with everything that does
 not depend on the frame computed once, as kenning's snapshot holds it: the
 reference images and memory rows as kenning keeps them (features L2-normalised,

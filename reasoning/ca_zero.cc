@@ -76,14 +76,14 @@ CaZeroResult AssessCaZeroRule(const Memory& memory, const search::Vector& g,
 CaZeroResult AssessCaZero(const Memory& memory, const search::Vector& g,
                           const std::vector<double>& v, double kernel_width,
                           const MethodConfig& method, const std::vector<float>& reference_d2) {
-  CaZeroResult r = AssessCaZeroRule(memory, g, v, kernel_width, method);
   const KnownCalibration& calibration = method.known_calibration;
   if (!calibration.enabled || memory.empty() ||
       calibration.weights.size() != static_cast<size_t>(kKnownCalibrationTerms)) {
-    return r;
+    return AssessCaZeroRule(memory, g, v, kernel_width, method);
   }
+  thread_local std::vector<Memory::Match> nearest;
   const std::array<KnownTerms, 2> terms =
-      KnownCalibrationTermsOf(memory, g, v, reference_d2, kernel_width);
+      KnownCalibrationTermsOf(memory, g, v, reference_d2, kernel_width, &nearest);
   // A label no answer has given yet is not known anywhere: a frame unlike
   // every competent memory is unknown, not incompetent by elimination.
   const double competent =
@@ -91,27 +91,26 @@ CaZeroResult AssessCaZero(const Memory& memory, const search::Vector& g,
   const double not_competent =
       memory.LabelCount(false) > 0 ? KnownProbability(calibration.weights, terms[1]) : 0.0;
   const bool side = competent >= not_competent;
+  CaZeroResult r;
+  r.source = "calibrated";
+  r.has_nearest = true;
   r.p_known = side ? competent : not_competent;
   r.label = side ? 1.0 : -1.0;
   r.competence = r.p_known * r.label;
-  r.source = "calibrated";
-  r.verdict = Verdict::kUnknown;
   if (side && competent >= ContinueThreshold(method)) r.verdict = Verdict::kCompetent;
-  if (!side && not_competent >= StopThreshold(method)) {
-    r.verdict = Verdict::kIncompetent;
-  }
-  if (r.nearest_competent != side) {
-    // The explanation names the nearest experience of the side that won.
-    thread_local std::vector<Memory::Match> nearest;
-    memory.Nearest(g, 16, &nearest);
-    for (const Memory::Match& m : nearest) {
-      if (memory.entry(m.index).competent != side) continue;
-      r.nearest_id = memory.entry(m.index).id;
-      r.distance = std::sqrt(m.squared_distance);
-      r.nearest_competent = side;
+  if (!side && not_competent >= StopThreshold(method)) r.verdict = Verdict::kIncompetent;
+  // The explanation names the nearest experience of the side that won (the
+  // nearest of all when none of its label is among the 16 nearest).
+  const Memory::Match* decider = &nearest.front();
+  for (const Memory::Match& m : nearest) {
+    if (memory.entry(m.index).competent == side) {
+      decider = &m;
       break;
     }
   }
+  r.nearest_id = memory.entry(decider->index).id;
+  r.distance = std::sqrt(decider->squared_distance);
+  r.nearest_competent = memory.entry(decider->index).competent;
   return r;
 }
 

@@ -21,9 +21,11 @@ double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const search::Vector& g,
                                                   const std::vector<double>& v,
                                                   const std::vector<float>& reference_d2,
-                                                  double kernel_width) {
+                                                  double kernel_width,
+                                                  std::vector<Memory::Match>* nearest_out) {
   const double s2 = kernel_width * kernel_width;
-  thread_local std::vector<Memory::Match> nearest;
+  thread_local std::vector<Memory::Match> own;
+  std::vector<Memory::Match>& nearest = nearest_out ? *nearest_out : own;
   memory.Nearest(g, kNearestMemories, &nearest);
   const double c =
       reference_d2.empty() ? std::numeric_limits<double>::infinity() : reference_d2.front() / s2;

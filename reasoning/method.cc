@@ -46,15 +46,16 @@ MethodConfig DefaultMethod() {
   // docs/evaluation-expert.md.
   m.word_calibration = {true, 0.928, -0.064, -1.768};
   // CA-zero calibrated on routes: fitted by `kenning eval --fit-known` on the
-  // validation half of scene15 test (split seed 101); the stop probability
-  // and the continue weight (continue at P ≥ 0.995) chosen there as the
-  // fewest questions with no unsafe verdict on the camera sweeps
-  // (docs/evaluation.md, "Honest selection").
+  // validation half of scene15 test (split seed 101); the continue weight
+  // (continue at P ≥ 1 − 0.1 / 50 = 0.998) chosen there as the fewest
+  // questions on photos with no unsafe verdict on the camera sweeps (weight
+  // 20: 0.16% of the decided sweep frames outside the references unsafe);
+  // docs/evaluation.md, "Honest selection".
   m.known_calibration.enabled = true;
   m.known_calibration.weights = {-0.6382, 14.7198, -17.1815, -0.8330, 66.0514, 5.6076,
                                  -1.4284, 1.0332,  0.2256,   -2.6277, 6.7460,  -4.1356};
   m.known_calibration.stop_probability = 0.9;
-  m.continue_weight = 20;
+  m.continue_weight = 50;
   return m;
 }
 
