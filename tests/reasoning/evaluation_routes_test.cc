@@ -179,6 +179,35 @@ TEST(EvaluateSplitsTest, PaperKernelAsksEveryDistantPhoto) {
   EXPECT_DOUBLE_EQ(r->outside.unsafe.mean, 0.0);
 }
 
+// The calibration's examples: the paper asks every frame of these routes
+// (above), so every frame but a route's first meets a non-empty memory: 11
+// frames × 2 labels × 2 label orders × 2 spaces (outside, inside) × 2 routes
+// × 3 splits = 528 examples, one of each frame's two true. In the swapped
+// order the first leg is not competent, so the first frame met with a memory
+// is true for the competent side in one order and false in the other.
+TEST(EvaluateSplitsTest, CalibrationExamplesCoverBothOrdersAndBothSpaces) {
+  auto examples = GatherKnownExamples(Squares(kCentres, kNames), Lines(kCentres, kNames),
+                                      PaperMethod(), TinySplits());
+  ASSERT_TRUE(examples.ok()) << examples.status().ToString();
+  ASSERT_EQ(examples->size(), 528u);
+  size_t truths = 0;
+  for (size_t i = 0; i < examples->size(); i += 2) {
+    EXPECT_NE((*examples)[i].truth, (*examples)[i + 1].truth) << i;
+    truths += (*examples)[i].truth ? 1 : 0;
+  }
+  // The competent side is true on the competent legs: half the frames.
+  EXPECT_EQ(truths, 132u);
+  // Each route is driven plain outside, plain inside, swapped outside,
+  // swapped inside (22 examples each): the competent side of leg A's second
+  // frame is true in the plain order (examples 0 and 22), false swapped (44, 66).
+  EXPECT_TRUE((*examples)[0].truth);
+  EXPECT_TRUE((*examples)[22].truth);
+  EXPECT_FALSE((*examples)[44].truth);
+  EXPECT_FALSE((*examples)[66].truth);
+  auto weights = FitKnownCalibration(*examples);
+  EXPECT_TRUE(weights.ok()) << weights.status().ToString();
+}
+
 TEST(EvaluateSplitsTest, SplitsAreSeededAndLeaveRouteClasses) {
   std::vector<std::string> classes = {"a", "b", "c", "d", "e"};
   auto one = DrawClassSplits(classes, 10, 2, 7);
