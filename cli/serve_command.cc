@@ -115,7 +115,9 @@ const CommandRegistration kServe(Command("serve").order, [](CLI::App& root) {
                   "Image folder (a subfolder per environment) or reference file; default: the "
                   "store's set, else the shared scene15 train split")
       ->envname("KENNING_REFERENCES");
-  cmd->add_option("--method", o.method, "default or paper")
+  cmd->add_option("--method", o.method,
+                  "default or paper, or a variant as kenning eval names it (e.g. "
+                  "default/calibrated=0/weight=1, the default before its calibration)")
       ->envname("KENNING_METHOD")
       ->capture_default_str();
   cmd->add_option("--web", o.web_dir, "Folder of the page's static files (empty: no page)")

@@ -162,7 +162,7 @@ ontology::Store& Host::store() { return *parts_->store; }
 StatusOr<std::unique_ptr<Host>> Host::Start(const HostOptions& o) {
   std::unique_ptr<Host> host(new Host());
   Parts& p = *host->parts_;
-  auto method = reasoning::MethodByName(o.method);
+  auto method = reasoning::MethodFromSpec(o.method);
   if (!method.ok()) return method.status().WithContext("--method");
   auto vectors = wordvec::WordVectors::Load(o.vectors);
   if (!vectors.ok()) {

@@ -11,6 +11,7 @@
 #include "ontology/sqlite_store.h"
 #include "tests/kenning_binary.h"
 #include "tests/ontology/temp_dir.h"
+#include "tests/server/http_client.h"
 #include "tests/server/serve_process.h"
 #include "vision/gist_embedder.h"
 
@@ -103,6 +104,39 @@ TEST_F(ServeStartupTest, GoodFilesServe) {
   ServeProcess serve;
   ASSERT_TRUE(serve.Start(Args(Good(), data_), dir_.path() / "serve.log")) << serve.Log();
   EXPECT_EQ(serve.Terminate(), 0) << serve.Log();
+}
+
+// --method takes a variant as kenning eval names it: the default before its
+// calibration serves, and every answer names the variant; a variant with an
+// unknown setting is refused, naming --method and the setting.
+TEST_F(ServeStartupTest, AMethodVariantServesAndIsNamed) {
+  KenningResult robot =
+      RunKenning("token create --data " + data_.string() + " --role robot --name r1");
+  ASSERT_EQ(robot.exit_code, 0) << robot.out;
+  std::string token = robot.out;
+  token.erase(token.find_last_not_of(" \n") + 1);
+  const std::string variant = "default/calibrated=0/weight=1";
+  std::vector<std::string> args = Args(Good(), data_);
+  args.insert(args.end(), {"--method", variant});
+  ServeProcess serve;
+  ASSERT_TRUE(serve.Start(args, dir_.path() / "serve.log")) << serve.Log();
+  HttpResult a =
+      HttpClient(serve.port())
+          .Post("/v1/assess", {{"robot", "r1"}, {"embedding", {1.0, 0.0, 0.0, 0.0}}}, token);
+  ASSERT_EQ(a.status, 200) << a.body;
+  EXPECT_EQ(a.json()["method"], variant);
+  const std::string calibration = a.json()["versions"]["calibration"];
+  EXPECT_NE(calibration.find("continue_weight=1"), std::string::npos) << calibration;
+  EXPECT_EQ(calibration.find("known=calibrated"), std::string::npos) << calibration;
+  EXPECT_EQ(serve.Terminate(), 0) << serve.Log();
+
+  args = Args(Good(), data_);
+  args.insert(args.end(), {"--method", "default/colour=3"});
+  ServeProcess refused;
+  ASSERT_FALSE(refused.Start(args, dir_.path() / "refused.log"));
+  const std::string log = refused.Log();
+  EXPECT_NE(log.find("--method"), std::string::npos) << log;
+  EXPECT_NE(log.find("unknown setting 'colour'"), std::string::npos) << log;
 }
 
 // The first start seeds the default knowledge graph (author kenning) and
