@@ -166,7 +166,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
   const std::string session = SessionKey(a.skill, a.robot, a.session);
   if (method.stop_hold > 0 && a.decision.action == Action::kAskHuman) {
     if (sessions_.LastAction(session) == Action::kRequestAssistance) {
-      a.decision = HoldStop(a.decision, a.known, a.expert, StopThreshold(method),
+      a.decision = HoldStop(a.decision, a.known, a.expert, a.known_threshold,
                             method.expert_threshold, method.stop_hold);
     }
   }

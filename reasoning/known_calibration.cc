@@ -56,7 +56,8 @@ std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const se
     share[1] /= total;
   }
 
-  std::vector<float> sqrt_v(v.size());
+  thread_local std::vector<float> sqrt_v;
+  sqrt_v.resize(v.size());
   for (size_t e = 0; e < v.size(); ++e) sqrt_v[e] = static_cast<float>(std::sqrt(v[e]));
   double overlap[2] = {0, 0};
   for (int label = 0; label < 2; ++label) {
@@ -66,32 +67,34 @@ std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const se
         static_cast<double>(memory.BestOverlap(sqrt_v.data(), &competent).coefficient), 0.0, 1.0);
   }
 
+  // Each label's nearest memory among the 16, in units of S*² (infinite
+  // when none is there: its kernels are 0).
+  double nearest_of[2] = {std::numeric_limits<double>::infinity(),
+                          std::numeric_limits<double>::infinity()};
+  for (const Memory::Match& m : nearest) {
+    double& d2 = nearest_of[memory.entry(m.index).competent ? 1 : 0];
+    d2 = std::min(d2, m.squared_distance / s2);
+  }
+
+  // The transfer of the answers' environments, for the not-competent side
+  // only (below).
+  double transfer = 0;
+  const std::vector<double>& stops = memory.LabelMass(false);
+  const std::vector<double>& goes = memory.LabelMass(true);
+  for (size_t e = 0; e < v.size() && e < stops.size(); ++e) {
+    transfer += v[e] * stops[e] / (stops[e] + goes[e] + 1.0);
+  }
+
   std::array<KnownTerms, 2> out{};
   for (int side = 0; side < 2; ++side) {
     const bool competent = side == 0;
     const int label = competent ? 1 : 0, other = 1 - label;
-    // The kernel exp(−d²/S*²) to the nearest memory of a label: 0 when none
-    // is among the 16 nearest (or the label has none at all).
-    auto kernel_to = [&](bool want, double sharpness) {
-      for (const Memory::Match& m : nearest) {
-        if (memory.entry(m.index).competent == want) {
-          return std::exp(-sharpness * m.squared_distance / s2);
-        }
-      }
-      return 0.0;
-    };
-    double transfer = 0;
-    const std::vector<double>& mine = memory.LabelMass(competent);
-    const std::vector<double>& theirs = memory.LabelMass(!competent);
-    for (size_t e = 0; e < v.size() && e < mine.size(); ++e) {
-      transfer += v[e] * mine[e] / (mine[e] + theirs[e] + 1.0);
-    }
     KnownTerms& t = out[static_cast<size_t>(side)];
     t[0] = 1;
-    t[1] = kernel_to(competent, 1.0);
-    t[2] = kernel_to(!competent, 1.0);
+    t[1] = std::exp(-nearest_of[label]);
+    t[2] = std::exp(-nearest_of[other]);
     t[3] = std::exp(-c);
-    t[4] = kernel_to(competent, 4.0);
+    t[4] = std::exp(-4.0 * nearest_of[label]);
     t[5] = memory.LabelCount(!competent) > 0 ? 1 : 0;
     t[6] = std::log1p(static_cast<double>(memory.LabelCount(competent)));
     // Environment-level evidence argues only for a stop: two environments

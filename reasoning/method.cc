@@ -45,8 +45,9 @@ MethodConfig DefaultMethod() {
   // validation concepts × the 15 scene15 environments (wink 100-d); see
   // docs/evaluation-expert.md.
   m.word_calibration = {true, 0.928, -0.064, -1.768};
-  // CA-zero calibrated on routes: fitted by `kenning eval --fit-known` on the
-  // validation half of scene15 test (split seed 101); the continue weight
+  // CA-zero calibrated on routes: fitted by `kenning eval --fit-known --methods
+  // default/calibrated=0/weight=20` on the validation half of scene15 test
+  // (split seed 101; the fit asks as the given method does); the continue weight
   // (continue at P ≥ 1 − 0.1 / 50 = 0.998) chosen there as the fewest
   // questions on photos with no unsafe verdict on the camera sweeps (weight
   // 20: 0.16% of the decided sweep frames outside the references unsafe);

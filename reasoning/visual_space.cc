@@ -380,20 +380,16 @@ std::vector<double> VisualSpace::KernelShare(const Scan& scan, Eigen::Index k, d
     }
     min_d2 = std::numeric_limits<float>::infinity();
     for (Eigen::Index i : order) min_d2 = std::min(min_d2, d2[i]);
-    if (nearest_d2) {
-      nearest_d2->clear();
-      for (Eigen::Index i : order) nearest_d2->push_back(d2[i]);
-      std::sort(nearest_d2->begin(), nearest_d2->end());
-    }
   } else {
     min_d2 = *std::min_element(d2, d2 + n);
-    if (nearest_d2) {
-      nearest_d2->assign(d2, d2 + n);
-      std::sort(nearest_d2->begin(), nearest_d2->end());
-    }
   }
   const size_t count = nearest ? order.size() : static_cast<size_t>(n);
   auto image = [&](size_t j) { return nearest ? order[j] : static_cast<Eigen::Index>(j); };
+  if (nearest_d2) {
+    nearest_d2->resize(count);
+    for (size_t j = 0; j < count; ++j) (*nearest_d2)[j] = d2[image(j)];
+    std::sort(nearest_d2->begin(), nearest_d2->end());
+  }
   t.resize(count);
   w.resize(count);
   for (size_t j = 0; j < count; ++j) t[j] = (d2[image(j)] - min_d2) * inverse_s2;
