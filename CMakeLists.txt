@@ -49,6 +49,10 @@ find_package(PostgreSQL REQUIRED)  # libpq, for ontology/postgres/postgres_store
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 QUIET CONFIG)
 find_package(PkgConfig REQUIRED)
+# XNNPACK runs int8 ONNX models (vision/quantized_net.h); Debian ships no CMake
+# or pkg-config file for it.
+find_library(XNNPACK_LIBRARY XNNPACK REQUIRED)
+find_path(XNNPACK_INCLUDE_DIR xnnpack.h REQUIRED)
 
 # Warnings as errors apply to kenning's own targets only (not to system headers).
 function(kenning_warnings target)

@@ -37,6 +37,8 @@ StatusOr<std::unique_ptr<OnnxEmbedder>> OnnxEmbedder::Create(OnnxEmbedderConfig 
   std::unique_ptr<OnnxEmbedder> e(new OnnxEmbedder(std::move(config), std::move(bytes)));
   e->version_ = e->config_.name + "/onnx:" + model_hash.substr(0, 12) +
                 "/cfg:" + Sha256Hex(e->config_.Canonical()).substr(0, 8);
+  KENNING_ASSIGN_OR_RETURN(e->quantized_, e->CompileQuantized());
+  if (e->quantized_) e->version_ += "/xnnpack";
 
   // Probe: a mid-grey image through every configured layer checks the layer
   // names, the output types and the embedding length once, at load time.
@@ -45,6 +47,14 @@ StatusOr<std::unique_ptr<OnnxEmbedder>> OnnxEmbedder::Create(OnnxEmbedderConfig 
   StatusOr<Outputs> probe = e->Run(grey, !e->config_.logits_layer.empty());
   if (!probe.ok()) return probe.status().WithContext("checking " + e->config_.model_path.string());
   e->dim_ = static_cast<int>(probe->embedding.size());
+  if (e->quantized_) {
+    StatusOr<search::Vector> fast = e->RunQuantized(grey);
+    if (!fast.ok()) return fast.status().WithContext("checking " + e->config_.model_path.string());
+    if (fast->size() != e->dim_) {
+      return InternalError("XNNPACK gives " + std::to_string(fast->size()) +
+                           " values where OpenCV DNN gives " + std::to_string(e->dim_));
+    }
+  }
   if (e->config_.dim != 0 && e->config_.dim != e->dim_) {
     return InvalidArgumentError("layer '" + e->config_.embedding_layer + "' gives " +
                                 std::to_string(e->dim_) + " values but the config says dim " +
@@ -69,6 +79,57 @@ StatusOr<cv::Mat> OnnxEmbedder::Preprocess(const cv::Mat& image) const {
   cv::subtract(f, cv::Scalar(m[0], m[1], m[2]), f);
   cv::divide(f, cv::Scalar(s[0], s[1], s[2]), f);
   return cv::dnn::blobFromImage(f);  // NCHW, no further scaling
+}
+
+StatusOr<bool> OnnxEmbedder::CompileQuantized() {
+  using Runtime = OnnxEmbedderConfig::Runtime;
+  if (config_.runtime == Runtime::kOpenCv) return false;
+  StatusOr<std::unique_ptr<QuantizedNet>> net = AcquireQuantized();
+  if (net.ok() && !config_.dequantize) {
+    net = InvalidArgumentError("the embedding layer is int8 but the config has no 'dequantize'");
+  }
+  if (!net.ok()) {
+    if (config_.runtime == Runtime::kAuto) return false;  // OpenCV DNN runs what XNNPACK cannot
+    return net.status().WithContext("runtime xnnpack for " + config_.model_path.string());
+  }
+  ReleaseQuantized(std::move(*net));
+  return true;
+}
+
+StatusOr<std::unique_ptr<QuantizedNet>> OnnxEmbedder::AcquireQuantized() const {
+  {
+    std::lock_guard<std::mutex> lock(pool_mutex_);
+    if (!idle_quantized_.empty()) {
+      std::unique_ptr<QuantizedNet> net = std::move(idle_quantized_.back());
+      idle_quantized_.pop_back();
+      return net;
+    }
+  }
+  // Parsed again for every new net: the pool grows to the number of callers
+  // at once, and the parsed values are larger than the packed weights.
+  KENNING_ASSIGN_OR_RETURN(OnnxGraph graph, ParseOnnxModel(std::span<const uint8_t>(model_bytes_)));
+  return QuantizedNet::Compile(graph, config_.embedding_layer, config_.input_width,
+                               config_.input_height);
+}
+
+void OnnxEmbedder::ReleaseQuantized(std::unique_ptr<QuantizedNet> net) const {
+  std::lock_guard<std::mutex> lock(pool_mutex_);
+  idle_quantized_.push_back(std::move(net));
+}
+
+StatusOr<search::Vector> OnnxEmbedder::RunQuantized(const cv::Mat& bgr) const {
+  KENNING_ASSIGN_OR_RETURN(cv::Mat blob, Preprocess(bgr));
+  KENNING_ASSIGN_OR_RETURN(std::unique_ptr<QuantizedNet> net, AcquireQuantized());
+  StatusOr<std::span<const int8_t>> out =
+      net->Run(std::span<const float>(blob.ptr<float>(), blob.total()));
+  if (!out.ok()) return out.status();  // a failed run leaves the net in an unknown state: drop it
+  search::Vector v(static_cast<Eigen::Index>(out->size()));
+  const double offset = config_.dequantize->offset, scale = config_.dequantize->scale;
+  for (size_t i = 0; i < out->size(); ++i) {
+    v[static_cast<Eigen::Index>(i)] = static_cast<float>(((*out)[i] + offset) * scale);
+  }
+  ReleaseQuantized(std::move(net));
+  return v;
 }
 
 StatusOr<std::unique_ptr<cv::dnn::Net>> OnnxEmbedder::AcquireNet() const {
@@ -146,6 +207,7 @@ StatusOr<OnnxEmbedder::Outputs> OnnxEmbedder::Run(const cv::Mat& bgr, bool with_
 }
 
 StatusOr<search::Vector> OnnxEmbedder::Embed(const cv::Mat& bgr) const {
+  if (quantized_) return RunQuantized(bgr);
   KENNING_ASSIGN_OR_RETURN(Outputs out, Run(bgr, false));
   return std::move(out.embedding);
 }

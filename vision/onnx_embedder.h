@@ -9,19 +9,22 @@
 #include <opencv2/dnn.hpp>
 
 #include "vision/onnx_embedder_config.h"
+#include "vision/quantized_net.h"
 #include "vision/visual_embedder.h"
 
 namespace kenning::vision {
 
-//! A CNN embedder: an ONNX model run by OpenCV DNN (cv::dnn), preprocessed and
-//! read out as its OnnxEmbedderConfig says.
+//! A CNN embedder: an ONNX model preprocessed and read out as its
+//! OnnxEmbedderConfig says, run by XNNPACK's int8 operators (QuantizedNet) when
+//! the model is an int8 QLinear graph that compiles up to the embedding layer,
+//! else by OpenCV DNN (cv::dnn). The config's `runtime` can force either.
 //!
 //! Resize policy: the shorter image side is resized to the network input
 //! (INTER_AREA when shrinking, INTER_LINEAR when enlarging), then the centre
 //! input_width × input_height is cropped; aspect ratio is kept.
 //!
-//! Thread-safety: a cv::dnn::Net is not thread-safe, so the embedder keeps a
-//! pool of nets built from the model bytes held in memory. A call takes an
+//! Thread-safety: neither a cv::dnn::Net nor a QuantizedNet is thread-safe, so
+//! the embedder keeps a pool of nets built from the model bytes held in memory. A call takes an
 //! idle net (building one when none is idle) and returns it afterwards: N
 //! concurrent callers use N nets, never one net at once. Embed is therefore
 //! safe to call from any number of threads on one shared instance.
@@ -30,6 +33,8 @@ namespace kenning::vision {
 //!
 //! Batches are run one image at a time: OpenCV 4.6's int8 fully-connected
 //! layer accepts batch size 1 only.
+//!
+//! The logits (EmbedWithLogits) always come from OpenCV DNN.
 class OnnxEmbedder final : public VisualEmbedder {
  public:
   //! The embedding and, when the config names a logits layer, the class scores.
@@ -48,7 +53,8 @@ class OnnxEmbedder final : public VisualEmbedder {
   std::string name() const override { return config_.name; }
   int dim() const override { return dim_; }
   //! "<name>/onnx:<first 12 hex of the model sha256>/cfg:<first 8 hex of the
-  //! sha256 of config.Canonical()>", e.g. "mobilenetv2/onnx:83530ad8c1e2/cfg:1a2b3c4d".
+  //! sha256 of config.Canonical()>", e.g. "mobilenetv2/onnx:83530ad8c1e2/cfg:1a2b3c4d",
+  //! followed by "/xnnpack" when XNNPACK runs the model.
   std::string version() const override { return version_; }
 
   StatusOr<search::Vector> Embed(const cv::Mat& bgr) const override;
@@ -63,11 +69,20 @@ class OnnxEmbedder final : public VisualEmbedder {
 
   const OnnxEmbedderConfig& config() const { return config_; }
 
+  //! "xnnpack" or "opencv": what runs Embed's forward pass.
+  const char* runtime() const { return quantized_ ? "xnnpack" : "opencv"; }
+
  private:
   OnnxEmbedder(OnnxEmbedderConfig config, std::vector<uchar> model_bytes);
 
   StatusOr<std::unique_ptr<cv::dnn::Net>> AcquireNet() const;
   void ReleaseNet(std::unique_ptr<cv::dnn::Net> net) const;
+  StatusOr<std::unique_ptr<QuantizedNet>> AcquireQuantized() const;
+  void ReleaseQuantized(std::unique_ptr<QuantizedNet> net) const;
+  //! Compiles the model for XNNPACK as the config's runtime asks: true when
+  //! Embed uses it.
+  StatusOr<bool> CompileQuantized();
+  StatusOr<search::Vector> RunQuantized(const cv::Mat& bgr) const;
   StatusOr<Outputs> Run(const cv::Mat& bgr, bool with_logits) const;
   StatusOr<search::Vector> ToVector(const cv::Mat& out, bool dequantize) const;
 
@@ -77,6 +92,8 @@ class OnnxEmbedder final : public VisualEmbedder {
   int dim_ = 0;
   mutable std::mutex pool_mutex_;
   mutable std::vector<std::unique_ptr<cv::dnn::Net>> idle_nets_;
+  bool quantized_ = false;
+  mutable std::vector<std::unique_ptr<QuantizedNet>> idle_quantized_;
 };
 
 }  // namespace kenning::vision

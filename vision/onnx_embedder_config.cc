@@ -100,6 +100,15 @@ StatusOr<OnnxEmbedderConfig> FromJson(const nlohmann::json& j,
         OnnxEmbedderConfig::Dequantize{d.at("offset").get<double>(), d.at("scale").get<double>()};
   }
   c.dim = j.value("dim", 0);
+  const std::string runtime = j.value("runtime", std::string("auto"));
+  if (runtime == "xnnpack") {
+    c.runtime = OnnxEmbedderConfig::Runtime::kXnnpack;
+  } else if (runtime == "opencv") {
+    c.runtime = OnnxEmbedderConfig::Runtime::kOpenCv;
+  } else if (runtime != "auto") {
+    return InvalidArgumentError("runtime must be \"auto\", \"xnnpack\" or \"opencv\", got \"" +
+                                runtime + "\"");
+  }
   KENNING_ASSIGN_OR_RETURN(c.model_path,
                            ResolveModel(j.at("model").get<std::string>(), config_dir));
   return c;

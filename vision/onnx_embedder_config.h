@@ -29,6 +29,9 @@ namespace kenning::vision {
 //!   dequantize      optional {offset, scale}: an int8 layer output v becomes
 //!                   (v + offset) * scale
 //!   dim             optional expected embedding length, checked at load
+//!   runtime         optional "auto" (the default: XNNPACK when the model is
+//!                   an int8 QLinear graph it can run up to the embedding
+//!                   layer, else OpenCV DNN), "xnnpack" or "opencv"
 struct OnnxEmbedderConfig {
   struct Dequantize {
     double offset = 0;
@@ -47,6 +50,8 @@ struct OnnxEmbedderConfig {
   std::string logits_layer;  //!< empty when absent
   std::optional<Dequantize> dequantize;
   int dim = 0;  //!< 0 when not given
+  enum class Runtime { kAuto, kXnnpack, kOpenCv };
+  Runtime runtime = Runtime::kAuto;
 
   //! Every field except the model path, in a fixed order: two configs that
   //! preprocess identically have the same canonical form on any machine.

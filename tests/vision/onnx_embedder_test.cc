@@ -80,7 +80,8 @@ TEST_F(OnnxEmbedderTest, HasDimensionAndVersion) {
 }
 
 // Direct cv::dnn forward of Reshape_103 on the same images, dequantised by
-// hand with (v + 128) * 0.019110054. Tolerance: one int8 step (0.0192) on any
+// hand with (v + 128) * 0.019110054: the default runtime (XNNPACK) gives
+// OpenCV DNN's numbers on these photos. Tolerance: one int8 step (0.0192) on any
 // entry, since float rounding in preprocessing may move a value across a
 // quantisation boundary, and at least 99% of entries identical.
 TEST_F(OnnxEmbedderTest, MatchesDirectOpenCvForward) {
@@ -162,6 +163,41 @@ TEST(OnnxEmbedderConfigTest, RejectsBadConfigs) {
                 .status()
                 .code(),
             StatusCode::kInvalidArgument);
+  StatusOr<OnnxEmbedderConfig> runtime = ParseOnnxEmbedderConfig(
+      R"({"name":"x","model":"m.onnx","embedding_layer":"l","runtime":"tflite"})", {});
+  EXPECT_EQ(runtime.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(runtime.status().message().find("\"auto\", \"xnnpack\" or \"opencv\""),
+            std::string::npos)
+      << runtime.status().ToString();
+}
+
+// The default runtime is XNNPACK for the shared int8 model and says so in the
+// version, so vectors of the two runtimes are never compared; "opencv" keeps
+// OpenCV DNN and the version without the suffix.
+TEST_F(OnnxEmbedderTest, TheRuntimeIsChosenAndNamedInTheVersion) {
+  EXPECT_STREQ(embedder_->runtime(), "xnnpack");
+  EXPECT_EQ(embedder_->version().substr(embedder_->version().size() - 8), "/xnnpack");
+  StatusOr<OnnxEmbedderConfig> config = MobileNetV2Config();
+  ASSERT_TRUE(config.ok());
+  config->runtime = OnnxEmbedderConfig::Runtime::kOpenCv;
+  StatusOr<std::unique_ptr<OnnxEmbedder>> opencv = OnnxEmbedder::Create(*config);
+  ASSERT_TRUE(opencv.ok()) << opencv.status().ToString();
+  EXPECT_STREQ((*opencv)->runtime(), "opencv");
+  EXPECT_EQ((*opencv)->version() + "/xnnpack", embedder_->version());
+  // A layer XNNPACK's compiler cannot reach (the logits, after QLinearMatMul):
+  // "auto" falls back to OpenCV DNN, "xnnpack" refuses and says why.
+  config->embedding_layer = "output";
+  config->dequantize.reset();
+  config->dim = 1000;
+  config->runtime = OnnxEmbedderConfig::Runtime::kAuto;
+  StatusOr<std::unique_ptr<OnnxEmbedder>> fallback = OnnxEmbedder::Create(*config);
+  ASSERT_TRUE(fallback.ok()) << fallback.status().ToString();
+  EXPECT_STREQ((*fallback)->runtime(), "opencv");
+  config->runtime = OnnxEmbedderConfig::Runtime::kXnnpack;
+  StatusOr<std::unique_ptr<OnnxEmbedder>> forced = OnnxEmbedder::Create(*config);
+  ASSERT_FALSE(forced.ok());
+  EXPECT_NE(forced.status().message().find("QLinearMatMul"), std::string::npos)
+      << forced.status().ToString();
 }
 
 }  // namespace

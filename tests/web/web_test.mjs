@@ -8,6 +8,7 @@
 // `serve`, or without the shared scene15 images. Screenshots of every view
 // go to $KENNING_BINARY_DIR/web-artifacts/.
 import {spawn, spawnSync} from 'node:child_process';
+import crypto from 'node:crypto';
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -83,11 +84,17 @@ function image(cls, index) {
 // dir), or $KENNING_WEB_REFERENCES.
 function references() {
   if (process.env.KENNING_WEB_REFERENCES) return process.env.KENNING_WEB_REFERENCES;
-  const file = path.join(binaryDir, 'web-test-references.knref');
+  // One file per embedder version, named as tests/cli/scene15_references.h names it.
+  const probe = JSON.parse(run(['embed', '--embedder', 'mobilenetv2', '--json',
+    path.join(scene15, 'train', 'bedroom', fs.readdirSync(path.join(scene15, 'train', 'bedroom'))[0])]));
+  const tag = crypto.createHash('sha256').update(probe.version).digest('hex').slice(0, 8);
+  const file = path.join(binaryDir, `web-test-references-${tag}.knref`);
   if (!fs.existsSync(file)) {
     console.log('# building a reference set from scene15 train (40 images per environment)');
-    run(['references', 'build', path.join(scene15, 'train'), '-o', file, '--embedder',
+    const partial = `${file}.${process.pid}.partial`;
+    run(['references', 'build', path.join(scene15, 'train'), '-o', partial, '--embedder',
       'mobilenetv2', '--limit', '40', '--no-progress', '--dataset', 'scene15-train-40']);
+    fs.renameSync(partial, file);
   }
   return file;
 }
