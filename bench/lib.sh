@@ -51,12 +51,30 @@ bench_tempdir() {
 
 bench_free_port() { echo $((20000 + RANDOM % 20000)); }
 
+# bench_current_references FILE — true when the reference file FILE was embedded
+# by the MobileNetV2 embedder kenning runs now (a file from another version, e.g.
+# another runtime, would be refused by kenning serve).
+bench_current_references() {
+  local image have want
+  image="$(find "$bench_shared/datasets/scene15/train" -name '*.jpg' 2>/dev/null | sort | head -1)"
+  [[ -n "$image" ]] || return 0  # nothing to embed it again from: keep it
+  want="$("$bench_build/kenning" embed --embedder mobilenetv2 --json "$image" |
+    python3 -c 'import json,sys; print(json.load(sys.stdin)["version"])')"
+  have="$("$bench_build/kenning" references info --json "$1" |
+    python3 -c 'import json,sys; print(json.load(sys.stdin)["embedder"]["version"])')"
+  [[ "$have" == "$want" ]]
+}
+
 # bench_start_kenning [serve flags...] — starts kenning and waits until ready.
 bench_start_kenning() {
   [[ -x "$bench_build/kenning" ]] || bench_skip "no $bench_build/kenning (run scripts/setup)"
   local vectors="$bench_root/var/vectors/wink-100d.kvec"
   [[ -f "$vectors" ]] || bench_skip "no $vectors (run scripts/setup)"
   local refs="${KENNING_REFERENCES:-$bench_root/var/references/scene15_train_mobilenetv2.knref}"
+  if [[ -f "$refs" ]] && ! bench_current_references "$refs"; then
+    echo "$bench_name: $refs was embedded by another embedder version: using the images" >&2
+    refs=/nonexistent
+  fi
   if [[ ! -e "$refs" ]]; then
     refs="$bench_shared/datasets/scene15/train"
     [[ -d "$refs" ]] || bench_skip "no references (set KENNING_REFERENCES)"
@@ -110,7 +128,7 @@ bench_teach_frame() {
 # var/references/ (about 40 s on 2 cores). Exits 77 without the shared images.
 bench_test_references() {
   local out="$bench_root/var/references/scene15_test_mobilenetv2.knref"
-  if [[ ! -f "$out" ]]; then
+  if [[ ! -f "$out" ]] || ! bench_current_references "$out"; then
     local images="$bench_shared/datasets/scene15/test"
     [[ -d "$images" ]] || bench_skip "no $images (set KENNING_SHARED)"
     mkdir -p "$(dirname "$out")"
