@@ -125,7 +125,7 @@ bench_teach_frame() {
 
 # bench_test_references — prints the path of the scene15 test photos' embeddings
 # (MobileNetV2), photos the server's references do not hold; embedded once into
-# var/references/ (about 40 s on 2 cores). Exits 77 without the shared images.
+# var/references/ (about 5 s on 2 cores). Exits 77 without the shared images.
 bench_test_references() {
   local out="$bench_root/var/references/scene15_test_mobilenetv2.knref"
   if [[ ! -f "$out" ]] || ! bench_current_references "$out"; then
