@@ -42,27 +42,53 @@ Status InitializeXnnpack() {
   return XnnStatus(status, "initialisation");
 }
 
-//! Compiles one graph; owns nothing (the net does).
-class Compiler {
- public:
-  explicit Compiler(const OnnxGraph& graph) : graph_(graph) {}
+// Nodes that only compute a Reshape's target shape, which the compiler
+// derives itself. Skipped nodes produce no tensor: an operator reading one
+// fails to compile.
+bool ShapeArithmetic(const std::string& op) {
+  return op == "Shape" || op == "Gather" || op == "Unsqueeze" || op == "Concat" ||
+         op == "DequantizeLinear";
+}
 
+}  // namespace
+
+struct QuantizedNet::Operator {
+  xnn_operator_t op = nullptr;
+  std::string name;
+};
+
+//! Maps one node at a time onto XNNPACK operators owned by the net, each
+//! set up once on the buffers it reads and writes.
+class QuantizedNetCompiler {
+ public:
+  QuantizedNetCompiler(const OnnxGraph& graph, QuantizedNet* net) : graph_(graph), net_(net) {}
+
+  //! The node's output tensor, its operators added to the net.
+  StatusOr<Tensor> Node(const OnnxNode& n) {
+    if (n.op_type == "QuantizeLinear") return Quantize(n);
+    if (n.op_type == "QLinearConv") return Convolution(n);
+    if (n.op_type == "QLinearAdd") return Addition(n);
+    if (n.op_type == "QLinearGlobalAveragePool") return AveragePool(n);
+    if (n.op_type == "Reshape") return Flatten(n);
+    return Unsupported("operator " + n.op_type + " (node '" + n.name + "')");
+  }
+
+  void Produced(const std::string& name, const Tensor& t) { tensors_[name] = t; }
+
+ private:
   StatusOr<const OnnxTensor*> Init(const OnnxNode& n, size_t input) const {
-    if (input >= n.inputs.size()) {
-      return Unsupported(n.op_type + " node '" + n.name + "' lacks input " + std::to_string(input));
-    }
-    const OnnxTensor* t = graph_.Initializer(n.inputs[input]);
+    const OnnxTensor* t = input < n.inputs.size() ? graph_.Initializer(n.inputs[input]) : nullptr;
     if (t == nullptr || t->values.empty()) {
-      return Unsupported(n.op_type + " node '" + n.name + "': input '" + n.inputs[input] +
-                         "' is not a constant");
+      return Unsupported(n.op_type + " node '" + n.name + "' with input " + std::to_string(input) +
+                         " not a constant");
     }
     return t;
   }
 
-  //! Scale and zero point (int8 form) from two scalar inputs.
-  Status Quantisation(const OnnxNode& n, size_t scale_input, float* scale, int* zero_point) const {
-    KENNING_ASSIGN_OR_RETURN(const OnnxTensor* s, Init(n, scale_input));
-    KENNING_ASSIGN_OR_RETURN(const OnnxTensor* z, Init(n, scale_input + 1));
+  //! Scale and zero point (int8 form) from the scalar inputs `at` and `at` + 1.
+  Status Quantisation(const OnnxNode& n, size_t at, float* scale, int* zero_point) const {
+    KENNING_ASSIGN_OR_RETURN(const OnnxTensor* s, Init(n, at));
+    KENNING_ASSIGN_OR_RETURN(const OnnxTensor* z, Init(n, at + 1));
     if (s->values.size() != 1 || z->values.size() != 1) {
       return Unsupported(n.op_type + " node '" + n.name + "': per-channel activation quantisation");
     }
@@ -71,26 +97,167 @@ class Compiler {
     return Status::Ok();
   }
 
-  StatusOr<Tensor> Input(const OnnxNode& n, size_t input) const {
+  //! A tensor an earlier operator produced, with the quantisation the node
+  //! declares for it at inputs `at` and `at` + 1.
+  StatusOr<Tensor> Input(const OnnxNode& n, size_t input, size_t at) const {
     auto it = tensors_.find(input < n.inputs.size() ? n.inputs[input] : std::string());
     if (it == tensors_.end()) {
-      return Unsupported(n.op_type + " node '" + n.name + "' reads a tensor no compiled " +
-                         "operator produces");
+      return Unsupported(n.op_type + " node '" + n.name +
+                         "' reading a tensor no compiled operator produces");
+    }
+    Tensor t = it->second;
+    KENNING_RETURN_IF_ERROR(Quantisation(n, at, &t.scale, &t.zero_point));
+    return t;
+  }
+
+  //! An output tensor of the given shape, quantised as inputs `at`, `at` + 1 say.
+  StatusOr<Tensor> Output(const OnnxNode& n, size_t at, int h, int w, int c) {
+    Tensor y{h, w, c, 1, 0, nullptr};
+    KENNING_RETURN_IF_ERROR(Quantisation(n, at, &y.scale, &y.zero_point));
+    net_->buffers_.push_back(std::make_unique<std::vector<int8_t>>(
+        static_cast<size_t>(h) * static_cast<size_t>(w) * static_cast<size_t>(c)));
+    y.data = net_->buffers_.back().get();
+    return y;
+  }
+
+  //! Takes `*op` once its create call (`created`) has returned.
+  Status Keep(xnn_status created, const xnn_operator_t* op, const OnnxNode& n) {
+    KENNING_RETURN_IF_ERROR(XnnStatus(created, n.op_type + " '" + n.name + "'"));
+    net_->operators_.push_back(QuantizedNet::Operator{*op, n.name});
+    return Status::Ok();
+  }
+
+  StatusOr<Tensor> Quantize(const OnnxNode& n) {
+    if (!net_->input_.empty())
+      return Unsupported("a second QuantizeLinear node ('" + n.name + "')");
+    Tensor y{net_->height_, net_->width_, 3, 1, 0, &net_->input_};
+    KENNING_RETURN_IF_ERROR(Quantisation(n, 1, &y.scale, &y.zero_point));
+    net_->input_scale_ = y.scale;
+    net_->input_zero_point_ = y.zero_point;
+    net_->input_.resize(static_cast<size_t>(y.h) * static_cast<size_t>(y.w) * 3);
+    return y;
+  }
+
+  StatusOr<Tensor> Convolution(const OnnxNode& n) {
+    KENNING_ASSIGN_OR_RETURN(Tensor x, Input(n, 0, 1));
+    KENNING_ASSIGN_OR_RETURN(const OnnxTensor* w, Init(n, 3));
+    KENNING_ASSIGN_OR_RETURN(const OnnxTensor* ws, Init(n, 4));
+    KENNING_ASSIGN_OR_RETURN(const OnnxTensor* wz, Init(n, 5));
+    const std::string what = "QLinearConv '" + n.name + "'";
+    if (w->dims.size() != 4) return Unsupported(what + ": not 2-D");
+    const int64_t groups = n.Int("group", 1);
+    const int64_t cout = w->dims[0], gic = w->dims[1], kh = w->dims[2], kw = w->dims[3];
+    if (groups <= 0 || cout % groups != 0 || gic * groups != x.c) {
+      return Unsupported(what + ": channels that do not match the groups");
+    }
+    if (std::any_of(wz->values.begin(), wz->values.end(), [](double v) { return v != 0; })) {
+      return Unsupported(what + ": a weight zero point other than 0");
+    }
+    if (ws->values.size() != 1 && static_cast<int64_t>(ws->values.size()) != cout) {
+      return Unsupported(what + ": weight scales neither per tensor nor per channel");
+    }
+    std::vector<float> kernel_scale(static_cast<size_t>(cout));
+    for (int64_t o = 0; o < cout; ++o) {
+      kernel_scale[o] = static_cast<float>(ws->values[ws->values.size() == 1 ? 0 : o]);
+    }
+    // ONNX [Cout][Cin/g][kh][kw] → XNNPACK [g][Cout/g][kh][kw][Cin/g].
+    std::vector<int8_t> kernel(static_cast<size_t>(w->Count()));
+    for (int64_t o = 0; o < cout; ++o) {
+      for (int64_t i = 0; i < gic; ++i) {
+        for (int64_t yy = 0; yy < kh; ++yy) {
+          for (int64_t xx = 0; xx < kw; ++xx) {
+            kernel[((o * kh + yy) * kw + xx) * gic + i] =
+                static_cast<int8_t>(w->values[((o * gic + i) * kh + yy) * kw + xx]);
+          }
+        }
+      }
+    }
+    std::vector<int32_t> bias(static_cast<size_t>(cout), 0);
+    if (n.inputs.size() > 8 && !n.inputs[8].empty()) {
+      KENNING_ASSIGN_OR_RETURN(const OnnxTensor* b, Init(n, 8));
+      if (b->Count() != cout) return Unsupported(what + ": a bias of another length");
+      for (int64_t o = 0; o < cout; ++o) bias[o] = static_cast<int32_t>(b->values[o]);
+    }
+    const std::vector<int64_t> pads = n.Ints("pads", {0, 0, 0, 0});  // top, left, bottom, right
+    const std::vector<int64_t> strides = n.Ints("strides", {1, 1});
+    const std::vector<int64_t> dilations = n.Ints("dilations", {1, 1});
+    if (pads.size() != 4 || strides.size() != 2 || dilations.size() != 2) {
+      return Unsupported(what + ": pads, strides or dilations not of 2-D");
+    }
+    const int oh =
+        static_cast<int>((x.h + pads[0] + pads[2] - dilations[0] * (kh - 1) - 1) / strides[0] + 1);
+    const int ow =
+        static_cast<int>((x.w + pads[1] + pads[3] - dilations[1] * (kw - 1) - 1) / strides[1] + 1);
+    KENNING_ASSIGN_OR_RETURN(Tensor y, Output(n, 6, oh, ow, static_cast<int>(cout)));
+    auto u32 = [](int64_t v) { return static_cast<uint32_t>(v); };
+    xnn_operator_t op = nullptr;
+    KENNING_RETURN_IF_ERROR(
+        Keep(xnn_create_convolution2d_nhwc_qc8(
+                 u32(pads[0]), u32(pads[3]), u32(pads[2]), u32(pads[1]), u32(kh), u32(kw),
+                 u32(strides[0]), u32(strides[1]), u32(dilations[0]), u32(dilations[1]),
+                 u32(groups), static_cast<size_t>(gic), static_cast<size_t>(cout / groups),
+                 static_cast<size_t>(x.c), static_cast<size_t>(cout),
+                 static_cast<int8_t>(x.zero_point), x.scale, kernel_scale.data(), kernel.data(),
+                 bias.data(), static_cast<int8_t>(y.zero_point), y.scale, -128, 127, 0, &op),
+             &op, n));
+    KENNING_RETURN_IF_ERROR(XnnStatus(
+        xnn_setup_convolution2d_nhwc_qc8(op, 1, static_cast<size_t>(x.h), static_cast<size_t>(x.w),
+                                         x.data->data(), y.data->data(), nullptr),
+        what + " setup"));
+    return y;
+  }
+
+  StatusOr<Tensor> Addition(const OnnxNode& n) {
+    KENNING_ASSIGN_OR_RETURN(Tensor a, Input(n, 0, 1));
+    KENNING_ASSIGN_OR_RETURN(Tensor b, Input(n, 3, 4));
+    if (a.h != b.h || a.w != b.w || a.c != b.c) {
+      return Unsupported("QLinearAdd '" + n.name + "': broadcasting");
+    }
+    KENNING_ASSIGN_OR_RETURN(Tensor y, Output(n, 6, a.h, a.w, a.c));
+    xnn_operator_t op = nullptr;
+    KENNING_RETURN_IF_ERROR(
+        Keep(xnn_create_add_nd_qs8(static_cast<int8_t>(a.zero_point), a.scale,
+                                   static_cast<int8_t>(b.zero_point), b.scale,
+                                   static_cast<int8_t>(y.zero_point), y.scale, -128, 127, 0, &op),
+             &op, n));
+    const std::array<size_t, 4> shape = {1, static_cast<size_t>(a.h), static_cast<size_t>(a.w),
+                                         static_cast<size_t>(a.c)};
+    KENNING_RETURN_IF_ERROR(
+        XnnStatus(xnn_setup_add_nd_qs8(op, 4, shape.data(), 4, shape.data(), a.data->data(),
+                                       b.data->data(), y.data->data(), nullptr),
+                  "QLinearAdd '" + n.name + "' setup"));
+    return y;
+  }
+
+  StatusOr<Tensor> AveragePool(const OnnxNode& n) {
+    KENNING_ASSIGN_OR_RETURN(Tensor x, Input(n, 0, 1));
+    KENNING_ASSIGN_OR_RETURN(Tensor y, Output(n, 3, 1, 1, x.c));
+    const size_t c = static_cast<size_t>(x.c);
+    xnn_operator_t op = nullptr;
+    KENNING_RETURN_IF_ERROR(Keep(xnn_create_global_average_pooling_nwc_qs8(
+                                     c, c, c, static_cast<int8_t>(x.zero_point), x.scale,
+                                     static_cast<int8_t>(y.zero_point), y.scale, -128, 127, 0, &op),
+                                 &op, n));
+    KENNING_RETURN_IF_ERROR(
+        XnnStatus(xnn_setup_global_average_pooling_nwc_qs8(op, 1, static_cast<size_t>(x.h * x.w),
+                                                           x.data->data(), y.data->data(), nullptr),
+                  "QLinearGlobalAveragePool '" + n.name + "' setup"));
+    return y;
+  }
+
+  // A flatten of a 1 × C × 1 × 1 tensor: the same C values in NHWC.
+  StatusOr<Tensor> Flatten(const OnnxNode& n) const {
+    auto it = tensors_.find(n.inputs.empty() ? std::string() : n.inputs[0]);
+    if (it == tensors_.end()) return Unsupported("Reshape '" + n.name + "' of an unknown tensor");
+    if (it->second.h != 1 || it->second.w != 1) {
+      return Unsupported("Reshape '" + n.name + "' of a tensor with spatial extent");
     }
     return it->second;
   }
 
-  std::map<std::string, Tensor> tensors_;
-
- private:
   const OnnxGraph& graph_;
-};
-
-}  // namespace
-
-struct QuantizedNet::Operator {
-  xnn_operator_t op = nullptr;
-  std::string name;
+  QuantizedNet* net_;
+  std::map<std::string, Tensor> tensors_;
 };
 
 QuantizedNet::~QuantizedNet() {
@@ -104,184 +271,21 @@ StatusOr<std::unique_ptr<QuantizedNet>> QuantizedNet::Compile(const OnnxGraph& g
   std::unique_ptr<QuantizedNet> net(new QuantizedNet());
   net->width_ = width;
   net->height_ = height;
-  Compiler c(graph);
-  auto buffer = [&](const Tensor& t) {
-    net->buffers_.push_back(std::make_unique<std::vector<int8_t>>(
-        static_cast<size_t>(t.h) * static_cast<size_t>(t.w) * static_cast<size_t>(t.c)));
-    return net->buffers_.back().get();
-  };
-  auto keep = [&](xnn_operator_t op, const OnnxNode& n) {
-    net->operators_.push_back(Operator{op, n.name});
-  };
-  const std::string prefix = "onnx_node!";
-  std::string wanted =
+  QuantizedNetCompiler compiler(graph, net.get());
+  const std::string prefix = "onnx_node!";  // OpenCV DNN's name for a named node
+  const std::string wanted =
       output_node.rfind(prefix, 0) == 0 ? output_node.substr(prefix.size()) : output_node;
   for (const OnnxNode& n : graph.nodes) {
-    const bool last = n.name == wanted || (!n.outputs.empty() && n.outputs[0] == wanted);
     if (n.outputs.empty()) continue;
-    Tensor y;
-    if (n.op_type == "QuantizeLinear") {
-      y.h = height;
-      y.w = width;
-      y.c = 3;
-      KENNING_RETURN_IF_ERROR(c.Quantisation(n, 1, &y.scale, &y.zero_point));
-      if (net->input_.empty()) {
-        net->input_scale_ = y.scale;
-        net->input_zero_point_ = y.zero_point;
-        net->input_.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * 3);
-        y.data = &net->input_;
-      } else {
-        return Unsupported("a second QuantizeLinear node ('" + n.name + "')");
-      }
-    } else if (n.op_type == "QLinearConv") {
-      KENNING_ASSIGN_OR_RETURN(Tensor x, c.Input(n, 0));
-      float x_scale = 0;
-      int x_zp = 0;
-      KENNING_RETURN_IF_ERROR(c.Quantisation(n, 1, &x_scale, &x_zp));
-      KENNING_RETURN_IF_ERROR(c.Quantisation(n, 6, &y.scale, &y.zero_point));
-      KENNING_ASSIGN_OR_RETURN(const OnnxTensor* w, c.Init(n, 3));
-      KENNING_ASSIGN_OR_RETURN(const OnnxTensor* ws, c.Init(n, 4));
-      KENNING_ASSIGN_OR_RETURN(const OnnxTensor* wz, c.Init(n, 5));
-      if (w->dims.size() != 4) return Unsupported("QLinearConv '" + n.name + "': not 2-D");
-      const int64_t groups = n.Int("group", 1);
-      const int64_t cout = w->dims[0], gic = w->dims[1], kh = w->dims[2], kw = w->dims[3];
-      if (groups <= 0 || cout % groups != 0 || gic * groups != x.c) {
-        return Unsupported("QLinearConv '" + n.name + "': channels do not match groups");
-      }
-      const int64_t goc = cout / groups;
-      if (std::any_of(wz->values.begin(), wz->values.end(), [](double v) { return v != 0; })) {
-        return Unsupported("QLinearConv '" + n.name + "': weight zero point not 0");
-      }
-      std::vector<float> kernel_scale(static_cast<size_t>(cout));
-      for (int64_t o = 0; o < cout; ++o) {
-        kernel_scale[o] =
-            static_cast<float>(ws->values.size() == 1 ? ws->values[0] : ws->values[o]);
-      }
-      if (ws->values.size() != 1 && static_cast<int64_t>(ws->values.size()) != cout) {
-        return Unsupported("QLinearConv '" + n.name +
-                           "': weight scales per neither tensor nor channel");
-      }
-      // ONNX [Cout][Cin/g][kh][kw] → XNNPACK [g][Cout/g][kh][kw][Cin/g].
-      std::vector<int8_t> kernel(static_cast<size_t>(w->Count()));
-      for (int64_t o = 0; o < cout; ++o) {
-        for (int64_t i = 0; i < gic; ++i) {
-          for (int64_t yy = 0; yy < kh; ++yy) {
-            for (int64_t xx = 0; xx < kw; ++xx) {
-              kernel[((o * kh + yy) * kw + xx) * gic + i] =
-                  static_cast<int8_t>(w->values[((o * gic + i) * kh + yy) * kw + xx]);
-            }
-          }
-        }
-      }
-      std::vector<int32_t> bias(static_cast<size_t>(cout), 0);
-      if (n.inputs.size() > 8 && !n.inputs[8].empty()) {
-        KENNING_ASSIGN_OR_RETURN(const OnnxTensor* b, c.Init(n, 8));
-        if (b->Count() != cout) return Unsupported("QLinearConv '" + n.name + "': bias length");
-        for (int64_t o = 0; o < cout; ++o) bias[o] = static_cast<int32_t>(b->values[o]);
-      }
-      std::vector<int64_t> pads = n.Ints("pads", {0, 0, 0, 0});
-      std::vector<int64_t> strides = n.Ints("strides", {1, 1});
-      std::vector<int64_t> dilations = n.Ints("dilations", {1, 1});
-      if (pads.size() != 4 || strides.size() != 2 || dilations.size() != 2) {
-        return Unsupported("QLinearConv '" + n.name + "': pads, strides or dilations");
-      }
-      xnn_operator_t op = nullptr;
-      KENNING_RETURN_IF_ERROR(XnnStatus(
-          xnn_create_convolution2d_nhwc_qc8(
-              static_cast<uint32_t>(pads[0]), static_cast<uint32_t>(pads[3]),
-              static_cast<uint32_t>(pads[2]), static_cast<uint32_t>(pads[1]),
-              static_cast<uint32_t>(kh), static_cast<uint32_t>(kw),
-              static_cast<uint32_t>(strides[0]), static_cast<uint32_t>(strides[1]),
-              static_cast<uint32_t>(dilations[0]), static_cast<uint32_t>(dilations[1]),
-              static_cast<uint32_t>(groups), static_cast<size_t>(gic), static_cast<size_t>(goc),
-              static_cast<size_t>(x.c), static_cast<size_t>(cout), static_cast<int8_t>(x_zp),
-              x_scale, kernel_scale.data(), kernel.data(), bias.data(),
-              static_cast<int8_t>(y.zero_point), y.scale, -128, 127, 0, &op),
-          "convolution '" + n.name + "'"));
-      keep(op, n);
-      y.c = static_cast<int>(cout);
-      y.h = static_cast<int>((x.h + pads[0] + pads[2] - dilations[0] * (kh - 1) - 1) / strides[0] +
-                             1);
-      y.w = static_cast<int>((x.w + pads[1] + pads[3] - dilations[1] * (kw - 1) - 1) / strides[1] +
-                             1);
-      y.data = buffer(y);
-      KENNING_RETURN_IF_ERROR(
-          XnnStatus(xnn_setup_convolution2d_nhwc_qc8(op, 1, static_cast<size_t>(x.h),
-                                                     static_cast<size_t>(x.w), x.data->data(),
-                                                     y.data->data(), nullptr),
-                    "convolution '" + n.name + "' setup"));
-    } else if (n.op_type == "QLinearAdd") {
-      KENNING_ASSIGN_OR_RETURN(Tensor a, c.Input(n, 0));
-      KENNING_ASSIGN_OR_RETURN(Tensor b, c.Input(n, 3));
-      if (a.h != b.h || a.w != b.w || a.c != b.c) {
-        return Unsupported("QLinearAdd '" + n.name + "': broadcasting");
-      }
-      float a_scale = 0, b_scale = 0;
-      int a_zp = 0, b_zp = 0;
-      KENNING_RETURN_IF_ERROR(c.Quantisation(n, 1, &a_scale, &a_zp));
-      KENNING_RETURN_IF_ERROR(c.Quantisation(n, 4, &b_scale, &b_zp));
-      KENNING_RETURN_IF_ERROR(c.Quantisation(n, 6, &y.scale, &y.zero_point));
-      xnn_operator_t op = nullptr;
-      KENNING_RETURN_IF_ERROR(XnnStatus(
-          xnn_create_add_nd_qs8(static_cast<int8_t>(a_zp), a_scale, static_cast<int8_t>(b_zp),
-                                b_scale, static_cast<int8_t>(y.zero_point), y.scale, -128, 127, 0,
-                                &op),
-          "addition '" + n.name + "'"));
-      keep(op, n);
-      y.h = a.h;
-      y.w = a.w;
-      y.c = a.c;
-      y.data = buffer(y);
-      const std::array<size_t, 4> shape = {1, static_cast<size_t>(a.h), static_cast<size_t>(a.w),
-                                           static_cast<size_t>(a.c)};
-      KENNING_RETURN_IF_ERROR(
-          XnnStatus(xnn_setup_add_nd_qs8(op, 4, shape.data(), 4, shape.data(), a.data->data(),
-                                         b.data->data(), y.data->data(), nullptr),
-                    "addition '" + n.name + "' setup"));
-    } else if (n.op_type == "QLinearGlobalAveragePool") {
-      KENNING_ASSIGN_OR_RETURN(Tensor x, c.Input(n, 0));
-      float x_scale = 0;
-      int x_zp = 0;
-      KENNING_RETURN_IF_ERROR(c.Quantisation(n, 1, &x_scale, &x_zp));
-      KENNING_RETURN_IF_ERROR(c.Quantisation(n, 3, &y.scale, &y.zero_point));
-      xnn_operator_t op = nullptr;
-      KENNING_RETURN_IF_ERROR(
-          XnnStatus(xnn_create_global_average_pooling_nwc_qs8(
-                        static_cast<size_t>(x.c), static_cast<size_t>(x.c),
-                        static_cast<size_t>(x.c), static_cast<int8_t>(x_zp), x_scale,
-                        static_cast<int8_t>(y.zero_point), y.scale, -128, 127, 0, &op),
-                    "average pooling '" + n.name + "'"));
-      keep(op, n);
-      y.h = 1;
-      y.w = 1;
-      y.c = x.c;
-      y.data = buffer(y);
-      KENNING_RETURN_IF_ERROR(XnnStatus(
-          xnn_setup_global_average_pooling_nwc_qs8(op, 1, static_cast<size_t>(x.h * x.w),
-                                                   x.data->data(), y.data->data(), nullptr),
-          "average pooling '" + n.name + "' setup"));
-    } else if (n.op_type == "Reshape") {
-      // A flatten of a 1 × C × 1 × 1 tensor: the same C values in NHWC.
-      KENNING_ASSIGN_OR_RETURN(Tensor x, c.Input(n, 0));
-      if (x.h != 1 || x.w != 1) {
-        return Unsupported("Reshape '" + n.name + "' of a tensor with spatial extent");
-      }
-      y = x;
-    } else if (!last &&
-               (n.op_type == "Shape" || n.op_type == "Gather" || n.op_type == "Unsqueeze" ||
-                n.op_type == "Concat" || n.op_type == "DequantizeLinear")) {
-      // Shape arithmetic for a Reshape, whose target the compiler derives
-      // itself. Skipped nodes produce no tensor: an operator reading one fails.
-      continue;
-    } else {
-      return Unsupported("operator " + n.op_type + " (node '" + n.name + "') before the output '" +
-                         output_node + "'");
-    }
-    c.tensors_[n.outputs[0]] = y;
+    const bool last = n.name == wanted || n.outputs[0] == wanted;
+    if (!last && ShapeArithmetic(n.op_type)) continue;
+    StatusOr<Tensor> y = compiler.Node(n);
+    if (!y.ok()) return y.status().WithContext("compiling the model up to '" + output_node + "'");
+    compiler.Produced(n.outputs[0], *y);
     if (last) {
-      net->output_ = y.data;
-      net->output_scale_ = y.scale;
-      net->output_zero_point_ = y.zero_point;
+      net->output_ = y->data;
+      net->output_scale_ = y->scale;
+      net->output_zero_point_ = y->zero_point;
       return net;
     }
   }

@@ -51,6 +51,7 @@ class QuantizedNet {
   int output_zero_point() const { return output_zero_point_; }
 
  private:
+  friend class QuantizedNetCompiler;
   struct Operator;
   QuantizedNet() = default;
 
