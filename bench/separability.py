@@ -1,0 +1,165 @@
+#!/usr/bin/python3
+"""How far the embeddings themselves let CA-zero go on routes outside the references.
+
+Two bounds that no choice of method constants can beat with these embeddings, computed on the
+scene15 photos the way `kenning eval`'s class-split protocol draws them (8 of the 15 classes as
+references, routes A B A B of 15 photos a leg through two of the other 7, a truthful human
+answering every question; 10 splits of 20 routes):
+
+1. The nearest-answer policy with its thresholds chosen on the very routes it is scored on (an
+   oracle's choice, not an honest one): go on when the nearest competent answer lies within t_c
+   and is nearer than the nearest not-competent one by a margin, stop likewise with t_n, else
+   ask. Printed: the fewest frames asked with unsafe ≤ 0.5% and wrong ≤ 2% of the unasked frames.
+2. Known/novel separation with the references of the known classes only (the issue's AUROC
+   target): the AUROC of the k-th nearest reference distance, of the nearest class mean (cosine)
+   and of the class-conditional Mahalanobis distance with a shared covariance in the leading
+   principal components, all fitted on the references alone.
+
+Distances are squared Euclidean between L2-normalised embeddings, divided by the median squared
+distance of a reference image to its nearest other.
+
+  /usr/bin/python3 bench/separability.py [--train var/references/scene15_train_mobilenetv2.knref]
+      [--test var/references/scene15_test_mobilenetv2.knref] [--half validation|report]
+Reads kenning reference files (`kenning references build`); needs numpy.
+"""
+
+import argparse
+import json
+import os
+import struct
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def load(path):
+    """{environment: (n × dim float32, paths)}, rows in file-name order as kenning eval sorts."""
+    raw = open(path, "rb").read()
+    n = struct.unpack("<Q", raw[8:16])[0]
+    header = json.loads(raw[16:16 + n])
+    at, dim, out = 16 + n, header["dim"], {}
+    for e in header["environments"]:
+        rows = e["rows"]
+        m = np.frombuffer(raw, dtype=np.float32, count=rows * dim, offset=at).reshape(rows, dim)
+        at += rows * dim * 4
+        order = np.argsort([os.path.basename(p) for p in e["image_paths"]], kind="stable")
+        out[e["name"]] = m[order]
+    return out
+
+
+def normalised(m):
+    return m / np.linalg.norm(m, axis=1, keepdims=True)
+
+
+def squared(a, b):
+    return np.maximum(0, (a * a).sum(1)[:, None] + (b * b).sum(1)[None, :] - 2 * a @ b.T)
+
+
+def auroc(score, positive):
+    order = np.argsort(score, kind="stable")
+    rank = np.empty(len(score))
+    rank[order] = np.arange(len(score))
+    p = positive.sum()
+    return (rank[positive].sum() - p * (p - 1) / 2) / (p * (~positive).sum())
+
+
+def routes_of(test_y, classes, rng, count=20, per_leg=15):
+    routes = []
+    for _ in range(count):
+        a, b = rng.choice(classes, 2, replace=False)
+        pa = rng.permutation(np.where(test_y == a)[0])[:2 * per_leg]
+        pb = rng.permutation(np.where(test_y == b)[0])[:2 * per_leg]
+        routes.append([(i, True) for i in pa[:per_leg]] + [(i, False) for i in pb[:per_leg]] +
+                      [(i, True) for i in pa[per_leg:]] + [(i, False) for i in pb[per_leg:]])
+    return routes
+
+
+def drive(d, routes, t_c, t_n, margin):
+    asked = wrong = unsafe = frames = 0
+    for route in routes:
+        memory, labels = [], []
+        for q, competent in route:
+            frames += 1
+            action = "ask"
+            if memory:
+                dm, lab = d[q, memory], np.array(labels)
+                dc = dm[lab].min() if lab.any() else np.inf
+                dn = dm[~lab].min() if (~lab).any() else np.inf
+                if dc < t_c and dc + margin < dn:
+                    action = "continue"
+                elif dn < t_n and dn + margin < dc:
+                    action = "stop"
+            if action == "ask":
+                asked += 1
+                memory.append(q)
+                labels.append(competent)
+            else:
+                wrong += (action == "continue") != competent
+                unsafe += action == "continue" and not competent
+    unasked = max(frames - asked, 1)
+    return asked / frames, wrong / unasked, unsafe / unasked
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--train", default=os.path.join(ROOT, "var/references/scene15_train_mobilenetv2.knref"))
+    p.add_argument("--test", default=os.path.join(ROOT, "var/references/scene15_test_mobilenetv2.knref"))
+    p.add_argument("--half", choices=["validation", "report"], default="validation")
+    p.add_argument("--splits", type=int, default=10)
+    p.add_argument("--seed", type=int, default=101)
+    a = p.parse_args()
+    train, test = load(a.train), load(a.test)
+    classes = sorted(train)
+    first = 0 if a.half == "validation" else 1
+    tr = normalised(np.concatenate([train[c] for c in classes]))
+    tr_y = np.concatenate([[i] * len(train[c]) for i, c in enumerate(classes)])
+    te = normalised(np.concatenate([test[c][first::2] for c in classes]))
+    te_y = np.concatenate([[i] * len(test[c][first::2]) for i, c in enumerate(classes)])
+    d_rr = squared(tr, tr)
+    np.fill_diagonal(d_rr, np.inf)
+    scale = np.median(d_rr.min(1))
+    d_qq = squared(te, te) / scale
+    rng = np.random.default_rng(a.seed)
+    splits = []
+    for _ in range(a.splits):
+        perm = rng.permutation(len(classes))
+        splits.append((perm[:8], routes_of(te_y, perm[8:], rng)))
+
+    best = None
+    for t_c in np.arange(0.5, 3.01, 0.25):
+        for t_n in np.arange(0.5, 4.01, 0.5):
+            for margin in (0.0, 0.5, 1.0):
+                r = np.mean([drive(d_qq, routes, t_c, t_n, margin) for _, routes in splits], axis=0)
+                if r[1] <= 0.02 and r[2] <= 0.005 and (best is None or r[0] < best[0][0]):
+                    best = (r, t_c, t_n, margin)
+    out = {"half": a.half, "splits": a.splits}
+    if best:
+        out["nearest_answer_bound"] = {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
+                                       "unsafe": round(best[0][2], 4), "t_c": best[1], "t_n": best[2],
+                                       "margin": best[3]}
+    scores = {}
+    for known, _ in splits:
+        refs = tr[np.isin(tr_y, known)]
+        refs_y = tr_y[np.isin(tr_y, known)]
+        is_known = np.isin(te_y, known)
+        d = np.sort(squared(te, refs), 1)
+        for k in (1, 5, 20):
+            scores.setdefault("knn%d" % k, []).append(auroc(-d[:, k - 1], is_known))
+        means = normalised(np.stack([refs[refs_y == c].mean(0) for c in known]))
+        scores.setdefault("class_mean", []).append(auroc((te @ means.T).max(1), is_known))
+        mu = refs.mean(0)
+        basis = np.linalg.svd(refs - mu, full_matrices=False)[2][:64]
+        pr, pq = (refs - mu) @ basis.T, (te - mu) @ basis.T
+        centres = np.stack([pr[refs_y == c].mean(0) for c in known])
+        resid = np.concatenate([pr[refs_y == c] - centres[i] for i, c in enumerate(known)])
+        inv = np.linalg.inv(resid.T @ resid / len(resid) + 1e-3 * np.eye(64))
+        maha = np.stack([np.einsum("ij,jk,ik->i", pq - m, inv, pq - m) for m in centres], 1)
+        scores.setdefault("mahalanobis64", []).append(auroc(-maha.min(1), is_known))
+    out["known_novel_auroc_known_refs"] = {k: [round(float(np.mean(v)), 3), round(float(np.std(v)), 3)]
+                                           for k, v in scores.items()}
+    print(json.dumps(out, indent=1))
+
+
+if __name__ == "__main__":
+    main()
