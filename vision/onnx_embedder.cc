@@ -1,6 +1,7 @@
 #include "vision/onnx_embedder.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -117,11 +118,32 @@ void OnnxEmbedder::ReleaseQuantized(std::unique_ptr<QuantizedNet> net) const {
   idle_quantized_.push_back(std::move(net));
 }
 
-StatusOr<search::Vector> OnnxEmbedder::RunQuantized(const cv::Mat& bgr) const {
-  KENNING_ASSIGN_OR_RETURN(cv::Mat blob, Preprocess(bgr));
+StatusOr<search::Vector> OnnxEmbedder::RunQuantized(const cv::Mat& image) const {
+  KENNING_ASSIGN_OR_RETURN(cv::Mat bgr, AsBgr8(image));
+  cv::Mat crop = ResizeAndCenterCrop(bgr, cv::Size(config_.input_width, config_.input_height));
   KENNING_ASSIGN_OR_RETURN(std::unique_ptr<QuantizedNet> net, AcquireQuantized());
-  StatusOr<std::span<const int8_t>> out =
-      net->Run(std::span<const float>(blob.ptr<float>(), blob.total()));
+  // Preprocess's float steps in its order (x · scale − mean) / std, each in
+  // float as OpenCV computes them, then the network's quantisation: the same
+  // int8 input in one pass over the pixels instead of six.
+  std::array<float, 3> mean, sd;
+  for (int c = 0; c < 3; ++c) {
+    mean[c] = static_cast<float>(config_.mean[c]);
+    sd[c] = static_cast<float>(config_.std[c]);
+  }
+  const float pixel_scale = static_cast<float>(config_.scale), in_scale = net->input_scale();
+  const int in_zero = net->input_zero_point();
+  int8_t* dst = net->input().data();
+  for (int y = 0; y < crop.rows; ++y) {
+    const uint8_t* px = crop.ptr<uint8_t>(y);
+    for (int x = 0; x < crop.cols; ++x, px += 3, dst += 3) {
+      for (int c = 0; c < 3; ++c) {
+        const float v =
+            (static_cast<float>(px[config_.rgb ? 2 - c : c]) * pixel_scale - mean[c]) / sd[c];
+        dst[c] = QuantizedNet::Quantize(v, in_scale, in_zero);
+      }
+    }
+  }
+  StatusOr<std::span<const int8_t>> out = net->RunOnInput();
   if (!out.ok()) return out.status();  // a failed run leaves the net in an unknown state: drop it
   search::Vector v(static_cast<Eigen::Index>(out->size()));
   const double offset = config_.dequantize->offset, scale = config_.dequantize->scale;

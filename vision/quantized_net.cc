@@ -298,15 +298,16 @@ StatusOr<std::span<const int8_t>> QuantizedNet::Run(std::span<const float> nchw)
     return InvalidArgumentError("network input of " + std::to_string(nchw.size()) +
                                 " values; expected " + std::to_string(3 * plane));
   }
-  // QuantizeLinear: round half to even (the default rounding mode), saturate.
   for (size_t ch = 0; ch < 3; ++ch) {
     const float* src = nchw.data() + ch * plane;
     int8_t* dst = input_.data() + ch;
-    for (size_t i = 0; i < plane; ++i) {
-      const float q = std::nearbyint(src[i] / input_scale_) + static_cast<float>(input_zero_point_);
-      dst[i * 3] = static_cast<int8_t>(std::clamp(q, -128.0f, 127.0f));
-    }
+    for (size_t i = 0; i < plane; ++i)
+      dst[i * 3] = Quantize(src[i], input_scale_, input_zero_point_);
   }
+  return RunOnInput();
+}
+
+StatusOr<std::span<const int8_t>> QuantizedNet::RunOnInput() {
   for (const Operator& o : operators_) {
     KENNING_RETURN_IF_ERROR(XnnStatus(xnn_run_operator(o.op, nullptr), "running '" + o.name + "'"));
   }

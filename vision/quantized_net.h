@@ -1,6 +1,7 @@
 #ifndef KENNING_VISION_QUANTIZED_NET_H_
 #define KENNING_VISION_QUANTIZED_NET_H_
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -44,6 +45,26 @@ class QuantizedNet {
   //! Runs the net on `nchw` (3 × height × width floats, the network input) and
   //! returns the output tensor's int8 values (uint8 tensors as value − 128).
   StatusOr<std::span<const int8_t>> Run(std::span<const float> nchw);
+
+  //! The input as the first QuantizeLinear makes it: height × width × 3
+  //! int8 values (NHWC), q = clamp(round-half-even(x / input_scale()) +
+  //! input_zero_point()). A caller that quantises its pixels itself writes
+  //! them here and calls RunOnInput.
+  std::span<int8_t> input() { return input_; }
+  float input_scale() const { return input_scale_; }
+  int input_zero_point() const { return input_zero_point_; }
+  StatusOr<std::span<const int8_t>> RunOnInput();
+
+  //! One input value quantised as QuantizeLinear does it: x / scale rounded
+  //! half to even, plus the zero point, saturated to int8.
+  static int8_t Quantize(float x, float scale, int zero_point) {
+    // Adding and taking away 1.5 × 2^23 rounds a float below 2^22 in
+    // magnitude to an integer in the default rounding mode (to nearest, ties
+    // to even), as std::nearbyint does, without a library call per value.
+    const float r = std::clamp(x / scale, -1.0e6f, 1.0e6f);
+    const float q = (r + 12582912.0f) - 12582912.0f + static_cast<float>(zero_point);
+    return static_cast<int8_t>(std::clamp(q, -128.0f, 127.0f));
+  }
 
   //! The output tensor's scale and zero point (the int8 form's): a value v
   //! stands for (v − zero_point) × scale.

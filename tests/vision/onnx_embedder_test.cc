@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 
@@ -12,6 +15,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/paths.h"
+#include "vision/onnx_graph.h"
+#include "vision/quantized_net.h"
 
 namespace kenning::vision {
 namespace {
@@ -104,6 +109,42 @@ TEST_F(OnnxEmbedderTest, MatchesDirectOpenCvForward) {
     }
     EXPECT_GE(same, 1267) << name;
   }
+}
+
+// Embed quantises the resized pixels in one pass; Preprocess's float blob
+// through QuantizedNet::Run is the same arithmetic step by step. Both give
+// the same 1,280 values on the first 4 photos of every scene15 train class.
+TEST_F(OnnxEmbedderTest, TheOnePassInputEqualsPreprocessStepByStep) {
+  std::ifstream in(SharedDataPath() / "models/mobilenetv2-12-int8.onnx", std::ios::binary);
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+  StatusOr<OnnxGraph> graph = ParseOnnxModel(bytes);
+  ASSERT_TRUE(graph.ok());
+  StatusOr<std::unique_ptr<QuantizedNet>> net =
+      QuantizedNet::Compile(*graph, "onnx_node!Reshape_103", 224, 224);
+  ASSERT_TRUE(net.ok()) << net.status().ToString();
+  int photos = 0;
+  for (const auto& env :
+       std::filesystem::directory_iterator(SharedDataPath() / "datasets/scene15/train")) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& f : std::filesystem::directory_iterator(env.path())) files.push_back(f.path());
+    std::sort(files.begin(), files.end());
+    for (size_t i = 0; i < std::min<size_t>(4, files.size()); ++i, ++photos) {
+      cv::Mat image = cv::imread(files[i].string(), cv::IMREAD_COLOR);
+      StatusOr<search::Vector> fused = embedder_->Embed(image);
+      ASSERT_TRUE(fused.ok()) << fused.status().ToString();
+      StatusOr<cv::Mat> blob = embedder_->Preprocess(image);
+      ASSERT_TRUE(blob.ok());
+      StatusOr<std::span<const int8_t>> out =
+          (*net)->Run(std::span<const float>(blob->ptr<float>(), blob->total()));
+      ASSERT_TRUE(out.ok());
+      for (int k = 0; k < 1280; ++k) {
+        ASSERT_EQ((*fused)[k], static_cast<float>(((*out)[k] + 128.0) * 0.019110054))
+            << files[i] << " index " << k;
+      }
+    }
+  }
+  EXPECT_EQ(photos, 60);
 }
 
 // ImageNet-1k indices (the standard synset order): 970 alp, 972 cliff,
