@@ -225,8 +225,16 @@ StatusOr<OnnxTensor> ParseTensor(std::span<const uint8_t> bytes) {
     t.values.push_back(t.data_type == kInt64 ? static_cast<double>(i)
                                              : static_cast<double>(static_cast<int32_t>(i)));
   }
+  int64_t count = 1;
+  for (int64_t d : t.dims) {
+    if (d < 0 || (d > 0 && count > (int64_t{1} << 40) / d)) {
+      return DataLossError("ONNX initializer '" + t.name + "' has a dimension of " +
+                           std::to_string(d) + ", negative or too large");
+    }
+    count *= d;
+  }
   if (has_raw) KENNING_RETURN_IF_ERROR(DecodeRaw(raw, &t));
-  if (static_cast<int64_t>(t.values.size()) != t.Count()) {
+  if (static_cast<int64_t>(t.values.size()) != count) {
     return DataLossError("ONNX initializer '" + t.name + "' holds " +
                          std::to_string(t.values.size()) + " values but its dims say " +
                          std::to_string(t.Count()));

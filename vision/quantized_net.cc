@@ -92,8 +92,12 @@ class QuantizedNetCompiler {
     if (s->values.size() != 1 || z->values.size() != 1) {
       return Unsupported(n.op_type + " node '" + n.name + "': per-channel activation quantisation");
     }
+    const double zp = z->values[0] - (z->data_type == kUint8 ? 128 : 0);
+    if (!(s->values[0] > 0 && s->values[0] < 1e30) || !(zp >= -128 && zp <= 127)) {
+      return Unsupported(n.op_type + " node '" + n.name + "': a scale or zero point out of range");
+    }
     *scale = static_cast<float>(s->values[0]);
-    *zero_point = static_cast<int>(z->values[0]) - (z->data_type == kUint8 ? 128 : 0);
+    *zero_point = static_cast<int>(zp);
     return Status::Ok();
   }
 
@@ -115,13 +119,18 @@ class QuantizedNetCompiler {
     Tensor y{h, w, c, 1, 0, nullptr};
     KENNING_RETURN_IF_ERROR(Quantisation(n, at, &y.scale, &y.zero_point));
     net_->buffers_.push_back(std::make_unique<std::vector<int8_t>>(
-        static_cast<size_t>(h) * static_cast<size_t>(w) * static_cast<size_t>(c)));
+        static_cast<size_t>(h) * static_cast<size_t>(w) * static_cast<size_t>(c) +
+        XNN_EXTRA_BYTES));
     y.data = net_->buffers_.back().get();
     return y;
   }
 
   //! Takes `*op` once its create call (`created`) has returned.
   Status Keep(xnn_status created, const xnn_operator_t* op, const OnnxNode& n) {
+    if (created == xnn_status_invalid_parameter || created == xnn_status_unsupported_parameter) {
+      // e.g. a ratio of scales outside what its int8 requantisation can represent
+      return Unsupported(n.op_type + " node '" + n.name + "' with parameters XNNPACK refuses");
+    }
     KENNING_RETURN_IF_ERROR(XnnStatus(created, n.op_type + " '" + n.name + "'"));
     net_->operators_.push_back(QuantizedNet::Operator{*op, n.name});
     return Status::Ok();
@@ -134,7 +143,8 @@ class QuantizedNetCompiler {
     KENNING_RETURN_IF_ERROR(Quantisation(n, 1, &y.scale, &y.zero_point));
     net_->input_scale_ = y.scale;
     net_->input_zero_point_ = y.zero_point;
-    net_->input_.resize(static_cast<size_t>(y.h) * static_cast<size_t>(y.w) * 3);
+    net_->input_size_ = static_cast<size_t>(y.h) * static_cast<size_t>(y.w) * 3;
+    net_->input_.resize(net_->input_size_ + XNN_EXTRA_BYTES);
     return y;
   }
 
@@ -184,10 +194,17 @@ class QuantizedNetCompiler {
     if (pads.size() != 4 || strides.size() != 2 || dilations.size() != 2) {
       return Unsupported(what + ": pads, strides or dilations not of 2-D");
     }
+    if (kh < 1 || kw < 1 || strides[0] < 1 || strides[1] < 1 || dilations[0] < 1 ||
+        dilations[1] < 1 || std::any_of(pads.begin(), pads.end(), [&](int64_t p) {
+          return p < 0 || p >= std::max(dilations[0] * (kh - 1), dilations[1] * (kw - 1)) + 1;
+        })) {
+      return Unsupported(what + ": a kernel, stride, dilation or padding out of range");
+    }
     const int oh =
         static_cast<int>((x.h + pads[0] + pads[2] - dilations[0] * (kh - 1) - 1) / strides[0] + 1);
     const int ow =
         static_cast<int>((x.w + pads[1] + pads[3] - dilations[1] * (kw - 1) - 1) / strides[1] + 1);
+    if (oh < 1 || ow < 1) return Unsupported(what + ": a kernel larger than its input");
     KENNING_ASSIGN_OR_RETURN(Tensor y, Output(n, 6, oh, ow, static_cast<int>(cout)));
     auto u32 = [](int64_t v) { return static_cast<uint32_t>(v); };
     xnn_operator_t op = nullptr;
@@ -267,6 +284,10 @@ QuantizedNet::~QuantizedNet() {
 StatusOr<std::unique_ptr<QuantizedNet>> QuantizedNet::Compile(const OnnxGraph& graph,
                                                               const std::string& output_node,
                                                               int width, int height) {
+  if (width < 1 || height < 1 || width > 4096 || height > 4096) {
+    return InvalidArgumentError("network input of " + std::to_string(width) + " × " +
+                                std::to_string(height) + " pixels; 1 to 4096 a side");
+  }
   KENNING_RETURN_IF_ERROR(InitializeXnnpack());
   std::unique_ptr<QuantizedNet> net(new QuantizedNet());
   net->width_ = width;
@@ -284,6 +305,8 @@ StatusOr<std::unique_ptr<QuantizedNet>> QuantizedNet::Compile(const OnnxGraph& g
     compiler.Produced(n.outputs[0], *y);
     if (last) {
       net->output_ = y->data;
+      net->output_size_ =
+          static_cast<size_t>(y->h) * static_cast<size_t>(y->w) * static_cast<size_t>(y->c);
       net->output_scale_ = y->scale;
       net->output_zero_point_ = y->zero_point;
       return net;
@@ -311,7 +334,7 @@ StatusOr<std::span<const int8_t>> QuantizedNet::RunOnInput() {
   for (const Operator& o : operators_) {
     KENNING_RETURN_IF_ERROR(XnnStatus(xnn_run_operator(o.op, nullptr), "running '" + o.name + "'"));
   }
-  return std::span<const int8_t>(*output_);
+  return std::span<const int8_t>(output_->data(), output_size_);
 }
 
 }  // namespace kenning::vision

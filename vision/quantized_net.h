@@ -50,7 +50,7 @@ class QuantizedNet {
   //! int8 values (NHWC), q = clamp(round-half-even(x / input_scale()) +
   //! input_zero_point()). A caller that quantises its pixels itself writes
   //! them here and calls RunOnInput.
-  std::span<int8_t> input() { return input_; }
+  std::span<int8_t> input() { return std::span<int8_t>(input_.data(), input_size_); }
   float input_scale() const { return input_scale_; }
   int input_zero_point() const { return input_zero_point_; }
   StatusOr<std::span<const int8_t>> RunOnInput();
@@ -79,10 +79,14 @@ class QuantizedNet {
   int width_ = 0, height_ = 0;
   float input_scale_ = 1;
   int input_zero_point_ = 0;
+  // Every buffer XNNPACK reads has XNN_EXTRA_BYTES after its tensor: its
+  // kernels may read (never write) that far past the end.
   std::vector<int8_t> input_;
+  size_t input_size_ = 0;
   std::vector<std::unique_ptr<std::vector<int8_t>>> buffers_;
   std::vector<Operator> operators_;
   const std::vector<int8_t>* output_ = nullptr;
+  size_t output_size_ = 0;
   float output_scale_ = 1;
   int output_zero_point_ = 0;
 };

@@ -130,6 +130,15 @@ TEST(OnnxGraphTest, TruncatedOrInconsistentModelsAreDataLoss) {
   EXPECT_NE(g.status().message().find("'short' holds 2 values but its dims say 3"),
             std::string::npos)
       << g.status().ToString();
+  // a negative dimension whose product still matches the values
+  Encoder negative;
+  negative.Int(1, -1).Int(1, -2).Int(2, 1).Bytes(4, LittleEndianFloats({1, 2})).Text(8, "neg");
+  Encoder with_negative;
+  with_negative.Message(7, Encoder().Message(5, negative));
+  g = ParseOnnxModel(with_negative.bytes);
+  ASSERT_FALSE(g.ok());
+  EXPECT_EQ(g.status().code(), StatusCode::kDataLoss);
+  EXPECT_NE(g.status().message().find("negative or too large"), std::string::npos);
   // no graph at all
   EXPECT_EQ(ParseOnnxModel(Encoder().Int(1, 7).bytes).status().code(), StatusCode::kDataLoss);
 }

@@ -125,6 +125,25 @@ TEST(QuantizedNetTest, WhatItCannotCompileIsNamed) {
   EXPECT_EQ(net.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(net.status().message().find("no node 'nowhere'"), std::string::npos);
 
+  // Values no model should hold are refused before XNNPACK sees them.
+  OnnxGraph stride = TinyGraph();
+  stride.nodes[1].attributes["strides"].ints = {0, 1};
+  OnnxGraph pads = TinyGraph();
+  pads.nodes[1].attributes["pads"].ints = {1, 0, 0, 0};  // a pad as large as the 1×1 kernel
+  OnnxGraph scale = TinyGraph();
+  scale.initializers["c_s"].values = {0.0};
+  OnnxGraph zero_point = TinyGraph();
+  zero_point.initializers["c_z"].values = {300};
+  for (const OnnxGraph* g : {&stride, &pads, &scale, &zero_point}) {
+    net = QuantizedNet::Compile(*g, "flat", 2, 2);
+    ASSERT_FALSE(net.ok());
+    EXPECT_EQ(net.status().code(), StatusCode::kFailedPrecondition) << net.status().ToString();
+    EXPECT_NE(net.status().message().find("out of range"), std::string::npos)
+        << net.status().ToString();
+  }
+  EXPECT_EQ(QuantizedNet::Compile(TinyGraph(), "flat", 0, 2).status().code(),
+            StatusCode::kInvalidArgument);
+
   StatusOr<std::unique_ptr<QuantizedNet>> ok = QuantizedNet::Compile(TinyGraph(), "flat", 2, 2);
   ASSERT_TRUE(ok.ok());
   EXPECT_EQ((*ok)->Run(std::vector<float>(5)).status().code(), StatusCode::kInvalidArgument);
