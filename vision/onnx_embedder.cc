@@ -41,20 +41,22 @@ StatusOr<std::unique_ptr<OnnxEmbedder>> OnnxEmbedder::Create(OnnxEmbedderConfig 
   KENNING_ASSIGN_OR_RETURN(e->quantized_, e->CompileQuantized());
   if (e->quantized_) e->version_ += "/xnnpack";
 
-  // Probe: a mid-grey image through every configured layer checks the layer
-  // names, the output types and the embedding length once, at load time.
+  // Probe: a mid-grey image through the runtime Embed uses checks the layers,
+  // the output types and the embedding length once, at load time. With
+  // XNNPACK no OpenCV net is built until EmbedWithLogits asks for one (it
+  // would hold tens of MB for nothing), so a wrong logits_layer shows there.
   e->dim_ = -1;
   cv::Mat grey(e->config_.input_height, e->config_.input_width, CV_8UC3, cv::Scalar(128, 128, 128));
-  StatusOr<Outputs> probe = e->Run(grey, !e->config_.logits_layer.empty());
-  if (!probe.ok()) return probe.status().WithContext("checking " + e->config_.model_path.string());
-  e->dim_ = static_cast<int>(probe->embedding.size());
   if (e->quantized_) {
-    StatusOr<search::Vector> fast = e->RunQuantized(grey);
-    if (!fast.ok()) return fast.status().WithContext("checking " + e->config_.model_path.string());
-    if (fast->size() != e->dim_) {
-      return InternalError("XNNPACK gives " + std::to_string(fast->size()) +
-                           " values where OpenCV DNN gives " + std::to_string(e->dim_));
-    }
+    StatusOr<search::Vector> probe = e->RunQuantized(grey);
+    if (!probe.ok())
+      return probe.status().WithContext("checking " + e->config_.model_path.string());
+    e->dim_ = static_cast<int>(probe->size());
+  } else {
+    StatusOr<Outputs> probe = e->Run(grey, !e->config_.logits_layer.empty());
+    if (!probe.ok())
+      return probe.status().WithContext("checking " + e->config_.model_path.string());
+    e->dim_ = static_cast<int>(probe->embedding.size());
   }
   if (e->config_.dim != 0 && e->config_.dim != e->dim_) {
     return InvalidArgumentError("layer '" + e->config_.embedding_layer + "' gives " +

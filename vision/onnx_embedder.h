@@ -34,7 +34,8 @@ namespace kenning::vision {
 //! Batches are run one image at a time: OpenCV 4.6's int8 fully-connected
 //! layer accepts batch size 1 only.
 //!
-//! The logits (EmbedWithLogits) always come from OpenCV DNN.
+//! The logits (EmbedWithLogits) always come from OpenCV DNN, whose first net
+//! is built on the first call when XNNPACK runs Embed.
 class OnnxEmbedder final : public VisualEmbedder {
  public:
   //! The embedding and, when the config names a logits layer, the class scores.
