@@ -23,6 +23,7 @@
 #include "reasoning/evaluation.h"
 #include "reasoning/evaluation_sequences.h"
 #include "reasoning/evaluation_splits.h"
+#include "reasoning/known_calibration.h"
 #include "reasoning/reference_adapter.h"
 #include "reasoning/semantic_space.h"
 #include "references/reference_set.h"
@@ -48,6 +49,7 @@ struct EvalArgs {
   std::string half = "all";  // all, validation (1st, 3rd … query of a class), test (2nd, 4th …)
   bool no_photos = false;    // skip today's protocol
   bool fit_known = false;    // fit CA-zero's calibration on the class splits' routes
+  std::vector<double> known_weights;  // replace the calibrated methods' weights
   // Camera sweeps over still photos (--sequences DIR), replayed through the service.
   std::string sequences;
   int sequence_photos = 16;
@@ -207,6 +209,14 @@ void Run(EvalArgs args) {
     if (!m.ok()) Fail(m.status());
     if (args.reference_components >= 0) m->reference_scan.components = args.reference_components;
     if (args.exact_references) m->reference_scan.components = 0;
+    if (!args.known_weights.empty()) {
+      if (args.known_weights.size() != static_cast<size_t>(reasoning::kKnownCalibrationTerms)) {
+        Fail(InvalidArgumentError("--known-weights needs " +
+                                  std::to_string(reasoning::kKnownCalibrationTerms) +
+                                  " numbers, as --fit-known prints them"));
+      }
+      m->known_calibration.weights = args.known_weights;
+    }
     methods.push_back(*m);
   }
   StatusOr<wordvec::WordVectors> vectors = wordvec::WordVectors::Open(args.inputs.vectors);
@@ -370,6 +380,10 @@ CommandRegistration reg(Command("eval").order, [](CLI::App& root) {
   sub->add_option("--classes", args->classes, "Query classes that fall under the statement")
       ->delimiter(',');
   sub->add_option("--methods", args->methods, "Methods to compare")->delimiter(',');
+  sub->add_option("--known-weights", args->known_weights,
+                  "CA-zero calibration weights for every --methods (the 12 --fit-known prints), "
+                  "to measure a fit before it is built in")
+      ->delimiter(',');
   sub->add_option("--splits", args->options.splits, "Known/novel splits")->capture_default_str();
   sub->add_option("--known-classes", args->options.known_classes, "Known classes per split")
       ->capture_default_str();

@@ -82,8 +82,8 @@ CaZeroResult AssessCaZero(const Memory& memory, const search::Vector& g,
     return AssessCaZeroRule(memory, g, v, kernel_width, method);
   }
   thread_local std::vector<Memory::Match> nearest;
-  const std::array<KnownTerms, 2> terms =
-      KnownCalibrationTermsOf(memory, g, v, reference_d2, kernel_width, &nearest);
+  const std::array<KnownTerms, 2> terms = KnownCalibrationTermsOf(
+      memory, g, v, reference_d2, kernel_width, calibration.competent_environments, &nearest);
   // A label no answer has given yet is not known anywhere: a frame unlike
   // every competent memory is unknown, not incompetent by elimination.
   const double competent =

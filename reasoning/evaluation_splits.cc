@@ -130,7 +130,8 @@ void Gather(const Space& s, const MethodConfig& policy, const RouteLegs& legs, b
       const search::Vector& g = s.q.g[idx];
       if (!memory.empty()) {
         const std::array<KnownTerms, 2> terms =
-            KnownCalibrationTermsOf(memory, g, s.q.n[idx], s.q.d2[idx], s.cal.kernel_width);
+            KnownCalibrationTermsOf(memory, g, s.q.n[idx], s.q.d2[idx], s.cal.kernel_width,
+                                    policy.known_calibration.competent_environments);
         out->push_back({terms[0], competent});
         out->push_back({terms[1], !competent});
       }

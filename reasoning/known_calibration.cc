@@ -21,7 +21,7 @@ double Sigmoid(double z) { return 1.0 / (1.0 + std::exp(-z)); }
 std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const search::Vector& g,
                                                   const std::vector<double>& v,
                                                   const std::vector<float>& reference_d2,
-                                                  double kernel_width,
+                                                  double kernel_width, bool competent_environments,
                                                   std::vector<Memory::Match>* nearest_out) {
   const double s2 = kernel_width * kernel_width;
   thread_local std::vector<Memory::Match> own;
@@ -76,14 +76,15 @@ std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const se
     d2 = std::min(d2, m.squared_distance / s2);
   }
 
-  // The transfer of the answers' environments, for the not-competent side
-  // only (below).
-  double transfer = 0;
+  // The transfer of the answers' environments to each label.
+  double transfer[2] = {0, 0};
   const std::vector<double>& stops = memory.LabelMass(false);
   const std::vector<double>& goes = memory.LabelMass(true);
-  for (size_t e = 0; e < v.size() && e < stops.size(); ++e) {
-    transfer += v[e] * stops[e] / (stops[e] + goes[e] + 1.0);
+  for (size_t e = 0; e < v.size() && e < stops.size() && e < goes.size(); ++e) {
+    transfer[0] += v[e] * stops[e] / (stops[e] + goes[e] + 1.0);
+    transfer[1] += v[e] * goes[e] / (stops[e] + goes[e] + 1.0);
   }
+  const bool both = memory.LabelCount(true) > 0 && memory.LabelCount(false) > 0;
 
   std::array<KnownTerms, 2> out{};
   for (int side = 0; side < 2; ++side) {
@@ -97,11 +98,14 @@ std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const se
     t[4] = std::exp(-4.0 * nearest_of[label]);
     t[5] = memory.LabelCount(!competent) > 0 ? 1 : 0;
     t[6] = std::log1p(static_cast<double>(memory.LabelCount(competent)));
-    // Environment-level evidence argues only for a stop: two environments
-    // the references do not show spread over the same reference
-    // environments, so going on needs visual nearness to a competent memory.
-    t[7] = competent ? 0.0 : transfer;
-    t[8] = competent ? 0.0 : overlap[label];
+    // Environment-level evidence argues for a stop: two environments the
+    // references do not show spread over the same reference environments, so
+    // going on needs visual nearness to a competent memory. With
+    // competent_environments it argues for going on as well once both labels
+    // are answered (a frame then lies between answers of both).
+    const bool environments = !competent || (competent_environments && both);
+    t[7] = environments ? transfer[label] : 0.0;
+    t[8] = environments ? overlap[label] : 0.0;
     t[9] = overlap[other];
     t[10] = share[label];
     t[11] = share[other];

@@ -38,12 +38,15 @@ using KnownTerms = std::array<double, kKnownCalibrationTerms>;
 //! Both labels' terms of a frame: [0] for competent, [1] for not competent.
 //! `v` the frame's neighbourhood, `reference_d2` its squared distances to the
 //! nearest reference images (VisualSpace::Distributions), `kernel_width` S*.
-//! The memory is not empty. `nearest`, when given, receives the 16 nearest
-//! memories the terms were computed from, nearest first.
+//! The memory is not empty. The environment terms (transfer, overlap with
+//! the label) are 0 for the competent side unless `competent_environments`
+//! and both labels have been answered (KnownCalibration). `nearest`, when
+//! given, receives the 16 nearest memories the terms were computed from,
+//! nearest first.
 std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const search::Vector& g,
                                                   const std::vector<double>& v,
                                                   const std::vector<float>& reference_d2,
-                                                  double kernel_width,
+                                                  double kernel_width, bool competent_environments,
                                                   std::vector<Memory::Match>* nearest = nullptr);
 
 //! σ(weights · terms); 0 for weights of the wrong size.

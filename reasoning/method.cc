@@ -116,6 +116,8 @@ StatusOr<MethodConfig> MethodFromSpec(const std::string& spec) {
       m.stop_hold = value;
     } else if (key == "calibrated") {
       m.known_calibration.enabled = value != 0;
+    } else if (key == "envs") {
+      m.known_calibration.competent_environments = value != 0;
     } else if (key == "stop") {
       if (value <= 0 || value >= 1) {
         return InvalidArgumentError("method '" + spec + "': stop must lie between 0 and 1");
@@ -125,7 +127,7 @@ StatusOr<MethodConfig> MethodFromSpec(const std::string& spec) {
       return InvalidArgumentError(
           "method '" + spec + "': unknown setting '" + key +
           "'; the settings are threshold, weight, coverage, peak, overlap_continues, k, merge, "
-          "hold, calibrated, stop");
+          "hold, calibrated, stop, envs");
     }
   }
   m.name = spec;

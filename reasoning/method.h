@@ -107,6 +107,9 @@ struct KnownCalibration {
   bool enabled = false;
   std::vector<double> weights;
   double stop_probability = 0.9;
+  //! The environment terms count for going on too once both labels have
+  //! been answered (KnownCalibrationTermsOf); the weights must be fitted so.
+  bool competent_environments = false;
 };
 
 //! A complete assessment method. Every answer names it.
@@ -198,7 +201,8 @@ std::vector<std::string> MethodNames();
 //! (continue_weight), coverage (overlap_min_coverage), peak
 //! (overlap_min_peak), k (overlap_k), overlap_continues (0 or 1), merge
 //! (merge_fraction), hold (stop_hold), calibrated (known_calibration.enabled,
-//! 0 or 1), stop (known_calibration.stop_probability). The variant is named by the whole
+//! 0 or 1), stop (known_calibration.stop_probability), envs
+//! (known_calibration.competent_environments, 0 or 1). The variant is named by the whole
 //! spec. NotFound for an unknown method, InvalidArgument for an unknown key
 //! or a value that is not a number.
 StatusOr<MethodConfig> MethodFromSpec(const std::string& spec);

@@ -141,6 +141,10 @@ TEST(MethodFromSpecTest, ChangesTheNamedSettings) {
   EXPECT_EQ(m->known_threshold, 0.4);
   EXPECT_EQ(m->overlap_k, 10);
   EXPECT_EQ(m->known, KnownMeasure::kEnvironmentOverlap);
+  auto envs = MethodFromSpec("default/envs=1/calibrated=1");
+  ASSERT_TRUE(envs.ok()) << envs.status().ToString();
+  EXPECT_TRUE(envs->known_calibration.competent_environments);
+  EXPECT_FALSE(MethodFromSpec("default")->known_calibration.competent_environments);
   EXPECT_EQ(MethodFromSpec("paper/speed=3").status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(MethodFromSpec("paper/weight=x").status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(MethodFromSpec("best").status().code(), StatusCode::kNotFound);

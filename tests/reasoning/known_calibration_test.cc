@@ -51,7 +51,7 @@ class KnownCalibrationTest : public ::testing::Test {
 TEST_F(KnownCalibrationTest, TermsFollowTheirDefinitions) {
   // The frame (1, 0) with its distribution over {a, b} given as (0.8, 0.2).
   const std::array<KnownTerms, 2> t =
-      KnownCalibrationTermsOf(memory_, V2(1, 0), {0.8, 0.2}, ReferenceD2(1, 0), 1.0);
+      KnownCalibrationTermsOf(memory_, V2(1, 0), {0.8, 0.2}, ReferenceD2(1, 0), 1.0, false);
   const KnownTerms& competent = t[0];
   const KnownTerms& incompetent = t[1];
   EXPECT_EQ(competent[0], 1.0);
@@ -80,6 +80,24 @@ TEST_F(KnownCalibrationTest, TermsFollowTheirDefinitions) {
   EXPECT_NEAR(competent[11], 0.0, 1e-9);
   EXPECT_NEAR(incompetent[10], 0.0, 1e-9);
   EXPECT_NEAR(incompetent[11], 1.0 / total, 1e-6);
+}
+
+// competent_environments: with both labels answered the competent side gets
+// its transfer, 0.8 · 1 / (1 + 0 + 1) + 0.2 · 0 = 0.4, and its overlap
+// sqrt(0.8); with competent memories only it still gets neither.
+TEST_F(KnownCalibrationTest, CompetentEnvironmentsOnceBothLabelsAreAnswered) {
+  const std::array<KnownTerms, 2> both =
+      KnownCalibrationTermsOf(memory_, V2(1, 0), {0.8, 0.2}, ReferenceD2(1, 0), 1.0, true);
+  EXPECT_NEAR(both[0][7], 0.4, 1e-6);
+  EXPECT_NEAR(both[0][8], std::sqrt(0.8), 1e-5);
+  EXPECT_NEAR(both[1][7], 0.1, 1e-6);  // the not-competent side as without
+  EXPECT_NEAR(both[1][8], std::sqrt(0.2), 1e-5);
+  auto one_label = Memory::Build(space_, {{1, true, ExperienceSource::kHuman, V2(0, 0)}});
+  ASSERT_TRUE(one_label.ok());
+  const std::array<KnownTerms, 2> competent_only =
+      KnownCalibrationTermsOf(*one_label, V2(1, 0), {0.8, 0.2}, ReferenceD2(1, 0), 1.0, true);
+  EXPECT_EQ(competent_only[0][7], 0.0);
+  EXPECT_EQ(competent_only[0][8], 0.0);
 }
 
 TEST(KnownCalibrationFit, RecoversTheWeightsThatMadeTheData) {
