@@ -47,14 +47,18 @@ MethodConfig DefaultMethod() {
   m.word_calibration = {true, 0.928, -0.064, -1.768};
   // CA-zero calibrated on routes: fitted by `kenning eval --fit-known --methods
   // default/calibrated=0/weight=20` on the validation half of scene15 test
-  // (split seed 101; the fit asks as the given method does); the continue weight
-  // (continue at P ≥ 1 − 0.1 / 50 = 0.998) chosen there as the fewest
-  // questions on photos with no unsafe verdict on the camera sweeps (weight
-  // 20: 0.16% of the decided sweep frames outside the references unsafe);
-  // docs/evaluation.md, "Honest selection".
+  // (split seed 101; the fit asks as the given method does; XNNPACK's
+  // MobileNetV2 embeddings); the continue weight (continue at P ≥ 1 − 0.1 / 50
+  // = 0.998) chosen there as the fewest questions on photos with no unsafe
+  // verdict on the camera sweeps (weight 20: 0.16% of the decided sweep
+  // frames outside the references unsafe). The environment terms counting
+  // for going on too (`default/envs=1`, fitted so) ask 2 points fewer there
+  // but calibrate P(known) worse (ECE 0.158 against 0.107) and give more
+  // unsafe photo verdicts (0.08% against 0.05%); docs/evaluation.md, "Honest
+  // selection".
   m.known_calibration.enabled = true;
-  m.known_calibration.weights = {-0.6382, 14.7198, -17.1815, -0.8330, 66.0514, 5.6076,
-                                 -1.4284, 1.0332,  0.2256,   -2.6277, 6.7460,  -4.1356};
+  m.known_calibration.weights = {-0.6428, 14.7852, -17.3883, -0.8186, 67.9018, 5.6017,
+                                 -1.4321, 1.0118,  0.2507,   -2.6044, 6.6970,  -4.0396};
   m.known_calibration.stop_probability = 0.9;
   m.continue_weight = 50;
   return m;
