@@ -21,9 +21,10 @@ namespace kenning::vision {
 //! QLinear operators define (uint8 tensors are held as int8, value − 128 with
 //! zero point − 128, which is the same number), weights keep their per-channel
 //! scales, each operator rounds its result to the nearest 8-bit level and
-//! saturates. Runtimes differ only where a result lies on a rounding tie
-//! (docs/benchmarks.md, "The embedder": against OpenCV's DNN on the same
-//! model, measured on scene15).
+//! saturates. Two runtimes part by a level only where a result lies so close
+//! to the middle between two levels that their float arithmetic rounds it
+//! apart, and later layers carry that on (docs/benchmarks.md, "The embedder":
+//! against OpenCV's DNN and the definitions in double precision, on scene15).
 //!
 //! Thread-safety: a net owns its buffers; one Run at a time per net.
 class QuantizedNet {
