@@ -1,5 +1,6 @@
 #include "vision/onnx_graph.h"
 
+#include <algorithm>
 #include <cstring>
 #include <string_view>
 
@@ -234,6 +235,14 @@ StatusOr<OnnxTensor> ParseTensor(std::span<const uint8_t> bytes) {
     count *= d;
   }
   if (has_raw) KENNING_RETURN_IF_ERROR(DecodeRaw(raw, &t));
+  if (t.data_type == kInt8 || t.data_type == kUint8) {
+    // int32_data may hold any int32 for an 8-bit tensor; raw data cannot
+    const double lo = t.data_type == kInt8 ? -128 : 0, hi = t.data_type == kInt8 ? 127 : 255;
+    if (std::any_of(t.values.begin(), t.values.end(), [&](double v) { return v < lo || v > hi; })) {
+      return DataLossError("ONNX initializer '" + t.name +
+                           "' holds a value outside its 8-bit type");
+    }
+  }
   if (static_cast<int64_t>(t.values.size()) != count) {
     return DataLossError("ONNX initializer '" + t.name + "' holds " +
                          std::to_string(t.values.size()) + " values but its dims say " +

@@ -11,7 +11,7 @@
 namespace kenning::vision {
 namespace {
 
-constexpr int32_t kUint8 = 2;
+constexpr int32_t kUint8 = 2, kInt8 = 3, kInt32 = 6;
 
 //! A tensor while compiling: NHWC shape, quantisation, and its buffer.
 struct Tensor {
@@ -155,6 +155,11 @@ class QuantizedNetCompiler {
     KENNING_ASSIGN_OR_RETURN(const OnnxTensor* wz, Init(n, 5));
     const std::string what = "QLinearConv '" + n.name + "'";
     if (w->dims.size() != 4) return Unsupported(what + ": not 2-D");
+    if (w->data_type != kInt8) return Unsupported(what + ": weights that are not int8");
+    if (std::any_of(ws->values.begin(), ws->values.end(),
+                    [](double v) { return !(v > 0 && v < 1e30); })) {
+      return Unsupported(what + ": a weight scale out of range");
+    }
     const int64_t groups = n.Int("group", 1);
     const int64_t cout = w->dims[0], gic = w->dims[1], kh = w->dims[2], kw = w->dims[3];
     if (groups <= 0 || cout % groups != 0 || gic * groups != x.c) {
@@ -186,6 +191,7 @@ class QuantizedNetCompiler {
     if (n.inputs.size() > 8 && !n.inputs[8].empty()) {
       KENNING_ASSIGN_OR_RETURN(const OnnxTensor* b, Init(n, 8));
       if (b->Count() != cout) return Unsupported(what + ": a bias of another length");
+      if (b->data_type != kInt32) return Unsupported(what + ": a bias that is not int32");
       for (int64_t o = 0; o < cout; ++o) bias[o] = static_cast<int32_t>(b->values[o]);
     }
     const std::vector<int64_t> pads = n.Ints("pads", {0, 0, 0, 0});  // top, left, bottom, right

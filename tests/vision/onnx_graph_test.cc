@@ -139,6 +139,14 @@ TEST(OnnxGraphTest, TruncatedOrInconsistentModelsAreDataLoss) {
   ASSERT_FALSE(g.ok());
   EXPECT_EQ(g.status().code(), StatusCode::kDataLoss);
   EXPECT_NE(g.status().message().find("negative or too large"), std::string::npos);
+  // an int8 tensor whose int32_data holds 229
+  Encoder wide;
+  wide.Int(1, 1).Int(2, 3).Int(5, 229).Text(8, "wide");
+  Encoder with_wide;
+  with_wide.Message(7, Encoder().Message(5, wide));
+  g = ParseOnnxModel(with_wide.bytes);
+  ASSERT_FALSE(g.ok());
+  EXPECT_NE(g.status().message().find("outside its 8-bit type"), std::string::npos);
   // no graph at all
   EXPECT_EQ(ParseOnnxModel(Encoder().Int(1, 7).bytes).status().code(), StatusCode::kDataLoss);
 }
