@@ -76,15 +76,18 @@ std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const se
     d2 = std::min(d2, m.squared_distance / s2);
   }
 
-  // The transfer of the answers' environments to each label.
+  // The transfer of the answers' environments to each label; the competent
+  // side's only where it is used (below).
+  const bool both = memory.LabelCount(true) > 0 && memory.LabelCount(false) > 0;
+  const bool competent_transfer = competent_environments && both;
   double transfer[2] = {0, 0};
   const std::vector<double>& stops = memory.LabelMass(false);
   const std::vector<double>& goes = memory.LabelMass(true);
   for (size_t e = 0; e < v.size() && e < stops.size() && e < goes.size(); ++e) {
-    transfer[0] += v[e] * stops[e] / (stops[e] + goes[e] + 1.0);
-    transfer[1] += v[e] * goes[e] / (stops[e] + goes[e] + 1.0);
+    const double mass = stops[e] + goes[e] + 1.0;
+    transfer[0] += v[e] * stops[e] / mass;
+    if (competent_transfer) transfer[1] += v[e] * goes[e] / mass;
   }
-  const bool both = memory.LabelCount(true) > 0 && memory.LabelCount(false) > 0;
 
   std::array<KnownTerms, 2> out{};
   for (int side = 0; side < 2; ++side) {
@@ -103,7 +106,7 @@ std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const se
     // going on needs visual nearness to a competent memory. With
     // competent_environments it argues for going on as well once both labels
     // are answered (a frame then lies between answers of both).
-    const bool environments = !competent || (competent_environments && both);
+    const bool environments = !competent || competent_transfer;
     t[7] = environments ? transfer[label] : 0.0;
     t[8] = environments ? overlap[label] : 0.0;
     t[9] = overlap[other];

@@ -8,7 +8,6 @@
 // `serve`, or without the shared scene15 images. Screenshots of every view
 // go to $KENNING_BINARY_DIR/web-artifacts/.
 import {spawn, spawnSync} from 'node:child_process';
-import crypto from 'node:crypto';
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -18,6 +17,7 @@ import {fileURLToPath} from 'node:url';
 import {
   assert, assertNoInjection, freePort, sleep, view, viewReady as viewReadyWith,
 } from './page_checks.mjs';
+import {references} from './references.mjs';
 
 const SKIP = 77;
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -73,37 +73,17 @@ function run(args) {
   return r.stdout.trim();
 }
 
-
 function image(cls, index) {
   const dir = path.join(scene15, 'test', cls);
   const files = fs.readdirSync(dir).filter((f) => f.endsWith('.jpg')).sort();
   return fs.readFileSync(path.join(dir, files[index % files.length]));
 }
 
-// The reference set: a small slice of scene15 train (cached in the build
-// dir), or $KENNING_WEB_REFERENCES.
-function references() {
-  if (process.env.KENNING_WEB_REFERENCES) return process.env.KENNING_WEB_REFERENCES;
-  // One file per embedder version, named as tests/cli/scene15_references.h names it.
-  const probe = JSON.parse(run(['embed', '--embedder', 'mobilenetv2', '--json',
-    path.join(scene15, 'train', 'bedroom', fs.readdirSync(path.join(scene15, 'train', 'bedroom'))[0])]));
-  const tag = crypto.createHash('sha256').update(probe.version).digest('hex').slice(0, 8);
-  const file = path.join(binaryDir, `web-test-references-${tag}.knref`);
-  if (!fs.existsSync(file)) {
-    console.log('# building a reference set from scene15 train (40 images per environment)');
-    const partial = `${file}.${process.pid}.partial`;
-    run(['references', 'build', path.join(scene15, 'train'), '-o', partial, '--embedder',
-      'mobilenetv2', '--limit', '40', '--no-progress', '--dataset', 'scene15-train-40']);
-    fs.renameSync(partial, file);
-  }
-  return file;
-}
-
 // ----------------------------------------------------------------- server
 const data = fs.mkdtempSync(path.join(os.tmpdir(), 'kenning-web-'));
 const port = await freePort();
 const base = `http://127.0.0.1:${port}`;
-const refs = references();
+const refs = references(run, scene15, binaryDir);
 const args = ['serve', '--listen', `127.0.0.1:${port}`, '--data', data];
 if (hasFlag('--web')) args.push('--web', path.join(source, 'web'));
 if (hasFlag('--references')) args.push('--references', refs);
