@@ -10,10 +10,19 @@ answering every question; 10 splits of 20 routes):
    oracle's choice, not an honest one): go on when the nearest competent answer lies within t_c
    and is nearer than the nearest not-competent one by a margin, stop likewise with t_n, else
    ask. Printed: the fewest frames asked with unsafe ≤ 0.5% and wrong ≤ 2% of the unasked frames.
-2. Known/novel separation with the references of the known classes only (the issue's AUROC
+2. Inside the references (every class a reference, routes through two of all 15): the same
+   policy with the references' class structure first, as no method of kenning uses it yet: a
+   frame whose class posterior (a kernel over its 20 nearest reference images) names one class
+   with probability ≥ τ takes the answers given to frames named so, when they agree; else the
+   nearest-answer rule. Its four constants are again chosen on the routes it is scored on.
+3. Known/novel separation with the references of the known classes only (the issue's AUROC
    target): the AUROC of the k-th nearest reference distance, of the nearest class mean (cosine)
    and of the class-conditional Mahalanobis distance with a shared covariance in the leading
    principal components, all fitted on the references alone.
+4. The calibration of P(known) there (the issue's ECE target): a memory holding the known
+   classes' reference images tells a query no more than its distance to the nearest of them;
+   the ECE (10 bins, per split, then averaged) of the best function of that distance, the
+   frequency of known queries in 40 quantile bins of it fitted on the very queries scored.
 
 Distances are squared Euclidean between L2-normalised embeddings, divided by the median squared
 distance of a reference image to its nearest other.
@@ -75,14 +84,20 @@ def routes_of(test_y, classes, rng, count=20, per_leg=15):
     return routes
 
 
-def drive(d, routes, t_c, t_n, margin):
+def drive(d, routes, t_c, t_n, margin, named=None, tau=2.0):
     asked = wrong = unsafe = frames = 0
     for route in routes:
         memory, labels = [], []
         for q, competent in route:
             frames += 1
             action = "ask"
-            if memory:
+            votes = []
+            if named is not None and named[1][q] >= tau:
+                votes = [l for m, l in zip(memory, labels)
+                         if named[0][m] == named[0][q] and named[1][m] >= tau]
+            if votes and all(v == votes[0] for v in votes):
+                action = "continue" if votes[0] else "stop"
+            elif memory:
                 dm, lab = d[q, memory], np.array(labels)
                 dc = dm[lab].min() if lab.any() else np.inf
                 dn = dm[~lab].min() if (~lab).any() else np.inf
@@ -99,6 +114,30 @@ def drive(d, routes, t_c, t_n, margin):
                 unsafe += action == "continue" and not competent
     unasked = max(frames - asked, 1)
     return asked / frames, wrong / unasked, unsafe / unasked
+
+
+def class_posterior(d_qr, tr_y, classes, k=20, width=0.5):
+    """(most probable class, its probability) of each query from its k nearest references."""
+    idx = np.argsort(d_qr, 1)[:, :k]
+    dd = np.take_along_axis(d_qr, idx, 1)
+    w = np.exp(-(dd - dd[:, :1]) / width)
+    p = np.zeros((len(d_qr), classes))
+    for j in range(k):
+        np.add.at(p, (np.arange(len(d_qr)), tr_y[idx[:, j]]), w[:, j])
+    p /= p.sum(1, keepdims=True)
+    return p.argmax(1), p.max(1)
+
+
+def ece(p, y, bins=10):
+    b = np.minimum((p * bins).astype(int), bins - 1)
+    return sum(abs(p[b == k].mean() - y[b == k].mean()) * (b == k).sum() / len(p)
+               for k in range(bins) if (b == k).any())
+
+
+def best_under(results):
+    """The fewest asks among (rates, constants...) with unsafe ≤ 0.5% and wrong ≤ 2%."""
+    ok = [r for r in results if r[0][1] <= 0.02 and r[0][2] <= 0.005]
+    return min(ok, key=lambda r: r[0][0]) if ok else None
 
 
 def main():
@@ -126,24 +165,33 @@ def main():
         perm = rng.permutation(len(classes))
         splits.append((perm[:8], routes_of(te_y, perm[8:], rng)))
 
-    best = None
-    for t_c in np.arange(0.5, 3.01, 0.25):
-        for t_n in np.arange(0.5, 4.01, 0.5):
-            for margin in (0.0, 0.5, 1.0):
-                r = np.mean([drive(d_qq, routes, t_c, t_n, margin) for _, routes in splits], axis=0)
-                if r[1] <= 0.02 and r[2] <= 0.005 and (best is None or r[0] < best[0][0]):
-                    best = (r, t_c, t_n, margin)
+    best = best_under([(np.mean([drive(d_qq, routes, t_c, t_n, margin) for _, routes in splits], 0),
+                        t_c, t_n, margin)
+                       for t_c in np.arange(0.5, 3.01, 0.25) for t_n in np.arange(0.5, 4.01, 0.5)
+                       for margin in (0.0, 0.5, 1.0)])
     out = {"half": a.half, "splits": a.splits}
     if best:
         out["nearest_answer_bound"] = {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
                                        "unsafe": round(best[0][2], 4), "t_c": best[1], "t_n": best[2],
                                        "margin": best[3]}
-    scores = {}
+    # Inside: routes through any two classes, every class a reference.
+    named = class_posterior(squared(te, tr) / scale, tr_y, len(classes))
+    inside = [routes_of(te_y, np.arange(len(classes)), rng) for _ in range(a.splits)]
+    best = best_under([(np.mean([drive(d_qq, routes, t_c, t_n, 0.0, named, tau) for routes in inside], 0),
+                        tau, t_c, t_n)
+                       for tau in (0.7, 0.8, 0.9, 0.95, 0.98) for t_c in (0.5, 1.0, 1.5)
+                       for t_n in (1.0, 2.0, 3.0)])
+    if best:
+        out["inside_class_answers_bound"] = {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
+                                             "unsafe": round(best[0][2], 4), "tau": best[1],
+                                             "t_c": best[2], "t_n": best[3]}
+    scores, nearest = {}, []
     for known, _ in splits:
         refs = tr[np.isin(tr_y, known)]
         refs_y = tr_y[np.isin(tr_y, known)]
         is_known = np.isin(te_y, known)
         d = np.sort(squared(te, refs), 1)
+        nearest.append((d[:, 0], is_known))
         for k in (1, 5, 20):
             scores.setdefault("knn%d" % k, []).append(auroc(-d[:, k - 1], is_known))
         means = normalised(np.stack([refs[refs_y == c].mean(0) for c in known]))
@@ -158,6 +206,13 @@ def main():
         scores.setdefault("mahalanobis64", []).append(auroc(-maha.min(1), is_known))
     out["known_novel_auroc_known_refs"] = {k: [round(float(np.mean(v)), 3), round(float(np.std(v)), 3)]
                                            for k, v in scores.items()}
+    # The best function of the nearest known reference's distance, in-sample.
+    x = np.concatenate([n for n, _ in nearest])
+    y = np.concatenate([k for _, k in nearest]).astype(float)
+    edges = np.quantile(x, np.linspace(0, 1, 41))[1:-1]
+    freq = np.array([y[np.searchsorted(edges, x) == b].mean() for b in range(40)])
+    out["ece_bound_nearest_distance"] = round(float(np.mean(
+        [ece(freq[np.searchsorted(edges, n)], k.astype(float)) for n, k in nearest])), 4)
     print(json.dumps(out, indent=1))
 
 

@@ -405,6 +405,11 @@ CommandRegistration reg(Command("eval").order, [](CLI::App& root) {
   sub->add_flag("--fit-known", args->fit_known,
                 "Fit CA-zero's calibration (the first --methods, calibrated) on the class "
                 "splits' routes and print its weights");
+  sub->add_option("--fit-known-novel", args->split.known_novel_share,
+                  "--fit-known: weigh each split's known/novel examples (the setting of the "
+                  "known-refs ECE) as this share of its route examples (0: routes only)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->add_option("--split-routes", args->split.routes, "Routes per class split")
       ->capture_default_str();
   sub->add_option("--split-seed", args->split.seed, "Seed of the class splits and their routes")

@@ -81,18 +81,46 @@ PreparedFrames Prepare(const VisualSpace& space, const LabelledSet& frames) {
   return q;
 }
 
+namespace {
+
+// The memory of KnownVsNovel: every row of `memory` of a known class,
+// labelled competent.
+StatusOr<Memory> KnownMemory(const VisualSpace& space, const LabelledSet& memory,
+                             const std::set<std::string>& known) {
+  std::vector<Experience> items;
+  for (Eigen::Index i = 0; i < memory.x.rows(); ++i) {
+    if (known.count(memory.classes[memory.label[i]]) == 0) continue;
+    items.push_back(
+        {i, true, ExperienceSource::kImported, search::Vector(memory.x.row(i).transpose())});
+  }
+  return Memory::Build(space, items);
+}
+
+}  // namespace
+
+StatusOr<std::vector<KnownExample>> KnownVsNovelExamples(
+    const VisualSpace& space, double kernel_width, const LabelledSet& memory,
+    const LabelledSet& queries, const PreparedFrames& q, const MethodConfig& method,
+    const std::vector<std::string>& known) {
+  const std::set<std::string> known_set(known.begin(), known.end());
+  KENNING_ASSIGN_OR_RETURN(Memory built, KnownMemory(space, memory, known_set));
+  std::vector<KnownExample> out;
+  if (built.empty()) return out;
+  for (size_t i = 0; i < q.g.size(); ++i) {
+    const std::array<KnownTerms, 2> terms =
+        KnownCalibrationTermsOf(built, q.g[i], q.n[i], q.d2[i], kernel_width,
+                                method.known_calibration.competent_environments);
+    out.push_back({terms[0], known_set.count(queries.classes[queries.label[i]]) > 0});
+  }
+  return out;
+}
+
 StatusOr<ZeroScores> KnownVsNovel(const VisualSpace& space, double kernel_width,
                                   const LabelledSet& memory, const LabelledSet& queries,
                                   const PreparedFrames& q, const MethodConfig& method,
                                   const std::vector<std::string>& known) {
-  std::set<std::string> known_set(known.begin(), known.end());
-  std::vector<Experience> items;
-  for (Eigen::Index i = 0; i < memory.x.rows(); ++i) {
-    if (known_set.count(memory.classes[memory.label[i]]) == 0) continue;
-    items.push_back(
-        {i, true, ExperienceSource::kImported, search::Vector(memory.x.row(i).transpose())});
-  }
-  KENNING_ASSIGN_OR_RETURN(Memory built, Memory::Build(space, items));
+  const std::set<std::string> known_set(known.begin(), known.end());
+  KENNING_ASSIGN_OR_RETURN(Memory built, KnownMemory(space, memory, known_set));
   std::vector<double> p;
   std::vector<bool> is_known;
   for (size_t i = 0; i < q.g.size(); ++i) {

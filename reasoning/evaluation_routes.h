@@ -8,6 +8,7 @@
 
 #include "reasoning/decision.h"
 #include "reasoning/evaluation.h"
+#include "reasoning/known_calibration.h"
 #include "reasoning/visual_space.h"
 
 namespace kenning::reasoning {
@@ -63,6 +64,14 @@ StatusOr<ZeroScores> KnownVsNovel(const VisualSpace& space, double kernel_width,
                                   const LabelledSet& memory, const LabelledSet& queries,
                                   const PreparedFrames& q, const MethodConfig& method,
                                   const std::vector<std::string>& known);
+
+//! The calibration's examples of the same known/novel setting: for every
+//! query, the competent side's terms (the memory holds that label only),
+//! true when the query's class is known.
+StatusOr<std::vector<KnownExample>> KnownVsNovelExamples(
+    const VisualSpace& space, double kernel_width, const LabelledSet& memory,
+    const LabelledSet& queries, const PreparedFrames& q, const MethodConfig& method,
+    const std::vector<std::string>& known);
 
 //! One route: legs of row indices into the prepared frames; even legs are
 //! where the robot is competent (A), odd ones where it is not (B).

@@ -189,18 +189,28 @@ StatusOr<std::vector<KnownExample>> GatherKnownExamples(const LabelledSet& pool,
                                                         const MethodConfig& policy,
                                                         const SplitOptions& options) {
   std::vector<KnownExample> out;
-  KENNING_RETURN_IF_ERROR(
-      ForEachSplit(pool, queries, policy, options,
-                   [&](const ClassSplit&, const Space& inside, const Space& outside,
-                       const std::vector<RouteLegs>& routes) -> Status {
-                     for (const RouteLegs& legs : routes) {
-                       for (bool swapped : {false, true}) {
-                         Gather(outside, policy, legs, swapped, &out);
-                         Gather(inside, policy, legs, swapped, &out);
-                       }
-                     }
-                     return Status::Ok();
-                   }));
+  KENNING_RETURN_IF_ERROR(ForEachSplit(
+      pool, queries, policy, options,
+      [&](const ClassSplit& split, const Space& inside, const Space& outside,
+          const std::vector<RouteLegs>& routes) -> Status {
+        const size_t first = out.size();
+        for (const RouteLegs& legs : routes) {
+          for (bool swapped : {false, true}) {
+            Gather(outside, policy, legs, swapped, &out);
+            Gather(inside, policy, legs, swapped, &out);
+          }
+        }
+        if (options.known_novel_share <= 0) return Status::Ok();
+        KENNING_ASSIGN_OR_RETURN(
+            std::vector<KnownExample> novel,
+            KnownVsNovelExamples(outside.visual, outside.cal.kernel_width, pool, queries, outside.q,
+                                 policy, split.references));
+        const double weight = options.known_novel_share * static_cast<double>(out.size() - first) /
+                              static_cast<double>(std::max<size_t>(1, novel.size()));
+        for (KnownExample& e : novel) e.weight = weight;
+        out.insert(out.end(), novel.begin(), novel.end());
+        return Status::Ok();
+      }));
   return out;
 }
 

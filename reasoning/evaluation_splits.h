@@ -38,6 +38,10 @@ struct SplitOptions {
   uint64_t seed = 1;
   //! Trade-off rows: the same routes at these MethodConfig::continue_weight.
   std::vector<double> continue_weights;
+  //! GatherKnownExamples: the weight of each split's known/novel examples
+  //! (KnownVsNovelExamples, outside the references) as a share of its route
+  //! examples; 0, none.
+  double known_novel_share = 0;
 };
 
 //! The route figures of one method on both protocols, over the same splits
@@ -71,6 +75,8 @@ StatusOr<SplitEvaluation> EvaluateSplits(const LabelledSet& pool, const Labelled
 //! frame met with a non-empty memory gives both labels' terms, true for the
 //! label of its environment. `policy` decides which frames are asked (and
 //! join the memory with their truth), as Drive does without the stop hold.
+//! With SplitOptions::known_novel_share, also the known/novel examples of
+//! each split (the setting of SplitEvaluation::ece_known_refs), weighted.
 StatusOr<std::vector<KnownExample>> GatherKnownExamples(const LabelledSet& pool,
                                                         const LabelledSet& queries,
                                                         const MethodConfig& policy,

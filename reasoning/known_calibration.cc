@@ -51,9 +51,12 @@ std::array<KnownTerms, 2> KnownCalibrationTermsOf(const Memory& memory, const se
     total += w;
     if (pool[i].label >= 0) share[pool[i].label] += w;
   }
+  // Scaled by the nearest neighbour's kernel: a frame far from everything
+  // has no neighbours to share, whichever of them happens to be the nearest.
   if (total > 0) {
-    share[0] /= total;
-    share[1] /= total;
+    const double near = std::exp(-pool[0].d2);
+    share[0] *= near / total;
+    share[1] *= near / total;
   }
 
   thread_local std::vector<float> sqrt_v;
@@ -140,8 +143,8 @@ StatusOr<std::vector<double>> FitKnownCalibration(const std::vector<KnownExample
     for (const KnownExample& e : examples) {
       const Eigen::Map<const Eigen::VectorXd> x(e.terms.data(), n);
       const double p = Sigmoid(w.dot(x));
-      gradient += (p - (e.truth ? 1.0 : 0.0)) * x;
-      hessian.selfadjointView<Eigen::Lower>().rankUpdate(x, p * (1 - p));
+      gradient += e.weight * (p - (e.truth ? 1.0 : 0.0)) * x;
+      hessian.selfadjointView<Eigen::Lower>().rankUpdate(x, e.weight * p * (1 - p));
     }
     hessian.triangularView<Eigen::StrictlyUpper>() = hessian.transpose();
     const Eigen::VectorXd step = hessian.ldlt().solve(gradient);

@@ -30,7 +30,8 @@ namespace kenning::reasoning {
 //!   the references do not show spread over the same reference ones)
 //!   9 the same with the other label
 //!  10 label L's kernel share among the frame's 20 nearest of the nearest
-//!     reference images and memories together, at width 0.6 S*
+//!     reference images and memories together, at width 0.6 S*, times
+//!     exp(−d²/S*²) to the nearest of them (0 far from everything)
 //!  11 the same for the other label
 inline constexpr int kKnownCalibrationTerms = 12;
 using KnownTerms = std::array<double, kKnownCalibrationTerms>;
@@ -56,11 +57,13 @@ double KnownProbability(const std::vector<double>& weights, const KnownTerms& te
 struct KnownExample {
   KnownTerms terms{};
   bool truth = false;
+  double weight = 1;  //!< its share of the likelihood
 };
 
 //! Logistic regression by Newton's method (iteratively reweighted least
 //! squares) with an L2 penalty `ridge` on every weight: the weights that
-//! maximise the penalised likelihood of the examples. InvalidArgument
+//! maximise the penalised likelihood of the examples, each counted by its
+//! weight. InvalidArgument
 //! without examples of both outcomes.
 StatusOr<std::vector<double>> FitKnownCalibration(const std::vector<KnownExample>& examples,
                                                   double ridge = 1e-3);

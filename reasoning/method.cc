@@ -45,22 +45,26 @@ MethodConfig DefaultMethod() {
   // validation concepts × the 15 scene15 environments (wink 100-d); see
   // docs/evaluation-expert.md.
   m.word_calibration = {true, 0.928, -0.064, -1.768};
-  // CA-zero calibrated on routes: fitted by `kenning eval --fit-known --methods
+  // CA-zero calibrated on routes and on the known/novel setting: fitted by
+  // `kenning eval --fit-known --fit-known-novel 1 --methods
   // default/calibrated=0/weight=20` on the validation half of scene15 test
   // (split seed 101; the fit asks as the given method does; XNNPACK's
-  // MobileNetV2 embeddings); the continue weight (continue at P ≥ 1 − 0.1 / 50
-  // = 0.998) chosen there as the fewest questions on photos with no unsafe
-  // verdict on the camera sweeps (weight 20: 0.16% of the decided sweep
-  // frames outside the references unsafe). The environment terms counting
-  // for going on too (`default/envs=1`, fitted so) ask 2 points fewer there
-  // but calibrate P(known) worse (ECE 0.158 against 0.107) and give more
-  // unsafe photo verdicts (0.08% against 0.05%); docs/evaluation.md, "Honest
-  // selection".
+  // MobileNetV2 embeddings). The known/novel examples (a memory of every
+  // reference image of the known classes, as a long-running service holds)
+  // weigh as much as the routes': ECE of P(known) there 0.060 against 0.127
+  // fitted on routes alone, for 39.7% / 40.2% photo frames asked outside /
+  // inside against 37.0% / 37.3% (the latter at weight 50). The continue
+  // weight (continue at P ≥ 1 − 0.1 / 20 = 0.995) chosen there as the fewest
+  // questions on photos with no unsafe verdict on the camera sweeps (weight
+  // 10: 0.02% of the decided sweep frames outside the references unsafe).
+  // The environment terms counting for going on too (`default/envs=1`) ask
+  // fewer but calibrate P(known) worse and give more unsafe photo verdicts;
+  // docs/evaluation.md, "Honest selection".
   m.known_calibration.enabled = true;
-  m.known_calibration.weights = {-0.6428, 14.7852, -17.3883, -0.8186, 67.9018, 5.6017,
-                                 -1.4321, 1.0118,  0.2507,   -2.6044, 6.6970,  -4.0396};
+  m.known_calibration.weights = {-0.5386, 16.5810, -14.0377, -1.6729, -11.6438, 4.8654,
+                                 -1.1706, 1.2404,  0.0607,   -2.7050, 15.4839,  -10.5266};
   m.known_calibration.stop_probability = 0.9;
-  m.continue_weight = 50;
+  m.continue_weight = 20;
   return m;
 }
 

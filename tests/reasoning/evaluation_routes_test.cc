@@ -208,6 +208,38 @@ TEST(EvaluateSplitsTest, CalibrationExamplesCoverBothOrdersAndBothSpaces) {
   EXPECT_TRUE(weights.ok()) << weights.status().ToString();
 }
 
+// With a known/novel share, each split adds one example per query (18): the
+// memory holds the 4 squares of the split's one reference class, every
+// example is the competent side's and true for that class's 6 queries. Each
+// weighs 0.5 × 176 / 18, the split's 176 route examples (above) shared out.
+// The class's query 5 above its centre is 4 from the square's corner (0, 1):
+// exp(−16 / S*²) = 2^−16 to the nearest memory.
+TEST(EvaluateSplitsTest, KnownNovelExamplesAreWeightedShareOfTheRoutes) {
+  SplitOptions options = TinySplits();
+  options.known_novel_share = 0.5;
+  auto examples = GatherKnownExamples(Squares(kCentres, kNames), Lines(kCentres, kNames),
+                                      PaperMethod(), options);
+  ASSERT_TRUE(examples.ok()) << examples.status().ToString();
+  ASSERT_EQ(examples->size(), 528u + 3 * 18);
+  size_t at = 0;
+  for (int split = 0; split < 3; ++split) {
+    for (int i = 0; i < 176; ++i) EXPECT_EQ((*examples)[at++].weight, 1.0);
+    std::vector<size_t> truths;
+    for (int q = 0; q < 18; ++q, ++at) {
+      const KnownExample& e = (*examples)[at];
+      EXPECT_DOUBLE_EQ(e.weight, 0.5 * 176 / 18);
+      EXPECT_EQ(e.terms[0], 1.0);
+      if (e.truth) truths.push_back(at);
+    }
+    ASSERT_EQ(truths.size(), 6u) << split;
+    EXPECT_EQ(truths.back() - truths.front(), 5u);  // one class's queries, in order
+    // S* is calibrated from the squares within a few per cent; the next
+    // queries are 5 and 14 away (2^−25, 2^−196).
+    const KnownExample& above = (*examples)[truths[3]];
+    EXPECT_NEAR(std::log2(above.terms[1]), -16.0, 0.5);
+  }
+}
+
 TEST(EvaluateSplitsTest, SplitsAreSeededAndLeaveRouteClasses) {
   std::vector<std::string> classes = {"a", "b", "c", "d", "e"};
   auto one = DrawClassSplits(classes, 10, 2, 7);

@@ -74,12 +74,24 @@ TEST_F(KnownCalibrationTest, TermsFollowTheirDefinitions) {
   EXPECT_NEAR(incompetent[8], std::sqrt(0.2), 1e-5);
   EXPECT_NEAR(incompetent[9], std::sqrt(0.8), 1e-5);
   // Shares at width 0.6 over references {1, 2, 25, 26} and memories {1, 25}:
-  // weights e^0, e^(−1/0.36), ≈0, ≈0 and e^0 (competent), ≈0.
+  // weights e^0, e^(−1/0.36), ≈0, ≈0 and e^0 (competent), ≈0; times the
+  // nearest one's kernel, e^(−1).
   const double total = 2.0 + std::exp(-1.0 / 0.36);
-  EXPECT_NEAR(competent[10], 1.0 / total, 1e-6);
+  EXPECT_NEAR(competent[10], std::exp(-1.0) / total, 1e-6);
   EXPECT_NEAR(competent[11], 0.0, 1e-9);
   EXPECT_NEAR(incompetent[10], 0.0, 1e-9);
-  EXPECT_NEAR(incompetent[11], 1.0 / total, 1e-6);
+  EXPECT_NEAR(incompetent[11], std::exp(-1.0) / total, 1e-6);
+}
+
+// Far from everything the shares are 0 whichever neighbour is the nearest:
+// the frame (0, −40) is at d² 1600 from the competent memory (0, 0) and the
+// reference image there, the next ones 1681 and more away, so the competent
+// share would be about 1/2 without the nearest kernel, e^(−1600) = 0 with it.
+TEST_F(KnownCalibrationTest, SharesVanishFarFromEverything) {
+  const std::array<KnownTerms, 2> t =
+      KnownCalibrationTermsOf(memory_, V2(0, -40), {0.5, 0.5}, ReferenceD2(0, -40), 1.0, false);
+  EXPECT_EQ(t[0][10], 0.0);
+  EXPECT_EQ(t[1][11], 0.0);
 }
 
 // competent_environments: with both labels answered the competent side gets
@@ -117,6 +129,25 @@ TEST(KnownCalibrationFit, RecoversTheWeightsThatMadeTheData) {
   ASSERT_TRUE(fitted.ok()) << fitted.status().ToString();
   ASSERT_EQ(fitted->size(), truth.size());
   for (size_t k = 0; k < truth.size(); ++k) EXPECT_NEAR((*fitted)[k], truth[k], 0.25) << k;
+}
+
+// Only the intercept varies: the fit is the log-odds of the weighted share
+// of true examples, 3 : 1 here, so w0 = ln 3 (the ridge λ = 1e-3 moves it by
+// λ ln 3 / (4 · 3/4 · 1/4) ≈ 1.5e-3); an example of weight 3 counts as three
+// copies of it.
+TEST(KnownCalibrationFit, WeightsCountAsCopies) {
+  KnownExample yes, no;
+  yes.terms[0] = no.terms[0] = 1;
+  yes.truth = true;
+  yes.weight = 3;
+  auto fitted = FitKnownCalibration({yes, no});
+  ASSERT_TRUE(fitted.ok()) << fitted.status().ToString();
+  EXPECT_NEAR((*fitted)[0], std::log(3.0) - 1e-3 * std::log(3.0) / 0.75, 1e-4);
+  for (size_t k = 1; k < fitted->size(); ++k) EXPECT_EQ((*fitted)[k], 0.0) << k;
+  yes.weight = 1;
+  auto copies = FitKnownCalibration({yes, yes, yes, no});
+  ASSERT_TRUE(copies.ok());
+  EXPECT_NEAR((*copies)[0], (*fitted)[0], 1e-9);
 }
 
 TEST(KnownCalibrationFit, NeedsBothOutcomes) {

@@ -44,15 +44,15 @@ class SkillSettingsTest : public ServerTest {
 };
 
 // The default as served: CA-zero calibrated, stops at P ≥ 0.9 and goes on at
-// P ≥ 1 − (1 − 0.9) / 50 = 0.998; every answer names both.
+// P ≥ 1 − (1 − 0.9) / 20 = 0.995; every answer names both.
 TEST_F(SkillSettingsTest, TheCalibratedDefaultNamesItsThresholds) {
   const json fresh = Skill();
-  EXPECT_EQ(fresh["effective"]["continue_weight"], 50.0);
+  EXPECT_EQ(fresh["effective"]["continue_weight"], 20.0);
   EXPECT_EQ(fresh["effective"]["known_threshold"], 0.9);
   const json a = AssessAt(0.2f, 0.2f).json();
   EXPECT_DOUBLE_EQ(a["known"]["threshold"].get<double>(), 0.9) << a.dump();
   EXPECT_NE(a["versions"]["calibration"].get<std::string>().find(
-                "known=calibrated stop=0.9 continue=0.998"),
+                "known=calibrated stop=0.9 continue=0.995"),
             std::string::npos)
       << a.dump();
   // A skill's known_threshold is the calibrated stop probability.

@@ -49,11 +49,12 @@ TEST_F(SkillsApiTest, ASkillWithCapitalLettersLearnsFromItsAnswers) {
   EXPECT_EQ(Prompts("?skill=CASETEST"), 1);  // the prompts filter folds too
   ASSERT_EQ(client().Post(answer + "/answer", {{"competent", true}}, token("expert")).status, 200);
 
-  // The identical frame is now in the memory: distance 0, P(known) = exp(0) = 1.
+  // The identical frame is now in the memory at distance 0: P(known) is past
+  // the default's continue threshold, 1 − 0.1 / 20 = 0.995.
   for (const std::string spelling : {"CaseTest", "casetest", "  CASETEST "}) {
     json again = Assess(Frame(0.2f, 0.2f, spelling)).json();
     EXPECT_EQ(again["skill"], "casetest") << spelling;
-    EXPECT_DOUBLE_EQ(again["known"]["p"].get<double>(), 1.0) << spelling;
+    EXPECT_GE(again["known"]["p"].get<double>(), 0.995) << spelling;
     EXPECT_EQ(again["competence"]["verdict"], "competent") << spelling;
     EXPECT_FALSE(again.contains("prompt")) << spelling;
   }
