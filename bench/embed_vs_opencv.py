@@ -57,7 +57,8 @@ class Embedder:
     def net(self):
         return cv2.dnn.readNetFromONNX(self.model)
 
-    def embed(self, net, bgr):
+    def blob(self, bgr):
+        """The network input of one BGR image, as vision/onnx_embedder.cc prepares it."""
         c = self.config
         w, h = c["input_width"], c["input_height"]
         factor = max(w / bgr.shape[1], h / bgr.shape[0])
@@ -69,7 +70,11 @@ class Embedder:
         crop = resized[y0:y0 + h, x0:x0 + w]
         rgb = cv2.cvtColor(crop, cv2.COLOR_BGR2RGB) if c["channel_order"] == "RGB" else crop
         f = (rgb.astype(np.float32) * np.float32(c["scale"]) - self.mean) / self.std
-        net.setInput(cv2.dnn.blobFromImage(f))
+        return cv2.dnn.blobFromImage(f)
+
+    def embed(self, net, bgr):
+        c = self.config
+        net.setInput(self.blob(bgr))
         start = time.perf_counter()
         out = net.forward(c["embedding_layer"]).ravel()
         self.busy[threading.get_ident()] = (self.busy.get(threading.get_ident(), 0)

@@ -167,8 +167,8 @@ def main():
 
     best = best_under([(np.mean([drive(d_qq, routes, t_c, t_n, margin) for _, routes in splits], 0),
                         t_c, t_n, margin)
-                       for t_c in np.arange(0.5, 3.01, 0.25) for t_n in np.arange(0.5, 4.01, 0.5)
-                       for margin in (0.0, 0.5, 1.0)])
+                       for t_c in np.arange(0.5, 3.01, 0.125) for t_n in np.arange(0.5, 4.01, 0.25)
+                       for margin in (0.0, 0.25, 0.5, 0.75, 1.0)])
     out = {"half": a.half, "splits": a.splits}
     if best:
         out["nearest_answer_bound"] = {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
