@@ -28,7 +28,7 @@ import onnx
 from onnx import numpy_helper
 
 from embed_vs_opencv import ROOT, Embedder, shared_dir
-from separability import auroc, best_under, drive, normalised, routes_of, squared
+from separability import draw_splits, known_novel, nearest_answer_bound, normalised, prepare, squared
 
 # The QLinearAdd closing each stage, its output tensor's zero point read from the graph.
 STAGES = {"64": "Add_55_quant", "96": "Add_72_quant", "160": "Add_89_quant"}
@@ -75,36 +75,19 @@ def measure(data, composition, seed=101, splits=10):
     def features(split):
         parts = [normalised(data[split + "_base"])]
         parts += [w * normalised(data["%s_%s" % (split, n)]) for n, w in composition]
-        return normalised(np.concatenate(parts, 1))
+        rows, labels = np.concatenate(parts, 1), data[split + "_y"]
+        return {c: rows[labels == c] for c in sorted(set(labels))}
 
-    classes = sorted(set(data["train_y"]))
-    tr, tr_y = features("train"), np.array([classes.index(c) for c in data["train_y"]])
-    te_all, te_y_all = features("test"), np.array([classes.index(c) for c in data["test_y"]])
-    half = np.concatenate([np.where(te_y_all == i)[0][0::2] for i in range(len(classes))])
-    te, te_y = te_all[half], te_y_all[half]
-    d_rr = squared(tr, tr)
-    np.fill_diagonal(d_rr, np.inf)
-    d_qq = squared(te, te) / np.median(d_rr.min(1))
-    rng = np.random.default_rng(seed)
-    drawn = []
-    for _ in range(splits):
-        perm = rng.permutation(len(classes))
-        drawn.append((perm[:8], routes_of(te_y, perm[8:], rng)))
-    best = best_under([(np.mean([drive(d_qq, r, t_c, t_n, m) for _, r in drawn], 0), t_c, t_n, m)
-                       for t_c in np.arange(0.5, 3.01, 0.125) for t_n in np.arange(0.5, 4.01, 0.25)
-                       for m in (0.0, 0.25, 0.5, 0.75, 1.0)])
-    nearest, means = [], []
-    for known, _ in drawn:
-        keep = np.isin(tr_y, known)
-        refs, refs_y, is_known = tr[keep], tr_y[keep], np.isin(te_y, known)
-        nearest.append(auroc(-squared(te, refs).min(1), is_known))
-        centres = normalised(np.stack([refs[refs_y == c].mean(0) for c in known]))
-        means.append(auroc((te @ centres.T).max(1), is_known))
+    train = features("train")
+    tr, tr_y, te, te_y, d_qq, _ = prepare(train, features("test"), "validation")
+    drawn = draw_splits(te_y, len(train), np.random.default_rng(seed), splits)
+    bound = nearest_answer_bound(d_qq, drawn)
+    scores, _ = known_novel(tr, tr_y, te, te_y, drawn)
     return {"layers": "+".join(["1280"] + ["%s×%g" % (n, w) for n, w in composition]),
             "dim": int(tr.shape[1]),
-            "bound_asked": round(float(best[0][0]), 4) if best else None,
-            "auroc_nearest_reference": round(float(np.mean(nearest)), 3),
-            "auroc_class_mean": round(float(np.mean(means)), 3),
+            "bound_asked": bound["asked"] if bound else None,
+            "auroc_nearest_reference": round(float(np.mean(scores["knn1"])), 3),
+            "auroc_class_mean": round(float(np.mean(scores["class_mean"])), 3),
             "nn1_accuracy": round(float((tr_y[squared(te, tr).argmin(1)] == te_y).mean()), 3)}
 
 

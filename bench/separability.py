@@ -140,17 +140,12 @@ def best_under(results):
     return min(ok, key=lambda r: r[0][0]) if ok else None
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--train", default=os.path.join(ROOT, "var/references/scene15_train_mobilenetv2.knref"))
-    p.add_argument("--test", default=os.path.join(ROOT, "var/references/scene15_test_mobilenetv2.knref"))
-    p.add_argument("--half", choices=["validation", "report"], default="validation")
-    p.add_argument("--splits", type=int, default=10)
-    p.add_argument("--seed", type=int, default=101)
-    a = p.parse_args()
-    train, test = load(a.train), load(a.test)
+def prepare(train, test, half):
+    """Rows and labels of the references (train) and of one half of the queries (test), both
+    {environment: rows in file-name order}, L2-normalised; and the queries' squared distances
+    to each other in units of the median squared distance of a reference to its nearest other."""
     classes = sorted(train)
-    first = 0 if a.half == "validation" else 1
+    first = 0 if half == "validation" else 1
     tr = normalised(np.concatenate([train[c] for c in classes]))
     tr_y = np.concatenate([[i] * len(train[c]) for i, c in enumerate(classes)])
     te = normalised(np.concatenate([test[c][first::2] for c in classes]))
@@ -158,33 +153,33 @@ def main():
     d_rr = squared(tr, tr)
     np.fill_diagonal(d_rr, np.inf)
     scale = np.median(d_rr.min(1))
-    d_qq = squared(te, te) / scale
-    rng = np.random.default_rng(a.seed)
-    splits = []
-    for _ in range(a.splits):
-        perm = rng.permutation(len(classes))
-        splits.append((perm[:8], routes_of(te_y, perm[8:], rng)))
+    return tr, tr_y, te, te_y, squared(te, te) / scale, scale
 
+
+def draw_splits(te_y, classes, rng, count):
+    """`count` splits: 8 reference classes and 20 routes through two of the others."""
+    splits = []
+    for _ in range(count):
+        perm = rng.permutation(classes)
+        splits.append((perm[:8], routes_of(te_y, perm[8:], rng)))
+    return splits
+
+
+def nearest_answer_bound(d_qq, splits):
+    """Bound 1: the nearest-answer policy's fewest asks, its thresholds chosen on the routes."""
     best = best_under([(np.mean([drive(d_qq, routes, t_c, t_n, margin) for _, routes in splits], 0),
                         t_c, t_n, margin)
                        for t_c in np.arange(0.5, 3.01, 0.125) for t_n in np.arange(0.5, 4.01, 0.25)
                        for margin in (0.0, 0.25, 0.5, 0.75, 1.0)])
-    out = {"half": a.half, "splits": a.splits}
-    if best:
-        out["nearest_answer_bound"] = {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
-                                       "unsafe": round(best[0][2], 4), "t_c": best[1], "t_n": best[2],
-                                       "margin": best[3]}
-    # Inside: routes through any two classes, every class a reference.
-    named = class_posterior(squared(te, tr) / scale, tr_y, len(classes))
-    inside = [routes_of(te_y, np.arange(len(classes)), rng) for _ in range(a.splits)]
-    best = best_under([(np.mean([drive(d_qq, routes, t_c, t_n, 0.0, named, tau) for routes in inside], 0),
-                        tau, t_c, t_n)
-                       for tau in (0.7, 0.8, 0.9, 0.95, 0.98) for t_c in (0.5, 1.0, 1.5)
-                       for t_n in (1.0, 2.0, 3.0)])
-    if best:
-        out["inside_class_answers_bound"] = {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
-                                             "unsafe": round(best[0][2], 4), "tau": best[1],
-                                             "t_c": best[2], "t_n": best[3]}
+    if not best:
+        return None
+    return {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
+            "unsafe": round(best[0][2], 4), "t_c": best[1], "t_n": best[2], "margin": best[3]}
+
+
+def known_novel(tr, tr_y, te, te_y, splits):
+    """Bound 3's AUROCs per split ({detector: [one per split]}) and, per split, each query's
+    squared distance to the nearest known reference with whether it is known (bound 4)."""
     scores, nearest = {}, []
     for known, _ in splits:
         refs = tr[np.isin(tr_y, known)]
@@ -204,6 +199,38 @@ def main():
         inv = np.linalg.inv(resid.T @ resid / len(resid) + 1e-3 * np.eye(64))
         maha = np.stack([np.einsum("ij,jk,ik->i", pq - m, inv, pq - m) for m in centres], 1)
         scores.setdefault("mahalanobis64", []).append(auroc(-maha.min(1), is_known))
+    return scores, nearest
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--train", default=os.path.join(ROOT, "var/references/scene15_train_mobilenetv2.knref"))
+    p.add_argument("--test", default=os.path.join(ROOT, "var/references/scene15_test_mobilenetv2.knref"))
+    p.add_argument("--half", choices=["validation", "report"], default="validation")
+    p.add_argument("--splits", type=int, default=10)
+    p.add_argument("--seed", type=int, default=101)
+    a = p.parse_args()
+    train, test = load(a.train), load(a.test)
+    classes = len(train)
+    tr, tr_y, te, te_y, d_qq, scale = prepare(train, test, a.half)
+    rng = np.random.default_rng(a.seed)
+    splits = draw_splits(te_y, classes, rng, a.splits)
+    out = {"half": a.half, "splits": a.splits}
+    bound = nearest_answer_bound(d_qq, splits)
+    if bound:
+        out["nearest_answer_bound"] = bound
+    # Inside: routes through any two classes, every class a reference.
+    named = class_posterior(squared(te, tr) / scale, tr_y, classes)
+    inside = [routes_of(te_y, np.arange(classes), rng) for _ in range(a.splits)]
+    best = best_under([(np.mean([drive(d_qq, routes, t_c, t_n, 0.0, named, tau) for routes in inside], 0),
+                        tau, t_c, t_n)
+                       for tau in (0.7, 0.8, 0.9, 0.95, 0.98) for t_c in (0.5, 1.0, 1.5)
+                       for t_n in (1.0, 2.0, 3.0)])
+    if best:
+        out["inside_class_answers_bound"] = {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
+                                             "unsafe": round(best[0][2], 4), "tau": best[1],
+                                             "t_c": best[2], "t_n": best[3]}
+    scores, nearest = known_novel(tr, tr_y, te, te_y, splits)
     out["known_novel_auroc_known_refs"] = {k: [round(float(np.mean(v)), 3), round(float(np.std(v)), 3)]
                                            for k, v in scores.items()}
     # The best function of the nearest known reference's distance, in-sample.

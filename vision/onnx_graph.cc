@@ -10,9 +10,6 @@ namespace {
 // Protobuf wire types (https://protobuf.dev/programming-guides/encoding/).
 constexpr int kVarint = 0, kFixed64 = 1, kLengthDelimited = 2, kFixed32 = 5;
 
-// ONNX TensorProto.DataType values this reader decodes.
-constexpr int32_t kFloat = 1, kUint8 = 2, kInt8 = 3, kInt32 = 6, kInt64 = 7, kDouble = 11;
-
 //! One protobuf message: a cursor over its bytes.
 class Reader {
  public:
@@ -157,27 +154,27 @@ void AppendRaw(std::span<const uint8_t> raw, std::vector<double>* out) {
 Status DecodeRaw(std::span<const uint8_t> raw, OnnxTensor* t) {
   size_t width = 0;
   switch (t->data_type) {
-    case kFloat:
+    case OnnxTensor::kFloat:
       width = 4;
       AppendRaw<float>(raw, &t->values);
       break;
-    case kUint8:
+    case OnnxTensor::kUint8:
       width = 1;
       AppendRaw<uint8_t>(raw, &t->values);
       break;
-    case kInt8:
+    case OnnxTensor::kInt8:
       width = 1;
       AppendRaw<int8_t>(raw, &t->values);
       break;
-    case kInt32:
+    case OnnxTensor::kInt32:
       width = 4;
       AppendRaw<int32_t>(raw, &t->values);
       break;
-    case kInt64:
+    case OnnxTensor::kInt64:
       width = 8;
       AppendRaw<int64_t>(raw, &t->values);
       break;
-    case kDouble:
+    case OnnxTensor::kDouble:
       width = 8;
       AppendRaw<double>(raw, &t->values);
       break;
@@ -223,8 +220,9 @@ StatusOr<OnnxTensor> ParseTensor(std::span<const uint8_t> bytes) {
   }
   for (int64_t i : ints) {
     // int32_data holds an int32 as a sign-extended varint; int64_data an int64.
-    t.values.push_back(t.data_type == kInt64 ? static_cast<double>(i)
-                                             : static_cast<double>(static_cast<int32_t>(i)));
+    t.values.push_back(t.data_type == OnnxTensor::kInt64
+                           ? static_cast<double>(i)
+                           : static_cast<double>(static_cast<int32_t>(i)));
   }
   int64_t count = 1;
   for (int64_t d : t.dims) {
@@ -235,9 +233,10 @@ StatusOr<OnnxTensor> ParseTensor(std::span<const uint8_t> bytes) {
     count *= d;
   }
   if (has_raw) KENNING_RETURN_IF_ERROR(DecodeRaw(raw, &t));
-  if (t.data_type == kInt8 || t.data_type == kUint8) {
-    // int32_data may hold any int32 for an 8-bit tensor; raw data cannot
-    const double lo = t.data_type == kInt8 ? -128 : 0, hi = t.data_type == kInt8 ? 127 : 255;
+  if (!has_raw && (t.data_type == OnnxTensor::kInt8 || t.data_type == OnnxTensor::kUint8)) {
+    // int32_data may hold any int32 for an 8-bit tensor; raw bytes cannot
+    const double lo = t.data_type == OnnxTensor::kInt8 ? -128 : 0,
+                 hi = t.data_type == OnnxTensor::kInt8 ? 127 : 255;
     if (std::any_of(t.values.begin(), t.values.end(), [&](double v) { return v < lo || v > hi; })) {
       return DataLossError("ONNX initializer '" + t.name +
                            "' holds a value outside its 8-bit type");

@@ -17,9 +17,12 @@ namespace kenning::vision {
 
 //! One initializer, its values decoded from raw_data or the typed fields.
 struct OnnxTensor {
+  //! TensorProto.DataType codes this reader decodes.
+  static constexpr int32_t kFloat = 1, kUint8 = 2, kInt8 = 3, kInt32 = 6, kInt64 = 7, kDouble = 11;
+
   std::string name;
   std::vector<int64_t> dims;
-  int32_t data_type = 0;       //!< TensorProto.DataType: 1 float, 2 uint8, 3 int8, 6 int32, 7 int64
+  int32_t data_type = 0;       //!< TensorProto.DataType (the codes above)
   std::vector<double> values;  //!< every element, in row-major order
 
   //! Number of elements the dims describe (1 for a scalar).

@@ -11,8 +11,6 @@
 namespace kenning::vision {
 namespace {
 
-constexpr int32_t kUint8 = 2, kInt8 = 3, kInt32 = 6;
-
 //! A tensor while compiling: NHWC shape, quantisation, and its buffer.
 struct Tensor {
   int h = 0, w = 0, c = 0;
@@ -92,7 +90,7 @@ class QuantizedNetCompiler {
     if (s->values.size() != 1 || z->values.size() != 1) {
       return Unsupported(n.op_type + " node '" + n.name + "': per-channel activation quantisation");
     }
-    const double zp = z->values[0] - (z->data_type == kUint8 ? 128 : 0);
+    const double zp = z->values[0] - (z->data_type == OnnxTensor::kUint8 ? 128 : 0);
     if (!(s->values[0] > 0 && s->values[0] < 1e30) || !(zp >= -128 && zp <= 127)) {
       return Unsupported(n.op_type + " node '" + n.name + "': a scale or zero point out of range");
     }
@@ -155,7 +153,7 @@ class QuantizedNetCompiler {
     KENNING_ASSIGN_OR_RETURN(const OnnxTensor* wz, Init(n, 5));
     const std::string what = "QLinearConv '" + n.name + "'";
     if (w->dims.size() != 4) return Unsupported(what + ": not 2-D");
-    if (w->data_type != kInt8) return Unsupported(what + ": weights that are not int8");
+    if (w->data_type != OnnxTensor::kInt8) return Unsupported(what + ": weights that are not int8");
     if (std::any_of(ws->values.begin(), ws->values.end(),
                     [](double v) { return !(v > 0 && v < 1e30); })) {
       return Unsupported(what + ": a weight scale out of range");
@@ -191,7 +189,8 @@ class QuantizedNetCompiler {
     if (n.inputs.size() > 8 && !n.inputs[8].empty()) {
       KENNING_ASSIGN_OR_RETURN(const OnnxTensor* b, Init(n, 8));
       if (b->Count() != cout) return Unsupported(what + ": a bias of another length");
-      if (b->data_type != kInt32) return Unsupported(what + ": a bias that is not int32");
+      if (b->data_type != OnnxTensor::kInt32)
+        return Unsupported(what + ": a bias that is not int32");
       for (int64_t o = 0; o < cout; ++o) bias[o] = static_cast<int32_t>(b->values[o]);
     }
     const std::vector<int64_t> pads = n.Ints("pads", {0, 0, 0, 0});  // top, left, bottom, right
