@@ -18,11 +18,77 @@ thread_local std::vector<int64_t>* tls_written = nullptr;
 
 std::string SqlStore::Now() const { return FormatUtcMillis(clock_()); }
 
+// A group is bounded so that one slow body delays few others.
+constexpr size_t kMaxGroup = 64;
+
+struct SqlStore::PendingWrite {
+  const Body* body;
+  std::vector<int64_t>* written;  // where the body's audit seqs go (null: not followed)
+  Status status;
+  bool done = false;
+  std::condition_variable wake;  // done, or first in line with no group running
+};
+
+Status SqlStore::GroupWrite(const Body& body) {
+  PendingWrite me{&body, tls_written, Status::Ok()};
+  std::unique_lock<std::mutex> lock(group_mu_);
+  group_queue_.push_back(&me);
+  // Only the writes of the group just committed and the next in line wake:
+  // the others sleep on through the commits ahead of them.
+  me.wake.wait(lock, [&] { return me.done || (!group_leader_ && group_queue_.front() == &me); });
+  if (me.done) return me.status;
+  group_leader_ = true;  // first in line: this write leads the next group, itself first
+  const size_t n = std::min(kMaxGroup, group_queue_.size());
+  std::vector<PendingWrite*> group(group_queue_.begin(), group_queue_.begin() + n);
+  group_queue_.erase(group_queue_.begin(), group_queue_.begin() + n);
+  lock.unlock();
+  RunGroup(group);
+  lock.lock();
+  group_leader_ = false;
+  for (PendingWrite* w : group) {
+    w->done = true;
+    if (w != &me) w->wake.notify_one();
+  }
+  if (!group_queue_.empty()) group_queue_.front()->wake.notify_one();
+  return me.status;
+}
+
+void SqlStore::RunGroup(const std::vector<PendingWrite*>& group) {
+  std::vector<int64_t>* const own = tls_written;
+  const Status committed = WriteTransaction([&](SqlConnection& db) -> Status {
+    if (group.size() == 1) {  // alone: its failure rolls the transaction back
+      tls_written = group[0]->written;
+      group[0]->status = (*group[0]->body)(db);
+      return group[0]->status;
+    }
+    for (PendingWrite* w : group) {
+      KENNING_RETURN_IF_ERROR(db.Exec("SAVEPOINT kenning_write"));
+      tls_written = w->written;
+      const size_t noted = w->written != nullptr ? w->written->size() : 0;
+      w->status = (*w->body)(db);
+      if (w->status.ok()) {
+        KENNING_RETURN_IF_ERROR(db.Exec("RELEASE SAVEPOINT kenning_write"));
+      } else {
+        if (w->written != nullptr) w->written->resize(noted);
+        KENNING_RETURN_IF_ERROR(
+            db.Exec("ROLLBACK TO SAVEPOINT kenning_write; RELEASE SAVEPOINT kenning_write"));
+      }
+    }
+    return Status::Ok();
+  });
+  tls_written = own;
+  if (committed.ok()) return;
+  // Nothing of the group was written: a body that succeeded gets the commit's error.
+  for (PendingWrite* w : group) {
+    if (w->status.ok()) w->status = committed;
+  }
+}
+
 Status SqlStore::WriteTransactionNoting(const Body& body) {
-  if (!following_.load(std::memory_order_relaxed)) return WriteTransaction(body);
+  if (!following_.load(std::memory_order_relaxed)) return GroupWrite(body);
   std::vector<int64_t> written;
   tls_written = &written;
-  Status status = WriteTransaction(body);
+  Status status = GroupWrite(body);
   tls_written = nullptr;
   if (status.ok() && !written.empty()) {
     std::lock_guard<std::mutex> lock(own_mu_);

@@ -2,6 +2,8 @@
 #define KENNING_ONTOLOGY_SQL_STORE_H_
 
 #include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -116,6 +118,16 @@ class SqlStore : public Store {
   Status Write(const Body& body, const AuditEntry* failure = nullptr);
   //! WriteTransaction, noting in own_ the changes it committed.
   Status WriteTransactionNoting(const Body& body);
+  //! Runs `body` in a write transaction it may share with the bodies of
+  //! other threads waiting at the same time (group commit: one commit, one
+  //! flush to disk, for all of them). Each body runs inside its own savepoint,
+  //! in arrival order, so a failing body undoes only its own changes; every
+  //! caller returns after the commit that holds its changes, with its body's
+  //! status, or the commit's error when the commit failed.
+  Status GroupWrite(const Body& body);
+  struct PendingWrite;
+  //! Runs `group` (non-empty) in one WriteTransaction, setting each one's status.
+  void RunGroup(const std::vector<PendingWrite*>& group);
   Status Read(const Body& body) { return ReadTransaction(body); }
   //! Read() returning what `load` (a StatusOr<T>(SqlConnection&)) returns.
   template <typename Load>
@@ -146,6 +158,11 @@ class SqlStore : public Store {
   std::atomic<bool> following_{false};
   std::mutex own_mu_;
   std::set<int64_t> own_;
+  // Writes waiting for a transaction, oldest first; one thread at a time
+  // (the leader) takes the next group and runs it.
+  std::mutex group_mu_;
+  std::deque<PendingWrite*> group_queue_;
+  bool group_leader_ = false;
 };
 
 }  // namespace kenning::ontology

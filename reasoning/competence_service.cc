@@ -135,7 +135,8 @@ Status CompetenceService::CheckFrame(const Frame& frame) const {
   return CheckFrameIn(frame, snapshot()->visual->dim());
 }
 
-StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontology::Actor& actor) {
+StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontology::Actor& actor,
+                                               const std::function<void()>& computed) {
   std::shared_ptr<const ModelSnapshot> snap = snapshot();
   const VisualSpace& visual = *snap->visual;
   KENNING_RETURN_IF_ERROR(CheckFrameIn(frame, visual.dim()));
@@ -170,6 +171,7 @@ StatusOr<Assessment> CompetenceService::Assess(const Frame& frame, const ontolog
                             method.expert_threshold, method.stop_hold);
     }
   }
+  if (computed) computed();
   Status write_status;
   if (a.decision.action == Action::kAskHuman && options_.raise_prompts) {
     a.prompt = JoinOrRaise(*snap, frame, a, g, n, actor, &write_status);

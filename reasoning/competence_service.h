@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -119,7 +120,11 @@ class CompetenceService {
   //! Assesses one frame. Raises a prompt when nobody knows the place, unless
   //! an open prompt of the same robot and skill is near (then the frame joins
   //! it as an observation). InvalidArgument for a wrong dimension or NaN/Inf.
-  StatusOr<Assessment> Assess(const Frame& frame, const ontology::Actor& actor);
+  //! `computed`, when given, is called once the computing is done, before
+  //! the frame waits for any store write (a caller that admits a few
+  //! assessments at a time to the cores lets the next one in there).
+  StatusOr<Assessment> Assess(const Frame& frame, const ontology::Actor& actor,
+                              const std::function<void()>& computed = {});
 
   //! What Assess would refuse the frame for (InvalidArgument), without
   //! assessing it: a caller with several frames checks them all first, so a

@@ -36,9 +36,17 @@ std::optional<OpenPrompts::Prompt> OpenPrompts::FromStored(const VisualSpace& vi
   return MakePrompt(visual, p.id, p.session, g, visual.Neighbourhood(g), p.created_at);
 }
 
-void OpenPrompts::Add(const std::string& skill, const std::string& robot, Prompt prompt) {
+OpenPrompts::Open& OpenPrompts::Of(const std::string& skill, const std::string& robot) {
   std::lock_guard<std::mutex> lock(mu_);
-  std::vector<Prompt>& open = open_[Key(skill, robot)];
+  std::unique_ptr<Open>& entry = open_[Key(skill, robot)];
+  if (entry == nullptr) entry = std::make_unique<Open>();
+  return *entry;
+}
+
+void OpenPrompts::Add(const std::string& skill, const std::string& robot, Prompt prompt) {
+  Open& of = Of(skill, robot);
+  std::lock_guard<std::mutex> lock(of.mu);
+  std::vector<Prompt>& open = of.prompts;
   auto at = std::lower_bound(open.begin(), open.end(), prompt.id,
                              [](const Prompt& o, int64_t id) { return o.id < id; });
   if (at != open.end() && at->id == prompt.id) return;  // open already
@@ -51,8 +59,9 @@ std::optional<PromptRef> OpenPrompts::JoinOrRaise(const ModelSnapshot& snap,
                                                   const std::vector<double>& n, const Join& join,
                                                   const Raise& raise, Status* status) {
   const SkillPolicy& policy = snap.Policy(skill);
-  std::lock_guard<std::mutex> lock(mu_);
-  std::vector<Prompt>& open = open_[Key(skill, robot)];
+  Open& of = Of(skill, robot);
+  std::lock_guard<std::mutex> lock(of.mu);
+  std::vector<Prompt>& open = of.prompts;
   while (true) {
     auto joined = open.end();
     double best = policy.method.known_threshold;
@@ -93,8 +102,9 @@ std::optional<PromptRef> OpenPrompts::JoinOrRaise(const ModelSnapshot& snap,
 
 std::optional<OpenPrompts::Prompt> OpenPrompts::Close(const std::string& skill,
                                                       const std::string& robot, int64_t id) {
-  std::lock_guard<std::mutex> lock(mu_);
-  std::vector<Prompt>& open = open_[Key(skill, robot)];
+  Open& of = Of(skill, robot);
+  std::lock_guard<std::mutex> lock(of.mu);
+  std::vector<Prompt>& open = of.prompts;
   auto it = std::find_if(open.begin(), open.end(), [&](const Prompt& o) { return o.id == id; });
   if (it == open.end()) return std::nullopt;
   Prompt closed = std::move(*it);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -29,9 +30,11 @@ struct PromptRef {
 //! The pending prompts that frames can still join, by skill and robot, each
 //! with its frame as a one-frame memory for CA-zero's test of nearness.
 //!
-//! Thread-safety: every call may come from any thread. One mutex guards the
-//! set and is held across JoinOrRaise's store write, so an answer that
-//! closes a prompt (Close) sees every frame that joined it stored.
+//! Thread-safety: every call may come from any thread. Each (skill, robot)
+//! has its own mutex, held across JoinOrRaise's store write, so an answer
+//! that closes a prompt (Close) sees every frame that joined it stored;
+//! frames of different robots or skills join and raise at the same time
+//! (their store writes can share a commit).
 class OpenPrompts {
  public:
   struct Prompt {
@@ -73,8 +76,16 @@ class OpenPrompts {
   std::optional<Prompt> Close(const std::string& skill, const std::string& robot, int64_t id);
 
  private:
-  std::mutex mu_;
-  std::map<std::string, std::vector<Prompt>> open_;  // skill \x1f robot
+  struct Open {
+    std::mutex mu;
+    std::vector<Prompt> prompts;  // id order
+  };
+  //! The open prompts of (skill, robot), created empty on first use; the
+  //! entry lives as long as this object.
+  Open& Of(const std::string& skill, const std::string& robot);
+
+  std::mutex mu_;                                      // guards the map, not its entries
+  std::map<std::string, std::unique_ptr<Open>> open_;  // skill \x1f robot
 };
 
 }  // namespace kenning::reasoning

@@ -74,9 +74,9 @@ std::string Recorded(ApiState& state, const std::vector<AuditBatcher::Ticket>& a
 // inbox when it asked).
 json AssessOne(const reasoning::Frame& frame, const RequestContext& ctx, ApiState& state,
                std::vector<AuditBatcher::Ticket>* audit) {
-  std::optional<FifoGate::Pass> pass;  // held for the assessment only
+  std::optional<FifoGate::Pass> pass;  // held while the assessment computes
   if (state.assess_gate) pass.emplace(*state.assess_gate);
-  auto a = state.deps.service->Assess(frame, ctx.actor);
+  auto a = state.deps.service->Assess(frame, ctx.actor, [&] { pass.reset(); });
   pass.reset();
   Check(a.status(), "embedding");
   const std::string time = ontology::FormatUtcMillis(ontology::NowUnixMillis());

@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "base/base64.h"
+#include "tests/ontology/raw_db.h"
 #include "tests/server/server_fixture.h"
 
 namespace kenning::testing {
@@ -148,6 +149,38 @@ TEST_F(AssessAdmissionTest, EmbeddingAnImageHoldsASlotOfTheAssessmentGate) {
   toy_.Hold(false);
   EXPECT_EQ(image.get().status, 200);
   EXPECT_EQ(frame.get().status, 200);
+}
+
+// A frame that asks waits for its prompt's store write without its slot: the
+// gate admits work for the cores, not waits for the disk. Another connection
+// holds the database's write lock, so the office frame (nobody knows the
+// office: ask_human, a new prompt) waits in the store; meanwhile a forest
+// frame, stopped by the statement about nature with no prompt to write, is
+// assessed and answered through the one slot.
+TEST_F(AssessAdmissionTest, AFrameWaitingForTheStoreLeavesItsSlotToTheNext) {
+  ASSERT_EQ(client()
+                .Post("/v1/statements", {{"text", "not competent in nature"}}, token("expert"))
+                .status,
+            201);
+  ontology::RawDb lock(store_->path());
+  lock.Exec("BEGIN IMMEDIATE");
+  auto office = std::async(std::launch::async, [&] { return AssessAt(0.2f, 0.2f); });
+  while (Received("POST", "/v1/assess") < 1) std::this_thread::yield();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // assessed; now writing
+  auto forest = std::async(std::launch::async, [&] { return AssessAt(6.0f, 0.1f); });
+  const bool answered = forest.wait_for(std::chrono::seconds(3)) == std::future_status::ready;
+  const bool office_waited =
+      office.wait_for(std::chrono::seconds(0)) == std::future_status::timeout;
+  lock.Exec("COMMIT");
+  EXPECT_TRUE(answered) << "the forest frame waited for the office frame's store write";
+  EXPECT_TRUE(office_waited) << "the office frame's write passed the lock";
+  HttpResult f = forest.get();
+  ASSERT_EQ(f.status, 200) << f.body;
+  EXPECT_EQ(f.json()["action"], "request_assistance");
+  HttpResult o = office.get();
+  ASSERT_EQ(o.status, 200) << o.body;
+  EXPECT_EQ(o.json()["action"], "ask_human");
+  EXPECT_EQ(o.json()["prompt"]["created"], true) << o.body;
 }
 
 // With two cores and two slots, a batch's images are embedded two at a time:
