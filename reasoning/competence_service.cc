@@ -208,7 +208,7 @@ std::optional<PromptRef> CompetenceService::JoinOrRaise(
     draft.robot = frame.robot;
     draft.skill = a.skill;
     draft.session = frame.session;
-    draft.thumbnail_jpeg = frame.thumbnail_jpeg;
+    if (frame.thumbnail) draft.thumbnail_jpeg = frame.thumbnail();
     draft.embedding = ToFloats(frame.embedding);
     draft.embedder = options_.embedder;
     draft.p_known = a.known.p_known;

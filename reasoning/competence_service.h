@@ -46,10 +46,12 @@ struct ServiceOptions {
 //! One camera frame as a robot reports it.
 struct Frame {
   std::string robot;
-  std::string skill;                //!< empty: the default skill
-  std::string session;              //!< one drive; empty: the robot's default session
-  search::Vector embedding;         //!< the embedder's raw vector
-  std::string thumbnail_jpeg;       //!< kept with a prompt, for the human
+  std::string skill;         //!< empty: the default skill
+  std::string session;       //!< one drive; empty: the robot's default session
+  search::Vector embedding;  //!< the embedder's raw vector
+  //! The frame's thumbnail JPEG, made when a prompt keeps it, for the human
+  //! (null: the frame has no image).
+  std::function<std::string()> thumbnail;
   std::string context_json = "{}";  //!< what the robot adds, a JSON object
 };
 

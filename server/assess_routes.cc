@@ -87,7 +87,7 @@ json AssessOne(const reasoning::Frame& frame, const RequestContext& ctx, ApiStat
 
   TimelinePoint point = ToPoint(*a, time);
   json point_json = ToJson(point);
-  state.robots.AddAssessment(frame.robot, point, frame.embedding, frame.thumbnail_jpeg);
+  state.robots.AddAssessment(frame.robot, point, frame.embedding, frame.thumbnail);
   state.events.Publish("assessment",
                        ontology::DumpJson({{"robot", frame.robot}, {"point", point_json}}),
                        frame.robot);

@@ -96,8 +96,7 @@ void EmbedImage(std::string_view bytes, ApiState& state, reasoning::Frame* frame
   auto embedding = state.deps.embedder->Embed(*image);
   Check(embedding.status(), "image");
   frame->embedding = *std::move(embedding);
-  auto thumb = vision::EncodeThumbnail(*image);
-  if (thumb.ok()) frame->thumbnail_jpeg = *std::move(thumb);
+  frame->thumbnail = [thumb = vision::LazyThumbnail::Of(bytes, *image)] { return thumb->Jpeg(); };
 }
 
 search::Vector Embedding(const json& j, const ApiLimits& limits) {

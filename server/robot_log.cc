@@ -3,13 +3,13 @@
 namespace kenning::server {
 
 void RobotLog::AddAssessment(const std::string& robot, TimelinePoint point,
-                             const search::Vector& embedding, std::string frame_jpeg) {
+                             const search::Vector& embedding, std::function<std::string()> frame) {
   std::lock_guard<std::mutex> lock(mu_);
   Robot& r = robots_[robot];
   point.seq = r.next_seq++;
   point.kind = "assessment";
   ++r.assessments;
-  if (!frame_jpeg.empty()) r.frame_jpeg = std::move(frame_jpeg);
+  if (frame) r.frame = std::move(frame);
   recent_.push_back({robot, point.verdict, embedding});
   while (recent_.size() > recent_frames_) recent_.pop_front();
   r.points.push_back(std::move(point));
@@ -47,7 +47,7 @@ std::vector<RobotSummary> RobotLog::Robots() const {
     RobotSummary s;
     s.robot = name;
     s.assessments = r.assessments;
-    s.has_frame = !r.frame_jpeg.empty();
+    s.has_frame = static_cast<bool>(r.frame);
     for (auto it = r.points.rbegin(); it != r.points.rend(); ++it) {
       if (it->kind == "assessment") {
         s.last = *it;
@@ -75,9 +75,14 @@ std::optional<std::vector<TimelinePoint>> RobotLog::Timeline(const std::string& 
 }
 
 std::string RobotLog::LatestFrame(const std::string& robot) const {
-  std::lock_guard<std::mutex> lock(mu_);
-  auto it = robots_.find(robot);
-  return it == robots_.end() ? std::string() : it->second.frame_jpeg;
+  std::function<std::string()> frame;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = robots_.find(robot);
+    if (it == robots_.end() || !it->second.frame) return std::string();
+    frame = it->second.frame;
+  }
+  return frame();  // made outside the lock: it may decode and encode an image
 }
 
 std::vector<RecentFrame> RobotLog::Recent() const {

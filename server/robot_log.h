@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -52,8 +53,9 @@ class RobotLog {
   explicit RobotLog(size_t per_robot = 5000, size_t recent_frames = 300)
       : per_robot_(per_robot), recent_frames_(recent_frames) {}
 
+  //! `frame`: makes the frame's JPEG when asked (null: the frame had no image).
   void AddAssessment(const std::string& robot, TimelinePoint point, const search::Vector& embedding,
-                     std::string frame_jpeg);
+                     std::function<std::string()> frame);
   //! Marks an answer on the timeline of the robot that raised the prompt.
   void AddAnswer(const std::string& robot, int64_t prompt_id, bool competent, std::string time);
   //! The answer `competent` to the prompt was taken back.
@@ -75,7 +77,7 @@ class RobotLog {
     std::deque<TimelinePoint> points;
     int64_t next_seq = 1;
     int64_t assessments = 0;
-    std::string frame_jpeg;
+    std::function<std::string()> frame;  // the latest frame's JPEG, made when asked
   };
   const size_t per_robot_, recent_frames_;
   mutable std::mutex mu_;

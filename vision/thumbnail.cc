@@ -1,10 +1,13 @@
 #include "vision/thumbnail.h"
 
 #include <algorithm>
+#include <span>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "vision/image_decoder.h"
 
 namespace kenning::vision {
 
@@ -21,6 +24,35 @@ StatusOr<std::string> EncodeThumbnail(const cv::Mat& bgr, int max_side) {
     return InternalError("JPEG encoding of the thumbnail failed");
   }
   return std::string(jpeg.begin(), jpeg.end());
+}
+
+std::shared_ptr<const LazyThumbnail> LazyThumbnail::Of(std::string_view encoded,
+                                                       const cv::Mat& decoded) {
+  std::shared_ptr<LazyThumbnail> t(new LazyThumbnail());
+  if (encoded.size() > kKeepBytes) {
+    StatusOr<std::string> jpeg = EncodeThumbnail(decoded);
+    t->jpeg_ = jpeg.ok() ? *std::move(jpeg) : std::string();
+  } else {
+    t->source_ = std::string(encoded);
+    t->pixels_ = static_cast<uint64_t>(decoded.total());
+  }
+  return t;
+}
+
+std::string LazyThumbnail::Jpeg() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!jpeg_) {
+    ImageDecodeOptions options;
+    options.max_pixels = std::max<uint64_t>(pixels_, 1);
+    StatusOr<cv::Mat> image = DecodeImage(
+        std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(source_.data()), source_.size()),
+        options);
+    StatusOr<std::string> jpeg =
+        image.ok() ? EncodeThumbnail(*image) : StatusOr<std::string>(image.status());
+    jpeg_ = jpeg.ok() ? *std::move(jpeg) : std::string();
+    source_ = std::string();
+  }
+  return *jpeg_;
 }
 
 }  // namespace kenning::vision

@@ -151,6 +151,35 @@ TEST_F(AssessAdmissionTest, EmbeddingAnImageHoldsASlotOfTheAssessmentGate) {
   EXPECT_EQ(frame.get().status, 200);
 }
 
+// The size of a JPEG the server sent (0 × 0 when it does not decode).
+cv::Size JpegSize(const std::string& bytes) {
+  cv::Mat m = cv::imdecode(std::vector<uchar>(bytes.begin(), bytes.end()), cv::IMREAD_COLOR);
+  return m.empty() ? cv::Size() : m.size();
+}
+
+// A 640 × 480 image of the office raises a prompt; the prompt keeps its
+// thumbnail, and the robots view shows it as the robot's latest frame: both
+// JPEGs with the longer side scaled to 320 (320 × 240). A later frame sent as
+// an embedding leaves the latest image as it was.
+TEST_F(AssessAdmissionTest, APromptAndTheRobotsViewShowTheFramesThumbnail) {
+  cv::Mat office(480, 640, CV_8UC3, cv::Scalar(10, 10, 0));
+  std::vector<uchar> png;
+  ASSERT_TRUE(cv::imencode(".png", office, png));
+  HttpResult r = RawImage("robot=r1", std::string(png.begin(), png.end()));
+  ASSERT_EQ(r.status, 200) << r.body;
+  ASSERT_EQ(r.json()["action"], "ask_human") << r.body;
+  ASSERT_EQ(r.json()["prompt"]["created"], true) << r.body;
+  const int64_t id = r.json()["prompt"]["id"];
+  HttpResult kept = client().Get("/v1/prompts/" + std::to_string(id) + "/frame", token("expert"));
+  ASSERT_EQ(kept.status, 200) << kept.body;
+  EXPECT_EQ(kept.header("content-type"), "image/jpeg");
+  EXPECT_EQ(JpegSize(kept.body), cv::Size(320, 240));
+  ASSERT_EQ(AssessAt(0.2f, 0.2f).status, 200);
+  HttpResult latest = client().Get("/v1/robots/r1/frame", token("expert"));
+  ASSERT_EQ(latest.status, 200) << latest.body;
+  EXPECT_EQ(JpegSize(latest.body), cv::Size(320, 240));
+}
+
 // A frame that asks waits for its prompt's store write without its slot: the
 // gate admits work for the cores, not waits for the disk. Another connection
 // holds the database's write lock, so the office frame (nobody knows the
