@@ -125,24 +125,29 @@ StatusOr<search::Vector> OnnxEmbedder::RunQuantized(const cv::Mat& image) const 
   cv::Mat crop = ResizeAndCenterCrop(bgr, cv::Size(config_.input_width, config_.input_height));
   KENNING_ASSIGN_OR_RETURN(std::unique_ptr<QuantizedNet> net, AcquireQuantized());
   // Preprocess's float steps in its order (x · scale − mean) / std, each in
-  // float as OpenCV computes them, then the network's quantisation: the same
-  // int8 input in one pass over the pixels instead of six.
-  std::array<float, 3> mean, sd;
-  for (int c = 0; c < 3; ++c) {
-    mean[c] = static_cast<float>(config_.mean[c]);
-    sd[c] = static_cast<float>(config_.std[c]);
-  }
+  // float as OpenCV computes them, then the network's quantisation: the
+  // network's int8 input value of each channel is a function of the pixel's
+  // 8-bit value alone, worked out once for all 256 (the same numbers as
+  // those steps over every pixel, in one table lookup a value).
+  std::array<std::array<int8_t, 256>, 3> table;
   const float pixel_scale = static_cast<float>(config_.scale), in_scale = net->input_scale();
   const int in_zero = net->input_zero_point();
+  for (int c = 0; c < 3; ++c) {
+    const float mean = static_cast<float>(config_.mean[c]), sd = static_cast<float>(config_.std[c]);
+    for (int x = 0; x < 256; ++x) {
+      const float v = (static_cast<float>(x) * pixel_scale - mean) / sd;
+      table[c][x] = QuantizedNet::Quantize(v, in_scale, in_zero);
+    }
+  }
+  const int from[3] = {config_.rgb ? 2 : 0, 1,
+                       config_.rgb ? 0 : 2};  // input channel c reads px[from[c]]
   int8_t* dst = net->input().data();
   for (int y = 0; y < crop.rows; ++y) {
     const uint8_t* px = crop.ptr<uint8_t>(y);
     for (int x = 0; x < crop.cols; ++x, px += 3, dst += 3) {
-      for (int c = 0; c < 3; ++c) {
-        const float v =
-            (static_cast<float>(px[config_.rgb ? 2 - c : c]) * pixel_scale - mean[c]) / sd[c];
-        dst[c] = QuantizedNet::Quantize(v, in_scale, in_zero);
-      }
+      dst[0] = table[0][px[from[0]]];
+      dst[1] = table[1][px[from[1]]];
+      dst[2] = table[2][px[from[2]]];
     }
   }
   StatusOr<std::span<const int8_t>> out = net->RunOnInput();
