@@ -1,6 +1,8 @@
 #include "ontology/sql_store.h"
 
 #include <algorithm>
+#include <exception>
+#include <functional>
 
 #include "ontology/audit_chain.h"
 #include "ontology/change_feed.h"
@@ -10,16 +12,27 @@ namespace kenning::ontology {
 
 namespace {
 
-// The audit seqs of changes the write transaction running on this thread
-// appended (a body runs on its caller's thread); null outside Write.
+// Where the audit seqs of the changes the body running on this thread
+// appends go: its caller's list (the thread that leads a group sets it for
+// each body it runs); null outside Write.
 thread_local std::vector<int64_t>* tls_written = nullptr;
+
+// A group is bounded so that one slow body delays few others.
+constexpr size_t kMaxGroup = 64;
+
+// A body's status; an exception it throws (none is expected) becomes an
+// error of that body alone rather than leaving its group's callers waiting.
+Status RunBody(const std::function<Status(SqlConnection&)>& body, SqlConnection& db) {
+  try {
+    return body(db);
+  } catch (const std::exception& e) {
+    return InternalError(std::string("a store write failed: ") + e.what());
+  }
+}
 
 }  // namespace
 
 std::string SqlStore::Now() const { return FormatUtcMillis(clock_()); }
-
-// A group is bounded so that one slow body delays few others.
-constexpr size_t kMaxGroup = 64;
 
 struct SqlStore::PendingWrite {
   const Body* body;
@@ -58,14 +71,14 @@ void SqlStore::RunGroup(const std::vector<PendingWrite*>& group) {
   const Status committed = WriteTransaction([&](SqlConnection& db) -> Status {
     if (group.size() == 1) {  // alone: its failure rolls the transaction back
       tls_written = group[0]->written;
-      group[0]->status = (*group[0]->body)(db);
+      group[0]->status = RunBody(*group[0]->body, db);
       return group[0]->status;
     }
     for (PendingWrite* w : group) {
       KENNING_RETURN_IF_ERROR(db.Exec("SAVEPOINT kenning_write"));
       tls_written = w->written;
       const size_t noted = w->written != nullptr ? w->written->size() : 0;
-      w->status = (*w->body)(db);
+      w->status = RunBody(*w->body, db);
       if (w->status.ok()) {
         KENNING_RETURN_IF_ERROR(db.Exec("RELEASE SAVEPOINT kenning_write"));
       } else {

@@ -123,7 +123,10 @@ class SqlStore : public Store {
   //! flush to disk, for all of them). Each body runs inside its own savepoint,
   //! in arrival order, so a failing body undoes only its own changes; every
   //! caller returns after the commit that holds its changes, with its body's
-  //! status, or the commit's error when the commit failed.
+  //! status, or the commit's error when the commit failed. A body may run on
+  //! the thread of another write in its group: it must not take a lock that a
+  //! caller of the store may hold while it waits (the bodies take at most the
+  //! sessions' mutex, below the store's writer in the lock order).
   Status GroupWrite(const Body& body);
   struct PendingWrite;
   //! Runs `group` (non-empty) in one WriteTransaction, setting each one's status.
