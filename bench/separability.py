@@ -140,6 +140,15 @@ def best_under(results):
     return min(ok, key=lambda r: r[0][0]) if ok else None
 
 
+def rates(best, *names):
+    """best_under's choice as {asked, wrong, unsafe, and its constants by name}; None when none."""
+    if not best:
+        return None
+    out = {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4), "unsafe": round(best[0][2], 4)}
+    out.update(zip(names, best[1:]))
+    return out
+
+
 def prepare(train, test, half):
     """Rows and labels of the references (train) and of one half of the queries (test), both
     {environment: rows in file-name order}, L2-normalised; and the queries' squared distances
@@ -171,10 +180,7 @@ def nearest_answer_bound(d_qq, splits):
                         t_c, t_n, margin)
                        for t_c in np.arange(0.5, 3.01, 0.125) for t_n in np.arange(0.5, 4.01, 0.25)
                        for margin in (0.0, 0.25, 0.5, 0.75, 1.0)])
-    if not best:
-        return None
-    return {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
-            "unsafe": round(best[0][2], 4), "t_c": best[1], "t_n": best[2], "margin": best[3]}
+    return rates(best, "t_c", "t_n", "margin")
 
 
 def known_novel(tr, tr_y, te, te_y, splits):
@@ -227,9 +233,7 @@ def main():
                        for tau in (0.7, 0.8, 0.9, 0.95, 0.98) for t_c in (0.5, 1.0, 1.5)
                        for t_n in (1.0, 2.0, 3.0)])
     if best:
-        out["inside_class_answers_bound"] = {"asked": round(best[0][0], 4), "wrong": round(best[0][1], 4),
-                                             "unsafe": round(best[0][2], 4), "tau": best[1],
-                                             "t_c": best[2], "t_n": best[3]}
+        out["inside_class_answers_bound"] = rates(best, "tau", "t_c", "t_n")
     scores, nearest = known_novel(tr, tr_y, te, te_y, splits)
     out["known_novel_auroc_known_refs"] = {k: [round(float(np.mean(v)), 3), round(float(np.std(v)), 3)]
                                            for k, v in scores.items()}

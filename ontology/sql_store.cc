@@ -69,11 +69,6 @@ Status SqlStore::GroupWrite(const Body& body) {
 void SqlStore::RunGroup(const std::vector<PendingWrite*>& group) {
   std::vector<int64_t>* const own = tls_written;
   const Status committed = WriteTransaction([&](SqlConnection& db) -> Status {
-    if (group.size() == 1) {  // alone: its failure rolls the transaction back
-      tls_written = group[0]->written;
-      group[0]->status = RunBody(*group[0]->body, db);
-      return group[0]->status;
-    }
     for (PendingWrite* w : group) {
       KENNING_RETURN_IF_ERROR(db.Exec("SAVEPOINT kenning_write"));
       tls_written = w->written;

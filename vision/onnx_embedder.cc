@@ -139,8 +139,8 @@ StatusOr<search::Vector> OnnxEmbedder::RunQuantized(const cv::Mat& image) const 
       table[c][x] = QuantizedNet::Quantize(v, in_scale, in_zero);
     }
   }
-  const int from[3] = {config_.rgb ? 2 : 0, 1,
-                       config_.rgb ? 0 : 2};  // input channel c reads px[from[c]]
+  // The network's channel c reads the pixel's channel from[c] (BGR pixels).
+  const int from[3] = {config_.rgb ? 2 : 0, 1, config_.rgb ? 0 : 2};
   int8_t* dst = net->input().data();
   for (int y = 0; y < crop.rows; ++y) {
     const uint8_t* px = crop.ptr<uint8_t>(y);
