@@ -2,8 +2,6 @@
 
 #include <system_error>
 
-#include <sqlite3.h>
-
 #include "ontology/sqlite_schema.h"
 
 namespace kenning::ontology {
@@ -95,60 +93,9 @@ SqliteStore::SqliteStore(std::filesystem::path path, SqliteStoreOptions options,
       path_(std::move(path)),
       options_(std::move(options)),
       writer_(std::move(writer)),
-      readers_(options_.max_idle_readers) {
-  // Replaces the writer's automatic checkpoints (which ran inside the commit
-  // that crossed the threshold, holding every other writer).
-  sqlite3_wal_hook(writer_->raw(), &SqliteStore::AfterCommit, this);
-}
+      readers_(options_.max_idle_readers) {}
 
-SqliteStore::~SqliteStore() {
-  {
-    std::lock_guard<std::mutex> lock(checkpoint_mutex_);
-    stopping_ = true;
-  }
-  checkpoint_cv_.notify_all();
-  if (checkpointer_.joinable()) checkpointer_.join();
-}
-
-int SqliteStore::AfterCommit(void* store, sqlite3*, const char*, int wal_pages) {
-  if (wal_pages >= kCheckpointPages) static_cast<SqliteStore*>(store)->RequestCheckpoint();
-  return SQLITE_OK;
-}
-
-void SqliteStore::RequestCheckpoint() {
-  std::lock_guard<std::mutex> lock(checkpoint_mutex_);
-  if (stopping_) return;
-  checkpoint_wanted_ = true;
-  if (!checkpointer_.joinable()) checkpointer_ = std::thread([this] { CheckpointLoop(); });
-  checkpoint_cv_.notify_all();
-}
-
-void SqliteStore::CheckpointLoop() {
-  std::unique_ptr<SqliteConnection> db;
-  std::unique_lock<std::mutex> lock(checkpoint_mutex_);
-  while (true) {
-    checkpoint_cv_.wait(lock, [&] { return checkpoint_wanted_ || stopping_; });
-    if (stopping_) return;
-    checkpoint_wanted_ = false;
-    lock.unlock();
-    if (db == nullptr) {
-      auto opened = SqliteConnection::Open(path_, false, options_.busy_timeout_ms, options_.vfs);
-      // A connection finds the database in WAL mode when it first reads it;
-      // until then a checkpoint call does nothing.
-      if (opened.ok() && (*opened)->Exec("SELECT count(*) FROM sqlite_master").ok()) {
-        db = *std::move(opened);
-      }
-    }
-    // PASSIVE: copies what no reader still needs, without waiting for
-    // anyone; a checkpoint that fails or stops short leaves the WAL as it
-    // was, and the next commit past the threshold asks again.
-    if (db != nullptr) {
-      (void)sqlite3_wal_checkpoint_v2(db->raw(), nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr,
-                                      nullptr);
-    }
-    lock.lock();
-  }
-}
+SqliteStore::~SqliteStore() = default;
 
 Status SqliteStore::WriteTransaction(const Body& body) {
   std::lock_guard<std::mutex> lock(writer_mutex_);

@@ -1,12 +1,10 @@
 #ifndef KENNING_ONTOLOGY_SQLITE_STORE_H_
 #define KENNING_ONTOLOGY_SQLITE_STORE_H_
 
-#include <condition_variable>
 #include <filesystem>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 
 #include "ontology/clock.h"
 #include "ontology/connection_pool.h"
@@ -29,10 +27,7 @@ struct SqliteStoreOptions {
 //! mutex, every write in BEGIN IMMEDIATE (which also serialises it with other
 //! processes); readers use their own connections from a pool and see the last
 //! committed state without waiting. Writes waiting at the same time share a
-//! commit (SqlStore's group commit). The WAL is copied back into the
-//! database file (checkpointed) by a thread of the store's own once it
-//! holds kCheckpointPages pages, not by the commit that filled it, so no
-//! writer waits for a checkpoint's flush. Thread-safe.
+//! commit (SqlStore's group commit). Thread-safe.
 class SqliteStore final : public SqlStore {
  public:
   //! Opens or creates the database file and migrates it to kSchemaVersion.
@@ -55,21 +50,8 @@ class SqliteStore final : public SqlStore {
   SqliteStore(std::filesystem::path path, SqliteStoreOptions options,
               std::unique_ptr<SqliteConnection> writer);
 
-  //! sqlite3_wal_hook: after each commit of the writer, the WAL's size.
-  static int AfterCommit(void* store, sqlite3* db, const char* schema, int wal_pages);
-  //! Wakes the checkpointer (starting it the first time).
-  void RequestCheckpoint();
-  void CheckpointLoop();
-
-  //! SQLite's own default for its automatic checkpoints.
-  static constexpr int kCheckpointPages = 1000;
-
   std::filesystem::path path_;
   SqliteStoreOptions options_;
-  std::mutex checkpoint_mutex_;
-  std::condition_variable checkpoint_cv_;
-  bool checkpoint_wanted_ = false, stopping_ = false;
-  std::thread checkpointer_;
   std::mutex writer_mutex_;
   std::unique_ptr<SqliteConnection> writer_;
   ConnectionPool<SqliteConnection> readers_;

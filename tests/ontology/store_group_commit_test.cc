@@ -1,7 +1,7 @@
 // Writes that wait for the store's writer at the same time share one commit
 // (SqlStore's group commit): each still succeeds or fails on its own, and a
-// failing one leaves no trace. And the SQLite store copies its WAL back into
-// the database file while it runs, on a thread of its own.
+// failing one leaves no trace. And the SQLite store still copies its WAL back
+// into the database file while it runs.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -128,10 +128,10 @@ TEST_P(StoreGroupCommitTest, ConcurrentWritersAllLandOnceInOneUnbrokenChain) {
 KENNING_STORE_TESTS(StoreGroupCommitTest);
 
 // SQLite's WAL holds every commit until a checkpoint copies it into the
-// database file. The store's writer no longer checkpoints as it commits; its
-// checkpointing thread does, once the WAL passes 1,000 pages, so the file
-// grows while the store is open. Without checkpoints it would stay as it was
-// until the last connection closed, and the WAL would grow without bound.
+// database file, which SQLite does inside the commit that takes the WAL past
+// 1,000 pages; group commits must leave that working, so the file grows while
+// the store is open. Without checkpoints it would stay as it was until the
+// last connection closed, and the WAL would grow without bound.
 TEST(SqliteCheckpointTest, TheWalIsCopiedIntoTheDatabaseFileWhileTheStoreRuns) {
   TempDir dir;
   auto opened = SqliteStore::OpenDataDir(dir.path());
