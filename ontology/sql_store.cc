@@ -1,8 +1,12 @@
 #include "ontology/sql_store.h"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <functional>
+#include <memory>
 
 #include "ontology/audit_chain.h"
 #include "ontology/change_feed.h"
@@ -19,6 +23,8 @@ thread_local std::vector<int64_t>* tls_written = nullptr;
 
 // A group is bounded so that one slow body delays few others.
 constexpr size_t kMaxGroup = 64;
+// How long queued writes wait for others to share their group.
+constexpr std::chrono::milliseconds kQueuedGather(5);
 
 // A body's status; an exception it throws (none is expected) becomes an
 // error of that body alone rather than leaving its group's callers waiting.
@@ -40,17 +46,39 @@ struct SqlStore::PendingWrite {
   Status status;
   bool done = false;
   std::condition_variable wake;  // done, or first in line with no group running
+  // A queued write (QueueObservation) is owned by the queue and led by the
+  // store's thread; it keeps its body, its caller's callback and its seqs.
+  bool queued = false;
+  Body own_body;
+  std::function<void(const Status&)> on_done;
+  std::vector<int64_t> noted;
 };
+
+SqlStore::~SqlStore() {
+  if (queue_thread_.joinable()) {
+    std::fprintf(stderr, "kenning: a store closed without StopQueuedWrites\n");
+    std::abort();  // its thread would call the backend's destroyed connections
+  }
+}
 
 Status SqlStore::GroupWrite(const Body& body) {
   PendingWrite me{&body, tls_written, Status::Ok()};
   std::unique_lock<std::mutex> lock(group_mu_);
   group_queue_.push_back(&me);
+  if (queued_ > 0) queued_wake_.notify_one();  // queued writes gathering: this one waits
   // Only the writes of the group just committed and the next in line wake:
   // the others sleep on through the commits ahead of them.
   me.wake.wait(lock, [&] { return me.done || (!group_leader_ && group_queue_.front() == &me); });
   if (me.done) return me.status;
-  group_leader_ = true;  // first in line: this write leads the next group, itself first
+  std::vector<std::unique_ptr<PendingWrite>> finished = LeadGroup(lock, &me);
+  lock.unlock();
+  FinishQueued(std::move(finished));
+  return me.status;
+}
+
+std::vector<std::unique_ptr<SqlStore::PendingWrite>> SqlStore::LeadGroup(
+    std::unique_lock<std::mutex>& lock, const PendingWrite* self) {
+  group_leader_ = true;  // this write (or the thread of queued ones) leads, first in line first
   const size_t n = std::min(kMaxGroup, group_queue_.size());
   std::vector<PendingWrite*> group(group_queue_.begin(), group_queue_.begin() + n);
   group_queue_.erase(group_queue_.begin(), group_queue_.begin() + n);
@@ -58,12 +86,89 @@ Status SqlStore::GroupWrite(const Body& body) {
   RunGroup(group);
   lock.lock();
   group_leader_ = false;
+  std::vector<std::unique_ptr<PendingWrite>> finished;
   for (PendingWrite* w : group) {
     w->done = true;
-    if (w != &me) w->wake.notify_one();
+    if (w->queued) {
+      --queued_;
+      finished.emplace_back(w);
+    } else if (w != self) {
+      w->wake.notify_one();
+    }
   }
-  if (!group_queue_.empty()) group_queue_.front()->wake.notify_one();
-  return me.status;
+  if (!group_queue_.empty()) {
+    if (group_queue_.front()->queued) {
+      queued_wake_.notify_one();
+    } else {
+      group_queue_.front()->wake.notify_one();
+    }
+  }
+  if (stop_queued_ && queued_ == 0) queued_wake_.notify_one();
+  return finished;
+}
+
+void SqlStore::FinishQueued(std::vector<std::unique_ptr<PendingWrite>> finished) {
+  for (const std::unique_ptr<PendingWrite>& w : finished) {
+    if (w->status.ok() && !w->noted.empty()) {
+      std::lock_guard<std::mutex> lock(own_mu_);
+      own_.insert(w->noted.begin(), w->noted.end());
+    }
+    if (w->on_done) w->on_done(w->status);
+  }
+}
+
+void SqlStore::QueueLoop() {
+  std::unique_lock<std::mutex> lock(group_mu_);
+  while (true) {
+    queued_wake_.wait(lock, [&] {
+      return (stop_queued_ && queued_ == 0) ||
+             (!group_leader_ && !group_queue_.empty() && group_queue_.front()->queued);
+    });
+    if (queued_ == 0 && stop_queued_) return;
+    // Queued writes alone wait a moment for more to share their commit (one
+    // flush to disk, and the pages they share written once); a write someone
+    // waits for ends the wait.
+    queued_wake_.wait_for(lock, kQueuedGather, [&] {
+      return stop_queued_ || group_queue_.size() >= kMaxGroup || group_queue_.size() > queued_;
+    });
+    if (group_leader_ || group_queue_.empty() || !group_queue_.front()->queued) continue;
+    std::vector<std::unique_ptr<PendingWrite>> finished = LeadGroup(lock, nullptr);
+    lock.unlock();
+    FinishQueued(std::move(finished));
+    lock.lock();
+  }
+}
+
+Status SqlStore::QueueWrite(Body body, std::function<void(const Status&)> done) {
+  auto w = std::make_unique<PendingWrite>();
+  w->queued = true;
+  w->own_body = std::move(body);
+  w->on_done = std::move(done);
+  w->body = &w->own_body;
+  w->written = following_.load(std::memory_order_relaxed) ? &w->noted : nullptr;
+  std::unique_lock<std::mutex> lock(group_mu_);
+  if (stop_queued_) {  // closing: written now, on the caller's thread
+    lock.unlock();
+    const Status status = WriteTransactionNoting(w->own_body);
+    if (w->on_done) w->on_done(status);
+    return Status::Ok();
+  }
+  if (!queue_thread_.joinable()) queue_thread_ = std::thread([this] { QueueLoop(); });
+  const bool first = group_queue_.empty() && !group_leader_;
+  group_queue_.push_back(w.release());
+  ++queued_;
+  lock.unlock();
+  if (first) queued_wake_.notify_one();
+  return Status::Ok();
+}
+
+void SqlStore::StopQueuedWrites() {
+  {
+    std::lock_guard<std::mutex> lock(group_mu_);
+    stop_queued_ = true;
+  }
+  queued_wake_.notify_one();
+  if (queue_thread_.joinable()) queue_thread_.join();
 }
 
 void SqlStore::RunGroup(const std::vector<PendingWrite*>& group) {

@@ -5,10 +5,12 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -25,6 +27,9 @@ namespace kenning::ontology {
 //! Thread-safe when the backend's transactions are.
 class SqlStore : public Store {
  public:
+  //! Checks that the backend stopped the queued writes (StopQueuedWrites).
+  ~SqlStore() override;
+
   StatusOr<Skill> CreateSkill(const std::string& name, const std::string& description,
                               const Actor& actor) final;
   StatusOr<std::vector<Skill>> ListSkills() final;
@@ -64,6 +69,8 @@ class SqlStore : public Store {
   StatusOr<int64_t> RetractBatch(const std::string& batch, const Actor& actor) final;
 
   StatusOr<int64_t> AddObservation(const ObservationDraft& draft, const Actor& actor) final;
+  Status QueueObservation(ObservationDraft draft, Actor actor,
+                          std::function<void(const Status&)> done) final;
 
   StatusOr<FeedbackPrompt> CreatePrompt(const PromptDraft& draft, const Actor& actor) final;
   StatusOr<FeedbackPrompt> GetPrompt(int64_t id) final;
@@ -101,6 +108,11 @@ class SqlStore : public Store {
 
   explicit SqlStore(Clock clock) : clock_(std::move(clock)) {}
 
+  //! Writes the queued writes (QueueObservation) and stops their thread.
+  //! Every backend's destructor calls it before closing its connections:
+  //! the thread runs WriteTransaction. Idempotent.
+  void StopQueuedWrites();
+
   //! Runs `body` in one write transaction that is serialised with every
   //! other writer of the database (other processes included), so that the
   //! audit head it reads is the last one; commits when `body` returns ok,
@@ -129,8 +141,24 @@ class SqlStore : public Store {
   //! sessions' mutex, below the store's writer in the lock order).
   Status GroupWrite(const Body& body);
   struct PendingWrite;
+  //! Takes the next group from the queue (group_mu_ held by `lock`, no
+  //! leader running), runs it, wakes its callers and the next in line; the
+  //! queued writes of the group, done, for FinishQueued (lock released).
+  std::vector<std::unique_ptr<PendingWrite>> LeadGroup(std::unique_lock<std::mutex>& lock,
+                                                       const PendingWrite* self);
+  //! Notes a queued write's audit seqs and tells its caller; no lock held.
+  void FinishQueued(std::vector<std::unique_ptr<PendingWrite>> finished);
+  //! Queues `body` (owning what it reads) to run in a later group on the
+  //! store's thread and returns; `done` gets its status there, no lock held.
+  Status QueueWrite(Body body, std::function<void(const Status&)> done);
+  //! The thread of queued writes: leads a group whenever one is first in
+  //! line and no other write leads.
+  void QueueLoop();
   //! Runs `group` (non-empty) in one WriteTransaction, setting each one's status.
   void RunGroup(const std::vector<PendingWrite*>& group);
+  //! Inserts the observation with its audit row, inside a write transaction.
+  StatusOr<int64_t> InsertObservation(SqlConnection& db, const ObservationDraft& d,
+                                      const Actor& actor);
   Status Read(const Body& body) { return ReadTransaction(body); }
   //! Read() returning what `load` (a StatusOr<T>(SqlConnection&)) returns.
   template <typename Load>
@@ -166,6 +194,10 @@ class SqlStore : public Store {
   std::mutex group_mu_;
   std::deque<PendingWrite*> group_queue_;
   bool group_leader_ = false;
+  std::condition_variable queued_wake_;  // a queued write is first in line, or stop
+  size_t queued_ = 0;                    // queued writes not yet taken into a group
+  bool stop_queued_ = false;
+  std::thread queue_thread_;  // started with the first queued write
 };
 
 }  // namespace kenning::ontology

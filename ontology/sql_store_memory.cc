@@ -220,38 +220,54 @@ StatusOr<int64_t> SqlStore::RetractBatch(const std::string& batch, const Actor& 
   return count;
 }
 
+StatusOr<int64_t> SqlStore::InsertObservation(SqlConnection& db, const ObservationDraft& d,
+                                              const Actor& actor) {
+  KENNING_ASSIGN_OR_RETURN(auto status,
+                           db.PrepareCached("SELECT status FROM feedback_prompts WHERE id = ?"));
+  status.BindAll(d.prompt_id);
+  KENNING_ASSIGN_OR_RETURN(bool found, status.Step());
+  if (!found) {
+    return NotFoundError("an observation must join a pending prompt; there is no prompt " +
+                         std::to_string(d.prompt_id));
+  }
+  if (status.Text(0) != PromptStatusName(PromptStatus::kPending)) {
+    return FailedPreconditionError("prompt " + std::to_string(d.prompt_id) +
+                                   " was answered; the frame needs a prompt of its own");
+  }
+  KENNING_ASSIGN_OR_RETURN(
+      auto stmt, db.PrepareCached("INSERT INTO observations (robot, session, skill, dim, embedder, "
+                                  "embedding, assessment_id, observed_at, prompt_id) VALUES (?, ?, "
+                                  "?, ?, ?, ?, ?, ?, ?) RETURNING id"));
+  stmt.BindAll(d.robot, d.session, SkillOr(d.skill), static_cast<int64_t>(d.embedding.size()),
+               d.embedder, FloatBlob(d.embedding), d.assessment_id, Now(), d.prompt_id);
+  KENNING_ASSIGN_OR_RETURN(int64_t id, stmt.RunReturningId());
+  json details = {{"robot", d.robot},          {"session", d.session},
+                  {"skill", SkillOr(d.skill)}, {"assessment_id", d.assessment_id},
+                  {"prompt_id", d.prompt_id},  {"dim", d.embedding.size()}};
+  KENNING_RETURN_IF_ERROR(AppendAuditIn(db, ChangeEntry(actor, "observation.add", "observation",
+                                                        std::to_string(id), DumpJson(details)))
+                              .status());
+  return id;
+}
+
 StatusOr<int64_t> SqlStore::AddObservation(const ObservationDraft& d, const Actor& actor) {
   KENNING_RETURN_IF_ERROR(CheckActor(actor));
   KENNING_RETURN_IF_ERROR(CheckEmbedding(d.embedding, "an observation"));
   int64_t id = 0;
   KENNING_RETURN_IF_ERROR(Write([&](SqlConnection& db) -> Status {
-    KENNING_ASSIGN_OR_RETURN(auto status,
-                             db.Prepare("SELECT status FROM feedback_prompts WHERE id = ?"));
-    status.BindAll(d.prompt_id);
-    KENNING_ASSIGN_OR_RETURN(bool found, status.Step());
-    if (!found) {
-      return NotFoundError("an observation must join a pending prompt; there is no prompt " +
-                           std::to_string(d.prompt_id));
-    }
-    if (status.Text(0) != PromptStatusName(PromptStatus::kPending)) {
-      return FailedPreconditionError("prompt " + std::to_string(d.prompt_id) +
-                                     " was answered; the frame needs a prompt of its own");
-    }
-    KENNING_ASSIGN_OR_RETURN(
-        auto stmt, db.Prepare("INSERT INTO observations (robot, session, skill, dim, embedder, "
-                              "embedding, assessment_id, observed_at, prompt_id) VALUES (?, ?, "
-                              "?, ?, ?, ?, ?, ?, ?) RETURNING id"));
-    stmt.BindAll(d.robot, d.session, SkillOr(d.skill), static_cast<int64_t>(d.embedding.size()),
-                 d.embedder, FloatBlob(d.embedding), d.assessment_id, Now(), d.prompt_id);
-    KENNING_ASSIGN_OR_RETURN(id, stmt.RunReturningId());
-    json details = {{"robot", d.robot},          {"session", d.session},
-                    {"skill", SkillOr(d.skill)}, {"assessment_id", d.assessment_id},
-                    {"prompt_id", d.prompt_id},  {"dim", d.embedding.size()}};
-    return AppendAuditIn(db, ChangeEntry(actor, "observation.add", "observation",
-                                         std::to_string(id), DumpJson(details)))
-        .status();
+    KENNING_ASSIGN_OR_RETURN(id, InsertObservation(db, d, actor));
+    return Status::Ok();
   }));
   return id;
+}
+
+Status SqlStore::QueueObservation(ObservationDraft draft, Actor actor,
+                                  std::function<void(const Status&)> done) {
+  KENNING_RETURN_IF_ERROR(CheckActor(actor));
+  KENNING_RETURN_IF_ERROR(CheckEmbedding(draft.embedding, "an observation"));
+  return QueueWrite([this, d = std::move(draft), a = std::move(actor)](
+                        SqlConnection& db) { return InsertObservation(db, d, a).status(); },
+                    std::move(done));
 }
 
 StatusOr<FeedbackPrompt> SqlStore::CreatePrompt(const PromptDraft& d, const Actor& actor) {

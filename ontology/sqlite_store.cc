@@ -61,7 +61,10 @@ StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::filesystem::
                                      "' in WAL mode; is it on a network file system?");
     }
   }
-  KENNING_RETURN_IF_ERROR(writer->Exec("PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON"));
+  // A group of writes keeps each write's savepoint journal in memory: on
+  // disk it cost a temporary file's writes for every write in the group.
+  KENNING_RETURN_IF_ERROR(writer->Exec(
+      "PRAGMA synchronous = FULL; PRAGMA foreign_keys = ON; PRAGMA temp_store = MEMORY"));
   KENNING_RETURN_IF_ERROR(MigrateSchema(*writer).WithContext(file.string()));
   return std::unique_ptr<SqliteStore>(new SqliteStore(file, std::move(options), std::move(writer)));
 }
@@ -95,7 +98,7 @@ SqliteStore::SqliteStore(std::filesystem::path path, SqliteStoreOptions options,
       writer_(std::move(writer)),
       readers_(options_.max_idle_readers) {}
 
-SqliteStore::~SqliteStore() = default;
+SqliteStore::~SqliteStore() { StopQueuedWrites(); }
 
 Status SqliteStore::WriteTransaction(const Body& body) {
   std::lock_guard<std::mutex> lock(writer_mutex_);

@@ -171,6 +171,16 @@ class Store {
   //! unknown prompt, FailedPrecondition once it was answered (the frame then
   //! needs a prompt of its own).
   virtual StatusOr<int64_t> AddObservation(const ObservationDraft& draft, const Actor& actor) = 0;
+  //! AddObservation without waiting: checks the draft (InvalidArgument, as
+  //! AddObservation), queues its write and returns. The write runs on the
+  //! store's own thread with the next group of writes; every write this
+  //! process starts later (an answer to the prompt) commits after it.
+  //! `done`, when given, gets the write's status (AddObservation's errors)
+  //! on that thread, with no lock of the store held. A write still queued
+  //! when the store closes is written first; one queued when the process is
+  //! killed is lost.
+  virtual Status QueueObservation(ObservationDraft draft, Actor actor,
+                                  std::function<void(const Status&)> done) = 0;
 
   // Feedback prompts.
   virtual StatusOr<FeedbackPrompt> CreatePrompt(const PromptDraft& draft, const Actor& actor) = 0;

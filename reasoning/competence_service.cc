@@ -201,7 +201,17 @@ std::optional<PromptRef> CompetenceService::JoinOrRaise(
     ontology::ObservationDraft obs{
         frame.robot,       frame.session, a.skill,  ToFloats(frame.embedding),
         options_.embedder, a.id,          prompt_id};
-    return store_.AddObservation(obs, actor).status();
+    if (!frame.queue_observation) return store_.AddObservation(obs, actor).status();
+    // The prompt is open here; an answer through another replica that this
+    // one has not heard of yet makes the write fail, and the frame stays
+    // with the prompt it was told of (its observation not learned from).
+    return store_.QueueObservation(
+        std::move(obs), actor, [lost = observations_not_written_, prompt_id](const Status& s) {
+          if (s.ok()) return;
+          lost->fetch_add(1);
+          std::fprintf(stderr, "kenning: a queued observation of prompt %lld was not written: %s\n",
+                       static_cast<long long>(prompt_id), s.ToString().c_str());
+        });
   };
   auto raise = [&] {
     ontology::PromptDraft draft;

@@ -53,6 +53,10 @@ struct Frame {
   //! (null: the frame has no image).
   std::function<std::string()> thumbnail;
   std::string context_json = "{}";  //!< what the robot adds, a JSON object
+  //! When the frame joins an open prompt, its observation is queued
+  //! (Store::QueueObservation: written with the store's next group) rather
+  //! than awaited before the assessment returns.
+  bool queue_observation = false;
 };
 
 //! When a pending prompt stops waiting (the skill's prompt_timeout_s after
@@ -200,6 +204,10 @@ class CompetenceService {
 
   //! Sessions whose state is kept (at most ServiceOptions::max_sessions).
   size_t session_count() const;
+  //! Queued observations (Frame::queue_observation) the store did not write
+  //! (their prompt was answered elsewhere first, or the store failed); each
+  //! is logged.
+  uint64_t observations_not_written() const { return observations_not_written_->load(); }
 
   //! The snapshot assessments read now.
   std::shared_ptr<const ModelSnapshot> snapshot() const { return models_.current(); }
@@ -232,6 +240,9 @@ class CompetenceService {
   // previous endpoints (never across a store call).
   SessionStates sessions_;
   std::atomic<uint64_t> assessments_{0};
+  // Shared with the store's callbacks, which may run after the service is gone.
+  std::shared_ptr<std::atomic<uint64_t>> observations_not_written_ =
+      std::make_shared<std::atomic<uint64_t>>(0);
   std::string id_prefix_;  // distinguishes assessment ids across restarts
   // Lock order: the writers' lock (models_), the open prompts', the store's
   // writer, the sessions' own. Last but one and last: the answers refer to

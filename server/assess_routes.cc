@@ -49,10 +49,12 @@ FrameAdmission Admission(const RequestContext& ctx, ApiState& state) {
   };
 }
 
-// What the client asked of the assessments' audit rows: "queued" (the
-// default: answered at once, the rows written with the batcher's next group,
-// within its interval) or "written" (answered once they are committed: a
-// group commit, server/audit_batcher.h). Read before anything is assessed.
+// What the client asked of the assessments' audit rows and of the
+// observations of frames that join a prompt: "queued" (the default:
+// answered at once, the audit rows written with the batcher's next group,
+// within its interval, the observations with the store's next group of
+// writes) or "written" (answered once both are committed: group commits,
+// server/audit_batcher.h, SqlStore). Read before anything is assessed.
 bool WaitForAudit(const RequestContext& ctx) {
   const std::string mode = ctx.http.Query("audit").value_or("queued");
   if (mode == "queued") return false;
@@ -114,6 +116,7 @@ std::vector<Route> AssessRoutes(ApiState& state) {
          const bool wait = WaitForAudit(ctx);
          std::vector<reasoning::Frame> frames =
              DecodeFrames(ctx.http, ctx, state, false, Admission(ctx, state));
+         frames.front().queue_observation = !wait;
          std::vector<AuditBatcher::Ticket> audit;
          json j = AssessOne(frames.front(), ctx, state, &audit);
          j["audit"] = Recorded(state, audit, wait);
@@ -127,6 +130,7 @@ std::vector<Route> AssessRoutes(ApiState& state) {
          // Every frame is checked before any is assessed: a refused batch
          // records nothing, so the robot can fix it and send it again whole.
          for (size_t i = 0; i < frames.size(); ++i) {
+           frames[i].queue_observation = !wait;
            const Status checked = state.deps.service->CheckFrame(frames[i]);
            if (!checked.ok()) {
              throw InBatch(i, Problem(400, "invalid-input", checked.message(),

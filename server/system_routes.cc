@@ -118,6 +118,14 @@ void AddServiceMetrics(ApiState& state) {
   state.metrics.AddCounter("kenning_reference_scans_total",
                            "Frames scanned against the reference images (passes are shared).",
                            [counts] { return static_cast<double>(counts().scans); });
+  state.metrics.AddCounter(
+      "kenning_observations_not_written_total",
+      "Queued observations of frames that joined a prompt the store did not write (logged).",
+      [&state] {
+        return state.deps.service
+                   ? static_cast<double>(state.deps.service->observations_not_written())
+                   : 0.0;
+      });
   state.metrics.AddGauge(
       "kenning_sessions", "Robot sessions whose state is kept (last endpoint, last action).",
       [&state] {

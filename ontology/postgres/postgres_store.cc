@@ -58,7 +58,7 @@ PostgresStore::PostgresStore(std::string uri, PostgresStoreOptions options,
       writer_(std::move(writer)),
       readers_(options_.max_idle_readers) {}
 
-PostgresStore::~PostgresStore() = default;
+PostgresStore::~PostgresStore() { StopQueuedWrites(); }
 
 StatusOr<std::unique_ptr<ChangeSignal>> PostgresStore::OpenChangeSignal() {
   auto signal = PostgresChangeSignal::Open(uri_);

@@ -21,7 +21,17 @@ namespace {
 
 using namespace std::chrono_literals;
 
-class StoreGroupCommitTest : public StoreTest {};
+class StoreGroupCommitTest : public StoreTest {
+ protected:
+  //! Another connection that holds the database's write lock until it commits.
+  std::unique_ptr<RawSql> HoldTheWriteLock() {
+    auto raw = Raw();
+    raw->Exec(backend() == Backend::kSqlite
+                  ? "BEGIN IMMEDIATE"
+                  : "BEGIN; SELECT rows FROM audit_head WHERE id = 1 FOR UPDATE");
+    return raw;
+  }
+};
 
 const Actor kRobot{"robot-1", "robot"};
 
@@ -37,7 +47,7 @@ PromptDraft Prompt() {
   return d;
 }
 
-ObservationDraft Observation(int64_t prompt_id, float x) {
+ObservationDraft Joining(int64_t prompt_id, float x) {
   ObservationDraft d;
   d.robot = "robot-1";
   d.session = "s1";
@@ -58,17 +68,14 @@ TEST_P(StoreGroupCommitTest, QueuedWritesCommitTogetherAndAFailingOneFailsAlone)
   auto prompt = store->CreatePrompt(Prompt(), kRobot);
   ASSERT_TRUE(prompt.ok()) << prompt.status().ToString();
   const int64_t id = prompt->id;
-  auto raw = Raw();
-  raw->Exec(backend() == Backend::kSqlite
-                ? "BEGIN IMMEDIATE"
-                : "BEGIN; SELECT rows FROM audit_head WHERE id = 1 FOR UPDATE");
-  auto first = std::async(std::launch::async,
-                          [&] { return store->AddObservation(Observation(id, 1), kRobot); });
+  auto raw = HoldTheWriteLock();
+  auto first =
+      std::async(std::launch::async, [&] { return store->AddObservation(Joining(id, 1), kRobot); });
   std::this_thread::sleep_for(200ms);  // the first is waiting for the lock now
-  auto good = std::async(std::launch::async,
-                         [&] { return store->AddObservation(Observation(id, 2), kRobot); });
+  auto good =
+      std::async(std::launch::async, [&] { return store->AddObservation(Joining(id, 2), kRobot); });
   auto bad = std::async(std::launch::async,
-                        [&] { return store->AddObservation(Observation(id + 1000, 3), kRobot); });
+                        [&] { return store->AddObservation(Joining(id + 1000, 3), kRobot); });
   auto experience = std::async(std::launch::async, [&] {
     ExperienceDraft d;
     d.skill = "person detection";
@@ -110,7 +117,7 @@ TEST_P(StoreGroupCommitTest, ConcurrentWritersAllLandOnceInOneUnbrokenChain) {
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
       for (int i = 0; i < kEach; ++i) {
-        if (!store->AddObservation(Observation(prompt->id, float(t * kEach + i)), kRobot).ok())
+        if (!store->AddObservation(Joining(prompt->id, float(t * kEach + i)), kRobot).ok())
           ++failures;
       }
     });
@@ -123,6 +130,105 @@ TEST_P(StoreGroupCommitTest, ConcurrentWritersAllLandOnceInOneUnbrokenChain) {
             std::to_string(kThreads * kEach));
   EXPECT_EQ(*store->AuditHeadSeq(), *before + kThreads * kEach);
   EXPECT_TRUE(store->VerifyAudit()->ok);
+}
+
+// A queued observation returns while another connection holds the write
+// lock (it waits for nothing), and an answer to its prompt started after it
+// takes it: the answer commits after the queued write, in the same line.
+TEST_P(StoreGroupCommitTest, AQueuedObservationWaitsForNothingAndAnAnswerAfterItTakesIt) {
+  auto store = OpenStore();
+  auto prompt = store->CreatePrompt(Prompt(), kRobot);
+  ASSERT_TRUE(prompt.ok()) << prompt.status().ToString();
+  const int64_t id = prompt->id;
+  auto raw = HoldTheWriteLock();
+  std::promise<Status> written;
+  const auto before = std::chrono::steady_clock::now();
+  ASSERT_TRUE(
+      store
+          ->QueueObservation(Joining(id, 7), kRobot, [&](const Status& s) { written.set_value(s); })
+          .ok());
+  EXPECT_LT(std::chrono::steady_clock::now() - before, 100ms) << "the queued write waited";
+  std::future<Status> done = written.get_future();
+  std::vector<Observation> seen;
+  auto answer = std::async(std::launch::async, [&] {
+    return store->AnswerPrompt(
+        id, {true, ""},
+        [&](const FeedbackPrompt&, const std::vector<Observation>& observations)
+            -> StatusOr<std::vector<ExperienceDraft>> {
+          seen = observations;
+          return std::vector<ExperienceDraft>{};
+        },
+        Actor{"alice", "expert"});
+  });
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(done.wait_for(0s), std::future_status::timeout) << "written past another's lock";
+  raw->Exec("COMMIT");
+
+  ASSERT_EQ(done.wait_for(20s), std::future_status::ready);
+  EXPECT_TRUE(done.get().ok());
+  auto answered = answer.get();
+  ASSERT_TRUE(answered.ok()) << answered.status().ToString();
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_EQ(seen[0].embedding, (std::vector<float>{7.0f, 0.0f, 1.0f}));
+  EXPECT_EQ(seen[0].assessment_id, "a-7.000000");
+  EXPECT_EQ(raw->Text("SELECT count(*) FROM audit_log WHERE action = 'observation.add'"), "1");
+  EXPECT_TRUE(store->VerifyAudit()->ok);
+}
+
+// Queued after its prompt was answered: the write is refused as
+// AddObservation refuses it, told to the callback, and leaves nothing. A
+// draft that is wrong in itself is refused at once, with no callback.
+TEST_P(StoreGroupCommitTest, AQueuedObservationOfAnAnsweredPromptIsRefusedToItsCallback) {
+  auto store = OpenStore();
+  auto prompt = store->CreatePrompt(Prompt(), kRobot);
+  ASSERT_TRUE(prompt.ok());
+  auto no_experiences = [](const FeedbackPrompt&, const std::vector<Observation>&)
+      -> StatusOr<std::vector<ExperienceDraft>> { return std::vector<ExperienceDraft>{}; };
+  ASSERT_TRUE(
+      store->AnswerPrompt(prompt->id, {false, ""}, no_experiences, Actor{"alice", "expert"}).ok());
+  std::promise<Status> written;
+  ASSERT_TRUE(store
+                  ->QueueObservation(Joining(prompt->id, 1), kRobot,
+                                     [&](const Status& s) { written.set_value(s); })
+                  .ok());
+  std::future<Status> done = written.get_future();
+  ASSERT_EQ(done.wait_for(20s), std::future_status::ready);
+  EXPECT_EQ(done.get().code(), StatusCode::kFailedPrecondition);
+
+  ObservationDraft empty = Joining(prompt->id, 2);
+  empty.embedding.clear();
+  bool called = false;
+  EXPECT_EQ(store->QueueObservation(empty, kRobot, [&](const Status&) { called = true; }).code(),
+            StatusCode::kInvalidArgument);
+  store.reset();  // every queued write settled
+  EXPECT_FALSE(called);
+  EXPECT_EQ(Raw()->Text("SELECT count(*) FROM observations"), "0");
+}
+
+// Closing the store writes what is queued first: nothing accepted is lost
+// by an orderly shutdown, and the chain stays whole.
+TEST_P(StoreGroupCommitTest, ClosingTheStoreWritesTheQueuedObservations) {
+  int64_t id = 0;
+  std::atomic<int> ok{0};
+  {
+    auto store = OpenStore();
+    auto prompt = store->CreatePrompt(Prompt(), kRobot);
+    ASSERT_TRUE(prompt.ok());
+    id = prompt->id;
+    for (int i = 0; i < 200; ++i) {
+      ASSERT_TRUE(store
+                      ->QueueObservation(Joining(id, float(i)), kRobot,
+                                         [&](const Status& s) { ok += s.ok(); })
+                      .ok());
+    }
+  }
+  EXPECT_EQ(ok, 200);
+  EXPECT_EQ(
+      Raw()->Text("SELECT count(*) FROM observations WHERE prompt_id = " + std::to_string(id)),
+      "200");
+  EXPECT_EQ(Raw()->Text("SELECT count(DISTINCT assessment_id) FROM observations"), "200");
+  auto reopened = OpenStore();
+  EXPECT_TRUE(reopened->VerifyAudit()->ok);
 }
 
 KENNING_STORE_TESTS(StoreGroupCommitTest);

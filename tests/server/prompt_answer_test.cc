@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <chrono>
+#include <thread>
+
+#include "ontology/sqlite_store.h"
 #include "tests/ontology/raw_db.h"
 #include "tests/server/failing_vfs.h"
 #include "tests/server/server_fixture.h"
@@ -96,6 +100,53 @@ TEST_F(PromptAnswerTest, TwoOpenPromptsInOneSessionAnsweredInReverse) { TwoOpenP
 // gets through: after every refused attempt the store holds none of the
 // answer (or, when only the sync was refused and SQLite kept the committed
 // frames, all of it), and the attempt after it answers the prompt whole.
+// A frame that joins a prompt is answered before its observation is
+// written (queued, the default); an answer sent right after ten of them
+// still takes every one (its audit row counts what it took), since it
+// commits after them.
+TEST_F(PromptAnswerTest, AnAnswerRightAfterQueuedFramesTakesEveryOne) {
+  const int64_t p = At(0.2f, 0.2f, true);
+  for (int i = 1; i <= 10; ++i) EXPECT_EQ(At(0.2f + 0.01f * float(i), 0.2f, false), p);
+  HttpResult r = Answer(p, true);
+  ASSERT_EQ(r.status, 200) << r.body;
+  std::vector<ontology::AuditRecord> rows = AuditRows("prompt.answer");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(nlohmann::json::parse(rows[0].details_json)["observations"], 10)
+      << rows[0].details_json;
+}
+
+// Answered through another store on the same database (another replica)
+// that this server has not heard of: a frame asked to be written finds out
+// at once and raises a prompt of its own, as before; a queued one (the
+// default) is told it joined, and its observation, refused by the store, is
+// counted and not learned from.
+TEST_F(PromptAnswerTest, AFrameJoiningAPromptAnsweredElsewhere) {
+  const int64_t p = At(0.2f, 0.2f, true);
+  {
+    auto other = ontology::SqliteStore::OpenExistingDataDir(dir_ / "data");
+    ASSERT_TRUE(other.ok()) << other.status().ToString();
+    ASSERT_TRUE((*other)->AnswerPrompt(p, {true, ""}, ontology::Actor{"bob", "expert"}).ok());
+  }
+  EXPECT_EQ(At(0.21f, 0.2f, false), p);  // as far as this server knows, p is open
+  auto not_written = [&] {
+    return MetricValue(client().Get("/metrics", token("auditor")).body,
+                       "kenning_observations_not_written_total");
+  };
+  for (int i = 0; i < 100 && not_written() < 1; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(not_written(), 1);
+
+  HttpResult w = client().Post(
+      "/v1/assess?audit=written",
+      {{"robot", "r1"}, {"session", "drive-1"}, {"embedding", {0.22f, 0.2f}}}, token("robot"));
+  ASSERT_EQ(w.status, 200) << w.body;
+  EXPECT_EQ(w.json()["prompt"]["created"], true) << w.body;
+  EXPECT_NE(w.json()["prompt"]["id"], p) << w.body;
+  EXPECT_EQ(Count("SELECT count(*) FROM observations WHERE prompt_id = " + std::to_string(p)), "0");
+  EXPECT_EQ(not_written(), 1);
+}
+
 TEST_F(PromptAnswerTest, AFaultAnywhereInAnAnswerLeavesAllOrNothing) {
   StopServer();
   store_.reset();
