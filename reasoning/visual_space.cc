@@ -20,6 +20,41 @@
 
 namespace kenning::reasoning {
 
+namespace {
+
+// Principal directions the memory's lower bounds keep besides the
+// prototypes' span: with 128, the 16 nearest memories of a scene15 photo
+// among 1,257 others leave about 15% of the rows to score exactly, against
+// about 70% with the span alone (MobileNetV2, L2-normalised).
+constexpr Eigen::Index kBoundDirections = 128;
+
+// The top r principal directions of `centred` (n × d, rows centred), r × d
+// orthonormal rows, by `rounds` of subspace iteration on CᵀC from a seeded
+// Gaussian start with 16 spare directions, then Rayleigh-Ritz: the
+// eigenvectors of the n × (r + 16) projection's Gram matrix.
+Eigen::MatrixXf PrincipalDirections(const Eigen::MatrixXf& centred, Eigen::Index r, int rounds) {
+  const Eigen::Index n = centred.rows(), d = centred.cols();
+  const Eigen::Index width = std::min(r + 16, std::min(n, d));
+  std::mt19937 rng(20240601);
+  std::normal_distribution<float> normal;
+  Eigen::MatrixXf q(d, width);
+  for (Eigen::Index j = 0; j < width; ++j) {
+    for (Eigen::Index i = 0; i < d; ++i) q(i, j) = normal(rng);
+  }
+  for (int round = 0; round < rounds; ++round) {
+    const Eigen::MatrixXf y = centred.transpose() * (centred * q);
+    Eigen::HouseholderQR<Eigen::MatrixXf> qr(y);
+    q = qr.householderQ() * Eigen::MatrixXf::Identity(d, width);
+  }
+  const Eigen::MatrixXf b = centred * q;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXf> eigen(b.transpose() * b);
+  // Eigenvalues ascend: the last r columns, largest first.
+  const Eigen::MatrixXf top = eigen.eigenvectors().rightCols(r).rowwise().reverse();
+  return (q * top).transpose();
+}
+
+}  // namespace
+
 search::Vector TransformFeatures(const search::Vector& raw, VisualFeatures features) {
   if (features == VisualFeatures::kRaw) return raw;
   float norm = raw.norm();
@@ -155,8 +190,19 @@ StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& e
   if (method.fit_share_width && method.visual == VisualRelatedness::kKernelMassShare) {
     space.share_width_ = FitShareWidth(space.images_, space.env_of_, kernel_width);
   }
-  space.projection_ = std::make_shared<const BoundProjection>(BoundProjection::Spanning(
-      space.prototypes_, search::Vector(space.images_.colwise().mean().transpose())));
+  {
+    // The memory's lower bounds: the prototypes' span and the images' main
+    // directions (each one more dimension in which distances are kept).
+    const search::Vector mean = space.images_.colwise().mean().transpose();
+    const Eigen::Index n = space.images_.rows(), d = space.images_.cols();
+    const Eigen::Index r = std::min<Eigen::Index>(kBoundDirections, std::min(n, d) / 2);
+    search::Matrix directions(0, d);
+    if (r > 0) {
+      directions = PrincipalDirections(space.images_.rowwise() - mean.transpose(), r, 2);
+    }
+    space.projection_ = std::make_shared<const BoundProjection>(
+        BoundProjection::Spanning(space.prototypes_, mean, directions));
+  }
   if (method.visual == VisualRelatedness::kKernelMassShare ||
       method.known == KnownMeasure::kEnvironmentOverlap) {
     space.sketch_ = BuildSketch(space.images_, method.reference_scan, method.overlap_k);
@@ -173,26 +219,7 @@ std::shared_ptr<const VisualSpace::Sketch> VisualSpace::BuildSketch(
   sketch->rescore = rescore;
   sketch->mean = images.colwise().mean().transpose();
   const Eigen::MatrixXf centred = images.rowwise() - sketch->mean.transpose();
-  // The top r principal directions by subspace iteration on CᵀC from a
-  // seeded Gaussian start with 16 spare directions, then Rayleigh-Ritz: the
-  // eigenvectors of the N × (r + 16) projection's Gram matrix.
-  const Eigen::Index width = std::min(r + 16, std::min(n, d));
-  std::mt19937 rng(20240601);
-  std::normal_distribution<float> normal;
-  Eigen::MatrixXf q(d, width);
-  for (Eigen::Index j = 0; j < width; ++j) {
-    for (Eigen::Index i = 0; i < d; ++i) q(i, j) = normal(rng);
-  }
-  for (int round = 0; round < 4; ++round) {
-    const Eigen::MatrixXf y = centred.transpose() * (centred * q);
-    Eigen::HouseholderQR<Eigen::MatrixXf> qr(y);
-    q = qr.householderQ() * Eigen::MatrixXf::Identity(d, width);
-  }
-  const Eigen::MatrixXf b = centred * q;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXf> eigen(b.transpose() * b);
-  // Eigenvalues ascend: the last r columns, largest first.
-  const Eigen::MatrixXf top = eigen.eigenvectors().rightCols(r).rowwise().reverse();
-  sketch->basis = (q * top).transpose();
+  sketch->basis = PrincipalDirections(centred, r, 4);
   sketch->projected = sketch->basis * centred.transpose();
   sketch->centred_norms = centred.rowwise().squaredNorm();
   return sketch;
@@ -229,10 +256,13 @@ void VisualSpace::RoundToHalf(Eigen::Index first, Eigen::Index rows) {
 }
 
 BoundProjection BoundProjection::Spanning(const search::Matrix& prototypes,
-                                          const search::Vector& mean) {
+                                          const search::Vector& mean,
+                                          const search::Matrix& directions) {
   BoundProjection p;
   p.mean = mean;
-  Eigen::MatrixXf centred = (prototypes.rowwise() - mean.transpose()).transpose();  // d × E
+  Eigen::MatrixXf centred(mean.size(), prototypes.rows() + directions.rows());  // d × (E + k)
+  centred.leftCols(prototypes.rows()) = (prototypes.rowwise() - mean.transpose()).transpose();
+  centred.rightCols(directions.rows()) = directions.transpose();
   Eigen::ColPivHouseholderQR<Eigen::MatrixXf> qr(centred);
   const Eigen::Index rank = qr.rank();
   Eigen::MatrixXf q = qr.householderQ() * Eigen::MatrixXf::Identity(centred.rows(), rank);

@@ -23,8 +23,10 @@ struct BoundProjection {
   search::Matrix basis;  //!< r × d, orthonormal rows
   int dim() const { return static_cast<int>(basis.rows()); }
   float Project(const float* x, float* projected) const;
-  //! Spans the environment prototypes (E × d) around the mean image `mean`.
-  static BoundProjection Spanning(const search::Matrix& prototypes, const search::Vector& mean);
+  //! Spans the environment prototypes (E × d) around the mean image `mean`,
+  //! and `directions` (k × d, any k ≥ 0).
+  static BoundProjection Spanning(const search::Matrix& prototypes, const search::Vector& mean,
+                                  const search::Matrix& directions);
 };
 
 //! One reference environment as the reasoning layer sees it.

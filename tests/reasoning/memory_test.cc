@@ -62,7 +62,7 @@ TEST_F(MemoryTest, BoundedSearchEqualsFullScan) {
   std::vector<Memory::Match> fast, full;
   for (int q = 0; q < 50; ++q) {
     search::Vector g = space.Features(Around(q % kEnvironments));
-    for (int k : {1, 5}) {
+    for (int k : {1, 5, 16}) {  // 16: the calibration's neighbours
       memory->Nearest(g, k, &fast);
       memory->NearestExact(g, k, &full);
       ASSERT_EQ(fast.size(), full.size());
