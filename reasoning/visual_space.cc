@@ -53,6 +53,30 @@ Eigen::MatrixXf PrincipalDirections(const Eigen::MatrixXf& centred, Eigen::Index
   return (q * top).transpose();
 }
 
+// The memory's lower bounds (BoundProjection): the prototypes' span, and
+// the images' main directions too when they take at least half of the
+// images' variance that the span leaves out. Each direction costs a float a
+// memory row and a term a bound; only then does it rule out enough rows to
+// pay (MobileNetV2's scene15 features: 0.569 of the variance outside the
+// span, 0.167 outside span and directions, the HTTP benchmark's distinct
+// frames +18%; clustered random vectors: 0.105 and 0.082, and the bound
+// ruled out no more while costing 1.5× an assessment).
+BoundProjection BoundFor(const search::Matrix& images, const search::Matrix& prototypes) {
+  const search::Vector mean = images.colwise().mean().transpose();
+  const Eigen::Index n = images.rows(), d = images.cols();
+  BoundProjection span = BoundProjection::Spanning(prototypes, mean, search::Matrix(0, d));
+  const Eigen::Index r = std::min<Eigen::Index>(kBoundDirections, std::min(n, d) / 2);
+  if (r <= span.dim()) return span;
+  const Eigen::MatrixXf centred = images.rowwise() - mean.transpose();
+  BoundProjection wide =
+      BoundProjection::Spanning(prototypes, mean, PrincipalDirections(centred, r, 2));
+  const double total = centred.cast<double>().squaredNorm();
+  auto left_out = [&](const BoundProjection& p) {
+    return total - (centred * p.basis.transpose()).cast<double>().squaredNorm();
+  };
+  return left_out(wide) <= 0.5 * left_out(span) ? wide : span;
+}
+
 }  // namespace
 
 search::Vector TransformFeatures(const search::Vector& raw, VisualFeatures features) {
@@ -190,19 +214,8 @@ StatusOr<VisualSpace> VisualSpace::Build(const std::vector<EnvironmentImages>& e
   if (method.fit_share_width && method.visual == VisualRelatedness::kKernelMassShare) {
     space.share_width_ = FitShareWidth(space.images_, space.env_of_, kernel_width);
   }
-  {
-    // The memory's lower bounds: the prototypes' span and the images' main
-    // directions (each one more dimension in which distances are kept).
-    const search::Vector mean = space.images_.colwise().mean().transpose();
-    const Eigen::Index n = space.images_.rows(), d = space.images_.cols();
-    const Eigen::Index r = std::min<Eigen::Index>(kBoundDirections, std::min(n, d) / 2);
-    search::Matrix directions(0, d);
-    if (r > 0) {
-      directions = PrincipalDirections(space.images_.rowwise() - mean.transpose(), r, 2);
-    }
-    space.projection_ = std::make_shared<const BoundProjection>(
-        BoundProjection::Spanning(space.prototypes_, mean, directions));
-  }
+  space.projection_ =
+      std::make_shared<const BoundProjection>(BoundFor(space.images_, space.prototypes_));
   if (method.visual == VisualRelatedness::kKernelMassShare ||
       method.known == KnownMeasure::kEnvironmentOverlap) {
     space.sketch_ = BuildSketch(space.images_, method.reference_scan, method.overlap_k);

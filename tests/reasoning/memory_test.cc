@@ -75,6 +75,45 @@ TEST_F(MemoryTest, BoundedSearchEqualsFullScan) {
   }
 }
 
+// Reference images spread most along a few directions besides their
+// environments' centres, as real embeddings are: 16 of the 64 dimensions
+// with 6 times the spread. The span of the 4 prototypes (3 dimensions)
+// leaves out nearly all of that spread (16 × 36 of 16 × 36 + 48), and 32
+// main directions (half the dimensions) take in the 16 strong ones, far
+// more than half of it: the bound keeps both, 3 + 32 dimensions, and the
+// search stays exact.
+TEST_F(MemoryTest, BoundsAlongTheMainDirectionsKeepTheSearchExact) {
+  std::normal_distribution<float> normal;
+  for (int e = 0; e < kEnvironments; ++e) {
+    for (int i = 0; i < 50; ++i) {
+      for (int j = 0; j < 16; ++j) envs_[e].embeddings(i, j) = centres_[e][j] + 6 * normal(rng_);
+    }
+  }
+  VisualSpace space = Space(method_);
+  ASSERT_NE(space.projection(), nullptr);
+  EXPECT_EQ(space.projection()->dim(), 3 + 32);
+  std::vector<Experience> items = Items(2000);
+  for (Experience& x : items) {
+    for (int j = 0; j < 16; ++j) x.raw[j] += 5 * normal(rng_);
+  }
+  auto memory = Memory::Build(space, items);
+  ASSERT_TRUE(memory.ok());
+  std::vector<Memory::Match> fast, full;
+  for (int q = 0; q < 40; ++q) {
+    search::Vector g = space.Features(items[static_cast<size_t>(q * 37)].raw);
+    for (int j = 0; j < kDim; ++j) g[j] += 0.01f * normal(rng_);
+    for (int k : {1, 5, 16}) {
+      memory->Nearest(g, k, &fast);
+      memory->NearestExact(g, k, &full);
+      ASSERT_EQ(fast.size(), full.size());
+      for (size_t i = 0; i < fast.size(); ++i) {
+        EXPECT_EQ(fast[i].index, full[i].index);
+        EXPECT_EQ(fast[i].squared_distance, full[i].squared_distance);
+      }
+    }
+  }
+}
+
 // A robot standing still: hundreds of identical experiences, which no
 // distance bound can tell apart, searched from several threads at once.
 // Identical rows are equally near, so the k nearest are the k lowest indices
