@@ -49,6 +49,22 @@ class MemoryTest : public ::testing::Test {
     return items;
   }
 
+  //! The bounded search finds what the full scan finds, for the k of
+  //! CA-zero's nearest memory and of the calibration's 16 neighbours.
+  static void ExpectNearestExact(const Memory& memory, const search::Vector& g) {
+    std::vector<Memory::Match> fast, full;
+    for (int k : {1, 5, 16}) {
+      memory.Nearest(g, k, &fast);
+      memory.NearestExact(g, k, &full);
+      ASSERT_EQ(fast.size(), full.size());
+      for (size_t i = 0; i < fast.size(); ++i) {
+        EXPECT_EQ(fast[i].index, full[i].index);
+        EXPECT_EQ(fast[i].squared_distance, full[i].squared_distance);
+        EXPECT_EQ(fast[i].squared_distance, memory.SquaredDistance(g, fast[i].index));
+      }
+    }
+  }
+
   std::mt19937 rng_{3};
   std::vector<search::Vector> centres_;
   std::vector<EnvironmentImages> envs_;
@@ -59,20 +75,8 @@ TEST_F(MemoryTest, BoundedSearchEqualsFullScan) {
   VisualSpace space = Space(method_);
   auto memory = Memory::Build(space, Items(3000));
   ASSERT_TRUE(memory.ok());
-  std::vector<Memory::Match> fast, full;
-  for (int q = 0; q < 50; ++q) {
-    search::Vector g = space.Features(Around(q % kEnvironments));
-    for (int k : {1, 5, 16}) {  // 16: the calibration's neighbours
-      memory->Nearest(g, k, &fast);
-      memory->NearestExact(g, k, &full);
-      ASSERT_EQ(fast.size(), full.size());
-      for (size_t i = 0; i < fast.size(); ++i) {
-        EXPECT_EQ(fast[i].index, full[i].index);
-        EXPECT_EQ(fast[i].squared_distance, full[i].squared_distance);
-        EXPECT_EQ(fast[i].squared_distance, memory->SquaredDistance(g, fast[i].index));
-      }
-    }
-  }
+  for (int q = 0; q < 50; ++q)
+    ExpectNearestExact(*memory, space.Features(Around(q % kEnvironments)));
 }
 
 // Reference images spread most along a few directions besides their
@@ -98,19 +102,10 @@ TEST_F(MemoryTest, BoundsAlongTheMainDirectionsKeepTheSearchExact) {
   }
   auto memory = Memory::Build(space, items);
   ASSERT_TRUE(memory.ok());
-  std::vector<Memory::Match> fast, full;
   for (int q = 0; q < 40; ++q) {
     search::Vector g = space.Features(items[static_cast<size_t>(q * 37)].raw);
     for (int j = 0; j < kDim; ++j) g[j] += 0.01f * normal(rng_);
-    for (int k : {1, 5, 16}) {
-      memory->Nearest(g, k, &fast);
-      memory->NearestExact(g, k, &full);
-      ASSERT_EQ(fast.size(), full.size());
-      for (size_t i = 0; i < fast.size(); ++i) {
-        EXPECT_EQ(fast[i].index, full[i].index);
-        EXPECT_EQ(fast[i].squared_distance, full[i].squared_distance);
-      }
-    }
+    ExpectNearestExact(*memory, g);
   }
 }
 
