@@ -34,7 +34,7 @@ paths:
         - {name: robot, in: query, schema: {type: string}, description: raw image bodies only}
         - {name: skill, in: query, schema: {type: string}, description: raw image bodies only}
         - {name: session, in: query, schema: {type: string}, description: raw image bodies only}
-        - {name: audit, in: query, schema: {type: string, enum: [queued, written], default: queued}, description: "written: answer once the audit row is committed (a group commit); queued: at once, the row written within 200 ms"}
+        - {name: audit, in: query, schema: {type: string, enum: [queued, written], default: queued}, description: "written: answer once the audit row, and a joining frame's observation, are committed (a group commit); queued: at once, the row written within 200 ms, the observation with the store's next group of writes"}
       requestBody:
         required: true
         content:
@@ -73,7 +73,7 @@ paths:
       summary: Assess the frames of one session in order.
       x-roles: [robot]
       parameters:
-        - {name: audit, in: query, schema: {type: string, enum: [queued, written], default: queued}, description: "written: answer once the audit row is committed (a group commit); queued: at once, the row written within 200 ms"}
+        - {name: audit, in: query, schema: {type: string, enum: [queued, written], default: queued}, description: "written: answer once the audit row, and a joining frame's observation, are committed (a group commit); queued: at once, the row written within 200 ms, the observation with the store's next group of writes"}
       requestBody:
         required: true
         content:
