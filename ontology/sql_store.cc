@@ -25,6 +25,9 @@ thread_local std::vector<int64_t>* tls_written = nullptr;
 constexpr size_t kMaxGroup = 64;
 // How long queued writes wait for others to share their group.
 constexpr std::chrono::milliseconds kQueuedGather(5);
+// Queued writes waiting at most (an observation holds its embedding, ~5 kB
+// at 1,280 dimensions): past it a store that does not keep up refuses more.
+constexpr size_t kMaxQueued = 10000;
 
 // A body's status; an exception it throws (none is expected) becomes an
 // error of that body alone rather than leaving its group's callers waiting.
@@ -153,12 +156,18 @@ Status SqlStore::QueueWrite(Body body, std::function<void(const Status&)> done) 
     if (w->on_done) w->on_done(status);
     return Status::Ok();
   }
+  if (queued_ >= kMaxQueued) {
+    return UnavailableError("the store is " + std::to_string(queued_) +
+                            " queued writes behind and takes no more until it catches up; "
+                            "send the frame again later");
+  }
   if (!queue_thread_.joinable()) queue_thread_ = std::thread([this] { QueueLoop(); });
   const bool first = group_queue_.empty() && !group_leader_;
   group_queue_.push_back(w.release());
   ++queued_;
+  const bool full = group_queue_.size() >= kMaxGroup;  // ends a gathering wait
   lock.unlock();
-  if (first) queued_wake_.notify_one();
+  if (first || full) queued_wake_.notify_one();
   return Status::Ok();
 }
 

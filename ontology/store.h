@@ -178,7 +178,8 @@ class Store {
   //! `done`, when given, gets the write's status (AddObservation's errors)
   //! on that thread, with no lock of the store held. A write still queued
   //! when the store closes is written first; one queued when the process is
-  //! killed is lost.
+  //! killed is lost. Unavailable, and nothing queued, while 10,000 writes
+  //! wait (a store that does not keep up).
   virtual Status QueueObservation(ObservationDraft draft, Actor actor,
                                   std::function<void(const Status&)> done) = 0;
 

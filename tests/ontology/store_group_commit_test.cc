@@ -231,6 +231,33 @@ TEST_P(StoreGroupCommitTest, ClosingTheStoreWritesTheQueuedObservations) {
   EXPECT_TRUE(reopened->VerifyAudit()->ok);
 }
 
+// A store that does not keep up (another connection holds its lock) takes
+// 10,000 queued observations and refuses the next one as Unavailable, with
+// nothing queued; once the lock is let go every accepted one is written.
+TEST_P(StoreGroupCommitTest, AStoreThatDoesNotKeepUpRefusesMoreThan10000QueuedWrites) {
+  auto store = OpenStore();
+  auto prompt = store->CreatePrompt(Prompt(), kRobot);
+  ASSERT_TRUE(prompt.ok()) << prompt.status().ToString();
+  const int64_t id = prompt->id;
+  auto raw = HoldTheWriteLock();
+  std::atomic<int> written{0}, called{0};
+  auto count = [&](const Status& s) {
+    ++called;
+    written += s.ok();
+  };
+  for (int i = 0; i < 10000; ++i) {
+    ASSERT_TRUE(store->QueueObservation(Joining(id, float(i)), kRobot, count).ok()) << i;
+  }
+  const Status refused = store->QueueObservation(Joining(id, -1.0f), kRobot, count);
+  EXPECT_EQ(refused.code(), StatusCode::kUnavailable) << refused.ToString();
+  EXPECT_NE(refused.message().find("send the frame again later"), std::string::npos);
+  raw->Exec("COMMIT");
+  store.reset();  // writes what is queued
+  EXPECT_EQ(called, 10000);
+  EXPECT_EQ(written, 10000);
+  EXPECT_EQ(Raw()->Text("SELECT count(*) FROM observations"), "10000");
+}
+
 KENNING_STORE_TESTS(StoreGroupCommitTest);
 
 // SQLite's WAL holds every commit until a checkpoint copies it into the
