@@ -148,8 +148,9 @@ class SqlStore : public Store {
                                                        const PendingWrite* self);
   //! Notes a queued write's audit seqs and tells its caller; no lock held.
   void FinishQueued(std::vector<std::unique_ptr<PendingWrite>> finished);
-  //! Queues `body` (owning what it reads) to run in a later group on the
-  //! store's thread and returns; `done` gets its status there, no lock held.
+  //! Queues `body` (owning what it reads) to run in a later group and
+  //! returns; `done` gets its status on the thread that led the group (the
+  //! store's, or another write's), no lock held. Unavailable past kMaxQueued.
   Status QueueWrite(Body body, std::function<void(const Status&)> done);
   //! The thread of queued writes: leads a group whenever one is first in
   //! line and no other write leads.

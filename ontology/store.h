@@ -172,11 +172,13 @@ class Store {
   //! needs a prompt of its own).
   virtual StatusOr<int64_t> AddObservation(const ObservationDraft& draft, const Actor& actor) = 0;
   //! AddObservation without waiting: checks the draft (InvalidArgument, as
-  //! AddObservation), queues its write and returns. The write runs on the
-  //! store's own thread with the next group of writes; every write this
-  //! process starts later (an answer to the prompt) commits after it.
-  //! `done`, when given, gets the write's status (AddObservation's errors)
-  //! on that thread, with no lock of the store held. A write still queued
+  //! AddObservation), queues its write and returns. The write runs with the
+  //! next group of writes, led by the store's own thread or by another
+  //! write waiting in line; every write this process starts later (an
+  //! answer to the prompt) commits after it. `done`, when given, gets the
+  //! write's status (AddObservation's errors) on the thread that led its
+  //! group, with no lock of the store held: it must not block, nor take a
+  //! lock a caller of the store may hold while it writes. A write still queued
   //! when the store closes is written first; one queued when the process is
   //! killed is lost. Unavailable, and nothing queued, while 10,000 writes
   //! wait (a store that does not keep up).
