@@ -208,9 +208,14 @@ std::optional<PromptRef> CompetenceService::JoinOrRaise(
     return store_.QueueObservation(
         std::move(obs), actor, [lost = observations_not_written_, prompt_id](const Status& s) {
           if (s.ok()) return;
-          lost->fetch_add(1);
-          std::fprintf(stderr, "kenning: a queued observation of prompt %lld was not written: %s\n",
-                       static_cast<long long>(prompt_id), s.ToString().c_str());
+          // The first and every 1,000th: a failing disk refuses every write.
+          const uint64_t n = lost->fetch_add(1) + 1;
+          if (n != 1 && n % 1000 != 0) return;
+          std::fprintf(stderr,
+                       "kenning: a queued observation of prompt %lld was not written (%llu so "
+                       "far, kenning_observations_not_written_total): %s\n",
+                       static_cast<long long>(prompt_id), static_cast<unsigned long long>(n),
+                       s.ToString().c_str());
         });
   };
   auto raise = [&] {

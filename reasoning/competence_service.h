@@ -206,7 +206,7 @@ class CompetenceService {
   size_t session_count() const;
   //! Queued observations (Frame::queue_observation) the store did not write
   //! (their prompt was answered elsewhere first, or the store failed); each
-  //! is logged.
+  //! is counted, the first and every 1,000th logged.
   uint64_t observations_not_written() const { return observations_not_written_->load(); }
 
   //! The snapshot assessments read now.
