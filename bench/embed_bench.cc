@@ -140,6 +140,32 @@ void Thumbnail(benchmark::State& state) {
 }
 BENCHMARK(Thumbnail)->Name("Stage/thumbnail")->Unit(benchmark::kMicrosecond);
 
+// What a JPEG request's embedding costs in-process: decoding its bytes, then
+// embedding (as the server does for each image), each thread in turn over
+// the corpus.
+void EmbedJpeg(benchmark::State& state) {
+  const Corpus& corpus = Images();
+  if (corpus.images.empty() || !FindSharedData("models/mobilenetv2-12-int8.onnx")) {
+    state.SkipWithError("needs scene15 and the model under the shared data path");
+    return;
+  }
+  const vision::VisualEmbedder& embedder = Embedder("mobilenetv2");
+  size_t i = static_cast<size_t>(state.thread_index());
+  for (auto _ : state) {
+    StatusOr<cv::Mat> image = vision::DecodeImage(corpus.bytes[i % corpus.bytes.size()]);
+    benchmark::DoNotOptimize(embedder.Embed(*image));
+    i += static_cast<size_t>(state.threads());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(EmbedJpeg)
+    ->Name("EmbedJpeg/mobilenetv2")
+    ->Threads(1)
+    ->Threads(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3);
+
 }  // namespace
 }  // namespace kenning
 

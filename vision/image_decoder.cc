@@ -18,15 +18,24 @@ uint32_t BigEndian(std::span<const uint8_t> b, size_t at, int bytes) {
   return v;
 }
 
-std::optional<cv::Size> PeekPngSize(std::span<const uint8_t> b) {
-  // 8-byte signature, then the IHDR chunk: length(4) "IHDR" width(4) height(4).
+//! What a header says before any pixel is decoded.
+struct Header {
+  cv::Size size;
+  bool grey = false;  //!< one channel: a one-component JPEG, a PNG of colour type 0
+};
+
+std::optional<Header> PeekPng(std::span<const uint8_t> b) {
+  // 8-byte signature, then the IHDR chunk: length(4) "IHDR" width(4) height(4)
+  // bit depth(1) colour type(1).
   static constexpr uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   if (b.size() < 24 || !std::equal(kSignature, kSignature + 8, b.begin())) return std::nullopt;
   if (b[12] != 'I' || b[13] != 'H' || b[14] != 'D' || b[15] != 'R') return std::nullopt;
-  return cv::Size(static_cast<int>(BigEndian(b, 16, 4)), static_cast<int>(BigEndian(b, 20, 4)));
+  return Header{
+      cv::Size(static_cast<int>(BigEndian(b, 16, 4)), static_cast<int>(BigEndian(b, 20, 4))),
+      b.size() > 25 && b[25] == 0};
 }
 
-std::optional<cv::Size> PeekJpegSize(std::span<const uint8_t> b) {
+std::optional<Header> PeekJpeg(std::span<const uint8_t> b) {
   if (b.size() < 4 || b[0] != 0xFF || b[1] != 0xD8) return std::nullopt;
   size_t at = 2;
   while (at + 4 <= b.size()) {
@@ -44,10 +53,11 @@ std::optional<cv::Size> PeekJpegSize(std::span<const uint8_t> b) {
     bool is_sof =
         marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
     if (is_sof) {
-      // length(2) precision(1) height(2) width(2)
+      // length(2) precision(1) height(2) width(2) components(1)
       if (at + 9 > b.size()) return std::nullopt;
-      return cv::Size(static_cast<int>(BigEndian(b, at + 7, 2)),
-                      static_cast<int>(BigEndian(b, at + 5, 2)));
+      return Header{cv::Size(static_cast<int>(BigEndian(b, at + 7, 2)),
+                             static_cast<int>(BigEndian(b, at + 5, 2))),
+                    at + 9 < b.size() && b[at + 9] == 1};
     }
     if (marker == 0xD9 || marker == 0xDA || length < 2) return std::nullopt;
     at += 2 + length;
@@ -55,22 +65,29 @@ std::optional<cv::Size> PeekJpegSize(std::span<const uint8_t> b) {
   return std::nullopt;
 }
 
+std::optional<Header> PeekHeader(std::span<const uint8_t> bytes) {
+  if (auto png = PeekPng(bytes)) return png;
+  return PeekJpeg(bytes);
+}
+
 }  // namespace
 
 std::optional<cv::Size> PeekImageSize(std::span<const uint8_t> bytes) {
-  if (auto png = PeekPngSize(bytes)) return png;
-  return PeekJpegSize(bytes);
+  std::optional<Header> header = PeekHeader(bytes);
+  if (!header) return std::nullopt;
+  return header->size;
 }
 
 StatusOr<cv::Mat> DecodeImage(std::span<const uint8_t> bytes, const ImageDecodeOptions& options) {
   if (bytes.empty()) {
     return InvalidArgumentError("image is empty (0 bytes); send JPEG or PNG bytes");
   }
-  std::optional<cv::Size> size = PeekImageSize(bytes);
-  if (!size) {
+  std::optional<Header> header = PeekHeader(bytes);
+  if (!header) {
     return InvalidArgumentError("image is not a JPEG or PNG (unrecognised header in " +
                                 std::to_string(bytes.size()) + " bytes)");
   }
+  const cv::Size* size = &header->size;
   uint64_t pixels = static_cast<uint64_t>(size->width) * static_cast<uint64_t>(size->height);
   if (pixels > options.max_pixels) {
     return ResourceExhaustedError("image is " + std::to_string(size->width) + "x" +
@@ -82,7 +99,9 @@ StatusOr<cv::Mat> DecodeImage(std::span<const uint8_t> bytes, const ImageDecodeO
   try {
     // cv::imdecode only reads the buffer; the Mat header does not copy it.
     cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<uint8_t*>(bytes.data()));
-    decoded = cv::imdecode(buffer, cv::IMREAD_COLOR);
+    // A greyscale image is decoded as its one channel: the same values
+    // IMREAD_COLOR would repeat three times, without the expansion's work.
+    decoded = cv::imdecode(buffer, header->grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
   } catch (const cv::Exception& e) {
     return InvalidArgumentError(std::string("image could not be decoded: ") + e.what());
   }

@@ -26,9 +26,10 @@ struct ImageDecodeOptions {
 //! header is truncated.
 std::optional<cv::Size> PeekImageSize(std::span<const uint8_t> bytes);
 
-//! Decodes JPEG or PNG bytes into an 8-bit, 3-channel BGR image
-//! (cv::imdecode with IMREAD_COLOR): greyscale is expanded to 3 equal
-//! channels, alpha is dropped, 16-bit PNG is scaled to 8 bits, and the JPEG
+//! Decodes JPEG or PNG bytes into an 8-bit image: one channel for a
+//! greyscale image (a one-component JPEG, a PNG of colour type 0), else
+//! 3-channel BGR (cv::imdecode with IMREAD_GRAYSCALE or IMREAD_COLOR). Alpha
+//! is dropped, 16-bit PNG is scaled to 8 bits, and the JPEG
 //! EXIF orientation tag (values 1–8) is applied, so the result is upright as
 //! a viewer would show it. Errors: InvalidArgument for empty, unrecognised or
 //! corrupt bytes; ResourceExhausted past options.max_pixels. Thread-safe.

@@ -121,8 +121,14 @@ void OnnxEmbedder::ReleaseQuantized(std::unique_ptr<QuantizedNet> net) const {
 }
 
 StatusOr<search::Vector> OnnxEmbedder::RunQuantized(const cv::Mat& image) const {
-  KENNING_ASSIGN_OR_RETURN(cv::Mat bgr, AsBgr8(image));
-  cv::Mat crop = ResizeAndCenterCrop(bgr, cv::Size(config_.input_width, config_.input_height));
+  // A greyscale image stays one channel through the resize: each of the
+  // three equal channels would resize to the same values, so the crop's one
+  // channel stands for all three (a third of the resize's work).
+  cv::Mat pixels = image;
+  if (image.empty() || image.type() != CV_8UC1) {  // AsBgr8 refuses an empty one
+    KENNING_ASSIGN_OR_RETURN(pixels, AsBgr8(image));
+  }
+  cv::Mat crop = ResizeAndCenterCrop(pixels, cv::Size(config_.input_width, config_.input_height));
   KENNING_ASSIGN_OR_RETURN(std::unique_ptr<QuantizedNet> net, AcquireQuantized());
   // Preprocess's float steps in its order (x · scale − mean) / std, each in
   // float as OpenCV computes them, then the network's quantisation: the
@@ -139,12 +145,15 @@ StatusOr<search::Vector> OnnxEmbedder::RunQuantized(const cv::Mat& image) const 
       table[c][x] = QuantizedNet::Quantize(v, in_scale, in_zero);
     }
   }
-  // The network's channel c reads the pixel's channel from[c] (BGR pixels).
-  const int from[3] = {config_.rgb ? 2 : 0, 1, config_.rgb ? 0 : 2};
+  // The network's channel c reads the pixel's channel from[c] (BGR pixels;
+  // channel 0 for all three of a grey pixel).
+  const int step = crop.channels();
+  const int from[3] = {step == 1 || !config_.rgb ? 0 : 2, step == 1 ? 0 : 1,
+                       step == 1 || config_.rgb ? 0 : 2};
   int8_t* dst = net->input().data();
   for (int y = 0; y < crop.rows; ++y) {
     const uint8_t* px = crop.ptr<uint8_t>(y);
-    for (int x = 0; x < crop.cols; ++x, px += 3, dst += 3) {
+    for (int x = 0; x < crop.cols; ++x, px += step, dst += 3) {
       dst[0] = table[0][px[from[0]]];
       dst[1] = table[1][px[from[1]]];
       dst[2] = table[2][px[from[2]]];

@@ -92,13 +92,39 @@ TEST(ImageDecoderTest, TruncatedJpegIsInvalidArgument) {
   }
 }
 
-TEST(ImageDecoderTest, GreyscaleBecomesThreeEqualChannels) {
+TEST(ImageDecoderTest, GreyscalePngStaysOneChannel) {
   cv::Mat grey(8, 12, CV_8UC1, cv::Scalar(77));
   StatusOr<cv::Mat> r = DecodeImage(Encode(grey, ".png"));
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  EXPECT_EQ(r->type(), CV_8UC3);
+  EXPECT_EQ(r->type(), CV_8UC1);
   EXPECT_EQ(r->size(), cv::Size(12, 8));
-  EXPECT_EQ(r->at<cv::Vec3b>(3, 4), cv::Vec3b(77, 77, 77));
+  EXPECT_EQ(r->at<uint8_t>(3, 4), 77);
+}
+
+// A one-component JPEG decodes to its one channel, holding the values that
+// a colour decoding repeats in each of its three channels.
+TEST(ImageDecoderTest, GreyscaleJpegStaysOneChannelWithTheColourDecodingsValues) {
+  cv::Mat grey(24, 40, CV_8UC1);
+  for (int y = 0; y < grey.rows; ++y)
+    for (int x = 0; x < grey.cols; ++x) grey.at<uint8_t>(y, x) = static_cast<uint8_t>(6 * x + y);
+  const std::vector<uint8_t> bytes = Encode(grey, ".jpg");
+  StatusOr<cv::Mat> r = DecodeImage(bytes);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->type(), CV_8UC1);
+  ASSERT_EQ(r->size(), cv::Size(40, 24));
+  cv::Mat colour = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  ASSERT_EQ(colour.type(), CV_8UC3);
+  for (int y = 0; y < grey.rows; ++y) {
+    for (int x = 0; x < grey.cols; ++x) {
+      const cv::Vec3b c = colour.at<cv::Vec3b>(y, x);
+      ASSERT_EQ(c, cv::Vec3b(r->at<uint8_t>(y, x), r->at<uint8_t>(y, x), r->at<uint8_t>(y, x)))
+          << "at " << x << ", " << y;
+    }
+  }
+  // A colour JPEG stays three channels.
+  StatusOr<cv::Mat> bgr = DecodeImage(Encode(TwoColourImage(), ".jpg"));
+  ASSERT_TRUE(bgr.ok()) << bgr.status().ToString();
+  EXPECT_EQ(bgr->type(), CV_8UC3);
 }
 
 TEST(ImageDecoderTest, PeeksJpegAndPngSizes) {

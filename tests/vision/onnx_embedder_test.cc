@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/paths.h"
+#include "vision/image_decoder.h"
 #include "vision/onnx_graph.h"
 #include "vision/quantized_net.h"
 
@@ -162,15 +163,21 @@ TEST_F(OnnxEmbedderTest, TopClassOfCoastAndMountainIsALandscape) {
   }
 }
 
+// scene15's photos are greyscale JPEGs, decoded to one channel; their
+// embeddings equal, bit for bit, those of the same pixels in three equal
+// channels, for a photo the embedder shrinks (256 × 256) and one it enlarges
+// (220 × 293: the shorter side below the network's 224).
 TEST_F(OnnxEmbedderTest, GreyscaleInputEqualsExpandedBgr) {
-  cv::Mat grey =
-      cv::imread((SharedDataPath() / "datasets/scene15/train/coast/image_0001.jpg").string(),
-                 cv::IMREAD_GRAYSCALE);
-  cv::Mat bgr;
-  cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
-  StatusOr<search::Vector> a = embedder_->Embed(grey), b = embedder_->Embed(bgr);
-  ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(*a, *b);
+  for (const char* name : {"train/coast/image_0001.jpg", "train/kitchen/image_0002.jpg"}) {
+    StatusOr<cv::Mat> grey = ReadImageFile(SharedDataPath() / "datasets/scene15" / name);
+    ASSERT_TRUE(grey.ok()) << grey.status().ToString();
+    ASSERT_EQ(grey->type(), CV_8UC1) << name;
+    cv::Mat bgr;
+    cv::cvtColor(*grey, bgr, cv::COLOR_GRAY2BGR);
+    StatusOr<search::Vector> a = embedder_->Embed(*grey), b = embedder_->Embed(bgr);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(*a, *b) << name;
+  }
 }
 
 TEST_F(OnnxEmbedderTest, EmptyImageIsInvalidArgument) {
