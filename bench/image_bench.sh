@@ -9,7 +9,8 @@
 #
 #   bench/image_bench.sh [--duration 15]
 #
-# Prints "embedder: N images/s", "== <case>" and a "wrk:" line per case.
+# Prints "embedder: N images/s", "embedder with decoding: N images/s",
+# "== <case>" and a "wrk:" line per case.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 duration=15
@@ -44,10 +45,15 @@ for b in range(len(paths) // 16):
 open(os.path.join(work, "batches"), "w").write("\n".join(names) + "\n")
 PY
 
-embedder=$("$bench_build/bench/embed_bench" --benchmark_filter='^Embed/mobilenetv2/.*threads:2$' \
-  --benchmark_format=json 2>/dev/null |
-  python3 -c 'import json,sys; print("%.1f" % json.load(sys.stdin)["benchmarks"][0]["items_per_second"])')
-echo "embedder: $embedder images/s (embed_bench, 2 threads)"
+# The embedder alone (decoded images) and with each image's JPEG decoding,
+# both on 2 threads in-process.
+"$bench_build/bench/embed_bench" \
+  --benchmark_filter='^(Embed/mobilenetv2|EmbedJpeg/mobilenetv2)/.*threads:2$' \
+  --benchmark_format=json 2>/dev/null | python3 -c '
+import json, sys
+rate = {b["name"].split("/")[0]: b["items_per_second"] for b in json.load(sys.stdin)["benchmarks"]}
+print("embedder: %.1f images/s (embed_bench, 2 threads)" % rate["Embed"])
+print("embedder with decoding: %.1f images/s (embed_bench EmbedJpeg, 2 threads)" % rate["EmbedJpeg"])'
 
 bench_start_kenning
 # post_jpegs CONNECTIONS SECONDS LABEL
