@@ -1,7 +1,8 @@
 // DecodeImage on uploaded frame bytes, with a pixel limit as the server sets
 // it (ApiLimits::max_image_pixels; small here so decoding stays cheap). An
-// image the decoder returns must be 8-bit BGR and within the limit, which
-// the limit check makes before decoding from the header PeekImageSize reads.
+// image the decoder returns must be 8-bit BGR or 8-bit one channel
+// (greyscale) and within the limit, which the limit check makes before
+// decoding from the header PeekImageSize reads.
 
 #include <cstddef>
 #include <cstdint>
@@ -24,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                   "a refused image is InvalidArgument or ResourceExhausted");
     return 0;
   }
-  fuzz::Require(image->type() == CV_8UC3, "a decoded image is 8-bit BGR");
+  fuzz::Require(image->type() == CV_8UC3 || image->type() == CV_8UC1,
+                "a decoded image is 8-bit BGR or 8-bit greyscale");
   const uint64_t pixels = static_cast<uint64_t>(image->cols) * static_cast<uint64_t>(image->rows);
   fuzz::Require(pixels > 0 && pixels <= options.max_pixels, "a decoded image is within the limit");
   fuzz::Require(kenning::vision::PeekImageSize(bytes).has_value(),
