@@ -101,6 +101,23 @@ TEST(ImageDecoderTest, GreyscalePngStaysOneChannel) {
   EXPECT_EQ(r->at<uint8_t>(3, 4), 77);
 }
 
+// A 16-bit greyscale PNG is scaled to 8 bits in its one channel, as the colour
+// decoding scales each of its three.
+TEST(ImageDecoderTest, DeepGreyscalePngStaysOneChannelScaledToEightBits) {
+  cv::Mat deep(6, 10, CV_16UC1);
+  for (int y = 0; y < deep.rows; ++y)
+    for (int x = 0; x < deep.cols; ++x)
+      deep.at<uint16_t>(y, x) = static_cast<uint16_t>(1000 * (x + y));
+  const std::vector<uint8_t> bytes = Encode(deep, ".png");
+  StatusOr<cv::Mat> r = DecodeImage(bytes);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->type(), CV_8UC1);
+  // 16 bits to 8 keeps the high byte: 1000 × 7 = 7000 is 0x1B58, so 0x1B = 27.
+  EXPECT_EQ(r->at<uint8_t>(3, 4), 27);
+  cv::Mat colour = cv::imdecode(bytes, cv::IMREAD_COLOR);
+  EXPECT_EQ(colour.at<cv::Vec3b>(3, 4), cv::Vec3b(27, 27, 27));
+}
+
 // A one-component JPEG decodes to its one channel, holding the values that
 // a colour decoding repeats in each of its three channels.
 TEST(ImageDecoderTest, GreyscaleJpegStaysOneChannelWithTheColourDecodingsValues) {
