@@ -69,7 +69,9 @@ const vision::VisualEmbedder& Embedder(const char* name) {
 
 // Each benchmark thread embeds images in turn from the shared corpus with the
 // one shared embedder (OnnxEmbedder gives each concurrent caller its own net).
-void Embed(benchmark::State& state, const char* name) {
+// With `decode`, each image is decoded from its JPEG bytes first, as the
+// server does for a JPEG request (EmbedJpeg/...).
+void Embed(benchmark::State& state, const char* name, bool decode) {
   const Corpus& corpus = Images();
   if (corpus.images.empty() ||
       (std::string(name) == "mobilenetv2" && !FindSharedData("models/mobilenetv2-12-int8.onnx"))) {
@@ -79,18 +81,31 @@ void Embed(benchmark::State& state, const char* name) {
   const vision::VisualEmbedder& embedder = Embedder(name);
   size_t i = static_cast<size_t>(state.thread_index());
   for (auto _ : state) {
-    benchmark::DoNotOptimize(embedder.Embed(corpus.images[i % corpus.images.size()]));
+    const size_t at = i % corpus.images.size();
+    if (decode) {
+      StatusOr<cv::Mat> image = vision::DecodeImage(corpus.bytes[at]);
+      benchmark::DoNotOptimize(embedder.Embed(*image));
+    } else {
+      benchmark::DoNotOptimize(embedder.Embed(corpus.images[at]));
+    }
     i += static_cast<size_t>(state.threads());
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_CAPTURE(Embed, mobilenetv2, "mobilenetv2")
+BENCHMARK_CAPTURE(Embed, mobilenetv2, "mobilenetv2", false)
     ->Threads(1)
     ->Threads(2)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3);
-BENCHMARK_CAPTURE(Embed, gist, "gist")
+BENCHMARK_CAPTURE(Embed, mobilenetv2_jpeg, "mobilenetv2", true)
+    ->Name("EmbedJpeg/mobilenetv2")
+    ->Threads(1)
+    ->Threads(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3);
+BENCHMARK_CAPTURE(Embed, gist, "gist", false)
     ->Threads(1)
     ->Threads(2)
     ->UseRealTime()
@@ -139,32 +154,6 @@ void Thumbnail(benchmark::State& state) {
   Stage(state, [](const Corpus& c, size_t i) { return vision::EncodeThumbnail(c.images[i]); });
 }
 BENCHMARK(Thumbnail)->Name("Stage/thumbnail")->Unit(benchmark::kMicrosecond);
-
-// What a JPEG request's embedding costs in-process: decoding its bytes, then
-// embedding (as the server does for each image), each thread in turn over
-// the corpus.
-void EmbedJpeg(benchmark::State& state) {
-  const Corpus& corpus = Images();
-  if (corpus.images.empty() || !FindSharedData("models/mobilenetv2-12-int8.onnx")) {
-    state.SkipWithError("needs scene15 and the model under the shared data path");
-    return;
-  }
-  const vision::VisualEmbedder& embedder = Embedder("mobilenetv2");
-  size_t i = static_cast<size_t>(state.thread_index());
-  for (auto _ : state) {
-    StatusOr<cv::Mat> image = vision::DecodeImage(corpus.bytes[i % corpus.bytes.size()]);
-    benchmark::DoNotOptimize(embedder.Embed(*image));
-    i += static_cast<size_t>(state.threads());
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(EmbedJpeg)
-    ->Name("EmbedJpeg/mobilenetv2")
-    ->Threads(1)
-    ->Threads(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(3);
 
 }  // namespace
 }  // namespace kenning

@@ -87,11 +87,11 @@ StatusOr<cv::Mat> DecodeImage(std::span<const uint8_t> bytes, const ImageDecodeO
     return InvalidArgumentError("image is not a JPEG or PNG (unrecognised header in " +
                                 std::to_string(bytes.size()) + " bytes)");
   }
-  const cv::Size* size = &header->size;
-  uint64_t pixels = static_cast<uint64_t>(size->width) * static_cast<uint64_t>(size->height);
+  const cv::Size& size = header->size;
+  uint64_t pixels = static_cast<uint64_t>(size.width) * static_cast<uint64_t>(size.height);
   if (pixels > options.max_pixels) {
-    return ResourceExhaustedError("image is " + std::to_string(size->width) + "x" +
-                                  std::to_string(size->height) + " = " + std::to_string(pixels) +
+    return ResourceExhaustedError("image is " + std::to_string(size.width) + "x" +
+                                  std::to_string(size.height) + " = " + std::to_string(pixels) +
                                   " pixels, above the limit of " +
                                   std::to_string(options.max_pixels) + "; send a smaller image");
   }
@@ -123,7 +123,7 @@ StatusOr<cv::Mat> ReadImageFile(const std::filesystem::path& path,
   return image;
 }
 
-StatusOr<cv::Mat> AsBgr8(const cv::Mat& image) {
+StatusOr<cv::Mat> AsGreyOrBgr8(const cv::Mat& image) {
   if (image.empty()) return InvalidArgumentError("image is empty (0×0); pass a decoded image");
   if (image.depth() != CV_8U) {
     return InvalidArgumentError("image must have 8-bit channels (got OpenCV depth " +
@@ -131,13 +131,21 @@ StatusOr<cv::Mat> AsBgr8(const cv::Mat& image) {
   }
   cv::Mat out;
   switch (image.channels()) {
+    case 1:
     case 3: return image;
-    case 1: cv::cvtColor(image, out, cv::COLOR_GRAY2BGR); return out;
     case 4: cv::cvtColor(image, out, cv::COLOR_BGRA2BGR); return out;
     default:
       return InvalidArgumentError("image must have 1, 3 or 4 channels (got " +
                                   std::to_string(image.channels()) + ")");
   }
+}
+
+StatusOr<cv::Mat> AsBgr8(const cv::Mat& image) {
+  KENNING_ASSIGN_OR_RETURN(cv::Mat pixels, AsGreyOrBgr8(image));
+  if (pixels.channels() == 3) return pixels;
+  cv::Mat out;
+  cv::cvtColor(pixels, out, cv::COLOR_GRAY2BGR);
+  return out;
 }
 
 bool IsImageFileName(const std::filesystem::path& path) {

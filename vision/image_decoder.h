@@ -45,9 +45,14 @@ StatusOr<cv::Mat> ReadImageFile(const std::filesystem::path& path,
 //! kenning reads from folders.
 bool IsImageFileName(const std::filesystem::path& path);
 
-//! Returns `image` as 8-bit 3-channel BGR: CV_8UC3 is shared (no copy),
-//! CV_8UC1 is expanded, CV_8UC4 loses alpha. Anything else (empty, float,
-//! 16-bit) is InvalidArgument. Used by embedders to accept decoded frames.
+//! Returns `image` as 8-bit greyscale or BGR: CV_8UC1 and CV_8UC3 are
+//! shared (no copy), CV_8UC4 loses alpha. Anything else (empty, float,
+//! 16-bit) is InvalidArgument. For embedders that treat one channel as three
+//! equal ones without expanding it.
+StatusOr<cv::Mat> AsGreyOrBgr8(const cv::Mat& image);
+
+//! AsGreyOrBgr8, then CV_8UC1 expanded to 3 equal channels: always 8-bit
+//! 3-channel BGR. Used by embedders to accept decoded frames.
 StatusOr<cv::Mat> AsBgr8(const cv::Mat& image);
 
 }  // namespace kenning::vision

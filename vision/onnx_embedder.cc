@@ -124,10 +124,7 @@ StatusOr<search::Vector> OnnxEmbedder::RunQuantized(const cv::Mat& image) const 
   // A greyscale image stays one channel through the resize: each of the
   // three equal channels would resize to the same values, so the crop's one
   // channel stands for all three (a third of the resize's work).
-  cv::Mat pixels = image;
-  if (image.empty() || image.type() != CV_8UC1) {  // AsBgr8 refuses an empty one
-    KENNING_ASSIGN_OR_RETURN(pixels, AsBgr8(image));
-  }
+  KENNING_ASSIGN_OR_RETURN(cv::Mat pixels, AsGreyOrBgr8(image));
   cv::Mat crop = ResizeAndCenterCrop(pixels, cv::Size(config_.input_width, config_.input_height));
   KENNING_ASSIGN_OR_RETURN(std::unique_ptr<QuantizedNet> net, AcquireQuantized());
   // Preprocess's float steps in its order (x · scale − mean) / std, each in
@@ -148,8 +145,9 @@ StatusOr<search::Vector> OnnxEmbedder::RunQuantized(const cv::Mat& image) const 
   // The network's channel c reads the pixel's channel from[c] (BGR pixels;
   // channel 0 for all three of a grey pixel).
   const int step = crop.channels();
-  const int from[3] = {step == 1 || !config_.rgb ? 0 : 2, step == 1 ? 0 : 1,
-                       step == 1 || config_.rgb ? 0 : 2};
+  const std::array<int, 3> from = step == 1     ? std::array<int, 3>{0, 0, 0}
+                                  : config_.rgb ? std::array<int, 3>{2, 1, 0}
+                                                : std::array<int, 3>{0, 1, 2};
   int8_t* dst = net->input().data();
   for (int y = 0; y < crop.rows; ++y) {
     const uint8_t* px = crop.ptr<uint8_t>(y);

@@ -201,5 +201,19 @@ TEST(ImageDecoderTest, AsBgr8ExpandsGreyAndRejectsFloat) {
   EXPECT_EQ(AsBgr8(cv::Mat()).status().code(), StatusCode::kInvalidArgument);
 }
 
+TEST(ImageDecoderTest, AsGreyOrBgr8KeepsOneChannelAndDropsAlpha) {
+  cv::Mat grey(2, 3, CV_8UC1, cv::Scalar(9));
+  StatusOr<cv::Mat> kept = AsGreyOrBgr8(grey);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept->type(), CV_8UC1);
+  EXPECT_EQ(kept->data, grey.data);  // shared, not copied
+  StatusOr<cv::Mat> bgr = AsGreyOrBgr8(cv::Mat(2, 3, CV_8UC4, cv::Scalar(1, 2, 3, 200)));
+  ASSERT_TRUE(bgr.ok());
+  EXPECT_EQ(bgr->type(), CV_8UC3);
+  EXPECT_EQ(bgr->at<cv::Vec3b>(1, 2), cv::Vec3b(1, 2, 3));
+  EXPECT_EQ(AsGreyOrBgr8(cv::Mat(2, 2, CV_16UC1)).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(AsGreyOrBgr8(cv::Mat()).status().code(), StatusCode::kInvalidArgument);
+}
+
 }  // namespace
 }  // namespace kenning::vision
