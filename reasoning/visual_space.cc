@@ -288,8 +288,12 @@ float BoundProjection::Project(const float* x, float* projected) const {
   thread_local search::Vector rest;
   rest = Eigen::Map<const search::Vector>(x, d) - mean;
   search::DotProducts(basis.data(), basis.rows(), static_cast<int>(d), rest.data(), projected);
-  // The rest explicitly (not sqrt(‖x−μ‖² − ‖P(x−μ)‖²), which cancels).
-  for (Eigen::Index j = 0; j < basis.rows(); ++j) rest -= projected[j] * basis.row(j).transpose();
+  // The rest explicitly (not sqrt(‖x−μ‖² − ‖P(x−μ)‖²), which cancels):
+  // x − μ − Bᵀ(P(x−μ)), the rows summed by the vector kernels.
+  thread_local search::Vector along;
+  along.resize(d);
+  search::WeightedSumOfRows(basis.data(), basis.rows(), d, projected, along.data());
+  rest -= along;
   return rest.norm();
 }
 
