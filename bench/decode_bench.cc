@@ -2,9 +2,9 @@
 // frame), split by the server's fast path and, for comparison, parsed whole
 // by nlohmann::json. And the other per-request work around an assessment: its
 // audit row (reasoning/assessment_record.h), whole and the embedding's digest
-// alone, and the store's check of that row's details: parsed whole
-// (ParseJson, as the store did) against validated without building it
-// (CheckJsonObject).
+// alone, the response's JSON (server/assessment_json.h, built and written), and the store's check
+// of that row's details: parsed whole (ParseJson, as the store did) against validated without
+// building it (CheckJsonObject).
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
 
@@ -14,6 +14,7 @@
 #include "base/sha256.h"
 #include "ontology/json_mapping.h"
 #include "reasoning/assessment_record.h"
+#include "server/assessment_json.h"
 #include "server/embedding_json.h"
 
 namespace {
@@ -102,6 +103,16 @@ void BM_AssessmentAuditRow(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_AssessmentAuditRow);
+
+void BM_AssessmentResponse(benchmark::State& state) {
+  const auto [frame, a] = Decided();
+  for (auto _ : state) {
+    nlohmann::json j = kenning::server::ToJson(a, "2026-12-21T22:50:00.000Z");
+    j["audit"] = "queued";
+    benchmark::DoNotOptimize(j.dump());
+  }
+}
+BENCHMARK(BM_AssessmentResponse);
 
 void BM_EmbeddingDigest(benchmark::State& state) {
   const auto [frame, a] = Decided();

@@ -7,41 +7,51 @@ namespace kenning::server {
 
 using nlohmann::json;
 
+// Built by assignment, sub-objects moved in: nested initializer lists copy
+// every level again (bench/decode_bench BM_AssessmentResponse).
 json ToJson(const reasoning::Assessment& a, const std::string& time) {
+  json known = json::object();
+  known["p"] = a.known.p_known;
+  known["threshold"] = a.known_threshold;
+  known["nearest"] = reasoning::NearestJson(a.known);
+
+  json competence = json::object();
+  competence["p"] = a.decision.competence;
+  competence["verdict"] = reasoning::VerdictName(a.decision.verdict);
+  competence["source"] = a.decision.source;
+  competence["held"] = a.decision.held;
+
   json alternatives = json::array();
   for (const reasoning::ExpertEvidence& e : a.expert.alternatives) {
     alternatives.push_back(reasoning::EvidenceJson(e, true));
   }
-  json j = {{"id", a.id},
-            {"robot", a.robot},
-            {"skill", a.skill},
-            {"session", a.session},
-            {"time", time},
-            {"known",
-             {{"p", a.known.p_known},
-              {"threshold", a.known_threshold},
-              {"nearest", reasoning::NearestJson(a.known)}}},
-            {"competence",
-             {{"p", a.decision.competence},
-              {"verdict", reasoning::VerdictName(a.decision.verdict)},
-              {"source", a.decision.source},
-              {"held", a.decision.held}}},
-            {"expert",
-             {{"p_incompetent", a.expert.p_incompetent},
-              {"p_competent", a.expert.p_competent},
-              {"applies", a.expert.applies},
-              {"explanation", a.expert.has_statements
-                                  ? reasoning::EvidenceJson(a.expert.explanation, true)
-                                  : json(nullptr)},
-              {"alternatives", alternatives}}},
-            {"action", reasoning::ActionName(a.decision.action)},
-            {"method", a.versions.method},
-            {"versions", reasoning::VersionsJson(a.versions)}};
+  json expert = json::object();
+  expert["p_incompetent"] = a.expert.p_incompetent;
+  expert["p_competent"] = a.expert.p_competent;
+  expert["applies"] = a.expert.applies;
+  expert["explanation"] =
+      a.expert.has_statements ? reasoning::EvidenceJson(a.expert.explanation, true) : json(nullptr);
+  expert["alternatives"] = std::move(alternatives);
+
+  json j = json::object();
+  j["id"] = a.id;
+  j["robot"] = a.robot;
+  j["skill"] = a.skill;
+  j["session"] = a.session;
+  j["time"] = time;
+  j["known"] = std::move(known);
+  j["competence"] = std::move(competence);
+  j["expert"] = std::move(expert);
+  j["action"] = reasoning::ActionName(a.decision.action);
+  j["method"] = a.versions.method;
+  j["versions"] = reasoning::VersionsJson(a.versions);
   if (a.prompt) {
-    j["prompt"] = {{"id", a.prompt->id},
-                   {"status", "pending"},
-                   {"created", a.prompt->created},
-                   {"timed_out", a.prompt->timed_out}};
+    json prompt = json::object();
+    prompt["id"] = a.prompt->id;
+    prompt["status"] = "pending";
+    prompt["created"] = a.prompt->created;
+    prompt["timed_out"] = a.prompt->timed_out;
+    j["prompt"] = std::move(prompt);
   }
   return j;
 }

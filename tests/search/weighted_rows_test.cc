@@ -6,6 +6,8 @@
 #include <random>
 #include <vector>
 
+#include "search/dot_product.h"
+
 namespace kenning::search {
 namespace {
 
@@ -33,12 +35,12 @@ TEST(WeightedSumOfRowsTest, SumsAColumnRangeOfAWiderMatrix) {
 }
 
 // Every shape the blocks and tails meet (rows not a multiple of 4, outputs
-// not a multiple of 8, more outputs than one block of 1024), against the
-// sum in double: within float rounding of Σ|w_j a_ji|.
+// not a multiple of 8, more outputs than one block of 1024; 143 rows: a
+// memory bound's residual), against the sum in double: within float rounding of Σ|w_j a_ji|.
 TEST(WeightedSumOfRowsTest, MatchesTheSumInDoubleForEveryShape) {
   std::mt19937 rng(13);
   std::normal_distribution<float> normal;
-  for (int rows : {1, 3, 4, 7, 64}) {
+  for (int rows : {1, 3, 4, 7, 64, 143}) {
     for (int cols : {1, 7, 8, 13, 1024, 2987}) {
       std::vector<float> a(static_cast<size_t>(rows) * cols), w(static_cast<size_t>(rows));
       for (auto& x : a) x = normal(rng);
@@ -54,6 +56,31 @@ TEST(WeightedSumOfRowsTest, MatchesTheSumInDoubleForEveryShape) {
         }
         ASSERT_NEAR(out[i], sum, 1e-6 * rows * magnitude + 1e-30)
             << rows << " × " << cols << ", output " << i;
+      }
+    }
+  }
+}
+
+// The vector path adds each output's rows in order j = 0, 1, ..., one fused
+// multiply-add each, whatever its blocking: exactly the scalar chain
+// fma(w_j, a_ji, ·) from 0.
+TEST(WeightedSumOfRowsTest, VectorPathFusesEachRowInOrder) {
+  if (!VectorKernels()) GTEST_SKIP() << "the portable path neither fuses nor promises bits";
+  std::mt19937 rng(17);
+  std::normal_distribution<float> normal;
+  for (int rows : {5, 8, 12, 143}) {
+    for (int cols : {9, 16, 31, 1280}) {
+      std::vector<float> a(static_cast<size_t>(rows) * cols), w(static_cast<size_t>(rows));
+      for (auto& x : a) x = normal(rng);
+      for (auto& x : w) x = normal(rng);
+      std::vector<float> out(static_cast<size_t>(cols));
+      WeightedSumOfRows(a.data(), rows, cols, w.data(), out.data());
+      for (int i = 0; i < cols; ++i) {
+        float chain = 0;
+        for (int j = 0; j < rows; ++j)
+          chain = std::fma(w[j], a[static_cast<size_t>(j) * cols + i], chain);
+        ASSERT_EQ(out[i], chain) << rows << " × " << cols << ", output " << i << " on "
+                                 << DotProductKernels();
       }
     }
   }
