@@ -40,7 +40,9 @@ case "$frames" in
     ;;
   distinct)
     bench_tempdir frames_dir
-    echo "teaching: $(bench_distinct_frames "$robots" "$frames_dir")"
+    # Assigned first, so that a teaching that fails (or skips) ends the benchmark.
+    taught="$(bench_distinct_frames "$robots" "$frames_dir")"
+    echo "teaching: $taught"
     echo "== POST /v1/assess?audit=$audit, distinct 1280-d embeddings, $robots robots, $connections connections, ${duration}s, wrk threads $threads"
     KENNING_BODIES="$frames_dir/bodies.tsv" KENNING_PATH="/v1/assess?audit=$audit" \
       KENNING_CONTENT_TYPE=application/json \

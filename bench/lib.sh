@@ -145,6 +145,8 @@ bench_test_references() {
 # queries). Prints its JSON summary.
 bench_distinct_frames() {
   local robots="$1" dir="$2" refs i
+  /usr/bin/python3 -c 'import numpy' 2>/dev/null ||
+    bench_skip "bench/distinct_frames.py needs numpy (apt-get install python3-numpy)"
   refs="$(bench_test_references)"
   mkdir -p "$dir"
   : >"$dir/tokens"
