@@ -92,25 +92,15 @@ void Embed(benchmark::State& state, const char* name, bool decode) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_CAPTURE(Embed, mobilenetv2, "mobilenetv2", false)
-    ->Threads(1)
-    ->Threads(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(3);
+// Every embedding row: 1 and 2 threads sharing the embedder, wall time.
+void OneAndTwoThreads(benchmark::internal::Benchmark* b) {
+  b->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(3);
+}
+BENCHMARK_CAPTURE(Embed, mobilenetv2, "mobilenetv2", false)->Apply(OneAndTwoThreads);
 BENCHMARK_CAPTURE(Embed, mobilenetv2_jpeg, "mobilenetv2", true)
     ->Name("EmbedJpeg/mobilenetv2")
-    ->Threads(1)
-    ->Threads(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(3);
-BENCHMARK_CAPTURE(Embed, gist, "gist", false)
-    ->Threads(1)
-    ->Threads(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->MinTime(3);
+    ->Apply(OneAndTwoThreads);
+BENCHMARK_CAPTURE(Embed, gist, "gist", false)->Apply(OneAndTwoThreads);
 
 // One stage of a JPEG request over the corpus, one image after another.
 template <typename F>
