@@ -49,6 +49,9 @@ bench_tempdir() {
   printf -v "$1" '%s' "$d"
 }
 
+# bench_cpu_ticks — the server's CPU time so far, user and system, in clock ticks.
+bench_cpu_ticks() { awk '{print $14 + $15}' "/proc/$bench_pid/stat"; }
+
 bench_free_port() { echo $((20000 + RANDOM % 20000)); }
 
 # bench_current_references FILE — true when the reference file FILE was embedded

@@ -3,10 +3,12 @@
 -- Environment: KENNING_TOKEN (a robot token), KENNING_BODIES (a file listing
 -- one body file per line, or "token<TAB>file" where each body is its own
 -- robot's), KENNING_PATH (e.g. /v1/assess?robot=wrk-robot),
--- KENNING_CONTENT_TYPE (image/jpeg, application/json, ...).
+-- KENNING_CONTENT_TYPE (image/jpeg, application/json, ...), KENNING_EXPECT_STATUS
+-- (the answers' status, 200 unless given: the first three others are printed).
 local default_token = os.getenv("KENNING_TOKEN")
 local path = os.getenv("KENNING_PATH")
 local content_type = os.getenv("KENNING_CONTENT_TYPE")
+local expected_status = tonumber(os.getenv("KENNING_EXPECT_STATUS") or "200")
 local bodies = {}
 local tokens = {}
 for line in io.lines(os.getenv("KENNING_BODIES")) do
@@ -38,7 +40,7 @@ local errors = 0
 asked = 0
 function response(status, headers, body)
   if body:find('"action":"ask_human"', 1, true) then asked = asked + 1 end
-  if status ~= 200 then
+  if status ~= expected_status then
     errors = errors + 1
     if errors <= 3 then io.stderr:write("status " .. status .. ": " .. body .. "\n") end
   end
