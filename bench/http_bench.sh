@@ -47,8 +47,9 @@ wrk_bodies() {
   echo "$out"
   requests="$(sed -n 's/^wrk: \([0-9]*\) requests.*/\1/p' <<<"$out")"
   awk -v ticks=$((after - before)) -v hz="$(getconf CLK_TCK)" -v ns=$((end - start)) \
-    -v n="$requests" 'BEGIN { s = ticks / hz
-      printf "server: %.2f cores, %.0f µs of CPU a request\n", s / (ns / 1e9), 1e6 * s / n }'
+    -v n="${requests:-0}" 'BEGIN { s = ticks / hz
+      if (n > 0) printf "server: %.2f cores, %.0f µs of CPU a request\n", s / (ns / 1e9), 1e6 * s / n
+      else print "server: no requests answered" }'
 }
 
 bench_start_kenning
