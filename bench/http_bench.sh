@@ -38,12 +38,12 @@ bench_need wrk curl python3
 # expected with STATUS), then the server's CPU over the run.
 wrk_bodies() {
   local before after start end out requests
-  before="$(bench_cpu_ticks)" start="$(date +%s%N)"
+  before="$(bench_cpu_ticks "$bench_pid")" start="$(date +%s%N)"
   out="$(KENNING_BODIES="$frames_dir/bodies.tsv" KENNING_PATH="$1" KENNING_EXPECT_STATUS="$2" \
     KENNING_CONTENT_TYPE=application/json \
     wrk -t"$threads" -c"$connections" -d"${duration}s" -s "$bench_root/bench/wrk/bodies.lua" \
     "$bench_url" | grep -E "^wrk( answers)?:")"
-  after="$(bench_cpu_ticks)" end="$(date +%s%N)"
+  after="$(bench_cpu_ticks "$bench_pid")" end="$(date +%s%N)"
   echo "$out"
   requests="$(sed -n 's/^wrk: \([0-9]*\) requests.*/\1/p' <<<"$out")"
   awk -v ticks=$((after - before)) -v hz="$(getconf CLK_TCK)" -v ns=$((end - start)) \

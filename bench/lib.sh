@@ -49,9 +49,6 @@ bench_tempdir() {
   printf -v "$1" '%s' "$d"
 }
 
-# bench_cpu_ticks — the server's CPU time so far, user and system, in clock ticks.
-bench_cpu_ticks() { awk '{print $14 + $15}' "/proc/$bench_pid/stat"; }
-
 bench_free_port() { echo $((20000 + RANDOM % 20000)); }
 
 # bench_current_references FILE — true when the reference file FILE was embedded
@@ -184,6 +181,9 @@ bench_start_postgres() {
 }
 bench_pg_uri() { echo "postgresql://kenning@/$1?host=$bench_pg_dir&port=5432"; }
 bench_pg_database() { psql -q "$(bench_pg_uri postgres)" -c "CREATE DATABASE $1" >/dev/null; }
+
+# bench_cpu_ticks PID — CPU time so far, user and system, in clock ticks.
+bench_cpu_ticks() { awk '{print $14 + $15}' "/proc/$1/stat"; }
 
 # bench_rss_kb PID — resident set size in kB (VmRSS), empty when gone.
 bench_rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null || true; }
